@@ -1,0 +1,59 @@
+// Canny, step 3: non-maximum suppression across the edge and the double
+// threshold. Classes: 0 not an edge, 1 weak, 2 strong. The gradient direction
+// is quantised to 0°, 45°, 90°, 135°; a pixel must beat the neighbour before
+// it and at least equal the one after (a deterministic tie-break). Neighbours
+// outside the image count as 0.
+
+struct Params {
+    width: u32,
+    height: u32,
+    low_squared: f32,
+    high_squared: f32,
+}
+
+const TAN_22_5: f32 = 0.41421356237;
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var<storage, read> gradient: array<vec2<f32>>;
+@group(0) @binding(2) var<storage, read_write> classes: array<u32>;
+
+fn magnitude_squared(column: i32, row: i32) -> f32 {
+    if column < 0 || row < 0 || column >= i32(params.width) || row >= i32(params.height) {
+        return 0.0;
+    }
+    let g = gradient[u32(row) * params.width + u32(column)];
+    return g.x * g.x + g.y * g.y;
+}
+
+@compute @workgroup_size(16, 16)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    if id.x >= params.width || id.y >= params.height {
+        return;
+    }
+    let g = gradient[id.y * params.width + id.x];
+    let m = g.x * g.x + g.y * g.y;
+    let ax = abs(g.x);
+    let ay = abs(g.y);
+    var step: vec2<i32>;
+    if ay <= TAN_22_5 * ax {
+        step = vec2<i32>(1, 0);
+    } else if ax <= TAN_22_5 * ay {
+        step = vec2<i32>(0, 1);
+    } else if g.x * g.y > 0.0 {
+        step = vec2<i32>(1, 1);
+    } else {
+        step = vec2<i32>(1, -1);
+    }
+    let p = vec2<i32>(id.xy);
+    let before = magnitude_squared(p.x - step.x, p.y - step.y);
+    let after = magnitude_squared(p.x + step.x, p.y + step.y);
+    var class = 0u;
+    if m > before && m >= after && m > 0.0 {
+        if m >= params.high_squared {
+            class = 2u;
+        } else if m >= params.low_squared {
+            class = 1u;
+        }
+    }
+    classes[id.y * params.width + id.x] = class;
+}

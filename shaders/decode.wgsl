@@ -1,0 +1,36 @@
+// Input stage: raw u8 / u16 / f32 pixels to f32 grey levels on the 0–255 scale.
+// The host uploads the image's bytes as they are, so no per-pixel work runs on
+// the CPU; u8 and u16 pixels are unpacked from little-endian u32 words.
+
+struct Params {
+    width: u32,
+    height: u32,
+    // 0: u8, 1: u16, 2: f32
+    format: u32,
+    scale: f32,
+}
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var<storage, read> words: array<u32>;
+@group(0) @binding(2) var<storage, read_write> image: array<f32>;
+
+@compute @workgroup_size(16, 16)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    if id.x >= params.width || id.y >= params.height {
+        return;
+    }
+    let i = id.y * params.width + id.x;
+    var value: f32;
+    switch params.format {
+        case 0u: {
+            value = f32((words[i / 4u] >> (8u * (i % 4u))) & 0xffu);
+        }
+        case 1u: {
+            value = f32((words[i / 2u] >> (16u * (i % 2u))) & 0xffffu);
+        }
+        default: {
+            value = bitcast<f32>(words[i]);
+        }
+    }
+    image[i] = value * params.scale;
+}

@@ -1,0 +1,35 @@
+// Canny, step 1: one direction of the separable Gaussian smoothing, over
+// clamped pixels. The host runs it along rows, then along columns.
+
+struct Params {
+    width: u32,
+    height: u32,
+    radius: u32,
+    // 0: along rows, 1: along columns
+    vertical: u32,
+}
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var<storage, read> kernel: array<f32>;
+@group(0) @binding(2) var<storage, read> source: array<f32>;
+@group(0) @binding(3) var<storage, read_write> destination: array<f32>;
+
+@compute @workgroup_size(16, 16)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    if id.x >= params.width || id.y >= params.height {
+        return;
+    }
+    let r = i32(params.radius);
+    var sum = 0.0;
+    for (var j = -r; j <= r; j++) {
+        var column = i32(id.x);
+        var row = i32(id.y);
+        if params.vertical == 0u {
+            column = clamp(column + j, 0, i32(params.width) - 1);
+        } else {
+            row = clamp(row + j, 0, i32(params.height) - 1);
+        }
+        sum += kernel[u32(j + r)] * source[u32(row) * params.width + u32(column)];
+    }
+    destination[id.y * params.width + id.x] = sum;
+}

@@ -1,0 +1,153 @@
+//! Every knob of the detector, with its unit and default.
+
+use crate::masks::{ConeReference, PAPER_HALF_SIZE, PAPER_Z};
+
+/// The largest mask half-size the GPU shaders accept (a 65×65 mask).
+pub const MAX_HALF_SIZE: usize = 32;
+/// The largest radius of any neighbourhood search (NMS, edge gating).
+pub const MAX_RADIUS: u32 = 16;
+/// The largest Gaussian σ for Canny, in pixels.
+pub const MAX_SIGMA: f64 = 8.0;
+
+/// Canny's edge detector (used to gate corners, paper §7 step 3).
+///
+/// Intensities are grey levels on a 0–255 scale whatever the input type (see
+/// [`crate::GrayInput`]); gradients are in grey levels per pixel (Sobel
+/// divided by 8, so a ramp of slope 1 has gradient 1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CannyConfig {
+    /// Standard deviation of the Gaussian smoothing, in pixels. Default 1.0.
+    pub sigma: f64,
+    /// Hysteresis low threshold, grey levels per pixel. Default 4.
+    pub low_threshold: f64,
+    /// Hysteresis high threshold, grey levels per pixel. Default 10.
+    pub high_threshold: f64,
+}
+
+impl Default for CannyConfig {
+    fn default() -> Self {
+        CannyConfig {
+            sigma: 1.0,
+            low_threshold: 4.0,
+            high_threshold: 10.0,
+        }
+    }
+}
+
+/// The detector's configuration. `Default` is the project's tuned choice;
+/// [`DetectorConfig::paper`] is the paper's literal method.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DetectorConfig {
+    /// Mask half-size `n`: masks are `(2n+1)²`. Default 4 (the paper's 9×9).
+    pub half_size: usize,
+    /// The cone's exponential constant `z` (Eq. 6). Default 0.2 (the paper's).
+    pub z: f64,
+    /// Reference half-axis of one-quadrant cones. Default [`ConeReference::Paper`].
+    pub cone_reference: ConeReference,
+    /// Subtract each mask's mean, so flat regions respond 0 however bright
+    /// they are. The paper's masks are not zero-mean; default true.
+    pub zero_mean: bool,
+    /// Candidates need `C ≥ threshold_relative · max C` (paper §7 step 2).
+    /// A fraction in `[0, 1]`; default 0.5 (the paper's).
+    pub threshold_relative: f64,
+    /// Candidates also need `C ≥ threshold_absolute`, in response units
+    /// (grey levels × mask weight). Default 0 (off).
+    pub threshold_absolute: f64,
+    pub canny: CannyConfig,
+    /// A candidate must have a Canny edge pixel within this Chebyshev radius,
+    /// in pixels (0: be one, as in the paper). Canny breaks edges at corners,
+    /// so the default is 2.
+    pub edge_radius: u32,
+    /// Gradient-angle gating (paper §7 step 4): a candidate is dropped when two
+    /// or more edge pixels in its 3×3 neighbourhood have a gradient direction
+    /// within this many degrees of its own. Default 10.
+    pub angle_tolerance_degrees: f64,
+    /// Non-maximum suppression of the cornerness over a square of this radius,
+    /// in pixels (0: none, as in the paper). Default 3.
+    pub nms_radius: u32,
+    /// Keep at most this many corners, strongest first. Default: all.
+    pub max_corners: Option<usize>,
+}
+
+impl Default for DetectorConfig {
+    fn default() -> Self {
+        DetectorConfig {
+            half_size: PAPER_HALF_SIZE,
+            z: PAPER_Z,
+            cone_reference: ConeReference::Paper,
+            zero_mean: true,
+            threshold_relative: 0.5,
+            threshold_absolute: 0.0,
+            canny: CannyConfig::default(),
+            edge_radius: 2,
+            angle_tolerance_degrees: 10.0,
+            nms_radius: 3,
+            max_corners: None,
+        }
+    }
+}
+
+impl DetectorConfig {
+    /// The paper's literal method: raw (not zero-mean) masks, candidates that
+    /// are themselves edge pixels, no non-maximum suppression.
+    pub fn paper() -> DetectorConfig {
+        DetectorConfig {
+            zero_mean: false,
+            edge_radius: 0,
+            nms_radius: 0,
+            ..DetectorConfig::default()
+        }
+    }
+
+    /// Checks every field, naming the first one out of range.
+    pub fn validate(&self) -> Result<(), crate::Error> {
+        let bad = |what: String| Err(crate::Error::Config(what));
+        if !(1..=MAX_HALF_SIZE).contains(&self.half_size) {
+            return bad(format!("half_size must be 1..={MAX_HALF_SIZE}, got {}", self.half_size));
+        }
+        if !(self.z.is_finite() && self.z > 0.0 && self.z <= 10.0) {
+            return bad(format!("z must be in (0, 10], got {}", self.z));
+        }
+        if !(0.0..=1.0).contains(&self.threshold_relative) {
+            return bad(format!(
+                "threshold_relative must be in [0, 1], got {}",
+                self.threshold_relative
+            ));
+        }
+        if !self.threshold_absolute.is_finite() {
+            return bad("threshold_absolute must be finite".into());
+        }
+        let c = &self.canny;
+        if !(c.sigma > 0.0 && c.sigma <= MAX_SIGMA) {
+            return bad(format!("canny sigma must be in (0, {MAX_SIGMA}], got {}", c.sigma));
+        }
+        if !(c.low_threshold >= 0.0 && c.low_threshold <= c.high_threshold && c.high_threshold.is_finite()) {
+            return bad(format!(
+                "canny thresholds need 0 ≤ low ≤ high, got low {} high {}",
+                c.low_threshold, c.high_threshold
+            ));
+        }
+        if self.edge_radius > MAX_RADIUS || self.nms_radius > MAX_RADIUS {
+            return bad(format!("edge_radius and nms_radius must be ≤ {MAX_RADIUS}"));
+        }
+        if !(0.0..90.0).contains(&self.angle_tolerance_degrees) {
+            return bad(format!(
+                "angle_tolerance_degrees must be in [0, 90), got {}",
+                self.angle_tolerance_degrees
+            ));
+        }
+        Ok(())
+    }
+
+    /// The 1-D Gaussian kernel for Canny's smoothing: radius `ceil(3σ)`,
+    /// weights summing to 1; element `radius` is the centre.
+    pub fn gaussian_kernel(&self) -> Vec<f64> {
+        let sigma = self.canny.sigma;
+        let radius = (3.0 * sigma).ceil() as i64;
+        let raw: Vec<f64> = (-radius..=radius)
+            .map(|j| (-(j * j) as f64 / (2.0 * sigma * sigma)).exp())
+            .collect();
+        let total: f64 = raw.iter().sum();
+        raw.iter().map(|v| v / total).collect()
+    }
+}

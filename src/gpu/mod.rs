@@ -1,0 +1,8 @@
+//! The GPU backend: WGSL compute shaders run through wgpu.
+
+pub mod context;
+mod detector;
+pub mod shaders;
+
+pub use context::{AdapterSummary, GpuContext};
+pub use detector::{GpuDetector, GpuStages, StageTiming};

@@ -1,0 +1,90 @@
+//! Grayscale images the detector accepts, and how their values are scaled.
+//!
+//! Every input is brought to grey levels on a 0–255 scale before anything
+//! else, so thresholds mean the same for every pixel type: `u8` as is, `u16`
+//! divided by 257 (65535 → 255, no truncation to 8 bits), `f32` multiplied by
+//! 255 (so `0.0..=1.0` maps to `0..=255`).
+
+use image::{ImageBuffer, Luma};
+
+/// The pixels of a grayscale image, borrowed.
+#[derive(Clone, Copy, Debug)]
+pub enum Pixels<'a> {
+    U8(&'a [u8]),
+    U16(&'a [u16]),
+    F32(&'a [f32]),
+}
+
+/// A borrowed grayscale image: what `detect` takes.
+#[derive(Clone, Copy, Debug)]
+pub struct GrayInput<'a> {
+    pub width: u32,
+    pub height: u32,
+    pub pixels: Pixels<'a>,
+}
+
+impl<'a> GrayInput<'a> {
+    /// The factor that brings this pixel type to the 0–255 scale.
+    pub fn scale(&self) -> f64 {
+        match self.pixels {
+            Pixels::U8(_) => 1.0,
+            Pixels::U16(_) => 1.0 / 257.0,
+            Pixels::F32(_) => 255.0,
+        }
+    }
+
+    /// Pixel `i` (row-major) as stored, before scaling.
+    pub fn raw(&self, i: usize) -> f64 {
+        match self.pixels {
+            Pixels::U8(p) => p[i] as f64,
+            Pixels::U16(p) => p[i] as f64,
+            Pixels::F32(p) => p[i] as f64,
+        }
+    }
+
+    pub fn pixel_count(&self) -> usize {
+        self.width as usize * self.height as usize
+    }
+}
+
+/// Images `detect` accepts: the `image` crate's grayscale buffers in `u8`,
+/// `u16` and `f32`.
+pub trait AsGrayInput {
+    fn as_gray_input(&self) -> GrayInput<'_>;
+}
+
+impl AsGrayInput for ImageBuffer<Luma<u8>, Vec<u8>> {
+    fn as_gray_input(&self) -> GrayInput<'_> {
+        GrayInput {
+            width: self.width(),
+            height: self.height(),
+            pixels: Pixels::U8(self.as_raw()),
+        }
+    }
+}
+
+impl AsGrayInput for ImageBuffer<Luma<u16>, Vec<u16>> {
+    fn as_gray_input(&self) -> GrayInput<'_> {
+        GrayInput {
+            width: self.width(),
+            height: self.height(),
+            pixels: Pixels::U16(self.as_raw()),
+        }
+    }
+}
+
+impl AsGrayInput for ImageBuffer<Luma<f32>, Vec<f32>> {
+    fn as_gray_input(&self) -> GrayInput<'_> {
+        GrayInput {
+            width: self.width(),
+            height: self.height(),
+            pixels: Pixels::F32(self.as_raw()),
+        }
+    }
+}
+
+impl AsGrayInput for GrayInput<'_> {
+    fn as_gray_input(&self) -> GrayInput<'_> {
+        *self
+    }
+}

@@ -1,0 +1,83 @@
+//! The reference backend: every GPU stage again in plain f64 on the CPU, with
+//! the same conventions (clamped borders, correlation, type numbering). It is
+//! the oracle for the GPU tests and the fallback where there is no Vulkan.
+
+pub mod canny;
+pub mod gating;
+pub mod submask;
+
+use crate::config::DetectorConfig;
+use crate::corner::{sort_corners, Corner};
+use crate::input::GrayInput;
+use crate::plane::Plane;
+use crate::submask::{CombineTable, SubMaskProfiles};
+use crate::Error;
+
+/// Twin of `shaders/decode.wgsl`: pixels on the 0–255 grey-level scale.
+pub fn decode(input: &GrayInput) -> Plane<f64> {
+    let scale = input.scale();
+    let data = (0..input.pixel_count()).map(|i| input.raw(i) * scale).collect();
+    Plane::new(input.width as usize, input.height as usize, data)
+}
+
+/// The detector on the CPU in f64.
+pub struct ReferenceDetector {
+    config: DetectorConfig,
+    profiles: SubMaskProfiles,
+    table: CombineTable,
+}
+
+impl ReferenceDetector {
+    pub fn new(config: DetectorConfig) -> Result<ReferenceDetector, Error> {
+        config.validate()?;
+        Ok(ReferenceDetector {
+            profiles: SubMaskProfiles::new(config.half_size, config.z),
+            table: CombineTable::new(config.half_size, config.z, config.cone_reference, config.zero_mean),
+            config,
+        })
+    }
+
+    pub fn config(&self) -> &DetectorConfig {
+        &self.config
+    }
+
+    /// Corners of `input`, strongest first, at most `max_corners`.
+    pub fn detect(&self, input: &GrayInput) -> Result<Vec<Corner>, Error> {
+        if input.width == 0 || input.height == 0 {
+            return Err(Error::EmptyImage {
+                width: input.width,
+                height: input.height,
+            });
+        }
+        let image = decode(input);
+        let (cornerness, types) = self.cornerness(&image);
+        let max = submask::max_response(&cornerness);
+        let (gradient, edges) = self.edges(&image);
+        let params = gating::GateParams::new(&self.config);
+        let mut corners = gating::gate(&cornerness, &types, max, &gradient, &edges, &params);
+        sort_corners(&mut corners);
+        if let Some(k) = self.config.max_corners {
+            corners.truncate(k);
+        }
+        Ok(corners)
+    }
+
+    /// Paper §6: cornerness and type at every pixel, by the separable passes.
+    pub fn cornerness(&self, image: &Plane<f64>) -> (Plane<f64>, Plane<u32>) {
+        let horizontal = submask::horizontal_pass(image, &self.profiles);
+        let (a, b) = submask::vertical_pass(&horizontal, image, &self.profiles);
+        let responses = submask::type_responses(&a, &b, &self.table, image.width, image.height);
+        submask::combine(&responses)
+    }
+
+    /// Canny: the gradient and the edge classes after hysteresis.
+    pub fn edges(&self, image: &Plane<f64>) -> (Plane<[f64; 2]>, Plane<u32>) {
+        let kernel = self.config.gaussian_kernel();
+        let rows = canny::gaussian_pass(image, &kernel, false);
+        let smoothed = canny::gaussian_pass(&rows, &kernel, true);
+        let gradient = canny::sobel(&smoothed);
+        let c = &self.config.canny;
+        let classes = canny::non_maximum_suppression(&gradient, c.low_threshold, c.high_threshold);
+        (gradient, canny::hysteresis(&classes))
+    }
+}
