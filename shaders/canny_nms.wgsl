@@ -47,13 +47,13 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let p = vec2<i32>(id.xy);
     let before = magnitude_squared(p.x - step.x, p.y - step.y);
     let after = magnitude_squared(p.x + step.x, p.y + step.y);
-    var class = 0u;
+    var edge_class = 0u;
     if m > before && m >= after && m > 0.0 {
         if m >= params.high_squared {
-            class = 2u;
+            edge_class = 2u;
         } else if m >= params.low_squared {
-            class = 1u;
+            edge_class = 1u;
         }
     }
-    classes[id.y * params.width + id.x] = class;
+    classes[id.y * params.width + id.x] = edge_class;
 }

@@ -1,0 +1,67 @@
+//! Shared helpers for the GPU tests: the adapter, random images, comparisons.
+#![allow(dead_code)]
+
+use optcorner::gpu::GpuDetector;
+use optcorner::{DetectorConfig, Error};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// The awkward sizes every stage is checked on (width, height).
+pub const AWKWARD_SIZES: [(u32, u32); 5] = [(1, 1), (1, 17), (31, 7), (257, 129), (640, 480)];
+
+/// A GPU detector, or `None` (with a note) where no adapter exists outside CI.
+/// Under `CI=true` a missing adapter fails the test.
+pub fn gpu_detector(config: DetectorConfig) -> Option<GpuDetector> {
+    match GpuDetector::new(config) {
+        Ok(d) => Some(d),
+        Err(e @ Error::NoAdapter(_)) if std::env::var("CI").as_deref() != Ok("true") => {
+            eprintln!("skipping GPU test: {e}");
+            None
+        }
+        Err(e) => panic!("GPU detector could not be created: {e}"),
+    }
+}
+
+pub fn rng(seed: u64) -> ChaCha8Rng {
+    ChaCha8Rng::seed_from_u64(seed)
+}
+
+/// Uniform random grey levels.
+pub fn random_u8(width: u32, height: u32, seed: u64) -> image::GrayImage {
+    let mut r = rng(seed);
+    image::GrayImage::from_fn(width, height, |_, _| image::Luma([r.random::<u8>()]))
+}
+
+/// Random blocks of flat grey with noise: structure (edges, corners) rather
+/// than pure noise, so the gating stages see real edges.
+pub fn random_blocks(width: u32, height: u32, seed: u64) -> image::GrayImage {
+    let mut r = rng(seed);
+    let mut img = image::GrayImage::from_fn(width, height, |_, _| image::Luma([r.random_range(60..80)]));
+    for _ in 0..(width * height / 400).max(3) {
+        let (x0, y0) = (r.random_range(0..width), r.random_range(0..height));
+        let (w, h) = (r.random_range(3..40), r.random_range(3..40));
+        let v: u8 = r.random_range(0..=255);
+        for y in y0..(y0 + h).min(height) {
+            for x in x0..(x0 + w).min(width) {
+                img.put_pixel(x, y, image::Luma([v]));
+            }
+        }
+    }
+    for p in img.pixels_mut() {
+        let noise: i16 = r.random_range(-3..=3);
+        p.0[0] = (p.0[0] as i16 + noise).clamp(0, 255) as u8;
+    }
+    img
+}
+
+/// The largest |a − b| relative to `scale`, with NaN (an unwritten poisoned
+/// element) counted as infinitely wrong.
+pub fn max_error(a: impl Iterator<Item = f64>, b: impl Iterator<Item = f64>) -> f64 {
+    a.zip(b)
+        .map(|(x, y)| if x.is_nan() || y.is_nan() { f64::INFINITY } else { (x - y).abs() })
+        .fold(0.0, f64::max)
+}
+
+pub fn max_abs(a: impl Iterator<Item = f64>) -> f64 {
+    a.map(f64::abs).fold(0.0, f64::max)
+}

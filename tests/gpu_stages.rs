@@ -1,0 +1,171 @@
+//! Every GPU stage against its f64 twin, fed the GPU's own inputs so that
+//! each stage is judged alone. All intermediate buffers are poisoned with NaN
+//! (0xFFFFFFFF) before the run, so an element a shader failed to write fails.
+
+mod common;
+
+use optcorner::gpu::{GpuDetector, GpuStages};
+use optcorner::plane::Plane;
+use optcorner::reference::{self, canny, gating, submask};
+use optcorner::submask::{CombineTable, SubMaskProfiles};
+use optcorner::{AsGrayInput, DetectorConfig, GrayInput};
+
+/// f32 arithmetic against f64: errors relative to the plane's magnitude.
+const RELATIVE_TOLERANCE: f64 = 2e-6;
+
+fn f64_plane<const N: usize>(p: &Plane<[f32; N]>) -> Plane<[f64; N]> {
+    p.map(|v| v.map(|x| x as f64))
+}
+
+fn assert_close<const N: usize>(name: &str, gpu: &Plane<[f32; N]>, cpu: &Plane<[f64; N]>, size: (u32, u32)) {
+    assert_close_scaled(name, gpu, cpu, size, 0.0);
+}
+
+/// `magnitude`: the size of the terms summed into each value, when they can
+/// cancel (0: judge by the values themselves).
+fn assert_close_scaled<const N: usize>(
+    name: &str,
+    gpu: &Plane<[f32; N]>,
+    cpu: &Plane<[f64; N]>,
+    size: (u32, u32),
+    magnitude: f64,
+) {
+    assert_eq!((gpu.origin_column, gpu.origin_row), (cpu.origin_column, cpu.origin_row));
+    for k in 0..N {
+        let scale = common::max_abs(cpu.data.iter().map(|v| v[k])).max(magnitude).max(1.0);
+        let error = common::max_error(
+            gpu.data.iter().map(|v| v[k] as f64),
+            cpu.data.iter().map(|v| v[k]),
+        );
+        assert!(
+            error <= RELATIVE_TOLERANCE * scale,
+            "{name} channel {k} at {size:?}: error {error} > {RELATIVE_TOLERANCE} × {scale}"
+        );
+    }
+}
+
+fn scalar<T: Copy>(p: &Plane<T>) -> Plane<[T; 1]> {
+    p.map(|v| [v])
+}
+
+fn check_stages(detector: &GpuDetector, input: &GrayInput, size: (u32, u32)) -> GpuStages {
+    let config = *detector.config();
+    let gpu = detector.run_stages(input).expect("GPU run");
+
+    // Decode: exact for u8 (integers), within rounding for the scaled types.
+    let decoded = reference::decode(input);
+    assert_close("decode", &scalar(&gpu.image), &scalar(&decoded), size);
+
+    // Sub-mask passes (§6).
+    let image = gpu.image.map(|v| v as f64);
+    let profiles = SubMaskProfiles::new(config.half_size, config.z);
+    let horizontal = submask::horizontal_pass(&image, &profiles);
+    assert_close("horizontal pass", &gpu.horizontal, &horizontal, size);
+    let (a, b) = submask::vertical_pass(&f64_plane(&gpu.horizontal), &image, &profiles);
+    assert_close("vertical pass A", &gpu.plane_a, &a, size);
+    assert_close("vertical pass B", &gpu.plane_b, &b, size);
+
+    // Combine (§6–7): the cornerness closely; the type wherever the best two
+    // responses are further apart than f32 rounding.
+    let table = CombineTable::new(config.half_size, config.z, config.cone_reference, config.zero_mean);
+    let responses = submask::type_responses(
+        &f64_plane(&gpu.plane_a),
+        &f64_plane(&gpu.plane_b),
+        &table,
+        image.width,
+        image.height,
+    );
+    let (cornerness, types) = submask::combine(&responses);
+    // Zero-mean responses cancel large terms: judge them by the terms' size.
+    let largest_value = common::max_abs(a.data.iter().chain(&b.data).flatten().copied());
+    let largest_weight = table
+        .types
+        .iter()
+        .map(|t| t.terms.iter().map(|&(_, c)| c.abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let scale = largest_value * largest_weight;
+    assert_close_scaled("cornerness", &scalar(&gpu.cornerness), &scalar(&cornerness), size, scale);
+    for (i, rs) in responses.data.iter().enumerate() {
+        let mut sorted = *rs;
+        sorted.sort_by(|x, y| y.total_cmp(x));
+        if sorted[0] - sorted[1] > 1e-5 * scale.max(1.0) {
+            assert_eq!(gpu.types.data[i], types.data[i], "type at pixel {i}, size {size:?}");
+        }
+        assert!((1..=12).contains(&gpu.types.data[i]), "type {} at pixel {i}", gpu.types.data[i]);
+    }
+
+    // Maximum: exact (max is exact in any precision).
+    let max = submask::max_response(&gpu.cornerness.map(|v| v as f64));
+    assert_eq!(gpu.maximum.map(|m| m as f64), Some(max), "maximum at {size:?}");
+
+    // Canny.
+    let kernel = config.gaussian_kernel();
+    let rows = canny::gaussian_pass(&image, &kernel, false);
+    assert_close("gaussian rows", &scalar(&gpu.smoothed_rows), &scalar(&rows), size);
+    let columns = canny::gaussian_pass(&gpu.smoothed_rows.map(|v| v as f64), &kernel, true);
+    assert_close("gaussian columns", &scalar(&gpu.smoothed), &scalar(&columns), size);
+    let gradient = canny::sobel(&gpu.smoothed.map(|v| v as f64));
+    assert_close("sobel", &gpu.gradient, &gradient, size);
+
+    let gpu_gradient = f64_plane(&gpu.gradient);
+    let c = &config.canny;
+    let classes = canny::non_maximum_suppression(&gpu_gradient, c.low_threshold, c.high_threshold);
+    assert_eq!(gpu.nms_classes, classes, "canny nms at {size:?}");
+    assert_eq!(gpu.edges, canny::hysteresis(&gpu.nms_classes), "hysteresis at {size:?}");
+
+    // Gating and compaction (§7).
+    let mut corners = gating::gate(
+        &gpu.cornerness.map(|v| v as f64),
+        &gpu.types,
+        gpu.maximum.unwrap() as f64,
+        &gpu_gradient,
+        &gpu.edges,
+        &gating::GateParams::new(&config),
+    );
+    corners.sort_by(|p, q| q.response.total_cmp(&p.response).then(p.y.total_cmp(&q.y)).then(p.x.total_cmp(&q.x)));
+    assert_eq!(gpu.corners, corners, "gate at {size:?}");
+    gpu
+}
+
+#[test]
+fn every_stage_matches_its_f64_twin_on_awkward_sizes() {
+    let Some(detector) = common::gpu_detector(DetectorConfig::default()) else { return };
+    let mut corners_seen = 0;
+    let mut edges_seen = 0;
+    for (i, &(w, h)) in common::AWKWARD_SIZES.iter().enumerate() {
+        let image = if i % 2 == 0 {
+            common::random_blocks(w, h, 7 + i as u64)
+        } else {
+            common::random_u8(w, h, 7 + i as u64)
+        };
+        let stages = check_stages(&detector, &image.as_gray_input(), (w, h));
+        corners_seen += stages.corners.len();
+        edges_seen += stages.edges.data.iter().filter(|&&e| e == 2).count();
+    }
+    eprintln!("corners {corners_seen}, edge pixels {edges_seen}");
+    // The gating comparisons mean something only if something got through.
+    assert!(corners_seen > 10, "only {corners_seen} corners in all sizes");
+    assert!(edges_seen > 1000, "only {edges_seen} edge pixels in all sizes");
+}
+
+#[test]
+fn stages_match_for_u16_and_f32_inputs_and_other_mask_sizes() {
+    let config = DetectorConfig {
+        half_size: 2,
+        z: 0.3,
+        zero_mean: false,
+        nms_radius: 1,
+        edge_radius: 0,
+        ..DetectorConfig::default()
+    };
+    let Some(detector) = common::gpu_detector(config) else { return };
+    let blocks = common::random_blocks(97, 61, 3);
+    let wide = image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::from_fn(97, 61, |x, y| {
+        image::Luma([blocks.get_pixel(x, y).0[0] as u16 * 257 + (x * 7 + y) as u16 % 200])
+    });
+    check_stages(&detector, &wide.as_gray_input(), (97, 61));
+    let float = image::ImageBuffer::<image::Luma<f32>, Vec<f32>>::from_fn(61, 97, |x, y| {
+        image::Luma([blocks.get_pixel(y, x).0[0] as f32 / 255.0])
+    });
+    check_stages(&detector, &float.as_gray_input(), (61, 97));
+}
