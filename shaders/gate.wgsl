@@ -1,38 +1,31 @@
-// Paper §7 steps 2–5: relative (and absolute) threshold, non-maximum
-// suppression of the cornerness, edge gating, gradient-angle gating, then
-// compaction of the survivors into a list with an atomic counter. The list's
-// order depends on scheduling; the host sorts it.
+// Paper §7 steps 2–4: relative (and absolute) threshold, a margin at the
+// border (replicated borders turn edges that leave the image at a slant into
+// false corners), edge gating and gradient-angle gating (see
+// `reference::gating` for why the gate judges the window's edge pixels, not
+// the candidate's own gradient). Writes the cornerness where a pixel survives and 0
+// elsewhere; select.wgsl then suppresses non-maxima among the survivors.
 
 struct Params {
     width: u32,
     height: u32,
     edge_radius: u32,
-    nms_radius: u32,
+    border_margin: u32,
     threshold_relative: f32,
     threshold_absolute: f32,
     // cos² of the angle tolerance
     angle_cos2: f32,
-    capacity: u32,
-}
-
-struct Corner {
-    x: u32,
-    y: u32,
-    response: f32,
-    corner_type: u32,
+    _pad1: u32,
 }
 
 const STRONG_EDGE: u32 = 2u;
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> cornerness: array<f32>;
-@group(0) @binding(2) var<storage, read> corner_type: array<u32>;
 // The order-preserving encoding written by reduce_max.wgsl.
-@group(0) @binding(3) var<storage, read> maximum: array<u32>;
-@group(0) @binding(4) var<storage, read> gradient: array<vec2<f32>>;
-@group(0) @binding(5) var<storage, read> edges: array<u32>;
-@group(0) @binding(6) var<storage, read_write> count: atomic<u32>;
-@group(0) @binding(7) var<storage, read_write> corners: array<Corner>;
+@group(0) @binding(2) var<storage, read> maximum: array<u32>;
+@group(0) @binding(3) var<storage, read> gradient: array<vec2<f32>>;
+@group(0) @binding(4) var<storage, read> edges: array<u32>;
+@group(0) @binding(5) var<storage, read_write> survivors: array<f32>;
 
 fn decode_ordered(encoded: u32) -> f32 {
     if (encoded & 0x80000000u) != 0u {
@@ -49,13 +42,80 @@ fn index(p: vec2<i32>) -> u32 {
     return u32(p.y) * params.width + u32(p.x);
 }
 
-fn is_edge(p: vec2<i32>) -> bool {
-    return inside(p) && edges[index(p)] == STRONG_EDGE;
+// Beyond the border the image replicates, as for the filters.
+fn clamped(p: vec2<i32>) -> u32 {
+    return index(clamp(p, vec2<i32>(0), vec2<i32>(i32(params.width) - 1, i32(params.height) - 1)));
 }
 
-fn similar_direction(a: vec2<f32>, b: vec2<f32>) -> bool {
+// Orientations modulo 180°: the two sides of a thin line count as one.
+fn similar_orientation(a: vec2<f32>, b: vec2<f32>) -> bool {
     let d = dot(a, b);
-    return d > 0.0 && d * d >= params.angle_cos2 * dot(a, a) * dot(b, b);
+    return d * d >= params.angle_cos2 * dot(a, a) * dot(b, b);
+}
+
+// Both tests of `reference::gating`'s angle gate: fewer than two edge pixels
+// share the candidate's own orientation (the paper's test), and the window's
+// edge pixels span two orientations (at least two turn away from the
+// strongest by more than the tolerance).
+fn spans_two_orientations(p: vec2<i32>) -> bool {
+    let window = max(i32(params.edge_radius), 1);
+    let own = gradient[index(p)];
+    var strongest = vec2<f32>(0.0);
+    var along_own = 0u;
+    for (var dy = -window; dy <= window; dy++) {
+        for (var dx = -window; dx <= window; dx++) {
+            let q = clamped(p + vec2<i32>(dx, dy));
+            let g = gradient[q];
+            if edges[q] == STRONG_EDGE {
+                if dot(g, g) > dot(strongest, strongest) {
+                    strongest = g;
+                }
+                if (dx != 0 || dy != 0) && similar_orientation(own, g) {
+                    along_own += 1u;
+                }
+            }
+        }
+    }
+    var turned = 0u;
+    for (var dy = -window; dy <= window; dy++) {
+        for (var dx = -window; dx <= window; dx++) {
+            let q = clamped(p + vec2<i32>(dx, dy));
+            if edges[q] == STRONG_EDGE && !similar_orientation(strongest, gradient[q]) {
+                turned += 1u;
+            }
+        }
+    }
+    return along_own < 2u && turned >= 2u;
+}
+
+fn passes(p: vec2<i32>) -> bool {
+    let encoded = maximum[0];
+    if encoded == 0u {
+        return false;
+    }
+    let max_response = decode_ordered(encoded);
+    let me = index(p);
+    let response = cornerness[me];
+    let threshold = max(params.threshold_relative * max_response, params.threshold_absolute);
+    if !(max_response > 0.0 && response > 0.0 && response >= threshold) {
+        return false;
+    }
+    let margin = i32(params.border_margin);
+    if any(p < vec2<i32>(margin)) || any(p >= vec2<i32>(i32(params.width), i32(params.height)) - margin) {
+        return false;
+    }
+    let radius = i32(params.edge_radius);
+    var near_edge = false;
+    for (var dy = -radius; dy <= radius; dy++) {
+        for (var dx = -radius; dx <= radius; dx++) {
+            let q = p + vec2<i32>(dx, dy);
+            near_edge = near_edge || (inside(q) && edges[index(q)] == STRONG_EDGE);
+        }
+    }
+    if !near_edge {
+        return false;
+    }
+    return spans_two_orientations(p);
 }
 
 @compute @workgroup_size(16, 16)
@@ -63,55 +123,10 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= params.width || id.y >= params.height {
         return;
     }
-    let encoded = maximum[0];
-    if encoded == 0u {
-        return;
-    }
-    let max_response = decode_ordered(encoded);
     let p = vec2<i32>(id.xy);
-    let me = index(p);
-    let response = cornerness[me];
-    let threshold = max(params.threshold_relative * max_response, params.threshold_absolute);
-    if !(max_response > 0.0 && response > 0.0 && response >= threshold) {
-        return;
+    var kept = 0.0;
+    if passes(p) {
+        kept = cornerness[index(p)];
     }
-    let nms = i32(params.nms_radius);
-    for (var dy = -nms; dy <= nms; dy++) {
-        for (var dx = -nms; dx <= nms; dx++) {
-            let q = p + vec2<i32>(dx, dy);
-            if inside(q) {
-                let other = cornerness[index(q)];
-                if other > response || (other == response && index(q) < me) {
-                    return;
-                }
-            }
-        }
-    }
-    let er = i32(params.edge_radius);
-    var near_edge = false;
-    for (var dy = -er; dy <= er; dy++) {
-        for (var dx = -er; dx <= er; dx++) {
-            near_edge = near_edge || is_edge(p + vec2<i32>(dx, dy));
-        }
-    }
-    if !near_edge {
-        return;
-    }
-    let own = gradient[me];
-    var straight = 0u;
-    for (var dy = -1; dy <= 1; dy++) {
-        for (var dx = -1; dx <= 1; dx++) {
-            let q = p + vec2<i32>(dx, dy);
-            if (dx != 0 || dy != 0) && is_edge(q) && similar_direction(own, gradient[index(q)]) {
-                straight += 1u;
-            }
-        }
-    }
-    if straight >= 2u {
-        return;
-    }
-    let slot = atomicAdd(&count, 1u);
-    if slot < params.capacity {
-        corners[slot] = Corner(id.x, id.y, response, corner_type[me]);
-    }
+    survivors[index(p)] = kept;
 }

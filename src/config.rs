@@ -59,12 +59,18 @@ pub struct DetectorConfig {
     /// so the default is 2.
     pub edge_radius: u32,
     /// Gradient-angle gating (paper §7 step 4): a candidate is dropped when two
-    /// or more edge pixels in its 3×3 neighbourhood have a gradient direction
-    /// within this many degrees of its own. Default 10.
+    /// or more edge pixels in its neighbourhood (the edge gate's window, at
+    /// least 3×3 as in the paper) have a gradient direction within this many
+    /// degrees of its own. Default 10.
     pub angle_tolerance_degrees: f64,
     /// Non-maximum suppression of the cornerness over a square of this radius,
     /// in pixels (0: none, as in the paper). Default 3.
     pub nms_radius: u32,
+    /// Corners closer than this many pixels to the image border are dropped.
+    /// Filters read replicated border pixels, so an edge that leaves the
+    /// image at a slant bends there into a false corner. Default 4 (the mask
+    /// half-size); 0 keeps everything, as in the paper.
+    pub border_margin: u32,
     /// Keep at most this many corners, strongest first. Default: all.
     pub max_corners: Option<usize>,
 }
@@ -82,6 +88,7 @@ impl Default for DetectorConfig {
             edge_radius: 2,
             angle_tolerance_degrees: 10.0,
             nms_radius: 3,
+            border_margin: PAPER_HALF_SIZE as u32,
             max_corners: None,
         }
     }
@@ -95,6 +102,7 @@ impl DetectorConfig {
             zero_mean: false,
             edge_radius: 0,
             nms_radius: 0,
+            border_margin: 0,
             ..DetectorConfig::default()
         }
     }
@@ -103,7 +111,10 @@ impl DetectorConfig {
     pub fn validate(&self) -> Result<(), crate::Error> {
         let bad = |what: String| Err(crate::Error::Config(what));
         if !(1..=MAX_HALF_SIZE).contains(&self.half_size) {
-            return bad(format!("half_size must be 1..={MAX_HALF_SIZE}, got {}", self.half_size));
+            return bad(format!(
+                "half_size must be 1..={MAX_HALF_SIZE}, got {}",
+                self.half_size
+            ));
         }
         if !(self.z.is_finite() && self.z > 0.0 && self.z <= 10.0) {
             return bad(format!("z must be in (0, 10], got {}", self.z));
@@ -119,15 +130,24 @@ impl DetectorConfig {
         }
         let c = &self.canny;
         if !(c.sigma > 0.0 && c.sigma <= MAX_SIGMA) {
-            return bad(format!("canny sigma must be in (0, {MAX_SIGMA}], got {}", c.sigma));
+            return bad(format!(
+                "canny sigma must be in (0, {MAX_SIGMA}], got {}",
+                c.sigma
+            ));
         }
-        if !(c.low_threshold >= 0.0 && c.low_threshold <= c.high_threshold && c.high_threshold.is_finite()) {
+        if !(c.low_threshold >= 0.0
+            && c.low_threshold <= c.high_threshold
+            && c.high_threshold.is_finite())
+        {
             return bad(format!(
                 "canny thresholds need 0 ≤ low ≤ high, got low {} high {}",
                 c.low_threshold, c.high_threshold
             ));
         }
-        if self.edge_radius > MAX_RADIUS || self.nms_radius > MAX_RADIUS {
+        if self.edge_radius > MAX_RADIUS
+            || self.nms_radius > MAX_RADIUS
+            || self.border_margin > 1 << 20
+        {
             return bad(format!("edge_radius and nms_radius must be ≤ {MAX_RADIUS}"));
         }
         if !(0.0..90.0).contains(&self.angle_tolerance_degrees) {

@@ -27,7 +27,11 @@ impl<T: Copy> Plane<T> {
         height: usize,
         data: Vec<T>,
     ) -> Plane<T> {
-        assert_eq!(data.len(), width * height, "plane data does not match its size");
+        assert_eq!(
+            data.len(),
+            width * height,
+            "plane data does not match its size"
+        );
         Plane {
             origin_column,
             origin_row,
@@ -38,13 +42,22 @@ impl<T: Copy> Plane<T> {
     }
 
     pub fn filled(origin_column: i64, origin_row: i64, width: usize, height: usize, v: T) -> Self {
-        Plane::with_origin(origin_column, origin_row, width, height, vec![v; width * height])
+        Plane::with_origin(
+            origin_column,
+            origin_row,
+            width,
+            height,
+            vec![v; width * height],
+        )
     }
 
     fn index(&self, column: i64, row: i64) -> usize {
         let c = (column - self.origin_column) as usize;
         let r = (row - self.origin_row) as usize;
-        debug_assert!(c < self.width && r < self.height, "({column}, {row}) outside plane");
+        debug_assert!(
+            c < self.width && r < self.height,
+            "({column}, {row}) outside plane"
+        );
         r * self.width + c
     }
 
@@ -60,7 +73,10 @@ impl<T: Copy> Plane<T> {
 
     /// The element nearest to (column, row): borders replicate outward.
     pub fn get_clamped(&self, column: i64, row: i64) -> T {
-        let c = column.clamp(self.origin_column, self.origin_column + self.width as i64 - 1);
+        let c = column.clamp(
+            self.origin_column,
+            self.origin_column + self.width as i64 - 1,
+        );
         let r = row.clamp(self.origin_row, self.origin_row + self.height as i64 - 1);
         self.get(c, r)
     }

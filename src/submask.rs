@@ -41,7 +41,10 @@ impl SubMaskProfiles {
         let js = 1..=half_size;
         SubMaskProfiles {
             half_size,
-            sine: js.clone().map(|j| masks::sine(j as f64, half_size)).collect(),
+            sine: js
+                .clone()
+                .map(|j| masks::sine(j as f64, half_size))
+                .collect(),
             cone: js
                 .clone()
                 .map(|j| masks::cone_profile(j as f64, half_size, z))

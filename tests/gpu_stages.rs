@@ -17,7 +17,12 @@ fn f64_plane<const N: usize>(p: &Plane<[f32; N]>) -> Plane<[f64; N]> {
     p.map(|v| v.map(|x| x as f64))
 }
 
-fn assert_close<const N: usize>(name: &str, gpu: &Plane<[f32; N]>, cpu: &Plane<[f64; N]>, size: (u32, u32)) {
+fn assert_close<const N: usize>(
+    name: &str,
+    gpu: &Plane<[f32; N]>,
+    cpu: &Plane<[f64; N]>,
+    size: (u32, u32),
+) {
     assert_close_scaled(name, gpu, cpu, size, 0.0);
 }
 
@@ -30,9 +35,14 @@ fn assert_close_scaled<const N: usize>(
     size: (u32, u32),
     magnitude: f64,
 ) {
-    assert_eq!((gpu.origin_column, gpu.origin_row), (cpu.origin_column, cpu.origin_row));
+    assert_eq!(
+        (gpu.origin_column, gpu.origin_row),
+        (cpu.origin_column, cpu.origin_row)
+    );
     for k in 0..N {
-        let scale = common::max_abs(cpu.data.iter().map(|v| v[k])).max(magnitude).max(1.0);
+        let scale = common::max_abs(cpu.data.iter().map(|v| v[k]))
+            .max(magnitude)
+            .max(1.0);
         let error = common::max_error(
             gpu.data.iter().map(|v| v[k] as f64),
             cpu.data.iter().map(|v| v[k]),
@@ -67,7 +77,12 @@ fn check_stages(detector: &GpuDetector, input: &GrayInput, size: (u32, u32)) -> 
 
     // Combine (§6–7): the cornerness closely; the type wherever the best two
     // responses are further apart than f32 rounding.
-    let table = CombineTable::new(config.half_size, config.z, config.cone_reference, config.zero_mean);
+    let table = CombineTable::new(
+        config.half_size,
+        config.z,
+        config.cone_reference,
+        config.zero_mean,
+    );
     let responses = submask::type_responses(
         &f64_plane(&gpu.plane_a),
         &f64_plane(&gpu.plane_b),
@@ -84,26 +99,53 @@ fn check_stages(detector: &GpuDetector, input: &GrayInput, size: (u32, u32)) -> 
         .map(|t| t.terms.iter().map(|&(_, c)| c.abs()).sum::<f64>())
         .fold(0.0, f64::max);
     let scale = largest_value * largest_weight;
-    assert_close_scaled("cornerness", &scalar(&gpu.cornerness), &scalar(&cornerness), size, scale);
+    assert_close_scaled(
+        "cornerness",
+        &scalar(&gpu.cornerness),
+        &scalar(&cornerness),
+        size,
+        scale,
+    );
     for (i, rs) in responses.data.iter().enumerate() {
         let mut sorted = *rs;
         sorted.sort_by(|x, y| y.total_cmp(x));
         if sorted[0] - sorted[1] > 1e-5 * scale.max(1.0) {
-            assert_eq!(gpu.types.data[i], types.data[i], "type at pixel {i}, size {size:?}");
+            assert_eq!(
+                gpu.types.data[i], types.data[i],
+                "type at pixel {i}, size {size:?}"
+            );
         }
-        assert!((1..=12).contains(&gpu.types.data[i]), "type {} at pixel {i}", gpu.types.data[i]);
+        assert!(
+            (1..=12).contains(&gpu.types.data[i]),
+            "type {} at pixel {i}",
+            gpu.types.data[i]
+        );
     }
 
     // Maximum: exact (max is exact in any precision).
     let max = submask::max_response(&gpu.cornerness.map(|v| v as f64));
-    assert_eq!(gpu.maximum.map(|m| m as f64), Some(max), "maximum at {size:?}");
+    assert_eq!(
+        gpu.maximum.map(|m| m as f64),
+        Some(max),
+        "maximum at {size:?}"
+    );
 
     // Canny.
     let kernel = config.gaussian_kernel();
     let rows = canny::gaussian_pass(&image, &kernel, false);
-    assert_close("gaussian rows", &scalar(&gpu.smoothed_rows), &scalar(&rows), size);
+    assert_close(
+        "gaussian rows",
+        &scalar(&gpu.smoothed_rows),
+        &scalar(&rows),
+        size,
+    );
     let columns = canny::gaussian_pass(&gpu.smoothed_rows.map(|v| v as f64), &kernel, true);
-    assert_close("gaussian columns", &scalar(&gpu.smoothed), &scalar(&columns), size);
+    assert_close(
+        "gaussian columns",
+        &scalar(&gpu.smoothed),
+        &scalar(&columns),
+        size,
+    );
     let gradient = canny::sobel(&gpu.smoothed.map(|v| v as f64));
     assert_close("sobel", &gpu.gradient, &gradient, size);
 
@@ -111,25 +153,46 @@ fn check_stages(detector: &GpuDetector, input: &GrayInput, size: (u32, u32)) -> 
     let c = &config.canny;
     let classes = canny::non_maximum_suppression(&gpu_gradient, c.low_threshold, c.high_threshold);
     assert_eq!(gpu.nms_classes, classes, "canny nms at {size:?}");
-    assert_eq!(gpu.edges, canny::hysteresis(&gpu.nms_classes), "hysteresis at {size:?}");
+    assert_eq!(
+        gpu.edges,
+        canny::hysteresis(&gpu.nms_classes),
+        "hysteresis at {size:?}"
+    );
 
     // Gating and compaction (§7).
-    let mut corners = gating::gate(
+    let params = gating::GateParams::new(&config);
+    let survivors = gating::gate(
         &gpu.cornerness.map(|v| v as f64),
-        &gpu.types,
         gpu.maximum.unwrap() as f64,
         &gpu_gradient,
         &gpu.edges,
-        &gating::GateParams::new(&config),
+        &params,
     );
-    corners.sort_by(|p, q| q.response.total_cmp(&p.response).then(p.y.total_cmp(&q.y)).then(p.x.total_cmp(&q.x)));
-    assert_eq!(gpu.corners, corners, "gate at {size:?}");
+    assert_eq!(
+        gpu.survivors.map(|v| v as f64),
+        survivors,
+        "gate at {size:?}"
+    );
+    let mut corners = gating::select(
+        &gpu.survivors.map(|v| v as f64),
+        &gpu.types,
+        params.nms_radius,
+    );
+    corners.sort_by(|p, q| {
+        q.response
+            .total_cmp(&p.response)
+            .then(p.y.total_cmp(&q.y))
+            .then(p.x.total_cmp(&q.x))
+    });
+    assert_eq!(gpu.corners, corners, "select at {size:?}");
     gpu
 }
 
 #[test]
 fn every_stage_matches_its_f64_twin_on_awkward_sizes() {
-    let Some(detector) = common::gpu_detector(DetectorConfig::default()) else { return };
+    let Some(detector) = common::gpu_detector(DetectorConfig::default()) else {
+        return;
+    };
     let mut corners_seen = 0;
     let mut edges_seen = 0;
     for (i, &(w, h)) in common::AWKWARD_SIZES.iter().enumerate() {
@@ -144,8 +207,14 @@ fn every_stage_matches_its_f64_twin_on_awkward_sizes() {
     }
     eprintln!("corners {corners_seen}, edge pixels {edges_seen}");
     // The gating comparisons mean something only if something got through.
-    assert!(corners_seen > 10, "only {corners_seen} corners in all sizes");
-    assert!(edges_seen > 1000, "only {edges_seen} edge pixels in all sizes");
+    assert!(
+        corners_seen > 10,
+        "only {corners_seen} corners in all sizes"
+    );
+    assert!(
+        edges_seen > 1000,
+        "only {edges_seen} edge pixels in all sizes"
+    );
 }
 
 #[test]
@@ -158,7 +227,9 @@ fn stages_match_for_u16_and_f32_inputs_and_other_mask_sizes() {
         edge_radius: 0,
         ..DetectorConfig::default()
     };
-    let Some(detector) = common::gpu_detector(config) else { return };
+    let Some(detector) = common::gpu_detector(config) else {
+        return;
+    };
     let blocks = common::random_blocks(97, 61, 3);
     let wide = image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::from_fn(97, 61, |x, y| {
         image::Luma([blocks.get_pixel(x, y).0[0] as u16 * 257 + (x * 7 + y) as u16 % 200])

@@ -9,8 +9,16 @@ use optcorner::reference::{decode, submask};
 use optcorner::submask::{CombineTable, SubMaskProfiles};
 use optcorner::AsGrayInput;
 
-fn check(width: u32, height: u32, half_size: usize, z: f64, reference: ConeReference, zero_mean: bool) {
-    let image = decode(&common::random_u8(width, height, (width * 31 + height) as u64).as_gray_input());
+fn check(
+    width: u32,
+    height: u32,
+    half_size: usize,
+    z: f64,
+    reference: ConeReference,
+    zero_mean: bool,
+) {
+    let image =
+        decode(&common::random_u8(width, height, (width * 31 + height) as u64).as_gray_input());
     let profiles = SubMaskProfiles::new(half_size, z);
     let horizontal = submask::horizontal_pass(&image, &profiles);
     let (a, b) = submask::vertical_pass(&horizontal, &image, &profiles);

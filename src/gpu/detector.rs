@@ -1,6 +1,6 @@
 //! The one place that builds the GPU pipeline of stages and runs it:
 //! decode → sub-mask passes (§6) → combine (§6–7) → maximum → Canny →
-//! gating and compaction (§7).
+//! gating, selection and compaction (§7).
 
 use std::sync::Mutex;
 use std::time::Instant;
@@ -46,11 +46,11 @@ struct GateUniform {
     width: u32,
     height: u32,
     edge_radius: u32,
-    nms_radius: u32,
+    border_margin: u32,
     threshold_relative: f32,
     threshold_absolute: f32,
     angle_cos2: f32,
-    capacity: u32,
+    _pad1: u32,
 }
 
 #[repr(C)]
@@ -73,6 +73,7 @@ struct Pipelines {
     canny_nms: wgpu::ComputePipeline,
     hysteresis: wgpu::ComputePipeline,
     gate: wgpu::ComputePipeline,
+    select: wgpu::ComputePipeline,
 }
 
 /// Buffers that depend on the configuration only.
@@ -102,6 +103,7 @@ struct SizedResources {
     gradient: wgpu::Buffer,
     edges: wgpu::Buffer,
     nms_snapshot: wgpu::Buffer,
+    survivors: wgpu::Buffer,
     changed: wgpu::Buffer,
     count: wgpu::Buffer,
     corners: wgpu::Buffer,
@@ -121,6 +123,7 @@ struct BindGroups {
     canny_nms: wgpu::BindGroup,
     hysteresis: wgpu::BindGroup,
     gate: wgpu::BindGroup,
+    select: wgpu::BindGroup,
 }
 
 /// Wall time of one stage, from a profiled run.
@@ -148,6 +151,8 @@ pub struct GpuStages {
     pub nms_classes: Plane<u32>,
     /// Edge classes after hysteresis.
     pub edges: Plane<u32>,
+    /// The gate's output: the cornerness where a pixel survives, else 0.
+    pub survivors: Plane<f32>,
     /// The gated corners, sorted, before `max_corners`.
     pub corners: Vec<Corner>,
 }
@@ -190,13 +195,19 @@ impl GpuDetector {
             canny_nms: c.compute_pipeline("canny_nms", shaders::CANNY_NMS),
             hysteresis: c.compute_pipeline("hysteresis", shaders::HYSTERESIS),
             gate: c.compute_pipeline("gate", shaders::GATE),
+            select: c.compute_pipeline("select", shaders::SELECT),
         };
         let profiles = SubMaskProfiles::new(config.half_size, config.z);
         let profile_data: Vec<f32> = [&profiles.sine, &profiles.cone, &profiles.cone_reversed]
             .iter()
             .flat_map(|p| p.iter().map(|&v| v as f32))
             .collect();
-        let table = CombineTable::new(config.half_size, config.z, config.cone_reference, config.zero_mean);
+        let table = CombineTable::new(
+            config.half_size,
+            config.z,
+            config.cone_reference,
+            config.zero_mean,
+        );
         let (indices, coefficients) = table.to_gpu();
         let kernel: Vec<f32> = config.gaussian_kernel().iter().map(|&v| v as f32).collect();
         let config_buffers = ConfigBuffers {
@@ -226,7 +237,9 @@ impl GpuDetector {
 
     /// Corners of `input`, strongest first, at most `max_corners`.
     pub fn detect(&self, input: &GrayInput) -> Result<Vec<Corner>, Error> {
-        let mut corners = self.with_resources(input, |s| self.run(s, input, RunMode::default()))?.0;
+        let mut corners = self
+            .with_resources(input, |s| self.run(s, input, RunMode::default()))?
+            .0;
         if let Some(k) = self.config.max_corners {
             corners.truncate(k);
         }
@@ -235,7 +248,10 @@ impl GpuDetector {
 
     /// Like [`detect`](Self::detect), with each stage submitted on its own and
     /// timed by the wall clock around its submit.
-    pub fn detect_profiled(&self, input: &GrayInput) -> Result<(Vec<Corner>, Vec<StageTiming>), Error> {
+    pub fn detect_profiled(
+        &self,
+        input: &GrayInput,
+    ) -> Result<(Vec<Corner>, Vec<StageTiming>), Error> {
         let mode = RunMode {
             profile: true,
             ..RunMode::default()
@@ -268,7 +284,8 @@ impl GpuDetector {
             });
         }
         let mut guard = self.sized.lock().unwrap_or_else(|p| p.into_inner());
-        let reuse = matches!(&*guard, Some(s) if s.width == input.width && s.height == input.height);
+        let reuse =
+            matches!(&*guard, Some(s) if s.width == input.width && s.height == input.height);
         if !reuse {
             *guard = None;
             *guard = Some(self.create_sized(input.width, input.height)?);
@@ -324,7 +341,10 @@ impl GpuDetector {
         let radius = self.config_buffers.gaussian_radius;
         let rows_params = c.uniform("gaussian rows", &[width, height, radius, 0u32]);
         let columns_params = c.uniform("gaussian columns", &[width, height, radius, 1u32]);
-        let (low, high) = (cfg.canny.low_threshold as f32, cfg.canny.high_threshold as f32);
+        let (low, high) = (
+            cfg.canny.low_threshold as f32,
+            cfg.canny.high_threshold as f32,
+        );
         let nms_params = c.uniform(
             "canny params",
             &ThresholdParams {
@@ -341,13 +361,14 @@ impl GpuDetector {
                 width,
                 height,
                 edge_radius: gate.edge_radius,
-                nms_radius: gate.nms_radius,
+                border_margin: gate.border_margin,
                 threshold_relative: gate.threshold_relative as f32,
                 threshold_absolute: gate.threshold_absolute as f32,
                 angle_cos2: gate.angle_cos2 as f32,
-                capacity,
+                _pad1: 0,
             },
         );
+        let select_params = c.uniform("select params", &[width, height, gate.nms_radius, capacity]);
 
         let words = c.storage("input words", pixels * 4);
         let image = c.storage("image", pixels * 4);
@@ -363,6 +384,7 @@ impl GpuDetector {
         let edges = c.storage("edges", pixels * 4);
         let nms_snapshot = c.storage("nms snapshot", pixels * 4);
         let changed = c.storage("changed", 4);
+        let survivors = c.storage("survivors", pixels * 4);
         let count = c.storage("count", 4);
         let corners = c.storage("corners", capacity as u64 * 16);
 
@@ -370,10 +392,20 @@ impl GpuDetector {
         let cb = &self.config_buffers;
         let groups = BindGroups {
             decode: c.bind_group(&p.decode, &[&decode_params, &words, &image]),
-            horizontal: c.bind_group(&p.horizontal, &[&size_params, &image, &cb.profiles, &horizontal]),
+            horizontal: c.bind_group(
+                &p.horizontal,
+                &[&size_params, &image, &cb.profiles, &horizontal],
+            ),
             vertical: c.bind_group(
                 &p.vertical,
-                &[&size_params, &horizontal, &image, &cb.profiles, &plane_a, &plane_b],
+                &[
+                    &size_params,
+                    &horizontal,
+                    &image,
+                    &cb.profiles,
+                    &plane_a,
+                    &plane_b,
+                ],
             ),
             combine: c.bind_group(
                 &p.combine,
@@ -394,7 +426,12 @@ impl GpuDetector {
             ),
             gaussian_columns: c.bind_group(
                 &p.gaussian,
-                &[&columns_params, &cb.gaussian_kernel, &smoothed_rows, &smoothed],
+                &[
+                    &columns_params,
+                    &cb.gaussian_kernel,
+                    &smoothed_rows,
+                    &smoothed,
+                ],
             ),
             sobel: c.bind_group(&p.sobel, &[&size_params, &smoothed, &gradient]),
             canny_nms: c.bind_group(&p.canny_nms, &[&nms_params, &gradient, &edges]),
@@ -404,13 +441,15 @@ impl GpuDetector {
                 &[
                     &gate_params,
                     &cornerness,
-                    &types,
                     &maximum,
                     &gradient,
                     &edges,
-                    &count,
-                    &corners,
+                    &survivors,
                 ],
+            ),
+            select: c.bind_group(
+                &p.select,
+                &[&select_params, &survivors, &types, &count, &corners],
             ),
         };
         c.take_error()?;
@@ -431,6 +470,7 @@ impl GpuDetector {
             gradient,
             edges,
             nms_snapshot,
+            survivors,
             changed,
             count,
             corners,
@@ -457,12 +497,16 @@ impl GpuDetector {
         // Buffer writes must be a multiple of 4 bytes.
         let whole = bytes.len() / 4 * 4;
         if whole > 0 {
-            self.context.queue.write_buffer(&s.words, 0, &bytes[..whole]);
+            self.context
+                .queue
+                .write_buffer(&s.words, 0, &bytes[..whole]);
         }
         if whole < bytes.len() {
             let mut tail = [0u8; 4];
             tail[..bytes.len() - whole].copy_from_slice(&bytes[whole..]);
-            self.context.queue.write_buffer(&s.words, whole as u64, &tail);
+            self.context
+                .queue
+                .write_buffer(&s.words, whole as u64, &tail);
         }
     }
 
@@ -478,6 +522,7 @@ impl GpuDetector {
             &s.smoothed,
             &s.gradient,
             &s.edges,
+            &s.survivors,
             &s.corners,
         ] {
             let poison = vec![0xFFu8; b.size() as usize];
@@ -501,14 +546,30 @@ impl GpuDetector {
         let (width, height) = (s.width, s.height);
         let mut rec = Recorder::new(&self.context, mode.profile);
 
-        rec.stage("decode", |e| dispatch(e, &p.decode, &g.decode, groups(width), groups(height)))?;
+        rec.stage("decode", |e| {
+            dispatch(e, &p.decode, &g.decode, groups(width), groups(height))
+        })?;
         rec.stage("submask horizontal", |e| {
-            dispatch(e, &p.horizontal, &g.horizontal, groups(width + w), groups(height))
+            dispatch(
+                e,
+                &p.horizontal,
+                &g.horizontal,
+                groups(width + w),
+                groups(height),
+            )
         })?;
         rec.stage("submask vertical", |e| {
-            dispatch(e, &p.vertical, &g.vertical, groups(width + w), groups(height + w))
+            dispatch(
+                e,
+                &p.vertical,
+                &g.vertical,
+                groups(width + w),
+                groups(height + w),
+            )
         })?;
-        rec.stage("combine", |e| dispatch(e, &p.combine, &g.combine, groups(width), groups(height)))?;
+        rec.stage("combine", |e| {
+            dispatch(e, &p.combine, &g.combine, groups(width), groups(height))
+        })?;
         rec.stage("reduce max", |e| {
             e.clear_buffer(&s.maximum, 0, None);
             let pixels = width as u64 * height as u64;
@@ -517,10 +578,24 @@ impl GpuDetector {
             dispatch(e, &p.reduce_max, &g.reduce_max, count, 1)
         })?;
         rec.stage("gaussian", |e| {
-            dispatch(e, &p.gaussian, &g.gaussian_rows, groups(width), groups(height));
-            dispatch(e, &p.gaussian, &g.gaussian_columns, groups(width), groups(height));
+            dispatch(
+                e,
+                &p.gaussian,
+                &g.gaussian_rows,
+                groups(width),
+                groups(height),
+            );
+            dispatch(
+                e,
+                &p.gaussian,
+                &g.gaussian_columns,
+                groups(width),
+                groups(height),
+            );
         })?;
-        rec.stage("sobel", |e| dispatch(e, &p.sobel, &g.sobel, groups(width), groups(height)))?;
+        rec.stage("sobel", |e| {
+            dispatch(e, &p.sobel, &g.sobel, groups(width), groups(height))
+        })?;
         rec.stage("canny nms", |e| {
             dispatch(e, &p.canny_nms, &g.canny_nms, groups(width), groups(height));
             if mode.poison {
@@ -535,7 +610,13 @@ impl GpuDetector {
                     if i + 1 == HYSTERESIS_BATCH {
                         e.clear_buffer(&s.changed, 0, None);
                     }
-                    dispatch(e, &p.hysteresis, &g.hysteresis, groups(width), groups(height));
+                    dispatch(
+                        e,
+                        &p.hysteresis,
+                        &g.hysteresis,
+                        groups(width),
+                        groups(height),
+                    );
                 }
             });
             rec.flush()?;
@@ -546,8 +627,11 @@ impl GpuDetector {
         }
         rec.record("hysteresis", started);
         rec.stage("gate", |e| {
+            dispatch(e, &p.gate, &g.gate, groups(width), groups(height))
+        })?;
+        rec.stage("select", |e| {
             e.clear_buffer(&s.count, 0, None);
-            dispatch(e, &p.gate, &g.gate, groups(width), groups(height));
+            dispatch(e, &p.select, &g.select, groups(width), groups(height));
         })?;
         rec.flush()?;
         let started = Instant::now();
@@ -578,7 +662,9 @@ impl GpuDetector {
         let (width, height) = (s.width as usize, s.height as usize);
         let w = self.config.half_size as i64 + 1;
         let wu = w as usize;
-        let vec4 = |raw: Vec<f32>| -> Vec<[f32; 4]> { raw.chunks(4).map(|v| [v[0], v[1], v[2], v[3]]).collect() };
+        let vec4 = |raw: Vec<f32>| -> Vec<[f32; 4]> {
+            raw.chunks(4).map(|v| [v[0], v[1], v[2], v[3]]).collect()
+        };
         let maximum: Vec<u32> = c.read_all(&s.maximum)?;
         let maximum = match maximum[0] {
             0 => None,
@@ -588,17 +674,40 @@ impl GpuDetector {
         let gradient: Vec<f32> = c.read_all(&s.gradient)?;
         Ok(GpuStages {
             image: Plane::new(width, height, c.read_all(&s.image)?),
-            horizontal: Plane::with_origin(-w, 0, width + wu, height, vec4(c.read_all(&s.horizontal)?)),
-            plane_a: Plane::with_origin(-w, -w, width + wu, height + wu, vec4(c.read_all(&s.plane_a)?)),
-            plane_b: Plane::with_origin(-w, -w, width + wu, height + wu, vec4(c.read_all(&s.plane_b)?)),
+            horizontal: Plane::with_origin(
+                -w,
+                0,
+                width + wu,
+                height,
+                vec4(c.read_all(&s.horizontal)?),
+            ),
+            plane_a: Plane::with_origin(
+                -w,
+                -w,
+                width + wu,
+                height + wu,
+                vec4(c.read_all(&s.plane_a)?),
+            ),
+            plane_b: Plane::with_origin(
+                -w,
+                -w,
+                width + wu,
+                height + wu,
+                vec4(c.read_all(&s.plane_b)?),
+            ),
             cornerness: Plane::new(width, height, c.read_all(&s.cornerness)?),
             types: Plane::new(width, height, c.read_all(&s.types)?),
             maximum,
             smoothed_rows: Plane::new(width, height, c.read_all(&s.smoothed_rows)?),
             smoothed: Plane::new(width, height, c.read_all(&s.smoothed)?),
-            gradient: Plane::new(width, height, gradient.chunks(2).map(|g| [g[0], g[1]]).collect()),
+            gradient: Plane::new(
+                width,
+                height,
+                gradient.chunks(2).map(|g| [g[0], g[1]]).collect(),
+            ),
             nms_classes: Plane::new(width, height, c.read_all(&s.nms_snapshot)?),
             edges: Plane::new(width, height, c.read_all(&s.edges)?),
+            survivors: Plane::new(width, height, c.read_all(&s.survivors)?),
             corners,
         })
     }
@@ -633,7 +742,11 @@ impl<'a> Recorder<'a> {
         f(self.encoder());
     }
 
-    fn stage(&mut self, name: &'static str, f: impl FnOnce(&mut wgpu::CommandEncoder)) -> Result<(), Error> {
+    fn stage(
+        &mut self,
+        name: &'static str,
+        f: impl FnOnce(&mut wgpu::CommandEncoder),
+    ) -> Result<(), Error> {
         let started = Instant::now();
         f(self.encoder());
         if self.profile {

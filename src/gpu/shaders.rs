@@ -10,9 +10,10 @@ pub const SOBEL: &str = include_str!("../../shaders/sobel.wgsl");
 pub const CANNY_NMS: &str = include_str!("../../shaders/canny_nms.wgsl");
 pub const HYSTERESIS: &str = include_str!("../../shaders/hysteresis.wgsl");
 pub const GATE: &str = include_str!("../../shaders/gate.wgsl");
+pub const SELECT: &str = include_str!("../../shaders/select.wgsl");
 
 /// Every shader with its file name, for validation.
-pub const ALL: [(&str, &str); 10] = [
+pub const ALL: [(&str, &str); 11] = [
     ("decode.wgsl", DECODE),
     ("submask_horizontal.wgsl", SUBMASK_HORIZONTAL),
     ("submask_vertical.wgsl", SUBMASK_VERTICAL),
@@ -23,4 +24,5 @@ pub const ALL: [(&str, &str); 10] = [
     ("canny_nms.wgsl", CANNY_NMS),
     ("hysteresis.wgsl", HYSTERESIS),
     ("gate.wgsl", GATE),
+    ("select.wgsl", SELECT),
 ];

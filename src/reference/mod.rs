@@ -16,7 +16,9 @@ use crate::Error;
 /// Twin of `shaders/decode.wgsl`: pixels on the 0–255 grey-level scale.
 pub fn decode(input: &GrayInput) -> Plane<f64> {
     let scale = input.scale();
-    let data = (0..input.pixel_count()).map(|i| input.raw(i) * scale).collect();
+    let data = (0..input.pixel_count())
+        .map(|i| input.raw(i) * scale)
+        .collect();
     Plane::new(input.width as usize, input.height as usize, data)
 }
 
@@ -32,7 +34,12 @@ impl ReferenceDetector {
         config.validate()?;
         Ok(ReferenceDetector {
             profiles: SubMaskProfiles::new(config.half_size, config.z),
-            table: CombineTable::new(config.half_size, config.z, config.cone_reference, config.zero_mean),
+            table: CombineTable::new(
+                config.half_size,
+                config.z,
+                config.cone_reference,
+                config.zero_mean,
+            ),
             config,
         })
     }
@@ -54,7 +61,8 @@ impl ReferenceDetector {
         let max = submask::max_response(&cornerness);
         let (gradient, edges) = self.edges(&image);
         let params = gating::GateParams::new(&self.config);
-        let mut corners = gating::gate(&cornerness, &types, max, &gradient, &edges, &params);
+        let survivors = gating::gate(&cornerness, max, &gradient, &edges, &params);
+        let mut corners = gating::select(&survivors, &types, params.nms_radius);
         sort_corners(&mut corners);
         if let Some(k) = self.config.max_corners {
             corners.truncate(k);

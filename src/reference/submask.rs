@@ -43,7 +43,11 @@ pub fn vertical_pass(
         for j in 1..=n {
             let h = horizontal.get_clamped(c, r + j);
             let k = (j - 1) as usize;
-            let (s, f, fr) = (profiles.sine[k], profiles.cone[k], profiles.cone_reversed[k]);
+            let (s, f, fr) = (
+                profiles.sine[k],
+                profiles.cone[k],
+                profiles.cone_reversed[k],
+            );
             va[0] += s * h[0];
             va[1] += f * h[0];
             va[2] += fr * h[0];
@@ -110,7 +114,11 @@ pub fn combine(responses: &Plane<[f64; 12]>) -> (Plane<f64>, Plane<u32>) {
 
 /// Twin of `shaders/reduce_max.wgsl`.
 pub fn max_response(cornerness: &Plane<f64>) -> f64 {
-    cornerness.data.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+    cornerness
+        .data
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// The oracle: a mask correlated directly over clamped pixels,

@@ -36,7 +36,8 @@ pub fn random_u8(width: u32, height: u32, seed: u64) -> image::GrayImage {
 /// than pure noise, so the gating stages see real edges.
 pub fn random_blocks(width: u32, height: u32, seed: u64) -> image::GrayImage {
     let mut r = rng(seed);
-    let mut img = image::GrayImage::from_fn(width, height, |_, _| image::Luma([r.random_range(60..80)]));
+    let mut img =
+        image::GrayImage::from_fn(width, height, |_, _| image::Luma([r.random_range(60..80)]));
     for _ in 0..(width * height / 400).max(3) {
         let (x0, y0) = (r.random_range(0..width), r.random_range(0..height));
         let (w, h) = (r.random_range(3..40), r.random_range(3..40));
@@ -58,10 +59,18 @@ pub fn random_blocks(width: u32, height: u32, seed: u64) -> image::GrayImage {
 /// element) counted as infinitely wrong.
 pub fn max_error(a: impl Iterator<Item = f64>, b: impl Iterator<Item = f64>) -> f64 {
     a.zip(b)
-        .map(|(x, y)| if x.is_nan() || y.is_nan() { f64::INFINITY } else { (x - y).abs() })
+        .map(|(x, y)| {
+            if x.is_nan() || y.is_nan() {
+                f64::INFINITY
+            } else {
+                (x - y).abs()
+            }
+        })
         .fold(0.0, f64::max)
 }
 
 pub fn max_abs(a: impl Iterator<Item = f64>) -> f64 {
     a.map(f64::abs).fold(0.0, f64::max)
 }
+
+pub mod scenes;
