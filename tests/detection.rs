@@ -1,0 +1,163 @@
+//! End to end on drawn scenes, on both backends: the corners the paper's
+//! detector should find, and none where there are none.
+
+mod common;
+
+use common::scenes::{render, to_u8, wedge};
+use optcorner::{AsGrayInput, Backend, Corner, CornerType, Detector, DetectorConfig};
+
+const SIZE: u32 = 64;
+
+fn detectors() -> Vec<Detector> {
+    let mut out = vec![Detector::new(DetectorConfig::default(), Backend::Reference).unwrap()];
+    if common::gpu_detector(DetectorConfig::default()).is_some() {
+        out.push(Detector::new(DetectorConfig::default(), Backend::Gpu).unwrap());
+    }
+    out
+}
+
+fn scene(background: f64, foreground: f64, sigma: f64, seed: u64, inside: impl Fn(f64, f64) -> bool) -> image::GrayImage {
+    let values = render(SIZE, SIZE, background, foreground, inside);
+    to_u8(&values, SIZE, SIZE, sigma, seed)
+}
+
+fn assert_found(corners: &[Corner], x: f32, y: f32, tolerance: f32, expected: CornerType, what: &str) {
+    let hit = corners
+        .iter()
+        .find(|c| (c.x - x).abs() <= tolerance && (c.y - y).abs() <= tolerance);
+    let hit = hit.unwrap_or_else(|| panic!("{what}: no corner within {tolerance} px of ({x}, {y}) in {corners:?}"));
+    assert_eq!(hit.corner_type, expected, "{what}: type at ({}, {})", hit.x, hit.y);
+}
+
+#[test]
+fn bright_right_angle_in_each_quadrant_is_found_with_its_type() {
+    let cases = [
+        (45.0, CornerType::QuadrantI),
+        (135.0, CornerType::QuadrantII),
+        (225.0, CornerType::QuadrantIII),
+        (315.0, CornerType::QuadrantIV),
+    ];
+    for detector in detectors() {
+        for (bisector, expected) in cases {
+            let image = scene(40.0, 200.0, 0.0, 1, wedge(32.0, 32.0, bisector, 90.0));
+            let corners = detector.detect(&image).unwrap();
+            let what = format!("{:?} bisector {bisector}°", detector.backend());
+            assert_eq!(corners.len(), 1, "{what}: {corners:?}");
+            assert_found(&corners, 32.0, 32.0, 1.0, expected, &what);
+        }
+    }
+}
+
+#[test]
+fn figure_3_sixty_degree_corner_with_noise_gives_one_corner() {
+    // Paper Fig. 3: a 60° corner, additive Gaussian noise σ = 4.
+    for detector in detectors() {
+        for seed in 0..3 {
+            let image = scene(50.0, 150.0, 4.0, seed, wedge(20.0, 32.0, 0.0, 60.0));
+            let corners = detector.detect(&image).unwrap();
+            let what = format!("{:?} seed {seed}", detector.backend());
+            assert_eq!(corners.len(), 1, "{what}: {corners:?}");
+            // The two-quadrant mask that fits an acute corner peaks inside it,
+            // up to the mask half-size along the bisector.
+            let c = corners[0];
+            assert!(c.x >= 20.0 && c.x <= 24.0 && (c.y - 32.0).abs() <= 1.0, "{what}: {c:?}");
+            assert_eq!(c.corner_type, CornerType::QuadrantsIVAndI, "{what}");
+        }
+    }
+}
+
+#[test]
+fn corners_of_dark_and_bright_squares_have_their_types() {
+    let square = |x: f64, y: f64| (20.0..=44.0).contains(&x) && (20.0..=44.0).contains(&y);
+    for detector in detectors() {
+        let what = format!("{:?}", detector.backend());
+        let dark = detector.detect(&scene(200.0, 50.0, 2.0, 3, square)).unwrap();
+        assert_eq!(dark.len(), 4, "{what} dark square: {dark:?}");
+        assert_found(&dark, 20.0, 20.0, 1.5, CornerType::AllButIV, &what);
+        assert_found(&dark, 44.0, 20.0, 1.5, CornerType::AllButIII, &what);
+        assert_found(&dark, 44.0, 44.0, 1.5, CornerType::AllButII, &what);
+        assert_found(&dark, 20.0, 44.0, 1.5, CornerType::AllButI, &what);
+        let bright = detector.detect(&scene(50.0, 200.0, 2.0, 4, square)).unwrap();
+        assert_eq!(bright.len(), 4, "{what} bright square: {bright:?}");
+        assert_found(&bright, 20.0, 20.0, 1.5, CornerType::QuadrantIV, &what);
+        assert_found(&bright, 44.0, 20.0, 1.5, CornerType::QuadrantIII, &what);
+        assert_found(&bright, 44.0, 44.0, 1.5, CornerType::QuadrantII, &what);
+        assert_found(&bright, 20.0, 44.0, 1.5, CornerType::QuadrantI, &what);
+    }
+}
+
+#[test]
+fn straight_edges_a_disc_and_a_constant_image_give_no_corners() {
+    let scenes = [
+        ("vertical edge", scene(50.0, 150.0, 4.0, 5, |x, _| x > 30.3)),
+        ("slanted edge", scene(50.0, 150.0, 4.0, 6, |x, y| x > 0.4 * y + 10.0)),
+        ("disc", scene(50.0, 150.0, 4.0, 7, |x, y| (x - 32.0).powi(2) + (y - 30.0).powi(2) < 400.0)),
+        ("constant", scene(128.0, 128.0, 0.0, 8, |_, _| false)),
+    ];
+    for detector in detectors() {
+        for (name, image) in &scenes {
+            let corners = detector.detect(image).unwrap();
+            assert!(corners.is_empty(), "{:?} {name}: {corners:?}", detector.backend());
+        }
+    }
+    // No NaN anywhere in the GPU's cornerness or gradient for these scenes.
+    if let Some(gpu) = common::gpu_detector(DetectorConfig::default()) {
+        for (name, image) in &scenes {
+            let stages = gpu.run_stages(&image.as_gray_input()).unwrap();
+            assert!(stages.cornerness.data.iter().all(|v| v.is_finite()), "{name}: cornerness");
+            assert!(stages.gradient.data.iter().flatten().all(|v| v.is_finite()), "{name}: gradient");
+        }
+    }
+}
+
+#[test]
+fn same_input_gives_the_same_output_bit_for_bit() {
+    let image = common::random_blocks(257, 129, 11);
+    for detector in detectors() {
+        let first = detector.detect(&image).unwrap();
+        assert!(!first.is_empty());
+        for _ in 0..3 {
+            let again = detector.detect(&image).unwrap();
+            let bits = |cs: &[Corner]| -> Vec<(u32, u32, u32, u32)> {
+                cs.iter()
+                    .map(|c| (c.x.to_bits(), c.y.to_bits(), c.response.to_bits(), c.corner_type.number()))
+                    .collect()
+            };
+            assert_eq!(bits(&first), bits(&again), "{:?}", detector.backend());
+        }
+    }
+}
+
+#[test]
+fn gpu_and_reference_agree_on_structured_random_scenes() {
+    if common::gpu_detector(DetectorConfig::default()).is_none() {
+        return;
+    }
+    let gpu = Detector::new(DetectorConfig::default(), Backend::Gpu).unwrap();
+    let reference = Detector::new(DetectorConfig::default(), Backend::Reference).unwrap();
+    for (i, (w, h)) in [(257, 129), (131, 211)].into_iter().enumerate() {
+        let image = common::random_blocks(w, h, 20 + i as u64);
+        let key = |cs: Vec<Corner>| -> Vec<(u32, u32, u32)> {
+            let mut k: Vec<_> = cs.iter().map(|c| (c.x as u32, c.y as u32, c.corner_type.number())).collect();
+            k.sort();
+            k
+        };
+        let (g, r) = (gpu.detect(&image).unwrap(), reference.detect(&image).unwrap());
+        assert!(!g.is_empty());
+        assert_eq!(key(g), key(r), "{w}×{h}");
+    }
+}
+
+#[test]
+fn max_corners_keeps_the_strongest() {
+    let image = common::random_blocks(257, 129, 12);
+    let all = Detector::new(DetectorConfig::default(), Backend::Reference).unwrap().detect(&image).unwrap();
+    assert!(all.len() > 5);
+    let config = DetectorConfig {
+        max_corners: Some(5),
+        ..DetectorConfig::default()
+    };
+    let few = Detector::new(config, Backend::Reference).unwrap().detect(&image).unwrap();
+    assert_eq!(few, all[..5]);
+    assert!(all.windows(2).all(|w| w[0].response >= w[1].response));
+}
