@@ -11,15 +11,14 @@ struct Params {
 }
 
 const TYPES: u32 = 12u;
-const TERMS: u32 = 8u;
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> plane_a: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> plane_b: array<vec4<f32>>;
-@group(0) @binding(3) var<storage, read> term_indices: array<u32>;
-@group(0) @binding(4) var<storage, read> term_coefficients: array<f32>;
-@group(0) @binding(5) var<storage, read_write> cornerness: array<f32>;
-@group(0) @binding(6) var<storage, read_write> corner_type: array<u32>;
+// Per type, one vec4 of weights for each of the 8 vec4 reads below.
+@group(0) @binding(3) var<uniform> coefficients: array<vec4<f32>, 96>;
+@group(0) @binding(4) var<storage, read_write> cornerness: array<f32>;
+@group(0) @binding(5) var<storage, read_write> corner_type: array<u32>;
 
 @compute @workgroup_size(16, 16)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -28,31 +27,27 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let w = params.half_size + 1u;
     let extended_width = params.width + w;
-    var values: array<f32, 32>;
-    for (var position = 0u; position < 4u; position++) {
-        let column = id.x + w - w * (position & 1u);
-        let row = id.y + w - w * ((position >> 1u) & 1u);
-        let i = row * extended_width + column;
-        let a = plane_a[i];
-        let b = plane_b[i];
-        let base = position * 8u;
-        values[base + 0u] = a.x;
-        values[base + 1u] = a.y;
-        values[base + 2u] = a.z;
-        values[base + 3u] = a.w;
-        values[base + 4u] = b.x;
-        values[base + 5u] = b.y;
-        values[base + 6u] = b.z;
-        values[base + 7u] = b.w;
-    }
+    // Positions p, p − (W, 0), p − (0, W), p − (W, W) in the extended planes.
+    let here = (id.y + w) * extended_width + id.x + w;
+    let left = here - w;
+    let up = here - w * extended_width;
+    let up_left = up - w;
+    let v0 = plane_a[here];
+    let v1 = plane_b[here];
+    let v2 = plane_a[left];
+    let v3 = plane_b[left];
+    let v4 = plane_a[up];
+    let v5 = plane_b[up];
+    let v6 = plane_a[up_left];
+    let v7 = plane_b[up_left];
     var best = 0.0;
     var best_type = 0u;
     for (var t = 0u; t < TYPES; t++) {
-        var response = 0.0;
-        for (var k = 0u; k < TERMS; k++) {
-            let term = t * TERMS + k;
-            response += term_coefficients[term] * values[term_indices[term]];
-        }
+        let k = t * 8u;
+        let response = dot(coefficients[k], v0) + dot(coefficients[k + 1u], v1)
+            + dot(coefficients[k + 2u], v2) + dot(coefficients[k + 3u], v3)
+            + dot(coefficients[k + 4u], v4) + dot(coefficients[k + 5u], v5)
+            + dot(coefficients[k + 6u], v6) + dot(coefficients[k + 7u], v7);
         if t == 0u || response > best {
             best = response;
             best_type = t + 1u;

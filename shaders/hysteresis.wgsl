@@ -20,6 +20,7 @@ const TILE_LEN: u32 = 324u;
 
 var<workgroup> tile: array<atomic<u32>, TILE_LEN>;
 var<workgroup> tile_changed: u32;
+var<workgroup> tile_has_weak: u32;
 
 @compute @workgroup_size(16, 16)
 fn main(
@@ -28,6 +29,10 @@ fn main(
     @builtin(local_invocation_index) local_index: u32,
 ) {
     let origin = vec2<i32>(group.xy * 16u) - vec2<i32>(1, 1);
+    if local_index == 0u {
+        tile_has_weak = 0u;
+    }
+    workgroupBarrier();
     for (var k = local_index; k < TILE_LEN; k += 256u) {
         let p = origin + vec2<i32>(i32(k % SIDE), i32(k / SIDE));
         var value = 0u;
@@ -35,6 +40,13 @@ fn main(
             value = atomicLoad(&classes[u32(p.y) * params.width + u32(p.x)]);
         }
         atomicStore(&tile[k], value);
+        if value == 1u {
+            tile_has_weak = 1u;
+        }
+    }
+    // Most tiles hold no weak edge at all: nothing to propagate.
+    if workgroupUniformLoad(&tile_has_weak) == 0u {
+        return;
     }
     let me = (local.y + 1u) * SIDE + local.x + 1u;
     let pixel = group.xy * 16u + local.xy;

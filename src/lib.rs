@@ -12,16 +12,21 @@
 //! | §6–7 combine, maximum | [`submask::CombineTable`] | `combine.wgsl`, `reduce_max.wgsl` |
 //! | §7 Canny, gating | [`reference::canny`], [`reference::gating`] | `gaussian`, `sobel`, `canny_nms`, `hysteresis`, `gate.wgsl` |
 //!
-//! ```no_run
-//! use optcorner::{Backend, Detector, DetectorConfig};
+//! ```
+//! use optcorner::{Backend, CornerType, Detector, DetectorConfig};
 //!
-//! let image = image::open("examples/data/blocks.png")?.to_luma8();
-//! let detector = Detector::new(DetectorConfig::default(), Backend::Gpu)?;
-//! for corner in detector.detect(&image)? {
-//!     println!("({}, {}) type {} response {}", corner.x, corner.y,
-//!              corner.corner_type.number(), corner.response);
-//! }
-//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! // A bright square on a dark ground: four corners, one of each quadrant type.
+//! let image = image::GrayImage::from_fn(64, 64, |x, y| {
+//!     let inside = (20..=44).contains(&x) && (20..=44).contains(&y);
+//!     image::Luma([if inside { 200 } else { 50 }])
+//! });
+//! // Backend::Gpu runs the same on the GPU; the reference needs none.
+//! let detector = Detector::new(DetectorConfig::default(), Backend::Reference)?;
+//! let corners = detector.detect(&image)?;
+//! assert_eq!(corners.len(), 4);
+//! let top_left = corners.iter().find(|c| c.x < 32.0 && c.y < 32.0).unwrap();
+//! assert_eq!(top_left.corner_type, CornerType::QuadrantIV); // bright side right and down
+//! # Ok::<(), optcorner::Error>(())
 //! ```
 
 pub mod config;

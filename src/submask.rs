@@ -138,18 +138,17 @@ impl CombineTable {
         CombineTable { types }
     }
 
-    /// The table as the combine shader reads it: per type, 8 indices then 8
-    /// coefficients (unused terms have coefficient 0).
-    pub fn to_gpu(&self) -> (Vec<u32>, Vec<f32>) {
-        let mut indices = vec![0u32; 12 * MAX_TERMS];
-        let mut coefficients = vec![0f32; 12 * MAX_TERMS];
+    /// The table as the combine shader reads it: dense, per type 8 vec4s, one
+    /// per vec4 read (position × plane), zeros where a type reads nothing.
+    pub fn to_gpu(&self) -> Vec<[f32; 4]> {
+        let mut dense = vec![[0f32; 4]; 12 * VALUES_PER_PIXEL / 4];
         for (t, tt) in self.types.iter().enumerate() {
-            for (k, &(i, c)) in tt.terms.iter().enumerate() {
-                indices[t * MAX_TERMS + k] = i;
-                coefficients[t * MAX_TERMS + k] = c as f32;
+            for &(i, c) in &tt.terms {
+                let i = i as usize;
+                dense[t * VALUES_PER_PIXEL / 4 + i / 4][i % 4] += c as f32;
             }
         }
-        (indices, coefficients)
+        dense
     }
 }
 

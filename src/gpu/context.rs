@@ -136,11 +136,11 @@ impl GpuContext {
             })
     }
 
-    pub fn uniform<T: Pod>(&self, label: &str, value: &T) -> wgpu::Buffer {
+    pub fn uniform<T: Pod>(&self, label: &str, value: &[T]) -> wgpu::Buffer {
         self.device
             .create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),
-                contents: bytemuck::bytes_of(value),
+                contents: bytemuck::cast_slice(value),
                 usage: wgpu::BufferUsages::UNIFORM,
             })
     }

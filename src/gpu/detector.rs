@@ -3,11 +3,11 @@
 //! gating, selection and compaction (§7).
 
 use std::sync::Mutex;
-use std::time::Instant;
 
 use bytemuck::{Pod, Zeroable};
 
 use super::context::GpuContext;
+use super::recorder::{Recorder, StageTiming};
 use super::shaders;
 use crate::config::DetectorConfig;
 use crate::corner::{sort_corners, Corner};
@@ -79,8 +79,7 @@ struct Pipelines {
 /// Buffers that depend on the configuration only.
 struct ConfigBuffers {
     profiles: wgpu::Buffer,
-    term_indices: wgpu::Buffer,
-    term_coefficients: wgpu::Buffer,
+    combine_coefficients: wgpu::Buffer,
     gaussian_kernel: wgpu::Buffer,
     gaussian_radius: u32,
 }
@@ -124,13 +123,6 @@ struct BindGroups {
     hysteresis: wgpu::BindGroup,
     gate: wgpu::BindGroup,
     select: wgpu::BindGroup,
-}
-
-/// Wall time of one stage, from a profiled run.
-#[derive(Clone, Debug)]
-pub struct StageTiming {
-    pub stage: &'static str,
-    pub milliseconds: f64,
 }
 
 /// Every intermediate plane of one GPU run, read back for the stage tests.
@@ -208,12 +200,11 @@ impl GpuDetector {
             config.cone_reference,
             config.zero_mean,
         );
-        let (indices, coefficients) = table.to_gpu();
+        let coefficients = table.to_gpu();
         let kernel: Vec<f32> = config.gaussian_kernel().iter().map(|&v| v as f32).collect();
         let config_buffers = ConfigBuffers {
             profiles: c.storage_init("profiles", &profile_data),
-            term_indices: c.storage_init("term indices", &indices),
-            term_coefficients: c.storage_init("term coefficients", &coefficients),
+            combine_coefficients: c.uniform("combine coefficients", &coefficients[..]),
             gaussian_radius: (kernel.len() / 2) as u32,
             gaussian_kernel: c.storage_init("gaussian kernel", &kernel),
         };
@@ -347,17 +338,17 @@ impl GpuDetector {
         );
         let nms_params = c.uniform(
             "canny params",
-            &ThresholdParams {
+            &[ThresholdParams {
                 width,
                 height,
                 low_squared: low * low,
                 high_squared: high * high,
-            },
+            }],
         );
         let gate = GateParams::new(cfg);
         let gate_params = c.uniform(
             "gate params",
-            &GateUniform {
+            &[GateUniform {
                 width,
                 height,
                 edge_radius: gate.edge_radius,
@@ -366,7 +357,7 @@ impl GpuDetector {
                 threshold_absolute: gate.threshold_absolute as f32,
                 angle_cos2: gate.angle_cos2 as f32,
                 _pad1: 0,
-            },
+            }],
         );
         let select_params = c.uniform("select params", &[width, height, gate.nms_radius, capacity]);
 
@@ -413,8 +404,7 @@ impl GpuDetector {
                     &size_params,
                     &plane_a,
                     &plane_b,
-                    &cb.term_indices,
-                    &cb.term_coefficients,
+                    &cb.combine_coefficients,
                     &cornerness,
                     &types,
                 ],
@@ -547,11 +537,10 @@ impl GpuDetector {
         let mut rec = Recorder::new(&self.context, mode.profile);
 
         rec.stage("decode", |e| {
-            dispatch(e, &p.decode, &g.decode, groups(width), groups(height))
+            e.dispatch(&p.decode, &g.decode, groups(width), groups(height))
         })?;
         rec.stage("submask horizontal", |e| {
-            dispatch(
-                e,
+            e.dispatch(
                 &p.horizontal,
                 &g.horizontal,
                 groups(width + w),
@@ -559,8 +548,7 @@ impl GpuDetector {
             )
         })?;
         rec.stage("submask vertical", |e| {
-            dispatch(
-                e,
+            e.dispatch(
                 &p.vertical,
                 &g.vertical,
                 groups(width + w),
@@ -568,25 +556,18 @@ impl GpuDetector {
             )
         })?;
         rec.stage("combine", |e| {
-            dispatch(e, &p.combine, &g.combine, groups(width), groups(height))
+            e.dispatch(&p.combine, &g.combine, groups(width), groups(height))
         })?;
         rec.stage("reduce max", |e| {
-            e.clear_buffer(&s.maximum, 0, None);
+            e.encoder.clear_buffer(&s.maximum, 0, None);
             let pixels = width as u64 * height as u64;
             let limit = self.context.summary.max_compute_workgroups_per_dimension as u64;
-            let count = pixels.div_ceil(256).clamp(1, limit) as u32;
-            dispatch(e, &p.reduce_max, &g.reduce_max, count, 1)
+            let count = pixels.div_ceil(256 * 64).clamp(1, limit) as u32;
+            e.dispatch(&p.reduce_max, &g.reduce_max, count, 1)
         })?;
         rec.stage("gaussian", |e| {
-            dispatch(
-                e,
-                &p.gaussian,
-                &g.gaussian_rows,
-                groups(width),
-                groups(height),
-            );
-            dispatch(
-                e,
+            e.dispatch(&p.gaussian, &g.gaussian_rows, groups(width), groups(height));
+            e.dispatch(
                 &p.gaussian,
                 &g.gaussian_columns,
                 groups(width),
@@ -594,51 +575,44 @@ impl GpuDetector {
             );
         })?;
         rec.stage("sobel", |e| {
-            dispatch(e, &p.sobel, &g.sobel, groups(width), groups(height))
+            e.dispatch(&p.sobel, &g.sobel, groups(width), groups(height))
         })?;
         rec.stage("canny nms", |e| {
-            dispatch(e, &p.canny_nms, &g.canny_nms, groups(width), groups(height));
+            e.dispatch(&p.canny_nms, &g.canny_nms, groups(width), groups(height));
             if mode.poison {
                 // Keep the classes before hysteresis overwrites them in place.
-                e.copy_buffer_to_buffer(&s.edges, 0, &s.nms_snapshot, 0, s.edges.size());
+                e.encoder
+                    .copy_buffer_to_buffer(&s.edges, 0, &s.nms_snapshot, 0, s.edges.size());
             }
         })?;
-        let started = Instant::now();
         loop {
-            rec.stage_untimed(|e| {
+            rec.stage("hysteresis", |e| {
                 for i in 0..HYSTERESIS_BATCH {
                     if i + 1 == HYSTERESIS_BATCH {
-                        e.clear_buffer(&s.changed, 0, None);
+                        e.encoder.clear_buffer(&s.changed, 0, None);
                     }
-                    dispatch(
-                        e,
-                        &p.hysteresis,
-                        &g.hysteresis,
-                        groups(width),
-                        groups(height),
-                    );
+                    e.dispatch(&p.hysteresis, &g.hysteresis, groups(width), groups(height));
                 }
-            });
+            })?;
             rec.flush()?;
             let changed: Vec<u32> = self.context.read(&s.changed, 0, 4)?;
             if changed[0] == 0 {
                 break;
             }
         }
-        rec.record("hysteresis", started);
         rec.stage("gate", |e| {
-            dispatch(e, &p.gate, &g.gate, groups(width), groups(height))
+            e.dispatch(&p.gate, &g.gate, groups(width), groups(height))
         })?;
         rec.stage("select", |e| {
-            e.clear_buffer(&s.count, 0, None);
-            dispatch(e, &p.select, &g.select, groups(width), groups(height));
+            e.encoder.clear_buffer(&s.count, 0, None);
+            e.dispatch(&p.select, &g.select, groups(width), groups(height));
         })?;
         rec.flush()?;
-        let started = Instant::now();
-        let count: Vec<u32> = self.context.read(&s.count, 0, 4)?;
-        let kept = count[0].min(s.capacity) as u64;
-        let records: Vec<CornerRecord> = self.context.read(&s.corners, 0, kept * 16)?;
-        rec.record("read back", started);
+        let records: Vec<CornerRecord> = rec.host("read back", || {
+            let count: Vec<u32> = self.context.read(&s.count, 0, 4)?;
+            let kept = count[0].min(s.capacity) as u64;
+            self.context.read(&s.corners, 0, kept * 16)
+        })?;
         let mut corners: Vec<Corner> = records
             .iter()
             .map(|r| {
@@ -654,7 +628,7 @@ impl GpuDetector {
             })
             .collect::<Result<_, Error>>()?;
         sort_corners(&mut corners);
-        Ok((corners, rec.timings))
+        Ok((corners, rec.finish()?))
     }
 
     fn read_stages(&self, s: &SizedResources, corners: Vec<Corner>) -> Result<GpuStages, Error> {
@@ -711,77 +685,4 @@ impl GpuDetector {
             corners,
         })
     }
-}
-
-/// Records stages into one command buffer, or, when profiling, submits and
-/// times each on its own.
-struct Recorder<'a> {
-    context: &'a GpuContext,
-    encoder: Option<wgpu::CommandEncoder>,
-    profile: bool,
-    timings: Vec<StageTiming>,
-}
-
-impl<'a> Recorder<'a> {
-    fn new(context: &'a GpuContext, profile: bool) -> Self {
-        Recorder {
-            context,
-            encoder: None,
-            profile,
-            timings: Vec::new(),
-        }
-    }
-
-    fn encoder(&mut self) -> &mut wgpu::CommandEncoder {
-        let device = &self.context.device;
-        self.encoder
-            .get_or_insert_with(|| device.create_command_encoder(&Default::default()))
-    }
-
-    fn stage_untimed(&mut self, f: impl FnOnce(&mut wgpu::CommandEncoder)) {
-        f(self.encoder());
-    }
-
-    fn stage(
-        &mut self,
-        name: &'static str,
-        f: impl FnOnce(&mut wgpu::CommandEncoder),
-    ) -> Result<(), Error> {
-        let started = Instant::now();
-        f(self.encoder());
-        if self.profile {
-            self.flush()?;
-            self.record(name, started);
-        }
-        Ok(())
-    }
-
-    fn record(&mut self, name: &'static str, started: Instant) {
-        if self.profile {
-            self.timings.push(StageTiming {
-                stage: name,
-                milliseconds: started.elapsed().as_secs_f64() * 1e3,
-            });
-        }
-    }
-
-    fn flush(&mut self) -> Result<(), Error> {
-        match self.encoder.take() {
-            Some(e) => self.context.submit_and_wait(e),
-            None => Ok(()),
-        }
-    }
-}
-
-fn dispatch(
-    encoder: &mut wgpu::CommandEncoder,
-    pipeline: &wgpu::ComputePipeline,
-    group: &wgpu::BindGroup,
-    x: u32,
-    y: u32,
-) {
-    let mut pass = encoder.begin_compute_pass(&Default::default());
-    pass.set_pipeline(pipeline);
-    pass.set_bind_group(0, group, &[]);
-    pass.dispatch_workgroups(x, y, 1);
 }

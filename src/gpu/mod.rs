@@ -2,7 +2,9 @@
 
 pub mod context;
 mod detector;
+mod recorder;
 pub mod shaders;
 
 pub use context::{AdapterSummary, GpuContext};
-pub use detector::{GpuDetector, GpuStages, StageTiming};
+pub use detector::{GpuDetector, GpuStages};
+pub use recorder::StageTiming;
