@@ -16,17 +16,36 @@ fn detectors() -> Vec<Detector> {
     out
 }
 
-fn scene(background: f64, foreground: f64, sigma: f64, seed: u64, inside: impl Fn(f64, f64) -> bool) -> image::GrayImage {
+fn scene(
+    background: f64,
+    foreground: f64,
+    sigma: f64,
+    seed: u64,
+    inside: impl Fn(f64, f64) -> bool,
+) -> image::GrayImage {
     let values = render(SIZE, SIZE, background, foreground, inside);
     to_u8(&values, SIZE, SIZE, sigma, seed)
 }
 
-fn assert_found(corners: &[Corner], x: f32, y: f32, tolerance: f32, expected: CornerType, what: &str) {
+fn assert_found(
+    corners: &[Corner],
+    x: f32,
+    y: f32,
+    tolerance: f32,
+    expected: CornerType,
+    what: &str,
+) {
     let hit = corners
         .iter()
         .find(|c| (c.x - x).abs() <= tolerance && (c.y - y).abs() <= tolerance);
-    let hit = hit.unwrap_or_else(|| panic!("{what}: no corner within {tolerance} px of ({x}, {y}) in {corners:?}"));
-    assert_eq!(hit.corner_type, expected, "{what}: type at ({}, {})", hit.x, hit.y);
+    let hit = hit.unwrap_or_else(|| {
+        panic!("{what}: no corner within {tolerance} px of ({x}, {y}) in {corners:?}")
+    });
+    assert_eq!(
+        hit.corner_type, expected,
+        "{what}: type at ({}, {})",
+        hit.x, hit.y
+    );
 }
 
 #[test]
@@ -60,7 +79,10 @@ fn figure_3_sixty_degree_corner_with_noise_gives_one_corner() {
             // The two-quadrant mask that fits an acute corner peaks inside it,
             // up to the mask half-size along the bisector.
             let c = corners[0];
-            assert!(c.x >= 20.0 && c.x <= 24.0 && (c.y - 32.0).abs() <= 1.0, "{what}: {c:?}");
+            assert!(
+                c.x >= 20.0 && c.x <= 24.0 && (c.y - 32.0).abs() <= 1.0,
+                "{what}: {c:?}"
+            );
             assert_eq!(c.corner_type, CornerType::QuadrantsIVAndI, "{what}");
         }
     }
@@ -71,13 +93,17 @@ fn corners_of_dark_and_bright_squares_have_their_types() {
     let square = |x: f64, y: f64| (20.0..=44.0).contains(&x) && (20.0..=44.0).contains(&y);
     for detector in detectors() {
         let what = format!("{:?}", detector.backend());
-        let dark = detector.detect(&scene(200.0, 50.0, 2.0, 3, square)).unwrap();
+        let dark = detector
+            .detect(&scene(200.0, 50.0, 2.0, 3, square))
+            .unwrap();
         assert_eq!(dark.len(), 4, "{what} dark square: {dark:?}");
         assert_found(&dark, 20.0, 20.0, 1.5, CornerType::AllButIV, &what);
         assert_found(&dark, 44.0, 20.0, 1.5, CornerType::AllButIII, &what);
         assert_found(&dark, 44.0, 44.0, 1.5, CornerType::AllButII, &what);
         assert_found(&dark, 20.0, 44.0, 1.5, CornerType::AllButI, &what);
-        let bright = detector.detect(&scene(50.0, 200.0, 2.0, 4, square)).unwrap();
+        let bright = detector
+            .detect(&scene(50.0, 200.0, 2.0, 4, square))
+            .unwrap();
         assert_eq!(bright.len(), 4, "{what} bright square: {bright:?}");
         assert_found(&bright, 20.0, 20.0, 1.5, CornerType::QuadrantIV, &what);
         assert_found(&bright, 44.0, 20.0, 1.5, CornerType::QuadrantIII, &what);
@@ -90,22 +116,40 @@ fn corners_of_dark_and_bright_squares_have_their_types() {
 fn straight_edges_a_disc_and_a_constant_image_give_no_corners() {
     let scenes = [
         ("vertical edge", scene(50.0, 150.0, 4.0, 5, |x, _| x > 30.3)),
-        ("slanted edge", scene(50.0, 150.0, 4.0, 6, |x, y| x > 0.4 * y + 10.0)),
-        ("disc", scene(50.0, 150.0, 4.0, 7, |x, y| (x - 32.0).powi(2) + (y - 30.0).powi(2) < 400.0)),
+        (
+            "slanted edge",
+            scene(50.0, 150.0, 4.0, 6, |x, y| x > 0.4 * y + 10.0),
+        ),
+        (
+            "disc",
+            scene(50.0, 150.0, 4.0, 7, |x, y| {
+                (x - 32.0).powi(2) + (y - 30.0).powi(2) < 400.0
+            }),
+        ),
         ("constant", scene(128.0, 128.0, 0.0, 8, |_, _| false)),
     ];
     for detector in detectors() {
         for (name, image) in &scenes {
             let corners = detector.detect(image).unwrap();
-            assert!(corners.is_empty(), "{:?} {name}: {corners:?}", detector.backend());
+            assert!(
+                corners.is_empty(),
+                "{:?} {name}: {corners:?}",
+                detector.backend()
+            );
         }
     }
     // No NaN anywhere in the GPU's cornerness or gradient for these scenes.
     if let Some(gpu) = common::gpu_detector(DetectorConfig::default()) {
         for (name, image) in &scenes {
             let stages = gpu.run_stages(&image.as_gray_input()).unwrap();
-            assert!(stages.cornerness.data.iter().all(|v| v.is_finite()), "{name}: cornerness");
-            assert!(stages.gradient.data.iter().flatten().all(|v| v.is_finite()), "{name}: gradient");
+            assert!(
+                stages.cornerness.data.iter().all(|v| v.is_finite()),
+                "{name}: cornerness"
+            );
+            assert!(
+                stages.gradient.data.iter().flatten().all(|v| v.is_finite()),
+                "{name}: gradient"
+            );
         }
     }
 }
@@ -120,7 +164,14 @@ fn same_input_gives_the_same_output_bit_for_bit() {
             let again = detector.detect(&image).unwrap();
             let bits = |cs: &[Corner]| -> Vec<(u32, u32, u32, u32)> {
                 cs.iter()
-                    .map(|c| (c.x.to_bits(), c.y.to_bits(), c.response.to_bits(), c.corner_type.number()))
+                    .map(|c| {
+                        (
+                            c.x.to_bits(),
+                            c.y.to_bits(),
+                            c.response.to_bits(),
+                            c.corner_type.number(),
+                        )
+                    })
                     .collect()
             };
             assert_eq!(bits(&first), bits(&again), "{:?}", detector.backend());
@@ -138,11 +189,17 @@ fn gpu_and_reference_agree_on_structured_random_scenes() {
     for (i, (w, h)) in [(257, 129), (131, 211)].into_iter().enumerate() {
         let image = common::random_blocks(w, h, 20 + i as u64);
         let key = |cs: Vec<Corner>| -> Vec<(u32, u32, u32)> {
-            let mut k: Vec<_> = cs.iter().map(|c| (c.x as u32, c.y as u32, c.corner_type.number())).collect();
+            let mut k: Vec<_> = cs
+                .iter()
+                .map(|c| (c.x as u32, c.y as u32, c.corner_type.number()))
+                .collect();
             k.sort();
             k
         };
-        let (g, r) = (gpu.detect(&image).unwrap(), reference.detect(&image).unwrap());
+        let (g, r) = (
+            gpu.detect(&image).unwrap(),
+            reference.detect(&image).unwrap(),
+        );
         assert!(!g.is_empty());
         assert_eq!(key(g), key(r), "{w}×{h}");
     }
@@ -151,13 +208,19 @@ fn gpu_and_reference_agree_on_structured_random_scenes() {
 #[test]
 fn max_corners_keeps_the_strongest() {
     let image = common::random_blocks(257, 129, 12);
-    let all = Detector::new(DetectorConfig::default(), Backend::Reference).unwrap().detect(&image).unwrap();
+    let all = Detector::new(DetectorConfig::default(), Backend::Reference)
+        .unwrap()
+        .detect(&image)
+        .unwrap();
     assert!(all.len() > 5);
     let config = DetectorConfig {
         max_corners: Some(5),
         ..DetectorConfig::default()
     };
-    let few = Detector::new(config, Backend::Reference).unwrap().detect(&image).unwrap();
+    let few = Detector::new(config, Backend::Reference)
+        .unwrap()
+        .detect(&image)
+        .unwrap();
     assert_eq!(few, all[..5]);
     assert!(all.windows(2).all(|w| w[0].response >= w[1].response));
 }
