@@ -8,7 +8,7 @@
 struct Params {
     width: u32,
     height: u32,
-    edge_radius: u32,
+    _pad: u32,
     border_margin: u32,
     threshold_relative: f32,
     threshold_absolute: f32,
@@ -18,6 +18,9 @@ struct Params {
 }
 
 const STRONG_EDGE: u32 = 2u;
+
+// A candidate needs an edge pixel within this Chebyshev radius.
+override EDGE_RADIUS: u32;
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> cornerness: array<f32>;
@@ -58,7 +61,7 @@ fn similar_orientation(a: vec2<f32>, b: vec2<f32>) -> bool {
 // edge pixels span two orientations (at least two turn away from the
 // strongest by more than the tolerance).
 fn spans_two_orientations(p: vec2<i32>) -> bool {
-    let window = max(i32(params.edge_radius), 1);
+    let window = max(i32(EDGE_RADIUS), 1);
     let own = gradient[index(p)];
     var strongest = vec2<f32>(0.0);
     var along_own = 0u;
@@ -104,7 +107,7 @@ fn passes(p: vec2<i32>) -> bool {
     if any(p < vec2<i32>(margin)) || any(p >= vec2<i32>(i32(params.width), i32(params.height)) - margin) {
         return false;
     }
-    let radius = i32(params.edge_radius);
+    let radius = i32(EDGE_RADIUS);
     var near_edge = false;
     for (var dy = -radius; dy <= radius; dy++) {
         for (var dx = -radius; dx <= radius; dx++) {

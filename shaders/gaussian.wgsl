@@ -4,10 +4,13 @@
 struct Params {
     width: u32,
     height: u32,
-    radius: u32,
+    _pad: u32,
     // 0: along rows, 1: along columns
     vertical: u32,
 }
+
+// The kernel's radius.
+override RADIUS: u32;
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> kernel: array<f32>;
@@ -19,7 +22,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= params.width || id.y >= params.height {
         return;
     }
-    let r = i32(params.radius);
+    let r = i32(RADIUS);
     var sum = 0.0;
     for (var j = -r; j <= r; j++) {
         var column = i32(id.x);

@@ -6,7 +6,7 @@
 struct Params {
     width: u32,
     height: u32,
-    nms_radius: u32,
+    _pad: u32,
     capacity: u32,
 }
 
@@ -16,6 +16,9 @@ struct Corner {
     response: f32,
     corner_type: u32,
 }
+
+// Suppression radius.
+override NMS_RADIUS: u32;
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> survivors: array<f32>;
@@ -33,7 +36,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if response <= 0.0 {
         return;
     }
-    let radius = i32(params.nms_radius);
+    let radius = i32(NMS_RADIUS);
     let p = vec2<i32>(id.xy);
     for (var dy = -radius; dy <= radius; dy++) {
         for (var dx = -radius; dx <= radius; dx++) {

@@ -7,9 +7,12 @@
 struct Params {
     width: u32,
     height: u32,
-    half_size: u32,
-    _pad: u32,
+    _pad0: u32,
+    _pad1: u32,
 }
+
+// The mask half-size n.
+override HALF_SIZE: u32;
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> image: array<f32>;
@@ -24,7 +27,7 @@ fn pixel(column: i32, row: u32) -> f32 {
 
 @compute @workgroup_size(16, 16)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let n = params.half_size;
+    let n = HALF_SIZE;
     let extended_width = params.width + n + 1u;
     if id.x >= extended_width || id.y >= params.height {
         return;

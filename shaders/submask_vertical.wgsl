@@ -10,9 +10,12 @@
 struct Params {
     width: u32,
     height: u32,
-    half_size: u32,
-    _pad: u32,
+    _pad0: u32,
+    _pad1: u32,
 }
+
+// The mask half-size n.
+override HALF_SIZE: u32;
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> horizontal: array<vec4<f32>>;
@@ -27,7 +30,7 @@ fn clamp_row(row: i32) -> u32 {
 
 @compute @workgroup_size(16, 16)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let n = params.half_size;
+    let n = HALF_SIZE;
     let w = n + 1u;
     let extended_width = params.width + w;
     if id.x >= extended_width || id.y >= params.height + w {

@@ -60,7 +60,7 @@ pub enum Backend {
 
 enum Engine {
     Gpu(Box<GpuDetector>),
-    Reference(ReferenceDetector),
+    Reference(Box<ReferenceDetector>),
 }
 
 /// A corner detector built once from a configuration and used for many images.
@@ -74,7 +74,7 @@ impl Detector {
     pub fn new(config: DetectorConfig, backend: Backend) -> Result<Detector, Error> {
         let engine = match backend {
             Backend::Gpu => Engine::Gpu(Box::new(GpuDetector::new(config)?)),
-            Backend::Reference => Engine::Reference(ReferenceDetector::new(config)?),
+            Backend::Reference => Engine::Reference(Box::new(ReferenceDetector::new(config)?)),
         };
         Ok(Detector { engine })
     }

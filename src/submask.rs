@@ -13,9 +13,11 @@
 //!    vertical sine over the raw image (the paper's CX sub-mask, vertical rays)
 //!    and `SH` the horizontal sine itself (horizontal rays).
 //!
-//! A type's response at `p` is then a sparse sum of the two planes read at the
-//! four positions `p`, `p − (W, 0)`, `p − (0, W)` and `p − (W, W)` (in image
-//! column/row units): the [`CombineTable`]. The planes cover columns and rows
+//! The planes read at the four positions `p`, `p − (W, 0)`, `p − (0, W)` and
+//! `p − (W, W)` (in image column/row units) give seventeen features (each
+//! quadrant's three possible blocks, four rays, a box sum): see
+//! [`feature_reads`]. A type's response is a weighted sum of them: the
+//! [`CombineTable`]. The planes cover columns and rows
 //! `−W..size`, so the shifted reads never leave them and borders agree with a
 //! direct correlation over clamped pixels exactly.
 
@@ -85,26 +87,62 @@ pub mod horizontal_channel {
 
 /// Reads per pixel: 4 positions × 8 channels (planes A and B).
 pub const VALUES_PER_PIXEL: usize = 32;
-/// The most terms any type needs (5 blocks, 2 rays, the box).
-pub const MAX_TERMS: usize = 8;
+
+/// The blocks and rays every type is a weighted sum of: per quadrant
+/// (I..IV) the non-cone block, the cone block along x (`cone(|x|, |y|)`) and
+/// along y (`cone(|y|, |x|)`); the four half-axis rays `S(s)` (+x, +y, −x,
+/// −y); and the (2n+1)² box sum.
+pub const FEATURES: usize = 17;
+pub const FEATURE_NON_CONE: usize = 0;
+pub const FEATURE_CONE_ALONG_X: usize = 4;
+pub const FEATURE_CONE_ALONG_Y: usize = 8;
+pub const FEATURE_RAY: usize = 12;
+pub const FEATURE_BOX: usize = 16;
 
 /// Index into the 32 values read at a pixel: position (0..4) × 8 + channel.
 /// Position bit 0 means "column − W", bit 1 "row − W".
-fn value_index(shift_column: bool, shift_row: bool, channel: usize) -> u32 {
-    ((shift_column as usize + 2 * shift_row as usize) * 8 + channel) as u32
+fn value_index(shift_column: bool, shift_row: bool, channel: usize) -> usize {
+    (shift_column as usize + 2 * shift_row as usize) * 8 + channel
 }
 
-/// One type's response as `Σ coefficient · value[index]`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct TypeTerms {
-    pub corner_type: CornerType,
-    pub terms: Vec<(u32, f64)>,
+/// Where each feature is read: `feature = sign · value[index]`. In image
+/// units the sine profile along an axis reads forward (offset 0) on the
+/// `+column`/`+row` side and at `−W` on the other; `+row` is the mask's `−y`.
+/// `shaders/combine.wgsl` spells out the same reads.
+pub fn feature_reads() -> [(usize, f64); FEATURES] {
+    let mut reads = [(0usize, 1.0f64); FEATURES];
+    for q in Quadrant::ALL {
+        let (sx, sy) = q.signs();
+        let (left, up) = (sx < 0, sy > 0);
+        let along_x = if up {
+            PlaneA::SineConeReversed
+        } else {
+            PlaneA::SineCone
+        } as usize;
+        let along_y = if left {
+            PlaneB::ConeReversedSine as usize
+        } else {
+            PlaneA::ConeSine as usize
+        };
+        reads[FEATURE_NON_CONE + q.index()] =
+            (value_index(left, up, PlaneA::NonCone as usize), -1.0);
+        reads[FEATURE_CONE_ALONG_X + q.index()] = (value_index(left, up, along_x), 1.0);
+        reads[FEATURE_CONE_ALONG_Y + q.index()] = (value_index(left, up, along_y), 1.0);
+    }
+    let horizontal = PlaneB::HorizontalRay as usize;
+    let vertical = PlaneB::VerticalRay as usize;
+    reads[FEATURE_RAY + HalfAxis::PlusX.index()] = (value_index(false, false, horizontal), 1.0);
+    reads[FEATURE_RAY + HalfAxis::MinusX.index()] = (value_index(true, false, horizontal), 1.0);
+    reads[FEATURE_RAY + HalfAxis::PlusY.index()] = (value_index(false, true, vertical), 1.0);
+    reads[FEATURE_RAY + HalfAxis::MinusY.index()] = (value_index(false, false, vertical), 1.0);
+    reads[FEATURE_BOX] = (value_index(false, false, PlaneB::Box as usize), 1.0);
+    reads
 }
 
-/// The recipe for all twelve responses from the vertical-pass planes.
+/// The recipe for all twelve responses: `R_t = Σ_f weights[t][f] · feature_f`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CombineTable {
-    pub types: Vec<TypeTerms>,
+    pub weights: [[f64; FEATURES]; 12],
 }
 
 impl CombineTable {
@@ -112,84 +150,35 @@ impl CombineTable {
     /// so that a constant image gives a zero response.
     pub fn new(half_size: usize, z: f64, reference: ConeReference, zero_mean: bool) -> Self {
         let profiles = SubMaskProfiles::new(half_size, z);
-        let types = CornerType::ALL
-            .iter()
-            .map(|&t| {
-                let recipe = TypeRecipe::new(t, reference);
-                let mut terms = quadrant_terms(&recipe);
-                for axis in HalfAxis::ALL {
-                    let weight = recipe.rays[axis.index()];
-                    if weight != 0.0 {
-                        terms.push((ray_index(axis), weight * profiles.cone_on_axis));
-                    }
-                }
-                if zero_mean {
-                    let mask = TypeMask::with_reference(t, half_size, z, reference).mask;
-                    let mean = mask.sum() / (mask.side() * mask.side()) as f64;
-                    terms.push((value_index(false, false, PlaneB::Box as usize), -mean));
-                }
-                debug_assert!(terms.len() <= MAX_TERMS);
-                TypeTerms {
-                    corner_type: t,
-                    terms,
-                }
-            })
-            .collect();
-        CombineTable { types }
-    }
-
-    /// The table as the combine shader reads it: dense, per type 8 vec4s, one
-    /// per vec4 read (position × plane), zeros where a type reads nothing.
-    pub fn to_gpu(&self) -> Vec<[f32; 4]> {
-        let mut dense = vec![[0f32; 4]; 12 * VALUES_PER_PIXEL / 4];
-        for (t, tt) in self.types.iter().enumerate() {
-            for &(i, c) in &tt.terms {
-                let i = i as usize;
-                dense[t * VALUES_PER_PIXEL / 4 + i / 4][i % 4] += c as f32;
+        let mut weights = [[0.0; FEATURES]; 12];
+        for (t, &corner_type) in CornerType::ALL.iter().enumerate() {
+            let recipe = TypeRecipe::new(corner_type, reference);
+            let w = &mut weights[t];
+            for q in Quadrant::ALL {
+                let r = recipe.quadrants[q.index()];
+                w[FEATURE_NON_CONE + q.index()] = r.non_cone;
+                w[FEATURE_CONE_ALONG_X + q.index()] = r.cone_along_x;
+                w[FEATURE_CONE_ALONG_Y + q.index()] = r.cone_along_y;
+            }
+            for axis in HalfAxis::ALL {
+                w[FEATURE_RAY + axis.index()] = recipe.rays[axis.index()] * profiles.cone_on_axis;
+            }
+            if zero_mean {
+                let mask = TypeMask::with_reference(corner_type, half_size, z, reference).mask;
+                w[FEATURE_BOX] = -mask.sum() / (mask.side() * mask.side()) as f64;
             }
         }
-        dense
+        CombineTable { weights }
     }
-}
 
-/// The interior blocks of each quadrant. In image units the sine profile along
-/// an axis reads forward (offset 0) on the `+column`/`+row` side and at `−W`
-/// on the other; `+row` is the mask's `−y`.
-fn quadrant_terms(recipe: &TypeRecipe) -> Vec<(u32, f64)> {
-    let mut terms = Vec::new();
-    for q in Quadrant::ALL {
-        let r = recipe.quadrants[q.index()];
-        let (sx, sy) = q.signs();
-        let (left, up) = (sx < 0, sy > 0);
-        if r.non_cone != 0.0 {
-            terms.push((value_index(left, up, PlaneA::NonCone as usize), -r.non_cone));
-        }
-        if r.cone_along_x != 0.0 {
-            let channel = if up {
-                PlaneA::SineConeReversed as usize
-            } else {
-                PlaneA::SineCone as usize
-            };
-            terms.push((value_index(left, up, channel), r.cone_along_x));
-        }
-        if r.cone_along_y != 0.0 {
-            let channel = if left {
-                PlaneB::ConeReversedSine as usize
-            } else {
-                PlaneA::ConeSine as usize
-            };
-            terms.push((value_index(left, up, channel), r.cone_along_y));
-        }
-    }
-    terms
-}
-
-fn ray_index(axis: HalfAxis) -> u32 {
-    match axis {
-        HalfAxis::PlusX => value_index(false, false, PlaneB::HorizontalRay as usize),
-        HalfAxis::MinusX => value_index(true, false, PlaneB::HorizontalRay as usize),
-        HalfAxis::PlusY => value_index(false, true, PlaneB::VerticalRay as usize),
-        HalfAxis::MinusY => value_index(false, false, PlaneB::VerticalRay as usize),
+    /// The table as the combine shader reads it: for each feature, three
+    /// vec4s of weights (types 1–4, 5–8, 9–12).
+    pub fn to_gpu(&self) -> Vec<[f32; 4]> {
+        (0..FEATURES)
+            .flat_map(|f| {
+                (0..3).map(move |k| std::array::from_fn(|i| self.weights[4 * k + i][f] as f32))
+            })
+            .collect()
     }
 }
 
@@ -210,14 +199,12 @@ mod tests {
     }
 
     #[test]
-    fn every_type_fits_the_shader_term_budget() {
-        for reference in [ConeReference::Paper, ConeReference::Symmetric] {
-            let table = CombineTable::new(4, 0.2, reference, true);
-            assert!(table.types.iter().all(|t| t.terms.len() <= MAX_TERMS));
-            assert!(table.types.iter().all(|t| t
-                .terms
-                .iter()
-                .all(|&(i, _)| (i as usize) < VALUES_PER_PIXEL)));
-        }
+    fn every_feature_reads_its_own_value() {
+        let reads = feature_reads();
+        let mut indices: Vec<usize> = reads.iter().map(|r| r.0).collect();
+        indices.sort();
+        indices.dedup();
+        assert_eq!(indices.len(), FEATURES);
+        assert!(indices.iter().all(|&i| i < VALUES_PER_PIXEL));
     }
 }

@@ -94,9 +94,9 @@ fn check_stages(detector: &GpuDetector, input: &GrayInput, size: (u32, u32)) -> 
     // Zero-mean responses cancel large terms: judge them by the terms' size.
     let largest_value = common::max_abs(a.data.iter().chain(&b.data).flatten().copied());
     let largest_weight = table
-        .types
+        .weights
         .iter()
-        .map(|t| t.terms.iter().map(|&(_, c)| c.abs()).sum::<f64>())
+        .map(|w| w.iter().map(|c| c.abs()).sum::<f64>())
         .fold(0.0, f64::max);
     let scale = largest_value * largest_weight;
     assert_close_scaled(

@@ -96,7 +96,14 @@ impl GpuContext {
         }
     }
 
-    pub fn compute_pipeline(&self, label: &str, source: &str) -> wgpu::ComputePipeline {
+    /// A pipeline for the shader's `main`, with its `override` constants set.
+    /// Loop bounds are overrides so that the driver can unroll them.
+    pub fn compute_pipeline(
+        &self,
+        label: &str,
+        source: &str,
+        constants: &[(&str, f64)],
+    ) -> wgpu::ComputePipeline {
         let module = self
             .device
             .create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -109,7 +116,11 @@ impl GpuContext {
                 layout: None,
                 module: &module,
                 entry_point: Some("main"),
-                compilation_options: Default::default(),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants,
+                    // Every shader writes its workgroup memory before reading it.
+                    zero_initialize_workgroup_memory: false,
+                },
                 cache: None,
             })
     }

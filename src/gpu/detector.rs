@@ -176,18 +176,33 @@ impl GpuDetector {
     pub fn with_context(context: GpuContext, config: DetectorConfig) -> Result<GpuDetector, Error> {
         config.validate()?;
         let c = &context;
+        let kernel: Vec<f32> = config.gaussian_kernel().iter().map(|&v| v as f32).collect();
+        let half_size = [("HALF_SIZE", config.half_size as f64)];
+        let radius = [("RADIUS", (kernel.len() / 2) as f64)];
         let pipelines = Pipelines {
-            decode: c.compute_pipeline("decode", shaders::DECODE),
-            horizontal: c.compute_pipeline("submask_horizontal", shaders::SUBMASK_HORIZONTAL),
-            vertical: c.compute_pipeline("submask_vertical", shaders::SUBMASK_VERTICAL),
-            combine: c.compute_pipeline("combine", shaders::COMBINE),
-            reduce_max: c.compute_pipeline("reduce_max", shaders::REDUCE_MAX),
-            gaussian: c.compute_pipeline("gaussian", shaders::GAUSSIAN),
-            sobel: c.compute_pipeline("sobel", shaders::SOBEL),
-            canny_nms: c.compute_pipeline("canny_nms", shaders::CANNY_NMS),
-            hysteresis: c.compute_pipeline("hysteresis", shaders::HYSTERESIS),
-            gate: c.compute_pipeline("gate", shaders::GATE),
-            select: c.compute_pipeline("select", shaders::SELECT),
+            decode: c.compute_pipeline("decode", shaders::DECODE, &[]),
+            horizontal: c.compute_pipeline(
+                "submask_horizontal",
+                shaders::SUBMASK_HORIZONTAL,
+                &half_size,
+            ),
+            vertical: c.compute_pipeline("submask_vertical", shaders::SUBMASK_VERTICAL, &half_size),
+            combine: c.compute_pipeline("combine", shaders::COMBINE, &half_size),
+            reduce_max: c.compute_pipeline("reduce_max", shaders::REDUCE_MAX, &[]),
+            gaussian: c.compute_pipeline("gaussian", shaders::GAUSSIAN, &radius),
+            sobel: c.compute_pipeline("sobel", shaders::SOBEL, &[]),
+            canny_nms: c.compute_pipeline("canny_nms", shaders::CANNY_NMS, &[]),
+            hysteresis: c.compute_pipeline("hysteresis", shaders::HYSTERESIS, &[]),
+            gate: c.compute_pipeline(
+                "gate",
+                shaders::GATE,
+                &[("EDGE_RADIUS", config.edge_radius as f64)],
+            ),
+            select: c.compute_pipeline(
+                "select",
+                shaders::SELECT,
+                &[("NMS_RADIUS", config.nms_radius as f64)],
+            ),
         };
         let profiles = SubMaskProfiles::new(config.half_size, config.z);
         let profile_data: Vec<f32> = [&profiles.sine, &profiles.cone, &profiles.cone_reversed]
@@ -201,7 +216,6 @@ impl GpuDetector {
             config.zero_mean,
         );
         let coefficients = table.to_gpu();
-        let kernel: Vec<f32> = config.gaussian_kernel().iter().map(|&v| v as f32).collect();
         let config_buffers = ConfigBuffers {
             profiles: c.storage_init("profiles", &profile_data),
             combine_coefficients: c.uniform("combine coefficients", &coefficients[..]),
@@ -303,7 +317,7 @@ impl GpuDetector {
             ));
         }
         let max_groups = s.max_compute_workgroups_per_dimension;
-        if groups(width as u32 + w as u32) > max_groups || groups(height + w as u32) > max_groups {
+        if groups(width + w as u32) > max_groups || groups(height + w as u32) > max_groups {
             return too_large(format!("more than {max_groups} workgroups per dimension"));
         }
         Ok(())

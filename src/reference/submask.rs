@@ -3,7 +3,7 @@
 
 use crate::masks::Mask;
 use crate::plane::Plane;
-use crate::submask::{CombineTable, SubMaskProfiles, VALUES_PER_PIXEL};
+use crate::submask::{feature_reads, CombineTable, SubMaskProfiles, FEATURES, VALUES_PER_PIXEL};
 
 /// Twin of `shaders/submask_horizontal.wgsl`: over columns `−W..width` and
 /// the image rows, (sine, cosh, reversed cosh) forward sums and a centred box.
@@ -85,13 +85,14 @@ pub fn type_responses(
     height: usize,
 ) -> Plane<[f64; 12]> {
     let w = -a.origin_column;
+    let reads = feature_reads();
     let mut out = Plane::filled(0, 0, width, height, [0.0; 12]);
     for (c, r) in out.coordinates().collect::<Vec<_>>() {
         let v = gather(a, b, w, c, r);
-        let mut responses = [0.0; 12];
-        for (t, terms) in table.types.iter().enumerate() {
-            responses[t] = terms.terms.iter().map(|&(i, k)| k * v[i as usize]).sum();
-        }
+        let features: [f64; FEATURES] = std::array::from_fn(|f| reads[f].1 * v[reads[f].0]);
+        let responses = table
+            .weights
+            .map(|weights| weights.iter().zip(&features).map(|(w, f)| w * f).sum());
         out.set(c, r, responses);
     }
     out
