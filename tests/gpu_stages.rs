@@ -240,3 +240,46 @@ fn stages_match_for_u16_and_f32_inputs_and_other_mask_sizes() {
     });
     check_stages(&detector, &float.as_gray_input(), (61, 97));
 }
+
+#[test]
+fn gpu_cornerness_is_the_maximum_of_twelve_direct_correlations() {
+    use optcorner::masks::{CornerType, TypeMask};
+    let config = DetectorConfig::default();
+    let Some(detector) = common::gpu_detector(config) else {
+        return;
+    };
+    for (w, h, seed) in [(31, 7, 1), (23, 41, 2), (1, 17, 3)] {
+        let input = common::random_blocks(w, h, seed);
+        let gpu = detector
+            .run_stages(&input.as_gray_input())
+            .expect("GPU run");
+        let image = reference::decode(&input.as_gray_input());
+        let direct: Vec<Plane<f64>> = CornerType::ALL
+            .iter()
+            .map(|&t| {
+                let mut mask = TypeMask::new(t, config.half_size, config.z).mask;
+                let mean = mask.sum() / mask.values.len() as f64;
+                mask.values.iter_mut().for_each(|v| *v -= mean);
+                submask::correlate(&image, &mask)
+            })
+            .collect();
+        let best: Vec<f64> = (0..image.data.len())
+            .map(|i| {
+                direct
+                    .iter()
+                    .map(|p| p.data[i])
+                    .fold(f64::NEG_INFINITY, f64::max)
+            })
+            .collect();
+        // The terms are as large as 255 × the masks' absolute sum.
+        let scale = 255.0 * 81.0 * 2.0;
+        let error = common::max_error(
+            gpu.cornerness.data.iter().map(|&v| v as f64),
+            best.into_iter(),
+        );
+        assert!(
+            error <= RELATIVE_TOLERANCE * scale,
+            "{w}×{h}: error {error}"
+        );
+    }
+}
