@@ -1,0 +1,52 @@
+//! `optcorner`: the command-line front end of the Optimal Corner Detector.
+//!
+//! ```text
+//! optcorner detect IMAGE... --out DIR [--format json] [--backend gpu|reference]
+//!                  [--threshold-rel F] [--max-corners N] [--preset default|paper]
+//! optcorner masks [--size 9] (--type K | --symmetric DEG) [--z 0.2] [--scale S]
+//! optcorner info
+//! ```
+//!
+//! Exit status: 0 when everything succeeded, 1 when some input failed or a
+//! runtime error occurred (e.g. no GPU adapter), 2 for usage errors.
+
+mod cli;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Optimal Corner Detector (Rangarajan, Shah & Van Brackle, 1989) on the GPU.
+#[derive(Parser, Debug)]
+#[command(
+    name = "optcorner",
+    version,
+    about,
+    long_about = "Optimal Corner Detector (Rangarajan, Shah & Van Brackle, 1989) \
+                  on wgpu compute shaders, with an f64 CPU reference.\n\n\
+                  Exit status: 0 all done, 1 some inputs failed or a runtime \
+                  error (e.g. no GPU adapter), 2 usage error."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Detect corners in images and write one JSON file per image.
+    Detect(cli::detect::DetectArgs),
+    /// Print a corner mask (paper Figs. 2, 4, 5).
+    Masks(cli::masks::MasksArgs),
+    /// Describe the GPU adapter the detector would use (exit 1 if there is none).
+    Info,
+}
+
+fn main() -> ExitCode {
+    let args = Cli::parse();
+    match args.command {
+        Command::Detect(a) => cli::detect::run(&a),
+        Command::Masks(a) => cli::masks::run(&a),
+        Command::Info => cli::info::run(),
+    }
+}

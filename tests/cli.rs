@@ -1,0 +1,473 @@
+//! The `optcorner` binary end to end: masks against the paper's figures,
+//! detection on the sample image with both backends, batch error handling and
+//! exit codes.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+const BIN: &str = env!("CARGO_BIN_EXE_optcorner");
+const SAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/data/blocks.png");
+
+/// Fig. 5 of the paper (Type-1 mask × 20, truncated), top row first.
+const FIG_5: &str = "\
+-6 -11 -11 -6 0 4 7 7 4
+-11 -18 -18 -11 0 8 13 13 8
+-11 -18 -18 -11 0 10 17 17 10
+-6 -11 -11 -6 0 12 19 19 12
+0 0 0 0 0 12 20 20 12
+-6 -11 -11 -6 0 -6 -11 -11 -6
+-11 -18 -18 -11 0 -11 -18 -18 -11
+-11 -18 -18 -11 0 -11 -18 -18 -11
+-6 -11 -11 -6 0 -6 -11 -11 -6
+";
+
+/// Fig. 2 of the paper (symmetric 60° model mask × 10, truncated).
+const FIG_2: &str = "\
+-3 -5 -5 -3 0 -3 -5 -5 -3
+-5 -9 -9 -5 0 -5 -9 -9 -5
+-5 -9 -9 -5 0 -5 -9 8 5
+-3 -5 -5 -3 0 6 9 9 6
+0 0 0 0 0 6 10 10 6
+-3 -5 -5 -3 0 6 9 9 6
+-5 -9 -9 -5 0 -5 -9 8 5
+-5 -9 -9 -5 0 -5 -9 -9 -5
+-3 -5 -5 -3 0 -3 -5 -5 -3
+";
+
+/// A fresh directory under the system temp dir, removed on drop.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(tag: &str) -> TempDir {
+        static COUNTER: AtomicUsize = AtomicUsize::new(0);
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.as_nanos())
+            .unwrap_or(0);
+        let path = std::env::temp_dir().join(format!(
+            "optcorner-cli-{tag}-{}-{}-{nanos}",
+            std::process::id(),
+            COUNTER.fetch_add(1, Ordering::Relaxed)
+        ));
+        std::fs::create_dir_all(&path).expect("create temp dir");
+        TempDir(path)
+    }
+
+    fn path(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .output()
+        .expect("run optcorner")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// Whether a GPU run failed only because there is no adapter, in which case
+/// the caller skips — unless `CI=true`, where a missing adapter is a failure.
+fn no_adapter_skip(o: &Output, what: &str) -> bool {
+    if o.status.code() == Some(1) && stderr(o).contains("no GPU adapter") {
+        if std::env::var("CI").as_deref() == Ok("true") {
+            panic!("{what}: no GPU adapter under CI=true:\n{}", stderr(o));
+        }
+        eprintln!("skipping {what}: no GPU adapter ({})", stderr(o).trim());
+        return true;
+    }
+    false
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct JsonCorner {
+    x: f64,
+    y: f64,
+    response: f64,
+    kind: u64,
+    name: String,
+}
+
+/// Parses an output file, checking the schema, and returns its corners.
+fn read_output(path: &Path, image: &str) -> Vec<JsonCorner> {
+    let text = std::fs::read_to_string(path).expect("read output JSON");
+    let v: serde_json::Value = serde_json::from_str(&text).expect("output is JSON");
+    let obj = v.as_object().expect("top level is an object");
+    let mut keys: Vec<&str> = obj.keys().map(|k| k.as_str()).collect();
+    keys.sort();
+    assert_eq!(keys, ["corners", "height", "image", "width"]);
+    assert_eq!(v["image"], image);
+    assert_eq!(v["width"], 320);
+    assert_eq!(v["height"], 240);
+    v["corners"]
+        .as_array()
+        .expect("corners is an array")
+        .iter()
+        .map(|c| {
+            let mut keys: Vec<&str> = c.as_object().unwrap().keys().map(|k| k.as_str()).collect();
+            keys.sort();
+            assert_eq!(keys, ["response", "type", "type_name", "x", "y"]);
+            let kind = c["type"].as_u64().expect("type is an integer");
+            assert!((1..=12).contains(&kind), "type {kind}");
+            JsonCorner {
+                x: c["x"].as_f64().expect("x is a number"),
+                y: c["y"].as_f64().expect("y is a number"),
+                response: c["response"].as_f64().expect("response is a number"),
+                kind,
+                name: c["type_name"].as_str().expect("type_name").to_string(),
+            }
+        })
+        .collect()
+}
+
+fn detect_sample(backend: &str, dir: &TempDir) -> Output {
+    let out = dir.path().join("out");
+    run(&[
+        "detect",
+        SAMPLE,
+        "--out",
+        out.to_str().unwrap(),
+        "--format",
+        "json",
+        "--backend",
+        backend,
+    ])
+}
+
+/// The vertices of the polygons drawn in `examples/data/blocks.png`, in
+/// pixel-centre coordinates.
+const VERTICES: [(f64, f64); 17] = [
+    (29.5, 29.5),
+    (109.5, 29.5),
+    (109.5, 89.5),
+    (29.5, 89.5),
+    (199.5, 24.5),
+    (289.5, 24.5),
+    (289.5, 79.5),
+    (199.5, 79.5),
+    (39.5, 209.5),
+    (139.5, 209.5),
+    (89.5, 124.5),
+    (179.5, 114.5),
+    (214.5, 114.5),
+    (214.5, 179.5),
+    (289.5, 179.5),
+    (289.5, 214.5),
+    (179.5, 214.5),
+];
+
+fn check_at_vertices(corners: &[JsonCorner]) {
+    assert!(!corners.is_empty(), "no corners found on the sample");
+    for c in corners {
+        let d = VERTICES
+            .iter()
+            .map(|(x, y)| ((x - c.x).powi(2) + (y - c.y).powi(2)).sqrt())
+            .fold(f64::INFINITY, f64::min);
+        // Acute corners (the triangle) sit a few pixels inside the apex.
+        assert!(d <= 4.0, "corner {c:?} is {d:.1} px from every vertex");
+    }
+    let found = VERTICES
+        .iter()
+        .filter(|(x, y)| {
+            corners
+                .iter()
+                .any(|c| ((x - c.x).powi(2) + (y - c.y).powi(2)).sqrt() <= 4.0)
+        })
+        .count();
+    // All 17 at the time of writing; leave some room for tuning.
+    assert!(
+        found >= 13,
+        "only {found} of 17 vertices found: {corners:?}"
+    );
+    for w in corners.windows(2) {
+        assert!(w[0].response >= w[1].response, "strongest first");
+    }
+}
+
+#[test]
+fn masks_type_1_scale_20_is_fig_5() {
+    let o = run(&["masks", "--size", "9", "--type", "1", "--scale", "20"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(stdout(&o), FIG_5);
+}
+
+#[test]
+fn masks_symmetric_60_scale_10_is_fig_2() {
+    let o = run(&["masks", "--size", "9", "--symmetric", "60", "--scale", "10"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(stdout(&o), FIG_2);
+}
+
+#[test]
+fn masks_without_scale_prints_floats_matching_fig_5() {
+    let o = run(&["masks", "--type", "1"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let floats: Vec<Vec<f64>> = stdout(&o)
+        .lines()
+        .map(|l| l.split(' ').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let expected: Vec<Vec<f64>> = FIG_5
+        .lines()
+        .map(|l| l.split(' ').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(floats.len(), 9);
+    for (row, want) in floats.iter().zip(&expected) {
+        assert_eq!(row.len(), 9);
+        for (g, w) in row.iter().zip(want) {
+            assert_eq!((g * 20.0).trunc(), *w, "row {row:?}");
+        }
+    }
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    let dir = TempDir::new("usage");
+    let out = dir.path().join("out");
+    let out = out.to_str().unwrap();
+    for args in [
+        vec!["detect", SAMPLE, "--out", out, "--format", "xml"],
+        vec!["detect", SAMPLE],
+        vec!["detect", "--out", out],
+        vec!["detect", SAMPLE, "--out", out, "--threshold-rel", "1.5"],
+        vec!["detect", SAMPLE, "--out", out, "--backend", "cuda"],
+        vec!["masks", "--size", "8", "--type", "1"],
+        vec!["masks", "--size", "1", "--type", "1"],
+        vec!["masks", "--type", "13"],
+        vec!["masks", "--type", "1", "--symmetric", "60"],
+        vec!["frobnicate"],
+    ] {
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("error"), "{args:?}: {}", stderr(&o));
+    }
+    assert!(!Path::new(out).exists(), "usage errors write nothing");
+}
+
+#[test]
+fn help_shows_defaults() {
+    let o = run(&["detect", "--help"]);
+    assert_eq!(o.status.code(), Some(0));
+    let text = stdout(&o);
+    for needle in [
+        "--out",
+        "--format",
+        "[default: json]",
+        "[default: gpu]",
+        "--max-corners",
+    ] {
+        assert!(
+            text.contains(needle),
+            "detect --help lacks {needle}:\n{text}"
+        );
+    }
+    let o = run(&["masks", "--help"]);
+    assert_eq!(o.status.code(), Some(0));
+    let text = stdout(&o);
+    for needle in ["[default: 9]", "[default: 0.2]", "--symmetric", "--scale"] {
+        assert!(
+            text.contains(needle),
+            "masks --help lacks {needle}:\n{text}"
+        );
+    }
+}
+
+#[test]
+fn detect_reference_on_sample_finds_the_vertices() {
+    let dir = TempDir::new("ref");
+    let o = detect_sample("reference", &dir);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let corners = read_output(&dir.path().join("out/blocks.json"), SAMPLE);
+    check_at_vertices(&corners);
+}
+
+#[test]
+fn detect_gpu_matches_reference_on_sample() {
+    let gpu_dir = TempDir::new("gpu");
+    let o = detect_sample("gpu", &gpu_dir);
+    if no_adapter_skip(&o, "GPU detect") {
+        return;
+    }
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let gpu = read_output(&gpu_dir.path().join("out/blocks.json"), SAMPLE);
+    check_at_vertices(&gpu);
+
+    let ref_dir = TempDir::new("gpu-ref");
+    let o = detect_sample("reference", &ref_dir);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let reference = read_output(&ref_dir.path().join("out/blocks.json"), SAMPLE);
+
+    // Same corners: positions and types, compared in a fixed spatial order
+    // (responses may differ in the last bits between f32 and f64).
+    let key = |c: &JsonCorner| (c.y, c.x);
+    let mut g = gpu.clone();
+    let mut r = reference.clone();
+    g.sort_by(|a, b| key(a).partial_cmp(&key(b)).unwrap());
+    r.sort_by(|a, b| key(a).partial_cmp(&key(b)).unwrap());
+    assert_eq!(g.len(), r.len(), "gpu {g:?}\nreference {r:?}");
+    for (a, b) in g.iter().zip(&r) {
+        assert!(
+            (a.x - b.x).abs() < 1e-3 && (a.y - b.y).abs() < 1e-3,
+            "{a:?} vs {b:?}"
+        );
+        assert_eq!((a.kind, &a.name), (b.kind, &b.name), "{a:?} vs {b:?}");
+        assert!(
+            (a.response - b.response).abs() <= 1e-3 * b.response.abs().max(1.0),
+            "{a:?} vs {b:?}"
+        );
+    }
+}
+
+#[test]
+fn batch_with_bad_files_reports_them_and_keeps_going() {
+    let dir = TempDir::new("batch");
+    let empty = dir.path().join("empty.png");
+    let text = dir.path().join("notes.png");
+    std::fs::write(&empty, b"").unwrap();
+    std::fs::write(&text, "this is not a PNG\n").unwrap();
+    let out = dir.path().join("out");
+    let o = run(&[
+        "detect",
+        empty.to_str().unwrap(),
+        SAMPLE,
+        text.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--backend",
+        "reference",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(err.contains("empty.png"), "{err}");
+    assert!(err.contains("notes.png"), "{err}");
+    assert!(err.contains("cannot decode"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(!read_output(&out.join("blocks.json"), SAMPLE).is_empty());
+    let mut names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        ["blocks.json"],
+        "only the good output, no temporaries"
+    );
+}
+
+#[test]
+fn never_overwrites_an_input() {
+    let dir = TempDir::new("overwrite");
+    // A PNG named like the output it would produce in the same directory.
+    let input = dir.path().join("blocks.json");
+    std::fs::copy(SAMPLE, &input).unwrap();
+    let before = std::fs::read(&input).unwrap();
+    let o = run(&[
+        "detect",
+        input.to_str().unwrap(),
+        "--out",
+        dir.path().to_str().unwrap(),
+        "--backend",
+        "reference",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("input file"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(&input).unwrap(), before, "input unchanged");
+}
+
+#[test]
+fn max_corners_and_threshold_are_applied() {
+    let dir = TempDir::new("max");
+    let out = dir.path().join("out");
+    let o = run(&[
+        "detect",
+        SAMPLE,
+        "--out",
+        out.to_str().unwrap(),
+        "--backend",
+        "reference",
+        "--max-corners",
+        "3",
+        "--threshold-rel",
+        "0.3",
+        "--preset",
+        "paper",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(read_output(&out.join("blocks.json"), SAMPLE).len(), 3);
+}
+
+#[test]
+fn info_describes_the_adapter() {
+    let o = run(&["info"]);
+    if no_adapter_skip(&o, "info") {
+        return;
+    }
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    for needle in [
+        concat!("optcorner ", env!("CARGO_PKG_VERSION")),
+        "adapter: ",
+        "backend: ",
+        "device type: ",
+        "driver: ",
+        "max storage buffer binding size: ",
+        "max compute workgroups per dimension: ",
+        "timestamp queries: ",
+    ] {
+        assert!(text.contains(needle), "info lacks {needle}:\n{text}");
+    }
+}
+
+#[test]
+fn colour_and_16_bit_inputs_give_the_same_corners() {
+    let dir = TempDir::new("depth");
+    let gray = image::open(SAMPLE).unwrap().to_luma8();
+    let rgba = image::DynamicImage::ImageLuma8(gray.clone()).to_rgba8();
+    let wide = image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::from_fn(320, 240, |x, y| {
+        image::Luma([gray.get_pixel(x, y)[0] as u16 * 257])
+    });
+    let rgba_path = dir.path().join("rgba.png");
+    let wide_path = dir.path().join("wide.png");
+    rgba.save(&rgba_path).unwrap();
+    wide.save(&wide_path).unwrap();
+    let out = dir.path().join("out");
+    let o = run(&[
+        "detect",
+        SAMPLE,
+        rgba_path.to_str().unwrap(),
+        wide_path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--backend",
+        "reference",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let strip = |cs: Vec<JsonCorner>| -> Vec<(f64, f64, u64)> {
+        cs.into_iter().map(|c| (c.x, c.y, c.kind)).collect()
+    };
+    let base = strip(read_output(&out.join("blocks.json"), SAMPLE));
+    let rgba = strip(read_output(
+        &out.join("rgba.json"),
+        rgba_path.to_str().unwrap(),
+    ));
+    let wide = strip(read_output(
+        &out.join("wide.json"),
+        wide_path.to_str().unwrap(),
+    ));
+    assert_eq!(rgba, base, "RGBA input");
+    assert_eq!(wide, base, "16-bit input");
+}
