@@ -4,8 +4,8 @@
 // along y; four rays; the box sum: `submask::feature_reads` on the host), and
 // each type is a weighted sum of them (the host's CombineTable). The
 // cornerness is the largest response, its type the arg-max (lowest number on
-// a tie). Weights are vec4s over types, and every read is spelled out, so no
-// array is indexed dynamically per pixel.
+// a tie). Weights are vec4s over types and every read is spelled out, so all
+// indices are constants.
 
 struct Params {
     width: u32,
@@ -20,10 +20,13 @@ override HALF_SIZE: u32;
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> plane_a: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> plane_b: array<vec4<f32>>;
-// For feature f, weights[3f + k] holds types 4k+1 ..= 4k+4.
-@group(0) @binding(3) var<uniform> weights: array<vec4<f32>, 51>;
-@group(0) @binding(4) var<storage, read_write> cornerness: array<f32>;
-@group(0) @binding(5) var<storage, read_write> corner_type: array<u32>;
+@group(0) @binding(3) var<storage, read_write> cornerness: array<f32>;
+@group(0) @binding(4) var<storage, read_write> corner_type: array<u32>;
+
+// For feature f, WEIGHTS[3f + k] holds types 4k+1 ..= 4k+4. Here the default
+// configuration's table; the host writes the configuration's
+// (CombineTable::to_gpu through gpu::shaders::with_const_array).
+const WEIGHTS = array<vec4<f32>, 51>(vec4<f32>(0.0, 1.0, 1.0, 1.0), vec4<f32>(0.0, 1.0, 1.0, 0.0), vec4<f32>(0.0, 1.0, 0.0, 0.0), vec4<f32>(1.0, 0.0, 1.0, 1.0), vec4<f32>(0.0, 0.0, 1.0, 1.0), vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(1.0, 1.0, 0.0, 1.0), vec4<f32>(1.0, 0.0, 0.0, 1.0), vec4<f32>(0.0, 0.0, 0.0, 1.0), vec4<f32>(1.0, 1.0, 1.0, 0.0), vec4<f32>(1.0, 1.0, 0.0, 0.0), vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0), vec4<f32>(0.0, 0.0, 1.0, 0.5), vec4<f32>(0.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 1.0, 0.0, 0.0), vec4<f32>(0.5, 1.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(0.0, 1.0, 0.0, 0.0), vec4<f32>(1.0, 0.5, 0.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0), vec4<f32>(0.0, 0.0, 0.5, 1.0), vec4<f32>(0.0, 0.0, 0.0, 0.0), vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(1.0, 0.0, 0.0, 0.5), vec4<f32>(0.0, 1.0, 0.0, 0.0), vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(0.5, 0.0, 0.0, 1.0), vec4<f32>(0.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(0.0, 0.5, 1.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0), vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(0.0, 1.0, 0.5, 0.0), vec4<f32>(1.0861613, 0.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0861613), vec4<f32>(0.0, 0.0, 1.0861613, 1.0861613), vec4<f32>(0.0, 1.0861613, 0.0, 0.0), vec4<f32>(1.0861613, 0.0, 0.0, 0.0), vec4<f32>(1.0861613, 0.0, 0.0, 1.0861613), vec4<f32>(0.0, 0.0, 1.0861613, 0.0), vec4<f32>(0.0, 1.0861613, 0.0, 0.0), vec4<f32>(1.0861613, 1.0861613, 0.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0861613), vec4<f32>(0.0, 0.0, 1.0861613, 0.0), vec4<f32>(0.0, 1.0861613, 1.0861613, 0.0), vec4<f32>(0.19189253, 0.19189253, 0.19189253, 0.19189253), vec4<f32>(-0.042704843, -0.042704843, -0.042704843, -0.042704843), vec4<f32>(-0.3185721, -0.3185721, -0.3185721, -0.3185721));
 
 struct Responses {
     types_1_4: vec4<f32>,
@@ -32,9 +35,9 @@ struct Responses {
 }
 
 fn add(r: ptr<function, Responses>, feature: u32, value: f32) {
-    (*r).types_1_4 += value * weights[3u * feature];
-    (*r).types_5_8 += value * weights[3u * feature + 1u];
-    (*r).types_9_12 += value * weights[3u * feature + 2u];
+    (*r).types_1_4 += value * WEIGHTS[3u * feature];
+    (*r).types_5_8 += value * WEIGHTS[3u * feature + 1u];
+    (*r).types_9_12 += value * WEIGHTS[3u * feature + 2u];
 }
 
 struct Best {

@@ -13,9 +13,11 @@ struct Params {
 override RADIUS: u32;
 
 @group(0) @binding(0) var<uniform> params: Params;
-@group(0) @binding(1) var<storage, read> kernel: array<f32>;
-@group(0) @binding(2) var<storage, read> source: array<f32>;
-@group(0) @binding(3) var<storage, read_write> destination: array<f32>;
+@group(0) @binding(1) var<storage, read> source: array<f32>;
+@group(0) @binding(2) var<storage, read_write> destination: array<f32>;
+
+// The kernel (here σ = 1, radius 3); the host writes the configuration's.
+const KERNEL = array<f32, 7>(0.004433048, 0.054005582, 0.24203622, 0.39905027, 0.24203622, 0.054005582, 0.004433048);
 
 @compute @workgroup_size(16, 16)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -32,7 +34,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         } else {
             row = clamp(row + j, 0, i32(params.height) - 1);
         }
-        sum += kernel[u32(j + r)] * source[u32(row) * params.width + u32(column)];
+        sum += KERNEL[u32(j + r)] * source[u32(row) * params.width + u32(column)];
     }
     destination[id.y * params.width + id.x] = sum;
 }

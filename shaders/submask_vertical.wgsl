@@ -20,9 +20,13 @@ override HALF_SIZE: u32;
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> horizontal: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> image: array<f32>;
-@group(0) @binding(3) var<storage, read> profiles: array<f32>;
-@group(0) @binding(4) var<storage, read_write> plane_a: array<vec4<f32>>;
-@group(0) @binding(5) var<storage, read_write> plane_b: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read_write> plane_a: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read_write> plane_b: array<vec4<f32>>;
+
+// As in submask_horizontal.wgsl: the host writes the configuration's profiles.
+const SINE = array<f32, 4>(0.58778524, 0.95105654, 0.95105654, 0.58778524);
+const CONE = array<f32, 4>(1.0460278, 0.9240165, 0.71523083, 0.41129138);
+const CONE_REVERSED = array<f32, 4>(0.41129138, 0.71523083, 0.9240165, 1.0460278);
 
 fn clamp_row(row: i32) -> u32 {
     return u32(clamp(row, 0, i32(params.height) - 1));
@@ -43,9 +47,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     for (var j = 1u; j <= n; j++) {
         let r = clamp_row(row + i32(j));
         let h = horizontal[r * extended_width + id.x];
-        let s = profiles[j - 1u];
-        let f = profiles[n + j - 1u];
-        let fr = profiles[2u * n + j - 1u];
+        let s = SINE[j - 1u];
+        let f = CONE[j - 1u];
+        let fr = CONE_REVERSED[j - 1u];
         a += vec4<f32>(s * h.x, f * h.x, fr * h.x, s * h.y);
         b.x += s * h.z;
         b.y += s * image[r * params.width + image_column];

@@ -76,12 +76,36 @@ struct Pipelines {
     select: wgpu::ComputePipeline,
 }
 
-/// Buffers that depend on the configuration only.
-struct ConfigBuffers {
-    profiles: wgpu::Buffer,
-    combine_coefficients: wgpu::Buffer,
-    gaussian_kernel: wgpu::Buffer,
-    gaussian_radius: u32,
+/// The shaders whose weight tables depend on the configuration, with the
+/// configuration's tables written in.
+struct SpecializedSources {
+    horizontal: String,
+    vertical: String,
+    combine: String,
+    gaussian: String,
+    gaussian_radius: usize,
+}
+
+impl SpecializedSources {
+    fn new(config: &DetectorConfig) -> SpecializedSources {
+        let profiles = SubMaskProfiles::new(config.half_size, config.z);
+        let floats = |v: &[f64]| -> Vec<String> { v.iter().map(|&x| shaders::float(x as f32)).collect() };
+        let with_profiles = |source: &str| {
+            let s = shaders::with_const_array(source, "SINE", "f32", &floats(&profiles.sine));
+            let s = shaders::with_const_array(&s, "CONE", "f32", &floats(&profiles.cone));
+            shaders::with_const_array(&s, "CONE_REVERSED", "f32", &floats(&profiles.cone_reversed))
+        };
+        let table = CombineTable::new(config.half_size, config.z, config.cone_reference, config.zero_mean);
+        let weights: Vec<String> = table.to_gpu().into_iter().map(shaders::vec4).collect();
+        let kernel = config.gaussian_kernel();
+        SpecializedSources {
+            horizontal: with_profiles(shaders::SUBMASK_HORIZONTAL),
+            vertical: with_profiles(shaders::SUBMASK_VERTICAL),
+            combine: shaders::with_const_array(shaders::COMBINE, "WEIGHTS", "vec4<f32>", &weights),
+            gaussian: shaders::with_const_array(shaders::GAUSSIAN, "KERNEL", "f32", &floats(&kernel)),
+            gaussian_radius: kernel.len() / 2,
+        }
+    }
 }
 
 /// Buffers and bind groups for one image size, reused while the size stays.
@@ -154,7 +178,6 @@ pub struct GpuDetector {
     context: GpuContext,
     config: DetectorConfig,
     pipelines: Pipelines,
-    config_buffers: ConfigBuffers,
     sized: Mutex<Option<SizedResources>>,
 }
 
@@ -176,58 +199,27 @@ impl GpuDetector {
     pub fn with_context(context: GpuContext, config: DetectorConfig) -> Result<GpuDetector, Error> {
         config.validate()?;
         let c = &context;
-        let kernel: Vec<f32> = config.gaussian_kernel().iter().map(|&v| v as f32).collect();
+        let sources = SpecializedSources::new(&config);
         let half_size = [("HALF_SIZE", config.half_size as f64)];
-        let radius = [("RADIUS", (kernel.len() / 2) as f64)];
+        let radius = [("RADIUS", sources.gaussian_radius as f64)];
         let pipelines = Pipelines {
             decode: c.compute_pipeline("decode", shaders::DECODE, &[]),
-            horizontal: c.compute_pipeline(
-                "submask_horizontal",
-                shaders::SUBMASK_HORIZONTAL,
-                &half_size,
-            ),
-            vertical: c.compute_pipeline("submask_vertical", shaders::SUBMASK_VERTICAL, &half_size),
-            combine: c.compute_pipeline("combine", shaders::COMBINE, &half_size),
+            horizontal: c.compute_pipeline("submask_horizontal", &sources.horizontal, &half_size),
+            vertical: c.compute_pipeline("submask_vertical", &sources.vertical, &half_size),
+            combine: c.compute_pipeline("combine", &sources.combine, &half_size),
             reduce_max: c.compute_pipeline("reduce_max", shaders::REDUCE_MAX, &[]),
-            gaussian: c.compute_pipeline("gaussian", shaders::GAUSSIAN, &radius),
+            gaussian: c.compute_pipeline("gaussian", &sources.gaussian, &radius),
             sobel: c.compute_pipeline("sobel", shaders::SOBEL, &[]),
             canny_nms: c.compute_pipeline("canny_nms", shaders::CANNY_NMS, &[]),
             hysteresis: c.compute_pipeline("hysteresis", shaders::HYSTERESIS, &[]),
-            gate: c.compute_pipeline(
-                "gate",
-                shaders::GATE,
-                &[("EDGE_RADIUS", config.edge_radius as f64)],
-            ),
-            select: c.compute_pipeline(
-                "select",
-                shaders::SELECT,
-                &[("NMS_RADIUS", config.nms_radius as f64)],
-            ),
-        };
-        let profiles = SubMaskProfiles::new(config.half_size, config.z);
-        let profile_data: Vec<f32> = [&profiles.sine, &profiles.cone, &profiles.cone_reversed]
-            .iter()
-            .flat_map(|p| p.iter().map(|&v| v as f32))
-            .collect();
-        let table = CombineTable::new(
-            config.half_size,
-            config.z,
-            config.cone_reference,
-            config.zero_mean,
-        );
-        let coefficients = table.to_gpu();
-        let config_buffers = ConfigBuffers {
-            profiles: c.storage_init("profiles", &profile_data),
-            combine_coefficients: c.uniform("combine coefficients", &coefficients[..]),
-            gaussian_radius: (kernel.len() / 2) as u32,
-            gaussian_kernel: c.storage_init("gaussian kernel", &kernel),
+            gate: c.compute_pipeline("gate", shaders::GATE, &[("EDGE_RADIUS", config.edge_radius as f64)]),
+            select: c.compute_pipeline("select", shaders::SELECT, &[("NMS_RADIUS", config.nms_radius as f64)]),
         };
         context.take_error()?;
         Ok(GpuDetector {
             context,
             config,
             pipelines,
-            config_buffers,
             sized: Mutex::new(None),
         })
     }
@@ -343,9 +335,8 @@ impl GpuDetector {
         });
         let size_params = c.uniform("size params", &[width, height, n, 0u32]);
         let reduce_params = c.uniform("reduce params", &[(pixels as u32), 0u32, 0, 0]);
-        let radius = self.config_buffers.gaussian_radius;
-        let rows_params = c.uniform("gaussian rows", &[width, height, radius, 0u32]);
-        let columns_params = c.uniform("gaussian columns", &[width, height, radius, 1u32]);
+        let rows_params = c.uniform("gaussian rows", &[width, height, 0u32, 0u32]);
+        let columns_params = c.uniform("gaussian columns", &[width, height, 0u32, 1u32]);
         let (low, high) = (
             cfg.canny.low_threshold as f32,
             cfg.canny.high_threshold as f32,
@@ -394,12 +385,11 @@ impl GpuDetector {
         let corners = c.storage("corners", capacity as u64 * 16);
 
         let p = &self.pipelines;
-        let cb = &self.config_buffers;
         let groups = BindGroups {
             decode: c.bind_group(&p.decode, &[&decode_params, &words, &image]),
             horizontal: c.bind_group(
                 &p.horizontal,
-                &[&size_params, &image, &cb.profiles, &horizontal],
+                &[&size_params, &image, &horizontal],
             ),
             vertical: c.bind_group(
                 &p.vertical,
@@ -407,7 +397,6 @@ impl GpuDetector {
                     &size_params,
                     &horizontal,
                     &image,
-                    &cb.profiles,
                     &plane_a,
                     &plane_b,
                 ],
@@ -418,7 +407,6 @@ impl GpuDetector {
                     &size_params,
                     &plane_a,
                     &plane_b,
-                    &cb.combine_coefficients,
                     &cornerness,
                     &types,
                 ],
@@ -426,13 +414,12 @@ impl GpuDetector {
             reduce_max: c.bind_group(&p.reduce_max, &[&reduce_params, &cornerness, &maximum]),
             gaussian_rows: c.bind_group(
                 &p.gaussian,
-                &[&rows_params, &cb.gaussian_kernel, &image, &smoothed_rows],
+                &[&rows_params, &image, &smoothed_rows],
             ),
             gaussian_columns: c.bind_group(
                 &p.gaussian,
                 &[
                     &columns_params,
-                    &cb.gaussian_kernel,
                     &smoothed_rows,
                     &smoothed,
                 ],

@@ -12,6 +12,40 @@ pub const HYSTERESIS: &str = include_str!("../../shaders/hysteresis.wgsl");
 pub const GATE: &str = include_str!("../../shaders/gate.wgsl");
 pub const SELECT: &str = include_str!("../../shaders/select.wgsl");
 
+/// Replaces the one-line declaration `const NAME ...;` in `source` by
+/// `const NAME = array<TYPE, len>(values);`. WGSL has no override arrays, so
+/// the configuration's weight tables are written into the source this way
+/// (each file carries the paper's defaults, and validates alone); on lavapipe
+/// constant weights make the passes several times faster than weights read
+/// from a buffer.
+///
+/// # Panics
+/// If `source` has no such declaration: a mismatch between a shader and the
+/// host, which the stage tests catch.
+pub fn with_const_array(source: &str, name: &str, element: &str, values: &[String]) -> String {
+    let prefix = format!("const {name} ");
+    let line = source
+        .lines()
+        .find(|l| l.starts_with(&prefix))
+        .unwrap_or_else(|| panic!("shader has no `{prefix}` declaration"));
+    let declaration = format!(
+        "const {name} = array<{element}, {}>({});",
+        values.len(),
+        values.join(", ")
+    );
+    source.replacen(line, &declaration, 1)
+}
+
+/// A float as a WGSL literal that round-trips exactly.
+pub fn float(v: f32) -> String {
+    format!("{v:?}")
+}
+
+/// A vec4 of floats as a WGSL literal.
+pub fn vec4(v: [f32; 4]) -> String {
+    format!("vec4<f32>({}, {}, {}, {})", float(v[0]), float(v[1]), float(v[2]), float(v[3]))
+}
+
 /// Every shader with its file name, for validation.
 pub const ALL: [(&str, &str); 11] = [
     ("decode.wgsl", DECODE),
