@@ -56,20 +56,25 @@ fn similar_orientation(a: vec2<f32>, b: vec2<f32>) -> bool {
     return d * d >= params.angle_cos2 * dot(a, a) * dot(b, b);
 }
 
-// Both tests of `reference::gating`'s angle gate: fewer than two edge pixels
-// share the candidate's own orientation (the paper's test), and the window's
-// edge pixels span two orientations (at least two turn away from the
-// strongest by more than the tolerance).
-fn spans_two_orientations(p: vec2<i32>) -> bool {
-    let window = max(i32(EDGE_RADIUS), 1);
+// The edge gate and both tests of `reference::gating`'s angle gate, over one
+// window of radius max(EDGE_RADIUS, 1): an edge pixel within EDGE_RADIUS;
+// fewer than two edge pixels sharing the candidate's own orientation (the
+// paper's test); and edge pixels spanning two orientations (at least two turn
+// away from the strongest by more than the tolerance).
+fn passes_edge_and_angle_gates(p: vec2<i32>) -> bool {
+    let radius = i32(EDGE_RADIUS);
+    let window = max(radius, 1);
     let own = gradient[index(p)];
+    var near_edge = false;
     var strongest = vec2<f32>(0.0);
     var along_own = 0u;
     for (var dy = -window; dy <= window; dy++) {
         for (var dx = -window; dx <= window; dx++) {
-            let q = clamped(p + vec2<i32>(dx, dy));
-            let g = gradient[q];
+            let raw = p + vec2<i32>(dx, dy);
+            let q = clamped(raw);
             if edges[q] == STRONG_EDGE {
+                near_edge = near_edge || (inside(raw) && abs(dx) <= radius && abs(dy) <= radius);
+                let g = gradient[q];
                 if dot(g, g) > dot(strongest, strongest) {
                     strongest = g;
                 }
@@ -78,6 +83,9 @@ fn spans_two_orientations(p: vec2<i32>) -> bool {
                 }
             }
         }
+    }
+    if !near_edge || along_own >= 2u {
+        return false;
     }
     var turned = 0u;
     for (var dy = -window; dy <= window; dy++) {
@@ -88,7 +96,7 @@ fn spans_two_orientations(p: vec2<i32>) -> bool {
             }
         }
     }
-    return along_own < 2u && turned >= 2u;
+    return turned >= 2u;
 }
 
 fn passes(p: vec2<i32>) -> bool {
@@ -97,8 +105,7 @@ fn passes(p: vec2<i32>) -> bool {
         return false;
     }
     let max_response = decode_ordered(encoded);
-    let me = index(p);
-    let response = cornerness[me];
+    let response = cornerness[index(p)];
     let threshold = max(params.threshold_relative * max_response, params.threshold_absolute);
     if !(max_response > 0.0 && response > 0.0 && response >= threshold) {
         return false;
@@ -107,18 +114,7 @@ fn passes(p: vec2<i32>) -> bool {
     if any(p < vec2<i32>(margin)) || any(p >= vec2<i32>(i32(params.width), i32(params.height)) - margin) {
         return false;
     }
-    let radius = i32(EDGE_RADIUS);
-    var near_edge = false;
-    for (var dy = -radius; dy <= radius; dy++) {
-        for (var dx = -radius; dx <= radius; dx++) {
-            let q = p + vec2<i32>(dx, dy);
-            near_edge = near_edge || (inside(q) && edges[index(q)] == STRONG_EDGE);
-        }
-    }
-    if !near_edge {
-        return false;
-    }
-    return spans_two_orientations(p);
+    return passes_edge_and_angle_gates(p);
 }
 
 @compute @workgroup_size(16, 16)

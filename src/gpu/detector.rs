@@ -19,8 +19,8 @@ use crate::submask::{CombineTable, SubMaskProfiles};
 use crate::Error;
 
 const TILE: u32 = 16;
-/// Hysteresis dispatches per check of the `changed` flag.
-const HYSTERESIS_BATCH: usize = 4;
+/// Hysteresis passes per check of the `changed` flag.
+const HYSTERESIS_BATCH: usize = 8;
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
@@ -71,6 +71,7 @@ struct Pipelines {
     gaussian: wgpu::ComputePipeline,
     sobel: wgpu::ComputePipeline,
     canny_nms: wgpu::ComputePipeline,
+    hysteresis_seed: wgpu::ComputePipeline,
     hysteresis: wgpu::ComputePipeline,
     gate: wgpu::ComputePipeline,
     select: wgpu::ComputePipeline,
@@ -89,20 +90,31 @@ struct SpecializedSources {
 impl SpecializedSources {
     fn new(config: &DetectorConfig) -> SpecializedSources {
         let profiles = SubMaskProfiles::new(config.half_size, config.z);
-        let floats = |v: &[f64]| -> Vec<String> { v.iter().map(|&x| shaders::float(x as f32)).collect() };
+        let floats =
+            |v: &[f64]| -> Vec<String> { v.iter().map(|&x| shaders::float(x as f32)).collect() };
         let with_profiles = |source: &str| {
             let s = shaders::with_const_array(source, "SINE", "f32", &floats(&profiles.sine));
             let s = shaders::with_const_array(&s, "CONE", "f32", &floats(&profiles.cone));
             shaders::with_const_array(&s, "CONE_REVERSED", "f32", &floats(&profiles.cone_reversed))
         };
-        let table = CombineTable::new(config.half_size, config.z, config.cone_reference, config.zero_mean);
+        let table = CombineTable::new(
+            config.half_size,
+            config.z,
+            config.cone_reference,
+            config.zero_mean,
+        );
         let weights: Vec<String> = table.to_gpu().into_iter().map(shaders::vec4).collect();
         let kernel = config.gaussian_kernel();
         SpecializedSources {
             horizontal: with_profiles(shaders::SUBMASK_HORIZONTAL),
             vertical: with_profiles(shaders::SUBMASK_VERTICAL),
             combine: shaders::with_const_array(shaders::COMBINE, "WEIGHTS", "vec4<f32>", &weights),
-            gaussian: shaders::with_const_array(shaders::GAUSSIAN, "KERNEL", "f32", &floats(&kernel)),
+            gaussian: shaders::with_const_array(
+                shaders::GAUSSIAN,
+                "KERNEL",
+                "f32",
+                &floats(&kernel),
+            ),
             gaussian_radius: kernel.len() / 2,
         }
     }
@@ -128,6 +140,7 @@ struct SizedResources {
     nms_snapshot: wgpu::Buffer,
     survivors: wgpu::Buffer,
     changed: wgpu::Buffer,
+    weak_count: wgpu::Buffer,
     count: wgpu::Buffer,
     corners: wgpu::Buffer,
     capacity: u32,
@@ -144,7 +157,9 @@ struct BindGroups {
     gaussian_columns: wgpu::BindGroup,
     sobel: wgpu::BindGroup,
     canny_nms: wgpu::BindGroup,
-    hysteresis: wgpu::BindGroup,
+    hysteresis_seed: wgpu::BindGroup,
+    /// Forward and backward through the list of weak pixels.
+    hysteresis: [wgpu::BindGroup; 2],
     gate: wgpu::BindGroup,
     select: wgpu::BindGroup,
 }
@@ -211,9 +226,18 @@ impl GpuDetector {
             gaussian: c.compute_pipeline("gaussian", &sources.gaussian, &radius),
             sobel: c.compute_pipeline("sobel", shaders::SOBEL, &[]),
             canny_nms: c.compute_pipeline("canny_nms", shaders::CANNY_NMS, &[]),
+            hysteresis_seed: c.compute_pipeline("hysteresis_seed", shaders::HYSTERESIS_SEED, &[]),
             hysteresis: c.compute_pipeline("hysteresis", shaders::HYSTERESIS, &[]),
-            gate: c.compute_pipeline("gate", shaders::GATE, &[("EDGE_RADIUS", config.edge_radius as f64)]),
-            select: c.compute_pipeline("select", shaders::SELECT, &[("NMS_RADIUS", config.nms_radius as f64)]),
+            gate: c.compute_pipeline(
+                "gate",
+                shaders::GATE,
+                &[("EDGE_RADIUS", config.edge_radius as f64)],
+            ),
+            select: c.compute_pipeline(
+                "select",
+                shaders::SELECT,
+                &[("NMS_RADIUS", config.nms_radius as f64)],
+            ),
         };
         context.take_error()?;
         Ok(GpuDetector {
@@ -380,6 +404,10 @@ impl GpuDetector {
         let edges = c.storage("edges", pixels * 4);
         let nms_snapshot = c.storage("nms snapshot", pixels * 4);
         let changed = c.storage("changed", 4);
+        let weak_count = c.storage("weak count", 4);
+        let weak_pixels = c.storage("weak pixels", pixels * 4);
+        let forward = c.uniform("hysteresis forward", &[width, height, 0u32, 0u32]);
+        let backward = c.uniform("hysteresis backward", &[width, height, 1u32, 0u32]);
         let survivors = c.storage("survivors", pixels * 4);
         let count = c.storage("count", 4);
         let corners = c.storage("corners", capacity as u64 * 16);
@@ -387,46 +415,31 @@ impl GpuDetector {
         let p = &self.pipelines;
         let groups = BindGroups {
             decode: c.bind_group(&p.decode, &[&decode_params, &words, &image]),
-            horizontal: c.bind_group(
-                &p.horizontal,
-                &[&size_params, &image, &horizontal],
-            ),
+            horizontal: c.bind_group(&p.horizontal, &[&size_params, &image, &horizontal]),
             vertical: c.bind_group(
                 &p.vertical,
-                &[
-                    &size_params,
-                    &horizontal,
-                    &image,
-                    &plane_a,
-                    &plane_b,
-                ],
+                &[&size_params, &horizontal, &image, &plane_a, &plane_b],
             ),
             combine: c.bind_group(
                 &p.combine,
-                &[
-                    &size_params,
-                    &plane_a,
-                    &plane_b,
-                    &cornerness,
-                    &types,
-                ],
+                &[&size_params, &plane_a, &plane_b, &cornerness, &types],
             ),
             reduce_max: c.bind_group(&p.reduce_max, &[&reduce_params, &cornerness, &maximum]),
-            gaussian_rows: c.bind_group(
-                &p.gaussian,
-                &[&rows_params, &image, &smoothed_rows],
-            ),
-            gaussian_columns: c.bind_group(
-                &p.gaussian,
-                &[
-                    &columns_params,
-                    &smoothed_rows,
-                    &smoothed,
-                ],
-            ),
+            gaussian_rows: c.bind_group(&p.gaussian, &[&rows_params, &image, &smoothed_rows]),
+            gaussian_columns: c
+                .bind_group(&p.gaussian, &[&columns_params, &smoothed_rows, &smoothed]),
             sobel: c.bind_group(&p.sobel, &[&size_params, &smoothed, &gradient]),
             canny_nms: c.bind_group(&p.canny_nms, &[&nms_params, &gradient, &edges]),
-            hysteresis: c.bind_group(&p.hysteresis, &[&size_params, &edges, &changed]),
+            hysteresis_seed: c.bind_group(
+                &p.hysteresis_seed,
+                &[&size_params, &edges, &weak_count, &weak_pixels],
+            ),
+            hysteresis: [&forward, &backward].map(|direction| {
+                c.bind_group(
+                    &p.hysteresis,
+                    &[direction, &edges, &weak_count, &weak_pixels, &changed],
+                )
+            }),
             gate: c.bind_group(
                 &p.gate,
                 &[
@@ -463,6 +476,7 @@ impl GpuDetector {
             nms_snapshot,
             survivors,
             changed,
+            weak_count,
             count,
             corners,
             capacity,
@@ -586,13 +600,26 @@ impl GpuDetector {
                     .copy_buffer_to_buffer(&s.edges, 0, &s.nms_snapshot, 0, s.edges.size());
             }
         })?;
-        loop {
+        rec.stage("hysteresis", |e| {
+            e.encoder.clear_buffer(&s.weak_count, 0, None);
+            e.dispatch(
+                &p.hysteresis_seed,
+                &g.hysteresis_seed,
+                groups(width),
+                groups(height),
+            );
+        })?;
+        rec.flush()?;
+        let weak: Vec<u32> = self.context.read(&s.weak_count, 0, 4)?;
+        let limit = self.context.summary.max_compute_workgroups_per_dimension;
+        let list_groups = weak[0].div_ceil(256).clamp(1, limit);
+        while weak[0] > 0 {
             rec.stage("hysteresis", |e| {
                 for i in 0..HYSTERESIS_BATCH {
                     if i + 1 == HYSTERESIS_BATCH {
                         e.encoder.clear_buffer(&s.changed, 0, None);
                     }
-                    e.dispatch(&p.hysteresis, &g.hysteresis, groups(width), groups(height));
+                    e.dispatch(&p.hysteresis, &g.hysteresis[i % 2], list_groups, 1);
                 }
             })?;
             rec.flush()?;

@@ -8,6 +8,7 @@ pub const REDUCE_MAX: &str = include_str!("../../shaders/reduce_max.wgsl");
 pub const GAUSSIAN: &str = include_str!("../../shaders/gaussian.wgsl");
 pub const SOBEL: &str = include_str!("../../shaders/sobel.wgsl");
 pub const CANNY_NMS: &str = include_str!("../../shaders/canny_nms.wgsl");
+pub const HYSTERESIS_SEED: &str = include_str!("../../shaders/hysteresis_seed.wgsl");
 pub const HYSTERESIS: &str = include_str!("../../shaders/hysteresis.wgsl");
 pub const GATE: &str = include_str!("../../shaders/gate.wgsl");
 pub const SELECT: &str = include_str!("../../shaders/select.wgsl");
@@ -43,11 +44,17 @@ pub fn float(v: f32) -> String {
 
 /// A vec4 of floats as a WGSL literal.
 pub fn vec4(v: [f32; 4]) -> String {
-    format!("vec4<f32>({}, {}, {}, {})", float(v[0]), float(v[1]), float(v[2]), float(v[3]))
+    format!(
+        "vec4<f32>({}, {}, {}, {})",
+        float(v[0]),
+        float(v[1]),
+        float(v[2]),
+        float(v[3])
+    )
 }
 
 /// Every shader with its file name, for validation.
-pub const ALL: [(&str, &str); 11] = [
+pub const ALL: [(&str, &str); 12] = [
     ("decode.wgsl", DECODE),
     ("submask_horizontal.wgsl", SUBMASK_HORIZONTAL),
     ("submask_vertical.wgsl", SUBMASK_VERTICAL),
@@ -56,6 +63,7 @@ pub const ALL: [(&str, &str); 11] = [
     ("gaussian.wgsl", GAUSSIAN),
     ("sobel.wgsl", SOBEL),
     ("canny_nms.wgsl", CANNY_NMS),
+    ("hysteresis_seed.wgsl", HYSTERESIS_SEED),
     ("hysteresis.wgsl", HYSTERESIS),
     ("gate.wgsl", GATE),
     ("select.wgsl", SELECT),
