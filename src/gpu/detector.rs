@@ -609,25 +609,7 @@ impl GpuDetector {
                 groups(height),
             );
         })?;
-        rec.flush()?;
-        let weak: Vec<u32> = self.context.read(&s.weak_count, 0, 4)?;
-        let limit = self.context.summary.max_compute_workgroups_per_dimension;
-        let list_groups = weak[0].div_ceil(256).clamp(1, limit);
-        while weak[0] > 0 {
-            rec.stage("hysteresis", |e| {
-                for i in 0..HYSTERESIS_BATCH {
-                    if i + 1 == HYSTERESIS_BATCH {
-                        e.encoder.clear_buffer(&s.changed, 0, None);
-                    }
-                    e.dispatch(&p.hysteresis, &g.hysteresis[i % 2], list_groups, 1);
-                }
-            })?;
-            rec.flush()?;
-            let changed: Vec<u32> = self.context.read(&s.changed, 0, 4)?;
-            if changed[0] == 0 {
-                break;
-            }
-        }
+        self.propagate_hysteresis(s, &mut rec)?;
         rec.stage("gate", |e| {
             e.dispatch(&p.gate, &g.gate, groups(width), groups(height))
         })?;
@@ -657,6 +639,34 @@ impl GpuDetector {
             .collect::<Result<_, Error>>()?;
         sort_corners(&mut corners);
         Ok((corners, rec.finish()?))
+    }
+
+    /// Repeats hysteresis passes over the listed weak pixels, alternating
+    /// direction, until a batch's last pass changes nothing.
+    fn propagate_hysteresis(&self, s: &SizedResources, rec: &mut Recorder) -> Result<(), Error> {
+        rec.flush()?;
+        let weak: Vec<u32> = self.context.read(&s.weak_count, 0, 4)?;
+        if weak[0] == 0 {
+            return Ok(());
+        }
+        let limit = self.context.summary.max_compute_workgroups_per_dimension;
+        let list_groups = weak[0].div_ceil(256).clamp(1, limit);
+        let (p, g) = (&self.pipelines, &s.groups);
+        loop {
+            rec.stage("hysteresis", |e| {
+                for i in 0..HYSTERESIS_BATCH {
+                    if i + 1 == HYSTERESIS_BATCH {
+                        e.encoder.clear_buffer(&s.changed, 0, None);
+                    }
+                    e.dispatch(&p.hysteresis, &g.hysteresis[i % 2], list_groups, 1);
+                }
+            })?;
+            rec.flush()?;
+            let changed: Vec<u32> = self.context.read(&s.changed, 0, 4)?;
+            if changed[0] == 0 {
+                return Ok(());
+            }
+        }
     }
 
     fn read_stages(&self, s: &SizedResources, corners: Vec<Corner>) -> Result<GpuStages, Error> {
