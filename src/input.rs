@@ -3,7 +3,8 @@
 //! Every input is brought to grey levels on a 0–255 scale before anything
 //! else, so thresholds mean the same for every pixel type: `u8` as is, `u16`
 //! divided by 257 (65535 → 255, no truncation to 8 bits), `f32` multiplied by
-//! 255 (so `0.0..=1.0` maps to `0..=255`).
+//! 255 (so `0.0..=1.0` maps to `0..=255`). Non-finite `f32` pixels (NaN, ±∞)
+//! count as 0.
 
 use image::{ImageBuffer, Luma};
 

@@ -224,3 +224,28 @@ fn max_corners_keeps_the_strongest() {
     assert_eq!(few, all[..5]);
     assert!(all.windows(2).all(|w| w[0].response >= w[1].response));
 }
+
+#[test]
+fn non_finite_float_pixels_count_as_zero() {
+    // A bright square in f32 with NaN and ±∞ sprinkled over the dark ground.
+    let mut image = image::ImageBuffer::<image::Luma<f32>, Vec<f32>>::from_fn(64, 64, |x, y| {
+        let inside = (20..=44).contains(&x) && (20..=44).contains(&y);
+        image::Luma([if inside { 0.8 } else { 0.0 }])
+    });
+    for (i, v) in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY]
+        .into_iter()
+        .enumerate()
+    {
+        image.put_pixel(5 + 20 * i as u32, 60, image::Luma([v]));
+    }
+    let clean = image::ImageBuffer::<image::Luma<f32>, Vec<f32>>::from_fn(64, 64, |x, y| {
+        let v = image.get_pixel(x, y).0[0];
+        image::Luma([if v.is_finite() { v } else { 0.0 }])
+    });
+    for detector in detectors() {
+        let corners = detector.detect(&image).unwrap();
+        assert_eq!(corners.len(), 4, "{:?}: {corners:?}", detector.backend());
+        assert!(corners.iter().all(|c| c.response.is_finite()));
+        assert_eq!(corners, detector.detect(&clean).unwrap());
+    }
+}
