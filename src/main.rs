@@ -1,9 +1,10 @@
 //! `optcorner`: the command-line front end of the Optimal Corner Detector.
 //!
 //! ```text
-//! optcorner detect IMAGE... --out DIR [--format json] [--backend gpu|reference]
-//!                  [--threshold-rel F] [--max-corners N] [--preset default|paper]
-//! optcorner masks [--size 9] (--type K | --symmetric DEG) [--z 0.2] [--scale S]
+//! optcorner detect INPUT... --out DIR|- [--format json|csv|jsonl] [--backend gpu|reference]
+//!                  [--recursive] [--overlay] [--jobs N] [--max-pixels N] [-q|-v]
+//!                  [--preset default|paper] [--half-size N] [--threshold-rel F] ...
+//! optcorner masks [--size 9] (--type K | --symmetric DEG | --all) [--z 0.2] [--scale S]
 //! optcorner info
 //! ```
 //!
@@ -14,7 +15,7 @@ mod cli;
 
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 /// Optimal Corner Detector (Rangarajan, Shah & Van Brackle, 1989) on the GPU.
 #[derive(Parser, Debug)]
@@ -34,7 +35,8 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Detect corners in images and write one JSON file per image.
+    /// Detect corners in images, directories or a list on stdin; write JSON,
+    /// CSV or JSON lines (and overlays).
     Detect(cli::detect::DetectArgs),
     /// Print a corner mask (paper Figs. 2, 4, 5).
     Masks(cli::masks::MasksArgs),
@@ -43,7 +45,11 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let args = Cli::parse();
+    // The detector's defaults and the overlay legend are read from the
+    // library into `detect --help`.
+    let command = Cli::command().mut_subcommand("detect", cli::detect::annotate_help);
+    let matches = command.get_matches();
+    let args = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
     match args.command {
         Command::Detect(a) => cli::detect::run(&a),
         Command::Masks(a) => cli::masks::run(&a),

@@ -1,40 +1,45 @@
-//! `optcorner detect`: corners of a batch of images, one JSON file each.
+//! `optcorner detect`: corners of a batch of images.
 //!
-//! A bad input is reported on stderr and skipped; the batch goes on and the
-//! exit status is 1. Outputs are written to a temporary file in the output
-//! directory and renamed into place, so no reader sees a half-written file,
-//! and no output may replace one of the batch's input files.
+//! Inputs are files, directories or `-` (paths on stdin), see [`super::inputs`].
+//! Each result is written under `--out DIR` at the input's path relative to
+//! the directory it was found in, as JSON or CSV, or all of them as JSON
+//! lines (`DIR/corners.jsonl`, or stdout with `--out -`). A bad input is
+//! reported on stderr and skipped; the batch goes on and the exit status is 1.
 
-use std::collections::HashSet;
-use std::ffi::OsString;
-use std::fs::{self, File};
-use std::io::{self, Write};
-use std::path::{Path, PathBuf};
+use std::io::IsTerminal;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, ValueEnum};
-use image::{DynamicImage, ImageError, ImageReader};
-use optcorner::{Backend, Corner, Detector, DetectorConfig};
-use serde::Serialize;
+use optcorner::{Backend, Detector};
 
+use super::batch::{self, Settings, Sink, Task, Verbosity};
+use super::inputs::{self, with_suffix};
+use super::output::AtomicFile;
+use super::params::{ParamArgs, Parameters};
 use super::report_error;
 
+pub const DEFAULT_MAX_PIXELS: u64 = 500_000_000;
+
 #[derive(Args, Debug)]
-#[command(after_help = "Writes DIR/<image stem>.json for each IMAGE:\n  \
-    {\"image\": PATH, \"width\": W, \"height\": H, \"corners\": \
-    [{\"x\", \"y\", \"response\", \"type\", \"type_name\"}, ...]}\n\
-    Corners are strongest first; x is the column, y the row, from the top-left pixel centre.\n\n\
-    Example:\n  optcorner detect examples/data/blocks.png --out out --format json")]
+#[command(after_help = AFTER_HELP)]
 pub struct DetectArgs {
-    /// Input images (PNG, JPEG, TIFF, ...); colour is converted to grey.
-    #[arg(value_name = "IMAGE", required = true)]
+    /// Input images, directories of images, or `-` to read paths from stdin,
+    /// one per line. Formats: PNG, JPEG, TIFF, BMP, PNM, WebP; 8- or 16-bit
+    /// or float; grey, grey+alpha, RGB or RGBA. Colour becomes grey with the
+    /// Rec. 709 luma weights 0.2126 R + 0.7152 G + 0.0722 B on the stored
+    /// values; alpha is ignored; 16-bit and float keep their precision.
+    #[arg(value_name = "INPUT", required = true)]
     pub images: Vec<PathBuf>,
 
-    /// Output directory, created if missing.
+    /// Output directory, created if missing; `-` writes JSON lines to stdout
+    /// (needs --format jsonl).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
 
-    /// Output format.
+    /// Output format: `json` (DIR/<name>.json each), `csv` (DIR/<name>.csv
+    /// each: x,y,response,type), `jsonl` (one line per image, in input
+    /// order, in DIR/corners.jsonl or on stdout).
     #[arg(long, value_enum, default_value_t = Format::Json)]
     pub format: Format,
 
@@ -43,26 +48,65 @@ pub struct DetectArgs {
     #[arg(long, value_enum, default_value_t = BackendArg::Gpu)]
     pub backend: BackendArg,
 
-    /// Relative threshold: candidates need C ≥ F·max C, F in [0, 1]
-    /// [default: the preset's, 0.5].
-    #[arg(long = "threshold-rel", value_name = "F", value_parser = parse_fraction)]
-    pub threshold_rel: Option<f64>,
+    /// Descend into subdirectories of directory inputs.
+    #[arg(short, long)]
+    pub recursive: bool,
 
-    /// Keep at most N corners per image, strongest first [default: all].
-    #[arg(long = "max-corners", value_name = "N",
+    /// Also write <name>.overlay.png next to each output: the image with a
+    /// marker at each corner, coloured by type (see below).
+    #[arg(long)]
+    pub overlay: bool,
+
+    /// Threads that decode and write images while the detector runs
+    /// [default: all cores].
+    #[arg(short, long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..1025))]
+    pub jobs: Option<u64>,
+
+    /// Refuse images with more pixels than this, read from the file's header
+    /// before decoding.
+    #[arg(long = "max-pixels", value_name = "N", default_value_t = DEFAULT_MAX_PIXELS,
           value_parser = clap::value_parser!(u64).range(1..))]
-    pub max_corners: Option<u64>,
+    pub max_pixels: u64,
 
-    /// Parameter set: `default` (zero-mean masks, NMS, border margin) or
-    /// `paper` (the paper's literal method).
-    #[arg(long, value_enum, default_value_t = Preset::Default)]
-    pub preset: Preset,
+    /// Print only errors (no progress bar, no summary).
+    #[arg(short, long, conflicts_with = "verbose")]
+    pub quiet: bool,
+
+    /// Print a line per image on stderr (corners, output, timings).
+    #[arg(short, long)]
+    pub verbose: bool,
+
+    #[command(flatten)]
+    pub params: ParamArgs,
 }
+
+const AFTER_HELP: &str = "\
+Outputs mirror each input's path relative to the directory given on the \
+command line (in/a/x.png -> DIR/a/x.json when `in` was given); a file given \
+by name goes to DIR/<stem>.json. Names that would collide get -2, -3, ... in \
+input order. JSON (and each JSON line):
+  {\"image\": PATH, \"width\": W, \"height\": H,
+   \"corners\": [{\"x\", \"y\", \"response\", \"type\", \"type_name\"}, ...],
+   \"parameters\": {every detector setting used}}
+Corners are strongest first; x is the column, y the row, from the top-left \
+pixel centre. Directories are read in name order; their files are picked by \
+extension (png jpg jpeg tif tiff bmp pgm ppm pnm pbm webp, any case; \
+*.overlay.png skipped). Outputs are written to a temporary name and renamed, \
+never over an input. Ctrl-C stops between images, keeping finished outputs.
+
+Exit status: 0 all done, 1 some inputs failed or interrupted, 2 usage error.
+
+Example:
+  optcorner detect photos --recursive --out corners --format json --overlay";
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Format {
     /// One JSON object per image.
     Json,
+    /// One CSV file per image.
+    Csv,
+    /// One JSON line per image, in one file or on stdout.
+    Jsonl,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -73,282 +117,163 @@ pub enum BackendArg {
     Reference,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum Preset {
-    /// The project's tuned configuration.
-    Default,
-    /// The paper's literal method (raw masks, no NMS, no border margin).
-    Paper,
+/// The overlay legend, appended to `--help` at start-up.
+pub fn annotate_help(cmd: clap::Command) -> clap::Command {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let cmd = super::params::annotate_help(cmd);
+    let legend = format!(
+        "{AFTER_HELP}\n\nOverlay colours by corner type: {}.",
+        super::overlay::legend()
+    );
+    cmd.after_help(legend).mut_arg("jobs", |a| {
+        a.help(format!(
+            "Threads that decode and write images while the detector runs \
+             [default: all cores, here {cores}]"
+        ))
+    })
 }
 
-#[derive(Serialize)]
-struct ImageOut<'a> {
-    image: &'a str,
-    width: u32,
-    height: u32,
-    corners: Vec<CornerOut>,
-}
-
-#[derive(Serialize)]
-struct CornerOut {
-    x: f32,
-    y: f32,
-    response: f32,
-    #[serde(rename = "type")]
-    corner_type: u32,
-    type_name: &'static str,
-}
-
-impl From<&Corner> for CornerOut {
-    fn from(c: &Corner) -> Self {
-        CornerOut {
-            x: c.x,
-            y: c.y,
-            response: c.response,
-            corner_type: c.corner_type.number(),
-            type_name: c.corner_type.name(),
-        }
-    }
-}
-
-pub fn config(args: &DetectArgs) -> DetectorConfig {
-    let mut config = match args.preset {
-        Preset::Default => DetectorConfig::default(),
-        Preset::Paper => DetectorConfig::paper(),
-    };
-    if let Some(t) = args.threshold_rel {
-        config.threshold_relative = t;
-    }
-    if let Some(n) = args.max_corners {
-        config.max_corners = Some(usize::try_from(n).unwrap_or(usize::MAX));
-    }
-    config
+fn usage_error(message: impl std::fmt::Display) -> ExitCode {
+    report_error(format_args!(
+        "{message}\n\nFor more information, try '--help'."
+    ));
+    ExitCode::from(2)
 }
 
 pub fn run(args: &DetectArgs) -> ExitCode {
+    let config = match args.params.config() {
+        Ok(c) => c,
+        Err(e) => return usage_error(e),
+    };
+    let to_stdout = args.out.as_os_str() == "-";
+    if to_stdout && args.format != Format::Jsonl {
+        return usage_error("'--out -' writes to standard output and needs '--format jsonl'");
+    }
+    if to_stdout && args.overlay {
+        return usage_error("'--overlay' needs an output directory, not '--out -'");
+    }
     let backend = match args.backend {
         BackendArg::Gpu => Backend::Gpu,
         BackendArg::Reference => Backend::Reference,
     };
-    let detector = match Detector::new(config(args), backend) {
+    let detector = match Detector::new(config, backend) {
         Ok(d) => d,
         Err(e) => {
             report_error(e);
             return ExitCode::FAILURE;
         }
     };
-    if args.out.exists() && !args.out.is_dir() {
-        report_error(format_args!(
-            "{}: output path exists and is not a directory",
-            args.out.display()
-        ));
-        return ExitCode::FAILURE;
-    }
-    if let Err(e) = fs::create_dir_all(&args.out) {
-        report_error(format_args!(
-            "{}: cannot create output directory: {e}",
-            args.out.display()
-        ));
-        return ExitCode::FAILURE;
-    }
-    let out_dir = match fs::canonicalize(&args.out) {
-        Ok(d) => d,
+    let out_dir = if to_stdout {
+        None
+    } else {
+        match prepare_out_dir(&args.out) {
+            Ok(d) => Some(d),
+            Err(message) => {
+                report_error(message);
+                return ExitCode::FAILURE;
+            }
+        }
+    };
+    let inputs = match inputs::expand(&args.images, args.recursive, out_dir.as_deref()) {
+        Ok(i) => i,
         Err(e) => {
-            report_error(format_args!(
-                "{}: cannot open output directory: {e}",
-                args.out.display()
-            ));
+            report_error(format_args!("cannot read the list of inputs on stdin: {e}"));
             return ExitCode::FAILURE;
         }
     };
-    // Every name an input goes by, so that no output replaces one.
-    let protected: HashSet<PathBuf> = args.images.iter().flat_map(|p| resolved(p)).collect();
-    let mut written = HashSet::new();
-    let mut failures = 0usize;
-    for path in &args.images {
-        match process(path, &out_dir, &detector, &protected, &mut written) {
-            Ok((count, name)) => {
-                let _ = writeln!(
-                    io::stdout().lock(),
-                    "{}: {count} corners -> {}",
-                    path.display(),
-                    args.out.join(name).display()
-                );
+    if inputs.is_empty() {
+        report_error("no image files found in the inputs");
+        return ExitCode::FAILURE;
+    }
+    let protected = inputs::protected_names(&inputs);
+    let sink = match (&out_dir, args.format) {
+        (None, _) => Sink::Stdout,
+        (Some(dir), Format::Jsonl) => {
+            let target = dir.join("corners.jsonl");
+            if protected.contains(&target) {
+                report_error(format_args!(
+                    "refusing to write {}: that is an input file",
+                    target.display()
+                ));
+                return ExitCode::FAILURE;
             }
-            Err(reason) => {
-                failures += 1;
-                report_error(format_args!("{}: {reason}", path.display()));
+            match AtomicFile::create(&target) {
+                Ok(f) => Sink::File(f),
+                Err(e) => {
+                    report_error(format_args!("cannot write {}: {e}", target.display()));
+                    return ExitCode::FAILURE;
+                }
             }
         }
-    }
-    if failures > 0 {
-        report_error(format_args!(
-            "{failures} of {} inputs failed",
-            args.images.len()
-        ));
+        (Some(_), _) => Sink::Files,
+    };
+    let shown_out = |rel: &std::path::Path| args.out.join(rel);
+    let tasks: Vec<Task> = inputs
+        .into_iter()
+        .map(|input| {
+            let file = |suffix: &str| {
+                out_dir.as_ref().map(|d| {
+                    let rel = with_suffix(&input.key, suffix);
+                    (d.join(&rel), shown_out(&rel))
+                })
+            };
+            let record = match args.format {
+                Format::Json => file(".json"),
+                Format::Csv => file(".csv"),
+                Format::Jsonl => None,
+            };
+            let overlay = if args.overlay {
+                file(inputs::OVERLAY_SUFFIX)
+            } else {
+                None
+            };
+            Task {
+                shown: input.path.to_string_lossy().into_owned(),
+                input,
+                record,
+                overlay,
+            }
+        })
+        .collect();
+    let jobs = args.jobs.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |n| n as usize,
+    );
+    let verbosity = if args.quiet {
+        Verbosity::Quiet
+    } else if args.verbose {
+        Verbosity::Verbose
+    } else {
+        Verbosity::Normal
+    };
+    let settings = Settings {
+        format: args.format,
+        max_pixels: args.max_pixels,
+        jobs,
+        verbosity,
+        progress: !args.quiet && std::io::stderr().is_terminal(),
+        parameters: Parameters::from(&config),
+        protected,
+    };
+    batch::install_interrupt_handler();
+    let summary = batch::run(&tasks, &detector, &settings, sink);
+    if summary.failed > 0 || summary.interrupted || summary.broken_pipe {
         ExitCode::FAILURE
     } else {
         ExitCode::SUCCESS
     }
 }
 
-/// The canonical path of `p` and its directory-canonical path (its symlink
-/// itself, not resolved), where they exist.
-fn resolved(p: &Path) -> Vec<PathBuf> {
-    let mut names = Vec::new();
-    if let Ok(c) = fs::canonicalize(p) {
-        names.push(c);
-    }
-    if let Some(name) = p.file_name() {
-        let parent = match p.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d,
-            _ => Path::new("."),
-        };
-        if let Ok(d) = fs::canonicalize(parent) {
-            names.push(d.join(name));
-        }
-    }
-    names
-}
-
-/// One input: the corner count and the output's file name, or why it failed.
-fn process(
-    path: &Path,
-    out_dir: &Path,
-    detector: &Detector,
-    protected: &HashSet<PathBuf>,
-    written: &mut HashSet<PathBuf>,
-) -> Result<(usize, OsString), String> {
-    let stem = path
-        .file_stem()
-        .ok_or_else(|| "not a file name".to_string())?;
-    let mut name = stem.to_os_string();
-    name.push(".json");
-    let output = out_dir.join(&name);
-    if protected.contains(&output) {
+/// Creates the output directory and returns its canonical path.
+fn prepare_out_dir(out: &std::path::Path) -> Result<PathBuf, String> {
+    if out.exists() && !out.is_dir() {
         return Err(format!(
-            "refusing to write {}: that is an input file",
-            name.to_string_lossy()
+            "{}: output path exists and is not a directory",
+            out.display()
         ));
     }
-    if written.contains(&output) {
-        return Err(format!(
-            "{} was already written for an earlier input with the same file stem; \
-             run it separately or rename it",
-            name.to_string_lossy()
-        ));
-    }
-    let image = decode(path)?;
-    let (width, height) = (image.width(), image.height());
-    let corners = match &image {
-        Gray::U8(i) => detector.detect(i),
-        Gray::U16(i) => detector.detect(i),
-        Gray::F32(i) => detector.detect(i),
-    }
-    .map_err(|e| format!("detection failed: {e}"))?;
-    let record = ImageOut {
-        image: &path.to_string_lossy(),
-        width,
-        height,
-        corners: corners.iter().map(CornerOut::from).collect(),
-    };
-    let mut json =
-        serde_json::to_vec_pretty(&record).map_err(|e| format!("cannot encode JSON: {e}"))?;
-    json.push(b'\n');
-    write_atomically(out_dir, &output, &json)
-        .map_err(|e| format!("cannot write {}: {e}", name.to_string_lossy()))?;
-    written.insert(output);
-    Ok((corners.len(), name))
-}
-
-enum Gray {
-    U8(image::GrayImage),
-    U16(image::ImageBuffer<image::Luma<u16>, Vec<u16>>),
-    F32(image::ImageBuffer<image::Luma<f32>, Vec<f32>>),
-}
-
-impl Gray {
-    fn width(&self) -> u32 {
-        match self {
-            Gray::U8(i) => i.width(),
-            Gray::U16(i) => i.width(),
-            Gray::F32(i) => i.width(),
-        }
-    }
-    fn height(&self) -> u32 {
-        match self {
-            Gray::U8(i) => i.height(),
-            Gray::U16(i) => i.height(),
-            Gray::F32(i) => i.height(),
-        }
-    }
-}
-
-/// Reads and decodes an image (format from its content, else its extension)
-/// and brings it to grey at its own depth: 16-bit sources to `u16`, float
-/// sources to `f32`, everything else to `u8`.
-fn decode(path: &Path) -> Result<Gray, String> {
-    let meta = fs::metadata(path).map_err(|e| format!("cannot read: {e}"))?;
-    if meta.is_dir() {
-        return Err("cannot read: is a directory".into());
-    }
-    if meta.len() == 0 {
-        return Err("cannot decode: the file is empty".into());
-    }
-    let image = ImageReader::open(path)
-        .and_then(|r| r.with_guessed_format())
-        .map_err(|e| format!("cannot read: {e}"))?
-        .decode()
-        .map_err(|e| match e {
-            ImageError::IoError(e) => format!("cannot read: {e}"),
-            other => format!("cannot decode: {other}"),
-        })?;
-    Ok(match &image {
-        DynamicImage::ImageLuma16(_)
-        | DynamicImage::ImageLumaA16(_)
-        | DynamicImage::ImageRgb16(_)
-        | DynamicImage::ImageRgba16(_) => Gray::U16(image.to_luma16()),
-        DynamicImage::ImageRgb32F(_) | DynamicImage::ImageRgba32F(_) => {
-            Gray::F32(image.to_luma32f())
-        }
-        _ => Gray::U8(image.to_luma8()),
-    })
-}
-
-/// Writes `bytes` to a hidden temporary file in `dir`, then renames it to
-/// `target`; the temporary file is removed if anything fails.
-fn write_atomically(dir: &Path, target: &Path, bytes: &[u8]) -> io::Result<()> {
-    let base = target
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let pid = std::process::id();
-    let mut attempt = 0u32;
-    let (tmp, mut file) = loop {
-        let tmp = dir.join(format!(".{base}.{pid}.{attempt}.tmp"));
-        match File::create_new(&tmp) {
-            Ok(f) => break (tmp, f),
-            Err(e) if e.kind() == io::ErrorKind::AlreadyExists && attempt < 100 => attempt += 1,
-            Err(e) => return Err(e),
-        }
-    };
-    let result = file
-        .write_all(bytes)
-        .and_then(|()| file.sync_all())
-        .and_then(|()| {
-            drop(file);
-            fs::rename(&tmp, target)
-        });
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result
-}
-
-fn parse_fraction(s: &str) -> Result<f64, String> {
-    match s.parse::<f64>() {
-        Ok(v) if (0.0..=1.0).contains(&v) => Ok(v),
-        Ok(v) => Err(format!("must be a fraction in [0, 1], got {v}")),
-        Err(_) => Err(format!("`{s}` is not a number")),
-    }
+    std::fs::create_dir_all(out)
+        .map_err(|e| format!("{}: cannot create output directory: {e}", out.display()))?;
+    std::fs::canonicalize(out)
+        .map_err(|e| format!("{}: cannot open output directory: {e}", out.display()))
 }

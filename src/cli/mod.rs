@@ -1,8 +1,14 @@
 //! The subcommands of the `optcorner` binary.
 
+pub mod batch;
+pub mod decode;
 pub mod detect;
 pub mod info;
+pub mod inputs;
 pub mod masks;
+pub mod output;
+pub mod overlay;
+pub mod params;
 
 use std::io::{self, Write};
 use std::process::ExitCode;

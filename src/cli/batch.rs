@@ -1,0 +1,334 @@
+//! The batch pipeline: `--jobs` worker threads each take the next input,
+//! decode it, run the one shared detector (GPU runs are serialized on a
+//! lock, so decoding and writing on the other threads overlap them), and
+//! write its files. The main thread reports results in input order, writes
+//! JSON lines in input order, drives the progress bar and prints the summary.
+
+use std::collections::BTreeMap;
+use std::io::{self, Write};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{mpsc, Mutex};
+use std::time::{Duration, Instant};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use optcorner::{Backend, Detector};
+
+use super::decode::{decode, Gray};
+use super::detect::Format;
+use super::inputs::Input;
+use super::output::{self, AtomicFile, CornerOut, ImageOut};
+use super::params::Parameters;
+use super::{overlay, report_error};
+
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// Ctrl-C (and SIGTERM) ask the batch to stop after the images in progress.
+pub fn install_interrupt_handler() {
+    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
+}
+
+/// One input and the files it produces (canonical path, path as shown).
+pub struct Task {
+    pub input: Input,
+    pub shown: String,
+    pub record: Option<(PathBuf, PathBuf)>,
+    pub overlay: Option<(PathBuf, PathBuf)>,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Verbosity {
+    Quiet,
+    Normal,
+    Verbose,
+}
+
+pub struct Settings {
+    pub format: Format,
+    pub max_pixels: u64,
+    pub jobs: usize,
+    pub verbosity: Verbosity,
+    pub progress: bool,
+    pub parameters: Parameters,
+    pub protected: std::collections::HashSet<PathBuf>,
+}
+
+/// Where JSON lines go.
+pub enum Sink {
+    /// Not JSON lines: every task writes its own file.
+    Files,
+    Stdout,
+    File(AtomicFile),
+}
+
+#[derive(Default)]
+pub struct Summary {
+    pub done: usize,
+    pub failed: usize,
+    pub corners: usize,
+    pub megapixels: f64,
+    pub interrupted: bool,
+    pub broken_pipe: bool,
+}
+
+struct Success {
+    width: u32,
+    height: u32,
+    corners: usize,
+    line: Option<Vec<u8>>,
+    decode: Duration,
+    detect: Duration,
+    write: Duration,
+}
+
+pub fn run(tasks: &[Task], detector: &Detector, settings: &Settings, mut sink: Sink) -> Summary {
+    let start = Instant::now();
+    let bar = progress_bar(settings.progress, tasks.len());
+    let next = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
+    // GPU runs take this lock, so the time inside it is the GPU's share.
+    let gpu_lock = Mutex::new(());
+    let (sender, receiver) = mpsc::channel::<(usize, Result<Success, String>)>();
+    let mut summary = Summary::default();
+    let mut detect_total = Duration::ZERO;
+    std::thread::scope(|scope| {
+        for _ in 0..settings.jobs.clamp(1, tasks.len().max(1)) {
+            let sender = sender.clone();
+            let (next, stop, gpu_lock) = (&next, &stop, &gpu_lock);
+            scope.spawn(move || loop {
+                if INTERRUPTED.load(Ordering::SeqCst) || stop.load(Ordering::SeqCst) {
+                    break;
+                }
+                let i = next.fetch_add(1, Ordering::SeqCst);
+                let Some(task) = tasks.get(i) else { break };
+                let result = process(task, detector, settings, gpu_lock);
+                if sender.send((i, result)).is_err() {
+                    break;
+                }
+            });
+        }
+        drop(sender);
+        // Results arrive in any order; they are reported in input order.
+        let mut pending = BTreeMap::new();
+        let mut emitted = 0usize;
+        for (i, result) in receiver {
+            bar.inc(1);
+            pending.insert(i, result);
+            while let Some(result) = pending.remove(&emitted) {
+                let task = &tasks[emitted];
+                emitted += 1;
+                match result {
+                    Ok(s) => {
+                        summary.done += 1;
+                        summary.corners += s.corners;
+                        summary.megapixels += f64::from(s.width) * f64::from(s.height) / 1e6;
+                        detect_total += s.detect;
+                        if let Some(line) = &s.line {
+                            if let Err(e) = emit_line(&mut sink, line) {
+                                stop.store(true, Ordering::SeqCst);
+                                if e.kind() == io::ErrorKind::BrokenPipe {
+                                    summary.broken_pipe = true;
+                                } else {
+                                    summary.failed += 1;
+                                    bar.suspend(|| report_error(format_args!("{e}")));
+                                }
+                            }
+                        }
+                        if settings.verbosity == Verbosity::Verbose {
+                            bar.suspend(|| verbose_line(task, &s));
+                        }
+                    }
+                    Err(reason) => {
+                        summary.failed += 1;
+                        bar.suspend(|| report_error(format_args!("{}: {reason}", task.shown)));
+                    }
+                }
+            }
+        }
+    });
+    bar.finish_and_clear();
+    summary.interrupted = INTERRUPTED.load(Ordering::SeqCst);
+    if let Err(e) = finish_sink(sink) {
+        summary.failed += 1;
+        report_error(e);
+    }
+    let wall = start.elapsed();
+    if summary.interrupted {
+        report_error(format_args!(
+            "interrupted: {} of {} inputs done; finished outputs are kept",
+            summary.done + summary.failed,
+            tasks.len()
+        ));
+    }
+    if summary.failed > 0 {
+        report_error(format_args!(
+            "{} of {} inputs failed",
+            summary.failed,
+            tasks.len()
+        ));
+    }
+    if settings.verbosity != Verbosity::Quiet {
+        print_summary(&summary, wall, detect_total, detector.backend());
+    }
+    summary
+}
+
+fn progress_bar(shown: bool, total: usize) -> ProgressBar {
+    if !shown {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
+    if let Ok(style) = ProgressStyle::with_template(
+        "{elapsed_precise} {wide_bar} {pos}/{len} images {per_sec} ETA {eta}",
+    ) {
+        bar.set_style(style);
+    }
+    bar
+}
+
+fn process(
+    task: &Task,
+    detector: &Detector,
+    settings: &Settings,
+    gpu_lock: &Mutex<()>,
+) -> Result<Success, String> {
+    if let Some(problem) = &task.input.problem {
+        return Err(problem.clone());
+    }
+    for (target, shown) in task.record.iter().chain(&task.overlay) {
+        if settings.protected.contains(target) {
+            return Err(format!(
+                "refusing to write {}: that is an input file",
+                shown.display()
+            ));
+        }
+    }
+    let t0 = Instant::now();
+    let image = decode(
+        &task.input.path,
+        settings.max_pixels,
+        task.overlay.is_some(),
+    )?;
+    let t1 = Instant::now();
+    let corners = {
+        let _guard = match detector.backend() {
+            Backend::Gpu => Some(gpu_lock.lock().unwrap_or_else(|e| e.into_inner())),
+            Backend::Reference => None,
+        };
+        match &image.gray {
+            Gray::U8(i) => detector.detect(i),
+            Gray::U16(i) => detector.detect(i),
+            Gray::F32(i) => detector.detect(i),
+        }
+    }
+    .map_err(|e| format!("detection failed: {e}"))?;
+    let t2 = Instant::now();
+    let record = ImageOut {
+        image: &task.shown,
+        width: image.width,
+        height: image.height,
+        corners: corners.iter().map(CornerOut::from).collect(),
+        parameters: &settings.parameters,
+    };
+    let mut line = None;
+    let write = |(target, shown): &(PathBuf, PathBuf), bytes: &[u8]| {
+        output::write_atomically(target, bytes)
+            .map_err(|e| format!("cannot write {}: {e}", shown.display()))
+    };
+    match (settings.format, &task.record) {
+        (Format::Json, Some(t)) => write(t, &output::json_pretty(&record))?,
+        (Format::Csv, Some(t)) => write(t, &output::csv(&corners))?,
+        _ => line = Some(output::json_line(&record)),
+    }
+    if let (Some(t), Some(original)) = (&task.overlay, &image.original) {
+        let canvas = overlay::render(original, &corners);
+        let mut png = Vec::new();
+        let encoder = image::codecs::png::PngEncoder::new_with_quality(
+            &mut png,
+            image::codecs::png::CompressionType::Fast,
+            image::codecs::png::FilterType::Adaptive,
+        );
+        canvas
+            .write_with_encoder(encoder)
+            .map_err(|e| format!("cannot encode overlay: {e}"))?;
+        write(t, &png)?;
+    }
+    Ok(Success {
+        width: image.width,
+        height: image.height,
+        corners: corners.len(),
+        line,
+        decode: t1 - t0,
+        detect: t2 - t1,
+        write: t2.elapsed(),
+    })
+}
+
+fn emit_line(sink: &mut Sink, line: &[u8]) -> io::Result<()> {
+    match sink {
+        Sink::Files => Ok(()),
+        Sink::Stdout => io::stdout().lock().write_all(line),
+        Sink::File(f) => f
+            .write_all(line)
+            .map_err(|e| io::Error::new(e.kind(), format!("cannot write corners.jsonl: {e}"))),
+    }
+}
+
+fn finish_sink(sink: Sink) -> Result<(), String> {
+    match sink {
+        Sink::Files => Ok(()),
+        Sink::Stdout => match io::stdout().lock().flush() {
+            Err(e) if e.kind() != io::ErrorKind::BrokenPipe => {
+                Err(format!("cannot write to standard output: {e}"))
+            }
+            _ => Ok(()),
+        },
+        Sink::File(f) => f
+            .commit()
+            .map_err(|e| format!("cannot write corners.jsonl: {e}")),
+    }
+}
+
+fn verbose_line(task: &Task, s: &Success) {
+    let to = match (&task.record, &task.overlay) {
+        (Some((_, shown)), _) | (None, Some((_, shown))) => format!(" -> {}", shown.display()),
+        _ => String::new(),
+    };
+    let ms = |d: Duration| d.as_secs_f64() * 1e3;
+    let _ = writeln!(
+        io::stderr().lock(),
+        "{}: {} corners{to} ({}×{}; decode {:.1} ms, detect {:.1} ms, write {:.1} ms)",
+        task.shown,
+        s.corners,
+        s.width,
+        s.height,
+        ms(s.decode),
+        ms(s.detect),
+        ms(s.write)
+    );
+}
+
+fn print_summary(s: &Summary, wall: Duration, detect: Duration, backend: Backend) {
+    let secs = wall.as_secs_f64().max(1e-9);
+    let share = match backend {
+        Backend::Gpu => format!(
+            "GPU detect {:.2} s, {:.0}% of wall time",
+            detect.as_secs_f64(),
+            100.0 * detect.as_secs_f64() / secs
+        ),
+        Backend::Reference => format!(
+            "reference detect {:.2} s summed over threads",
+            detect.as_secs_f64()
+        ),
+    };
+    let _ = writeln!(
+        io::stderr().lock(),
+        "{} images, {} corners, {} failed in {:.2} s: {:.1} images/s, {:.2} megapixels/s; {share}",
+        s.done,
+        s.corners,
+        s.failed,
+        secs,
+        s.done as f64 / secs,
+        s.megapixels / secs,
+    );
+}

@@ -1,0 +1,331 @@
+//! The detector's knobs as `detect` flags: `--preset` picks the base
+//! configuration, every explicit flag overrides one field of it, and the
+//! result is checked by [`DetectorConfig::validate`].
+//!
+//! The defaults shown in `--help` are read from the library at start-up
+//! ([`annotate_help`]), so they cannot drift from `DetectorConfig`.
+
+use clap::{ArgAction, Args, ValueEnum};
+use optcorner::{CannyConfig, ConeReference, DetectorConfig};
+use serde::Serialize;
+
+#[derive(Args, Debug, Clone)]
+pub struct ParamArgs {
+    /// Base parameter set: `default` (zero-mean masks, NMS, border margin) or
+    /// `paper` (the paper's literal method); the flags below override it.
+    #[arg(long, value_enum, default_value_t = Preset::Default)]
+    pub preset: Preset,
+
+    /// Mask half-size n; masks are (2n+1)×(2n+1).
+    #[arg(long = "half-size", value_name = "N", help_heading = "Detector")]
+    pub half_size: Option<usize>,
+
+    /// The cone's exponential constant z (paper Eq. 6).
+    #[arg(long, value_name = "Z", value_parser = parse_finite, help_heading = "Detector")]
+    pub z: Option<f64>,
+
+    /// Reference half-axis of one-quadrant cones: `paper` reproduces Fig. 5,
+    /// `symmetric` is the mean of both half-axes.
+    #[arg(
+        long = "cone-reference",
+        value_enum,
+        value_name = "REF",
+        help_heading = "Detector"
+    )]
+    pub cone_reference: Option<ConeRefArg>,
+
+    /// Subtract each mask's mean, so flat regions respond 0 (true|false).
+    #[arg(long = "zero-mean", value_name = "BOOL", action = ArgAction::Set,
+          value_parser = clap::value_parser!(bool), help_heading = "Detector")]
+    pub zero_mean: Option<bool>,
+
+    /// Relative threshold: candidates need C ≥ F·max C, F in [0, 1].
+    #[arg(long = "threshold-rel", value_name = "F", value_parser = parse_fraction,
+          help_heading = "Detector")]
+    pub threshold_rel: Option<f64>,
+
+    /// Absolute threshold: candidates need C ≥ T (response units).
+    #[arg(long = "threshold-abs", value_name = "T", value_parser = parse_finite,
+          help_heading = "Detector")]
+    pub threshold_abs: Option<f64>,
+
+    /// Canny: Gaussian σ in pixels before Sobel.
+    #[arg(long = "canny-sigma", value_name = "SIGMA", value_parser = parse_finite,
+          help_heading = "Detector")]
+    pub canny_sigma: Option<f64>,
+
+    /// Canny: hysteresis low threshold, grey levels per pixel.
+    #[arg(long = "canny-low", value_name = "G", value_parser = parse_finite,
+          help_heading = "Detector")]
+    pub canny_low: Option<f64>,
+
+    /// Canny: hysteresis high threshold, grey levels per pixel.
+    #[arg(long = "canny-high", value_name = "G", value_parser = parse_finite,
+          help_heading = "Detector")]
+    pub canny_high: Option<f64>,
+
+    /// A candidate needs a Canny edge pixel within this Chebyshev radius (px).
+    #[arg(long = "edge-radius", value_name = "PX", help_heading = "Detector")]
+    pub edge_radius: Option<u32>,
+
+    /// Gradient-angle gating tolerance, degrees in [0, 90).
+    #[arg(long = "angle-tolerance", value_name = "DEG", value_parser = parse_finite,
+          help_heading = "Detector")]
+    pub angle_tolerance: Option<f64>,
+
+    /// Non-maximum suppression radius among survivors (px; 0: none).
+    #[arg(long = "nms-radius", value_name = "PX", help_heading = "Detector")]
+    pub nms_radius: Option<u32>,
+
+    /// Drop corners closer than this to the image border (px).
+    #[arg(long = "border-margin", value_name = "PX", help_heading = "Detector")]
+    pub border_margin: Option<u32>,
+
+    /// Keep at most N corners per image, strongest first.
+    #[arg(long = "max-corners", value_name = "N",
+          value_parser = clap::value_parser!(u64).range(1..), help_heading = "Detector")]
+    pub max_corners: Option<u64>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Preset {
+    /// The project's tuned configuration.
+    Default,
+    /// The paper's literal method (raw masks, no NMS, no border margin).
+    Paper,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ConeRefArg {
+    Paper,
+    Symmetric,
+}
+
+/// A rejected configuration: the flag to blame and the library's reason.
+#[derive(Debug)]
+pub struct ConfigError {
+    pub flag: &'static str,
+    pub reason: String,
+}
+
+impl std::fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "invalid value for '{}': {}", self.flag, self.reason)
+    }
+}
+
+impl ParamArgs {
+    /// The preset with every explicit flag applied, validated.
+    pub fn config(&self) -> Result<DetectorConfig, ConfigError> {
+        let mut c = match self.preset {
+            Preset::Default => DetectorConfig::default(),
+            Preset::Paper => DetectorConfig::paper(),
+        };
+        set(&mut c.half_size, self.half_size);
+        set(&mut c.z, self.z);
+        set(
+            &mut c.cone_reference,
+            self.cone_reference.map(|r| match r {
+                ConeRefArg::Paper => ConeReference::Paper,
+                ConeRefArg::Symmetric => ConeReference::Symmetric,
+            }),
+        );
+        set(&mut c.zero_mean, self.zero_mean);
+        set(&mut c.threshold_relative, self.threshold_rel);
+        set(&mut c.threshold_absolute, self.threshold_abs);
+        set(&mut c.canny.sigma, self.canny_sigma);
+        set(&mut c.canny.low_threshold, self.canny_low);
+        set(&mut c.canny.high_threshold, self.canny_high);
+        set(&mut c.edge_radius, self.edge_radius);
+        set(&mut c.angle_tolerance_degrees, self.angle_tolerance);
+        set(&mut c.nms_radius, self.nms_radius);
+        set(&mut c.border_margin, self.border_margin);
+        if let Some(n) = self.max_corners {
+            c.max_corners = Some(usize::try_from(n).unwrap_or(usize::MAX));
+        }
+        c.validate().map_err(|e| ConfigError {
+            flag: self.blame(&e.to_string()),
+            reason: e.to_string(),
+        })?;
+        Ok(c)
+    }
+
+    /// The flag a `validate()` message is about. The library names fields;
+    /// where a message covers several, the flag given explicitly is blamed.
+    fn blame(&self, message: &str) -> &'static str {
+        let m = message.to_lowercase();
+        let candidates: &[(&str, &[(&'static str, bool)])] = &[
+            ("half_size", &[("--half-size", true)]),
+            ("threshold_relative", &[("--threshold-rel", true)]),
+            ("threshold_absolute", &[("--threshold-abs", true)]),
+            ("sigma", &[("--canny-sigma", true)]),
+            (
+                "thresholds",
+                &[
+                    ("--canny-low", self.canny_low.is_some()),
+                    ("--canny-high", self.canny_high.is_some()),
+                    ("--canny-low", true),
+                ],
+            ),
+            (
+                "radius",
+                &[
+                    ("--edge-radius", self.edge_radius.is_some()),
+                    ("--nms-radius", self.nms_radius.is_some()),
+                    ("--border-margin", self.border_margin.is_some()),
+                    ("--edge-radius", true),
+                ],
+            ),
+            ("angle", &[("--angle-tolerance", true)]),
+            ("z must", &[("--z", true)]),
+        ];
+        for (needle, flags) in candidates {
+            if m.contains(needle) {
+                if let Some(&(flag, _)) = flags.iter().find(|(_, given)| *given) {
+                    return flag;
+                }
+            }
+        }
+        "--preset"
+    }
+}
+
+fn set<T>(field: &mut T, value: Option<T>) {
+    if let Some(v) = value {
+        *field = v;
+    }
+}
+
+/// Appends each knob's default (and the paper preset's, where it differs)
+/// to its help text, read from the library.
+pub fn annotate_help(detect: clap::Command) -> clap::Command {
+    let d = describe(&DetectorConfig::default());
+    let p = describe(&DetectorConfig::paper());
+    let mut cmd = detect;
+    for ((id, dv), (_, pv)) in d.into_iter().zip(p) {
+        let note = if dv == pv {
+            format!("[default: {dv}]")
+        } else {
+            format!("[default: {dv}; with --preset paper: {pv}]")
+        };
+        cmd = cmd.mut_arg(id, |a| {
+            let help = a.get_help().map(|h| h.to_string()).unwrap_or_default();
+            a.help(format!("{help} {note}"))
+        });
+    }
+    cmd
+}
+
+/// Each knob's argument id and its value in `c`, as the flags spell it.
+fn describe(c: &DetectorConfig) -> Vec<(&'static str, String)> {
+    let params = Parameters::from(c);
+    vec![
+        ("half_size", params.half_size.to_string()),
+        ("z", params.z.to_string()),
+        ("cone_reference", params.cone_reference.to_string()),
+        ("zero_mean", params.zero_mean.to_string()),
+        ("threshold_rel", params.threshold_relative.to_string()),
+        ("threshold_abs", params.threshold_absolute.to_string()),
+        ("canny_sigma", params.canny.sigma.to_string()),
+        ("canny_low", params.canny.low_threshold.to_string()),
+        ("canny_high", params.canny.high_threshold.to_string()),
+        ("edge_radius", params.edge_radius.to_string()),
+        (
+            "angle_tolerance",
+            params.angle_tolerance_degrees.to_string(),
+        ),
+        ("nms_radius", params.nms_radius.to_string()),
+        ("border_margin", params.border_margin.to_string()),
+        (
+            "max_corners",
+            params
+                .max_corners
+                .map_or_else(|| "all".to_string(), |n| n.to_string()),
+        ),
+    ]
+}
+
+/// Every [`DetectorConfig`] field, as written in each output's `"parameters"`.
+#[derive(Serialize, Debug, Clone)]
+pub struct Parameters {
+    pub half_size: usize,
+    pub z: f64,
+    pub cone_reference: &'static str,
+    pub zero_mean: bool,
+    pub threshold_relative: f64,
+    pub threshold_absolute: f64,
+    pub canny: CannyParameters,
+    pub edge_radius: u32,
+    pub angle_tolerance_degrees: f64,
+    pub nms_radius: u32,
+    pub border_margin: u32,
+    pub max_corners: Option<usize>,
+}
+
+#[derive(Serialize, Debug, Clone)]
+pub struct CannyParameters {
+    pub sigma: f64,
+    pub low_threshold: f64,
+    pub high_threshold: f64,
+}
+
+impl From<&DetectorConfig> for Parameters {
+    fn from(c: &DetectorConfig) -> Self {
+        // No `..`: a new field in DetectorConfig must be added here too.
+        let DetectorConfig {
+            half_size,
+            z,
+            cone_reference,
+            zero_mean,
+            threshold_relative,
+            threshold_absolute,
+            canny,
+            edge_radius,
+            angle_tolerance_degrees,
+            nms_radius,
+            border_margin,
+            max_corners,
+        } = *c;
+        let CannyConfig {
+            sigma,
+            low_threshold,
+            high_threshold,
+        } = canny;
+        Parameters {
+            half_size,
+            z,
+            cone_reference: match cone_reference {
+                ConeReference::Paper => "paper",
+                ConeReference::Symmetric => "symmetric",
+            },
+            zero_mean,
+            threshold_relative,
+            threshold_absolute,
+            canny: CannyParameters {
+                sigma,
+                low_threshold,
+                high_threshold,
+            },
+            edge_radius,
+            angle_tolerance_degrees,
+            nms_radius,
+            border_margin,
+            max_corners,
+        }
+    }
+}
+
+pub fn parse_finite(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(format!("`{s}` is not a finite number")),
+    }
+}
+
+fn parse_fraction(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if (0.0..=1.0).contains(&v) => Ok(v),
+        Ok(v) => Err(format!("must be a fraction in [0, 1], got {v}")),
+        Err(_) => Err(format!("`{s}` is not a number")),
+    }
+}
