@@ -109,7 +109,7 @@ fn read_output(path: &Path, image: &str) -> Vec<JsonCorner> {
     let obj = v.as_object().expect("top level is an object");
     let mut keys: Vec<&str> = obj.keys().map(|k| k.as_str()).collect();
     keys.sort();
-    assert_eq!(keys, ["corners", "height", "image", "width"]);
+    assert_eq!(keys, ["corners", "height", "image", "parameters", "width"]);
     assert_eq!(v["image"], image);
     assert_eq!(v["width"], 320);
     assert_eq!(v["height"], 240);
@@ -234,6 +234,26 @@ fn masks_without_scale_prints_floats_matching_fig_5() {
 }
 
 #[test]
+fn masks_all_prints_twelve_headed_masks() {
+    let o = run(&["masks", "--all", "--scale", "20"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    let blocks: Vec<&str> = text.split("\n\n").collect();
+    assert_eq!(blocks.len(), 12, "{text}");
+    for (k, block) in blocks.iter().enumerate() {
+        let mut lines = block.lines();
+        let head = lines.next().unwrap();
+        let t = optcorner::CornerType::from_number(k as u32 + 1).unwrap();
+        assert_eq!(head, format!("type {} {}", k + 1, t.name()));
+        let rows: Vec<&str> = lines.collect();
+        assert_eq!(rows.len(), 9, "{block}");
+        if k == 0 {
+            assert_eq!(rows.join("\n") + "\n", FIG_5);
+        }
+    }
+}
+
+#[test]
 fn usage_errors_exit_2() {
     let dir = TempDir::new("usage");
     let out = dir.path().join("out");
@@ -248,11 +268,63 @@ fn usage_errors_exit_2() {
         vec!["masks", "--size", "1", "--type", "1"],
         vec!["masks", "--type", "13"],
         vec!["masks", "--type", "1", "--symmetric", "60"],
+        vec!["masks", "--type", "1", "--all"],
+        vec!["detect", SAMPLE, "--out", "-"],
+        vec![
+            "detect",
+            SAMPLE,
+            "--out",
+            "-",
+            "--format",
+            "jsonl",
+            "--overlay",
+        ],
+        vec!["detect", SAMPLE, "--out", out, "--jobs", "0"],
+        vec!["detect", SAMPLE, "--out", out, "--max-pixels", "0"],
+        vec!["detect", SAMPLE, "--out", out, "--zero-mean", "maybe"],
+        vec!["detect", SAMPLE, "--out", out, "--cone-reference", "left"],
+        vec![
+            "detect", SAMPLE, "--out", out, "--format", "csv", "-q", "-v",
+        ],
         vec!["frobnicate"],
     ] {
         let o = run(&args);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
         assert!(stderr(&o).contains("error"), "{args:?}: {}", stderr(&o));
+    }
+    assert!(!Path::new(out).exists(), "usage errors write nothing");
+}
+
+/// Values `DetectorConfig::validate` rejects are usage errors naming the flag.
+#[test]
+fn invalid_detector_settings_exit_2_naming_the_flag() {
+    let dir = TempDir::new("validate");
+    let out = dir.path().join("out");
+    let out = out.to_str().unwrap();
+    for (extra, flag) in [
+        (vec!["--half-size", "40"], "--half-size"),
+        (vec!["--half-size", "0"], "--half-size"),
+        (vec!["--z", "0"], "--z"),
+        (vec!["--canny-sigma", "20"], "--canny-sigma"),
+        (
+            vec!["--canny-low", "20", "--canny-high", "10"],
+            "--canny-low",
+        ),
+        (vec!["--canny-high", "1"], "--canny-high"),
+        (vec!["--edge-radius", "99"], "--edge-radius"),
+        (vec!["--nms-radius", "99"], "--nms-radius"),
+        (vec!["--angle-tolerance", "95"], "--angle-tolerance"),
+    ] {
+        let mut args = vec!["detect", SAMPLE, "--out", out, "--backend", "reference"];
+        args.extend(&extra);
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains("error"), "{args:?}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains(flag),
+            "{args:?} should name {flag}: {}",
+            stderr(&o)
+        );
     }
     assert!(!Path::new(out).exists(), "usage errors write nothing");
 }
@@ -268,12 +340,46 @@ fn help_shows_defaults() {
         "[default: json]",
         "[default: gpu]",
         "--max-corners",
+        "--recursive",
+        "--overlay",
+        "--jobs",
+        "[default: 500000000]",
+        "0.2126 R + 0.7152 G + 0.0722 B",
+        "12 brown",
     ] {
         assert!(
             text.contains(needle),
             "detect --help lacks {needle}:\n{text}"
         );
     }
+    // Every knob's default, as the library has it.
+    let d = optcorner::DetectorConfig::default();
+    let p = optcorner::DetectorConfig::paper();
+    for (flag, value) in [
+        ("--half-size", d.half_size.to_string()),
+        ("--z", d.z.to_string()),
+        ("--threshold-rel", d.threshold_relative.to_string()),
+        ("--threshold-abs", d.threshold_absolute.to_string()),
+        ("--canny-sigma", d.canny.sigma.to_string()),
+        ("--canny-low", d.canny.low_threshold.to_string()),
+        ("--canny-high", d.canny.high_threshold.to_string()),
+        ("--angle-tolerance", d.angle_tolerance_degrees.to_string()),
+    ] {
+        let section = text.split(&format!("{flag} <")).nth(1).expect(flag);
+        let section = &section[..section.find("\n\n").unwrap_or(section.len())];
+        assert!(
+            section.contains(&format!("[default: {value}")),
+            "{flag} should show default {value}: {section}"
+        );
+    }
+    let section = text.split("--nms-radius <").nth(1).unwrap();
+    assert!(
+        section.contains(&format!(
+            "[default: {}; with --preset paper: {}]",
+            d.nms_radius, p.nms_radius
+        )),
+        "{section}"
+    );
     let o = run(&["masks", "--help"]);
     assert_eq!(o.status.code(), Some(0));
     let text = stdout(&o);
@@ -425,6 +531,7 @@ fn info_describes_the_adapter() {
         "device type: ",
         "driver: ",
         "max storage buffer binding size: ",
+        "max buffer size: ",
         "max compute workgroups per dimension: ",
         "timestamp queries: ",
     ] {

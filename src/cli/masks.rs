@@ -12,10 +12,11 @@ use super::emit;
 
 #[derive(Args, Debug)]
 #[command(
-    group(ArgGroup::new("which").required(true).args(["corner_type", "symmetric"])),
+    group(ArgGroup::new("which").required(true).args(["corner_type", "symmetric", "all"])),
     after_help = "Examples:\n  \
         optcorner masks --type 1 --scale 20       # paper Fig. 5\n  \
-        optcorner masks --symmetric 60 --scale 10 # paper Fig. 2"
+        optcorner masks --symmetric 60 --scale 10 # paper Fig. 2\n  \
+        optcorner masks --all --scale 20          # all twelve types (Fig. 4)"
 )]
 pub struct MasksArgs {
     /// Side length of the square mask, odd, 2n+1 (3 to 65).
@@ -32,6 +33,11 @@ pub struct MasksArgs {
     #[arg(long, value_name = "DEG", value_parser = parse_angle)]
     pub symmetric: Option<f64>,
 
+    /// All twelve type masks, each after a line `type K NAME`, separated by
+    /// blank lines.
+    #[arg(long)]
+    pub all: bool,
+
     /// The cone's exponential constant z (paper Eq. 6), in (0, 10].
     #[arg(long, value_name = "Z", default_value_t = 0.2, value_parser = parse_z)]
     pub z: f64,
@@ -44,6 +50,20 @@ pub struct MasksArgs {
 
 pub fn run(args: &MasksArgs) -> ExitCode {
     let half_size = args.size / 2;
+    if args.all {
+        let mut text = String::new();
+        for (i, t) in CornerType::ALL.into_iter().enumerate() {
+            if i > 0 {
+                text.push('\n');
+            }
+            let _ = writeln!(text, "type {} {}", t.number(), t.name());
+            text.push_str(&format_mask(
+                &TypeMask::new(t, half_size, args.z).mask,
+                args.scale,
+            ));
+        }
+        return emit(&text);
+    }
     // clap's required group gives exactly one of --type and --symmetric.
     let mask: Mask = match args.symmetric {
         Some(theta) => symmetric_model_mask(theta, half_size, args.z),

@@ -58,12 +58,12 @@ fn put(canvas: &mut RgbImage, x: i64, y: i64, colour: Rgb<u8>) {
     }
 }
 
-/// The legend for `--help`: `1 red, 2 green, …`.
+/// The legend for `--help`: `1 red #e6194b, 2 green #3cb44b, …`.
 pub fn legend() -> String {
     TYPE_COLOURS
         .iter()
         .enumerate()
-        .map(|(i, (name, _))| format!("{} {name}", i + 1))
+        .map(|(i, (name, [r, g, b]))| format!("{} {name} #{r:02x}{g:02x}{b:02x}", i + 1))
         .collect::<Vec<_>>()
         .join(", ")
 }

@@ -271,7 +271,9 @@ pub struct CannyParameters {
 
 impl From<&DetectorConfig> for Parameters {
     fn from(c: &DetectorConfig) -> Self {
-        // No `..`: a new field in DetectorConfig must be added here too.
+        // A field added to DetectorConfig must be added here too; the CLI
+        // tests compare these keys with the fields `DetectorConfig`'s Debug
+        // output lists.
         let DetectorConfig {
             half_size,
             z,
@@ -285,6 +287,7 @@ impl From<&DetectorConfig> for Parameters {
             nms_radius,
             border_margin,
             max_corners,
+            ..
         } = *c;
         let CannyConfig {
             sigma,
