@@ -1,0 +1,678 @@
+//! Quality benchmark: optcorner and its peers on synthetic scenes with exact
+//! ground truth. See `bench/README.md`.
+//!
+//! ```text
+//! cargo run --release --example bench -- generate DIR [--per-level 40] [--size 256]
+//! cargo run --release --example bench -- evaluate DIR [--preset default|paper] [--backend gpu|reference]
+//! cargo run --release --example bench -- score DIR DETECTIONS.json... [--results FILE]
+//! cargo run --release --example bench -- sweep DIR --knob NAME --values A,B,C
+//! ```
+//!
+//! `evaluate` writes `DIR/detections/optcorner-<preset>.json` (the same
+//! format `bench/peers.py` writes for the peers) and scores it; `score` puts
+//! any number of detection files side by side. All scoring is in
+//! `bench/metrics.rs`.
+
+#[path = "bench/metrics.rs"]
+mod metrics;
+#[path = "bench/scenes.rs"]
+mod scenes;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use clap::{Parser, Subcommand};
+use metrics::{Accumulator, Detection, Scores, BUCKETS};
+use optcorner::{Backend, ConeReference, Detector, DetectorConfig};
+use scenes::Polarity;
+use serde::{Deserialize, Serialize};
+
+type AnyResult<T> = Result<T, Box<dyn std::error::Error>>;
+
+/// Noise levels, grey levels (contrast 100).
+const SIGMAS: [f64; 4] = [0.0, 4.0, 8.0, 16.0];
+
+#[derive(Parser)]
+#[command(about = "Quality benchmark of optcorner against ground truth")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Write the synthetic scenes (PNG) and DIR/ground_truth.json.
+    Generate {
+        dir: PathBuf,
+        /// Images per noise level (half of each polarity).
+        #[arg(long, default_value_t = 40)]
+        per_level: usize,
+        /// Image side, pixels (one shape per 128×128 cell).
+        #[arg(long, default_value_t = 256)]
+        size: u32,
+    },
+    /// Run optcorner on every image, score it, print tables.
+    Evaluate {
+        dir: PathBuf,
+        #[arg(long, default_value = "default")]
+        preset: String,
+        #[arg(long, default_value = "gpu")]
+        backend: String,
+        /// Also score these detection files (peers) side by side.
+        #[arg(long)]
+        with: Vec<PathBuf>,
+        /// Results JSON (default DIR/results.json).
+        #[arg(long)]
+        results: Option<PathBuf>,
+    },
+    /// Score detection files side by side.
+    Score {
+        dir: PathBuf,
+        files: Vec<PathBuf>,
+        /// Results JSON (default DIR/results.json).
+        #[arg(long)]
+        results: Option<PathBuf>,
+    },
+    /// Vary one DetectorConfig knob, print AP / best F1 / F1 at default.
+    Sweep {
+        dir: PathBuf,
+        /// half_size, z, cone_reference, zero_mean, threshold_relative,
+        /// canny_sigma, canny_low, canny_high, edge_radius,
+        /// angle_tolerance, nms_radius
+        #[arg(long)]
+        knob: String,
+        /// Comma-separated values.
+        #[arg(long)]
+        values: String,
+        #[arg(long, default_value = "default")]
+        preset: String,
+        #[arg(long, default_value = "gpu")]
+        backend: String,
+        /// Use at most this many images per noise level.
+        #[arg(long)]
+        limit: Option<usize>,
+    },
+}
+
+#[derive(Serialize, Deserialize, Clone)]
+struct GtCorner {
+    x: f64,
+    y: f64,
+    angle: f64,
+}
+
+#[derive(Serialize, Deserialize, Clone)]
+struct GtImage {
+    file: String,
+    width: u32,
+    height: u32,
+    noise_sigma: f64,
+    polarity: String,
+    scene: usize,
+    corners: Vec<GtCorner>,
+}
+
+#[derive(Serialize, Deserialize)]
+struct GroundTruth {
+    images: Vec<GtImage>,
+}
+
+/// One detector's detections on every image: `ranked` is the long list for
+/// the precision–recall curve, `default` what its usual parameters return.
+/// Points are `[x, y, score]`, x the column, y the row (pixel centres).
+#[derive(Serialize, Deserialize)]
+struct DetectionFile {
+    name: String,
+    label: String,
+    #[serde(default)]
+    params: String,
+    #[serde(default)]
+    adapter: String,
+    #[serde(default)]
+    seconds: f64,
+    images: Vec<ImageDetections>,
+}
+
+#[derive(Serialize, Deserialize)]
+struct ImageDetections {
+    file: String,
+    ranked: Vec<[f64; 3]>,
+    default: Vec<[f64; 3]>,
+}
+
+#[derive(Serialize)]
+struct GroupResult {
+    sigma: f64,
+    polarity: String,
+    scores: Scores,
+}
+
+#[derive(Serialize)]
+struct DetectorResult {
+    name: String,
+    label: String,
+    params: String,
+    adapter: String,
+    seconds: f64,
+    groups: Vec<GroupResult>,
+}
+
+#[derive(Serialize)]
+struct Results {
+    tolerance_px: f64,
+    border_exclusion_px: f64,
+    angle_buckets: [&'static str; 5],
+    detectors: Vec<DetectorResult>,
+}
+
+fn main() -> AnyResult<()> {
+    match Cli::parse().command {
+        Command::Generate {
+            dir,
+            per_level,
+            size,
+        } => generate(&dir, per_level, size),
+        Command::Evaluate {
+            dir,
+            preset,
+            backend,
+            with,
+            results,
+        } => {
+            let gt = load_truth(&dir)?;
+            let config = preset_config(&preset)?;
+            let det = run_optcorner(
+                &dir,
+                &gt,
+                config,
+                parse_backend(&backend)?,
+                &format!("optcorner-{preset}"),
+            )?;
+            let out_dir = dir.join("detections");
+            std::fs::create_dir_all(&out_dir)?;
+            let path = out_dir.join(format!("{}.json", det.name));
+            std::fs::write(&path, serde_json::to_string(&det)?)?;
+            eprintln!("wrote {}", path.display());
+            let mut files = vec![det];
+            for f in with {
+                files.push(load_detections(&f)?);
+            }
+            report(&dir, &gt, &files, results)
+        }
+        Command::Score {
+            dir,
+            files,
+            results,
+        } => {
+            let gt = load_truth(&dir)?;
+            let files = files
+                .iter()
+                .map(|f| load_detections(f))
+                .collect::<AnyResult<Vec<_>>>()?;
+            report(&dir, &gt, &files, results)
+        }
+        Command::Sweep {
+            dir,
+            knob,
+            values,
+            preset,
+            backend,
+            limit,
+        } => sweep(
+            &dir,
+            &knob,
+            &values,
+            &preset,
+            parse_backend(&backend)?,
+            limit,
+        ),
+    }
+}
+
+fn parse_backend(s: &str) -> AnyResult<Backend> {
+    match s {
+        "gpu" => Ok(Backend::Gpu),
+        "reference" => Ok(Backend::Reference),
+        _ => Err(format!("--backend must be gpu or reference, got {s}").into()),
+    }
+}
+
+fn preset_config(s: &str) -> AnyResult<DetectorConfig> {
+    match s {
+        "default" => Ok(DetectorConfig::default()),
+        "paper" => Ok(DetectorConfig::paper()),
+        _ => Err(format!("--preset must be default or paper, got {s}").into()),
+    }
+}
+
+fn generate(dir: &Path, per_level: usize, size: u32) -> AnyResult<()> {
+    std::fs::create_dir_all(dir)?;
+    let mut images = Vec::new();
+    for scene_index in 0..per_level {
+        let polarity = if scene_index % 2 == 0 {
+            Polarity::BrightOnDark
+        } else {
+            Polarity::DarkOnBright
+        };
+        let scene = scenes::random_scene(1000 + scene_index as u64, size, polarity);
+        let coverage = scene.coverage();
+        let corners: Vec<GtCorner> = scene
+            .ground_truth()
+            .iter()
+            .map(|c| GtCorner {
+                x: c.x,
+                y: c.y,
+                angle: c.angle,
+            })
+            .collect();
+        for &sigma in &SIGMAS {
+            let file = format!("s{:02}_{:03}.png", sigma as u32, scene_index);
+            let noise_seed = 7_000_000 + scene_index as u64 * 100 + sigma as u64;
+            scene
+                .render(&coverage, sigma, noise_seed)
+                .save(dir.join(&file))?;
+            images.push(GtImage {
+                file,
+                width: size,
+                height: size,
+                noise_sigma: sigma,
+                polarity: polarity.name().into(),
+                scene: scene_index,
+                corners: corners.clone(),
+            });
+        }
+    }
+    images.sort_by(|a, b| {
+        a.noise_sigma
+            .total_cmp(&b.noise_sigma)
+            .then(a.scene.cmp(&b.scene))
+    });
+    let mut buckets = [0usize; 5];
+    for im in images.iter().filter(|i| i.noise_sigma == 0.0) {
+        for c in &im.corners {
+            buckets[metrics::bucket(c.angle)] += 1;
+        }
+    }
+    std::fs::write(
+        dir.join("ground_truth.json"),
+        serde_json::to_string_pretty(&GroundTruth { images })?,
+    )?;
+    eprintln!(
+        "wrote {} images per noise level ({size}×{size}) and ground_truth.json to {}; true corners per level by angle {:?}: {:?}",
+        per_level,
+        dir.display(),
+        BUCKETS,
+        buckets
+    );
+    Ok(())
+}
+
+fn load_truth(dir: &Path) -> AnyResult<GroundTruth> {
+    let path = dir.join("ground_truth.json");
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| format!("{}: {e} (run `generate` first)", path.display()))?;
+    Ok(serde_json::from_str(&text)?)
+}
+
+fn load_detections(path: &Path) -> AnyResult<DetectionFile> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?)
+}
+
+fn adapter_name(backend: Backend) -> String {
+    match backend {
+        Backend::Reference => "f64 CPU reference".into(),
+        Backend::Gpu => match optcorner::gpu::GpuDetector::new(DetectorConfig::default()) {
+            Ok(g) => {
+                let s = &g.context().summary;
+                format!(
+                    "{} ({}, {}, {})",
+                    s.name, s.backend, s.device_type, s.driver
+                )
+            }
+            Err(e) => format!("unknown ({e})"),
+        },
+    }
+}
+
+fn to_points(corners: &[optcorner::Corner]) -> Vec<[f64; 3]> {
+    corners
+        .iter()
+        .map(|c| [c.x as f64, c.y as f64, c.response as f64])
+        .collect()
+}
+
+/// Runs optcorner with `config` for the default list and with
+/// `threshold_relative = 0` (everything else equal) for the ranked list.
+fn run_optcorner(
+    dir: &Path,
+    gt: &GroundTruth,
+    config: DetectorConfig,
+    backend: Backend,
+    name: &str,
+) -> AnyResult<DetectionFile> {
+    let adapter = adapter_name(backend);
+    let default = Detector::new(config, backend)?;
+    let ranking = Detector::new(
+        DetectorConfig {
+            threshold_relative: 0.0,
+            threshold_absolute: 0.0,
+            max_corners: None,
+            ..config
+        },
+        backend,
+    )?;
+    let started = Instant::now();
+    let mut images = Vec::new();
+    for im in &gt.images {
+        let img = image::open(dir.join(&im.file))?.to_luma8();
+        images.push(ImageDetections {
+            file: im.file.clone(),
+            ranked: to_points(&ranking.detect(&img)?),
+            default: to_points(&default.detect(&img)?),
+        });
+    }
+    let seconds = started.elapsed().as_secs_f64();
+    eprintln!(
+        "{name}: {} images in {seconds:.1} s on {adapter}",
+        images.len()
+    );
+    Ok(DetectionFile {
+        name: name.into(),
+        label: name.into(),
+        params: format!("{config:?}"),
+        adapter,
+        seconds,
+        images,
+    })
+}
+
+fn points(p: &[[f64; 3]]) -> Vec<Detection> {
+    p.iter()
+        .map(|&[x, y, score]| Detection { x, y, score })
+        .collect()
+}
+
+/// Scores one detector per (σ, polarity) and per σ over both polarities.
+fn score_file(gt: &GroundTruth, det: &DetectionFile) -> AnyResult<Vec<GroupResult>> {
+    let by_file: BTreeMap<&str, &ImageDetections> =
+        det.images.iter().map(|i| (i.file.as_str(), i)).collect();
+    let mut acc: BTreeMap<(u64, String), Accumulator> = BTreeMap::new();
+    for im in &gt.images {
+        let d = by_file
+            .get(im.file.as_str())
+            .ok_or_else(|| format!("{}: no detections for {}", det.name, im.file))?;
+        let truth: Vec<(f64, f64, f64)> = im.corners.iter().map(|c| (c.x, c.y, c.angle)).collect();
+        let (ranked, default) = (points(&d.ranked), points(&d.default));
+        for pol in [im.polarity.clone(), "both".to_string()] {
+            acc.entry((im.noise_sigma.to_bits(), pol))
+                .or_default()
+                .add(&truth, &ranked, &default, im.width, im.height);
+        }
+    }
+    let mut groups: Vec<GroupResult> = acc
+        .into_iter()
+        .map(|((s, polarity), a)| GroupResult {
+            sigma: f64::from_bits(s),
+            polarity,
+            scores: a.finish(),
+        })
+        .collect();
+    groups.sort_by(|a, b| {
+        a.sigma
+            .total_cmp(&b.sigma)
+            .then(polarity_rank(&a.polarity).cmp(&polarity_rank(&b.polarity)))
+    });
+    Ok(groups)
+}
+
+fn polarity_rank(p: &str) -> usize {
+    match Polarity::parse(p) {
+        None => 0,
+        Some(Polarity::BrightOnDark) => 1,
+        Some(Polarity::DarkOnBright) => 2,
+    }
+}
+
+fn f(v: f64) -> String {
+    if v.is_nan() {
+        "–".into()
+    } else {
+        format!("{v:.3}")
+    }
+}
+
+fn f2(v: f64) -> String {
+    if v.is_nan() {
+        "–".into()
+    } else {
+        format!("{v:.2}")
+    }
+}
+
+fn report(
+    dir: &Path,
+    gt: &GroundTruth,
+    files: &[DetectionFile],
+    results_path: Option<PathBuf>,
+) -> AnyResult<()> {
+    let mut detectors = Vec::new();
+    for det in files {
+        detectors.push(DetectorResult {
+            name: det.name.clone(),
+            label: det.label.clone(),
+            params: det.params.clone(),
+            adapter: det.adapter.clone(),
+            seconds: det.seconds,
+            groups: score_file(gt, det)?,
+        });
+    }
+    print_tables(&detectors);
+    let results = Results {
+        tolerance_px: metrics::TOLERANCE,
+        border_exclusion_px: metrics::BORDER_EXCLUSION,
+        angle_buckets: BUCKETS,
+        detectors,
+    };
+    let path = results_path.unwrap_or_else(|| dir.join("results.json"));
+    std::fs::write(&path, serde_json::to_string(&results)?)?;
+    eprintln!("wrote {}", path.display());
+    Ok(())
+}
+
+fn sigmas_of(detectors: &[DetectorResult]) -> Vec<f64> {
+    let mut s: Vec<f64> = detectors
+        .iter()
+        .flat_map(|d| d.groups.iter().map(|g| g.sigma))
+        .collect();
+    s.sort_by(f64::total_cmp);
+    s.dedup();
+    s
+}
+
+fn group<'a>(d: &'a DetectorResult, sigma: f64, polarity: &str) -> Option<&'a Scores> {
+    d.groups
+        .iter()
+        .find(|g| g.sigma == sigma && g.polarity == polarity)
+        .map(|g| &g.scores)
+}
+
+fn print_tables(detectors: &[DetectorResult]) {
+    let sigmas = sigmas_of(detectors);
+    let Some(first) = detectors.first() else {
+        return;
+    };
+    let n = |s: f64| group(first, s, "both").map(|g| (g.n_images, g.n_truth, g.n_truth_bucket));
+    println!(
+        "Match tolerance {} px, one detection per true corner (greedy, strongest first); detections within {} px of the border dropped for every detector.\n",
+        metrics::TOLERANCE,
+        metrics::BORDER_EXCLUSION
+    );
+    // Summary.
+    let mut head = String::from("| detector |");
+    let mut rule = String::from("|---|");
+    for s in &sigmas {
+        head += &format!(" AP σ={s} |");
+        rule += "---:|";
+    }
+    for s in &sigmas {
+        head += &format!(" best F1 σ={s} |");
+        rule += "---:|";
+    }
+    for s in &sigmas {
+        head += &format!(" F1@default σ={s} |");
+        rule += "---:|";
+    }
+    println!("### Summary (both polarities)\n\n{head}\n{rule}");
+    for d in detectors {
+        let mut row = format!("| {} |", d.label);
+        for key in 0..3 {
+            for &s in &sigmas {
+                let v = group(d, s, "both").map_or(f64::NAN, |g| match key {
+                    0 => g.ap,
+                    1 => g.best_f1,
+                    _ => g.default_f1,
+                });
+                row += &format!(" {} |", f(v));
+            }
+        }
+        println!("{row}");
+    }
+    println!();
+    for &s in &sigmas {
+        if let Some((images, truth, buckets)) = n(s) {
+            println!(
+                "### σ = {s} ({images} images, {truth} true corners; by angle {}: {})\n",
+                BUCKETS.join(" / "),
+                buckets.map(|b| b.to_string()).join(" / ")
+            );
+        }
+        println!(
+            "Ranked list (threshold swept): recall by angle and mean error at the best-F1 cut.\n"
+        );
+        println!(
+            "| detector | polarity | AP | best F1 | P | R | err px | {} |",
+            BUCKETS.map(|b| format!("R {b}")).join(" | ")
+        );
+        println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+        for d in detectors {
+            for pol in ["both", "bright-on-dark", "dark-on-bright"] {
+                if let Some(g) = group(d, s, pol) {
+                    println!(
+                        "| {} | {pol} | {} | {} | {} | {} | {} | {} |",
+                        d.label,
+                        f(g.ap),
+                        f(g.best_f1),
+                        f(g.best_precision),
+                        f(g.best_recall),
+                        f2(g.best_error),
+                        g.best_bucket_recall.map(f2).join(" | ")
+                    );
+                }
+            }
+        }
+        println!("\nDefault parameters (every corner returned).\n");
+        println!(
+            "| detector | polarity | corners | P | R | F1 | err px | {} |",
+            BUCKETS.map(|b| format!("R {b}")).join(" | ")
+        );
+        println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+        for d in detectors {
+            for pol in ["both", "bright-on-dark", "dark-on-bright"] {
+                if let Some(g) = group(d, s, pol) {
+                    println!(
+                        "| {} | {pol} | {} | {} | {} | {} | {} | {} |",
+                        d.label,
+                        g.default_count,
+                        f(g.default_precision),
+                        f(g.default_recall),
+                        f(g.default_f1),
+                        f2(g.default_error),
+                        g.default_bucket_recall.map(f2).join(" | ")
+                    );
+                }
+            }
+        }
+        println!();
+    }
+}
+
+fn set_knob(config: &mut DetectorConfig, knob: &str, value: &str) -> AnyResult<()> {
+    let num = || -> AnyResult<f64> { Ok(value.parse::<f64>()?) };
+    match knob {
+        "half_size" => config.half_size = value.parse()?,
+        "z" => config.z = num()?,
+        "cone_reference" => {
+            config.cone_reference = match value {
+                "paper" => ConeReference::Paper,
+                "symmetric" => ConeReference::Symmetric,
+                _ => return Err("cone_reference is paper or symmetric".into()),
+            }
+        }
+        "zero_mean" => config.zero_mean = value.parse()?,
+        "threshold_relative" => config.threshold_relative = num()?,
+        "canny_sigma" => config.canny.sigma = num()?,
+        "canny_low" => config.canny.low_threshold = num()?,
+        "canny_high" => config.canny.high_threshold = num()?,
+        "edge_radius" => config.edge_radius = value.parse()?,
+        "angle_tolerance" => config.angle_tolerance_degrees = num()?,
+        "nms_radius" => config.nms_radius = value.parse()?,
+        "border_margin" => config.border_margin = value.parse()?,
+        _ => return Err(format!("unknown knob {knob}").into()),
+    }
+    Ok(())
+}
+
+fn sweep(
+    dir: &Path,
+    knob: &str,
+    values: &str,
+    preset: &str,
+    backend: Backend,
+    limit: Option<usize>,
+) -> AnyResult<()> {
+    let mut gt = load_truth(dir)?;
+    if let Some(limit) = limit {
+        gt.images.retain(|i| i.scene < limit);
+    }
+    let mut rows = Vec::new();
+    for value in values.split(',') {
+        let mut config = preset_config(preset)?;
+        set_knob(&mut config, knob, value.trim())?;
+        config.validate()?;
+        let det = run_optcorner(dir, &gt, config, backend, &format!("{knob}={value}"))?;
+        rows.push(DetectorResult {
+            name: det.name.clone(),
+            label: det.label.clone(),
+            params: det.params.clone(),
+            adapter: det.adapter.clone(),
+            seconds: det.seconds,
+            groups: score_file(&gt, &det)?,
+        });
+    }
+    let sigmas = sigmas_of(&rows);
+    println!(
+        "Sweep of `{knob}` from preset `{preset}` ({} images per noise level, both polarities): AP / best F1 / F1 at the configured threshold.\n",
+        gt.images.iter().filter(|i| i.noise_sigma == sigmas[0]).count()
+    );
+    let head: Vec<String> = sigmas.iter().map(|s| format!("σ={s}")).collect();
+    println!("| {knob} | {} |", head.join(" | "));
+    println!("|---|{}", "---:|".repeat(sigmas.len()));
+    for r in &rows {
+        let cells: Vec<String> = sigmas
+            .iter()
+            .map(|&s| {
+                group(r, s, "both").map_or("–".into(), |g| {
+                    format!("{} / {} / {}", f(g.ap), f(g.best_f1), f(g.default_f1))
+                })
+            })
+            .collect();
+        println!(
+            "| {} | {} |",
+            r.label.split('=').nth(1).unwrap_or(""),
+            cells.join(" | ")
+        );
+    }
+    Ok(())
+}
