@@ -1,0 +1,194 @@
+//! A small version of the quality benchmark (`examples/bench.rs`): a few
+//! anti-aliased scenes with exact ground truth, generated here, detected by
+//! the reference backend and scored by the benchmark's own scorer. The bounds
+//! are loose; they catch a broken detector, not a small regression.
+
+#[allow(dead_code)]
+#[path = "../examples/bench/metrics.rs"]
+mod metrics;
+#[allow(dead_code)]
+#[path = "../examples/bench/scenes.rs"]
+mod scenes;
+
+use metrics::{Accumulator, Detection};
+use optcorner::{Backend, Detector, DetectorConfig};
+use scenes::{Polarity, Scene, Shape};
+
+fn rotated(v: &[(f64, f64)], theta_degrees: f64, cx: f64, cy: f64) -> Vec<(f64, f64)> {
+    let (s, c) = theta_degrees.to_radians().sin_cos();
+    let (mx, my) = v.iter().fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
+    let (mx, my) = (mx / v.len() as f64, my / v.len() as f64);
+    v.iter()
+        .map(|&(x, y)| {
+            let (x, y) = (x - mx, y - my);
+            (cx + c * x - s * y, cy + s * x + c * y)
+        })
+        .collect()
+}
+
+/// Right-angled shapes only (rectangles, an L, a cross) plus a disc, rotated
+/// by `turn` degrees: every true corner is 90° or 270°.
+fn right_angle_scene(polarity: Polarity, turn: f64) -> Scene {
+    let rect = [(0.0, 0.0), (70.0, 0.0), (70.0, 45.0), (0.0, 45.0)];
+    let l = [
+        (0.0, 0.0),
+        (70.0, 0.0),
+        (70.0, 24.0),
+        (24.0, 24.0),
+        (24.0, 70.0),
+        (0.0, 70.0),
+    ];
+    let (a, r) = (13.0, 40.0);
+    let cross = [
+        (a, a),
+        (a, r),
+        (-a, r),
+        (-a, a),
+        (-r, a),
+        (-r, -a),
+        (-a, -a),
+        (-a, -r),
+        (a, -r),
+        (a, -a),
+        (r, -a),
+        (r, a),
+    ];
+    Scene {
+        width: 256,
+        height: 256,
+        polarity,
+        shapes: vec![
+            Shape::Polygon(rotated(&rect, turn, 63.5, 63.5)),
+            Shape::Polygon(rotated(&l, turn + 17.0, 191.5, 63.5)),
+            Shape::Polygon(rotated(&cross, turn + 8.0, 63.5, 191.5)),
+            Shape::Ellipse {
+                cx: 191.5,
+                cy: 191.5,
+                a: 35.0,
+                b: 22.0,
+                theta: 0.4,
+            },
+        ],
+    }
+}
+
+fn detections(corners: &[optcorner::Corner]) -> Vec<Detection> {
+    corners
+        .iter()
+        .map(|c| Detection {
+            x: c.x as f64,
+            y: c.y as f64,
+            score: c.response as f64,
+        })
+        .collect()
+}
+
+#[test]
+fn right_angles_at_noise_4_are_found_and_located() {
+    let detector = Detector::new(DetectorConfig::default(), Backend::Reference).unwrap();
+    // 3 px: the default finds corners on the bisector about a pixel or two
+    // inside the apex; the error bound below still checks localisation.
+    let mut acc = Accumulator::with_tolerance(3.0);
+    for (k, (polarity, turn)) in [
+        (Polarity::BrightOnDark, 0.0),
+        (Polarity::DarkOnBright, 25.0),
+        (Polarity::BrightOnDark, 52.0),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let scene = right_angle_scene(polarity, turn);
+        let image = scene.render(&scene.coverage(), 4.0, 99 + k as u64);
+        let truth: Vec<(f64, f64, f64)> = scene
+            .ground_truth()
+            .iter()
+            .map(|c| (c.x, c.y, c.angle))
+            .collect();
+        assert!(truth
+            .iter()
+            .all(|t| (t.2 - 90.0).abs() < 1e-6 || (t.2 - 270.0).abs() < 1e-6));
+        let found = detections(&detector.detect(&image).unwrap());
+        acc.add(&truth, &found, &found, 256, 256);
+    }
+    let s = acc.finish();
+    let convex_90 = s.default_bucket_recall[2];
+    eprintln!(
+        "σ=4 right angles: P {:.3} R {:.3} (90°: {:.3}, reflex: {:.3}), error {:.2} px, {} corners for {} true",
+        s.default_precision,
+        s.default_recall,
+        convex_90,
+        s.default_bucket_recall[4],
+        s.default_error,
+        s.default_count,
+        s.n_truth
+    );
+    assert!(convex_90 >= 0.6, "recall on 90° corners {convex_90:.3}");
+    assert!(
+        s.default_precision >= 0.6,
+        "precision {:.3}",
+        s.default_precision
+    );
+    assert!(
+        s.default_error <= 2.0,
+        "mean error {:.2} px",
+        s.default_error
+    );
+}
+
+#[test]
+fn generator_ground_truth_is_consistent() {
+    // Every vertex is a counted corner, at least 10 px from the border and
+    // from every other vertex, and coverage is full inside and empty outside.
+    for seed in 0..6 {
+        let scene = scenes::random_scene(1000 + seed, 256, Polarity::BrightOnDark);
+        let truth = scene.ground_truth();
+        assert!(truth.len() >= 6, "seed {seed}: {} corners", truth.len());
+        for (i, a) in truth.iter().enumerate() {
+            assert!(
+                (30.0..=150.0).contains(&a.angle) || (210.0..=330.0).contains(&a.angle),
+                "angle {}",
+                a.angle
+            );
+            assert!(a.x >= 9.5 && a.y >= 9.5 && a.x <= 245.5 && a.y <= 245.5);
+            for b in &truth[i + 1..] {
+                assert!((a.x - b.x).hypot(a.y - b.y) >= scenes::MIN_VERTEX_GAP - 1e-9);
+            }
+        }
+        let cov = scene.coverage();
+        assert!(cov.iter().all(|c| (0.0..=1.0).contains(c)));
+        assert_eq!(cov[0], 0.0);
+    }
+    // Interior angles of an axis-aligned L: five 90° and one 270°.
+    let l = [
+        (0.0, 0.0),
+        (4.0, 0.0),
+        (4.0, 1.0),
+        (1.0, 1.0),
+        (1.0, 4.0),
+        (0.0, 4.0),
+    ];
+    let mut angles = scenes::interior_angles(&l);
+    angles.sort_by(f64::total_cmp);
+    for (got, want) in angles.iter().zip([90.0, 90.0, 90.0, 90.0, 90.0, 270.0]) {
+        assert!((got - want).abs() < 1e-9, "{angles:?}");
+    }
+}
+
+#[test]
+fn scorer_counts_matches_greedily() {
+    let truth = [(10.0, 10.0, 90.0), (30.0, 10.0, 45.0)];
+    let d = |x, y, score| Detection { x, y, score };
+    // Strongest first: the first takes (10,10); the second, 1.5 px from it,
+    // finds it taken and is a false positive; the third misses by 2.5 px.
+    let ranked = [d(11.0, 10.0, 3.0), d(10.0, 11.5, 2.0), d(32.5, 10.0, 1.0)];
+    let mut acc = Accumulator::with_tolerance(2.0);
+    acc.add(&truth, &ranked, &ranked, 64, 64);
+    let s = acc.finish();
+    assert_eq!(s.default_count, 3);
+    assert!((s.default_precision - 1.0 / 3.0).abs() < 1e-12);
+    assert!((s.default_recall - 0.5).abs() < 1e-12);
+    assert!((s.default_error - 1.0).abs() < 1e-12);
+    // AP: precision 1 up to recall 0.5, then nothing more.
+    assert!((s.ap - 0.5).abs() < 1e-12);
+    assert!((s.best_f1 - 2.0 / 3.0).abs() < 1e-12);
+}
