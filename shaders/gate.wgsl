@@ -6,10 +6,16 @@
 // elsewhere; select.wgsl then suppresses non-maxima among the survivors.
 
 struct Params {
+    // this run's plane (the whole image, or a tile with its apron)
     width: u32,
     height: u32,
-    _pad: u32,
+    // the plane's place in the whole image
+    origin_x: u32,
+    origin_y: u32,
+    image_width: u32,
+    image_height: u32,
     border_margin: u32,
+    _pad: u32,
     threshold_relative: f32,
     threshold_absolute: f32,
     // cos² of the angle tolerance
@@ -111,7 +117,9 @@ fn passes(p: vec2<i32>) -> bool {
         return false;
     }
     let margin = i32(params.border_margin);
-    if any(p < vec2<i32>(margin)) || any(p >= vec2<i32>(i32(params.width), i32(params.height)) - margin) {
+    let in_image = p + vec2<i32>(i32(params.origin_x), i32(params.origin_y));
+    let image_size = vec2<i32>(i32(params.image_width), i32(params.image_height));
+    if any(in_image < vec2<i32>(margin)) || any(in_image >= image_size - margin) {
         return false;
     }
     return passes_edge_and_angle_gates(p);

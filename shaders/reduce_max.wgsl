@@ -1,9 +1,15 @@
 // The global maximum of the cornerness, for the relative threshold (paper §7
-// step 2): a tree reduction per workgroup, then one atomicMax per workgroup on
-// an order-preserving u32 encoding of f32 (0 means "no value yet").
+// step 2), over a rectangle of the plane (all of it, or a tile's core): a tree
+// reduction per workgroup, then one atomicMax per workgroup on an
+// order-preserving u32 encoding of f32 (0 means "no value yet").
 
 struct Params {
-    count: u32,
+    // row stride of the plane
+    width: u32,
+    x0: u32,
+    y0: u32,
+    rect_width: u32,
+    rect_height: u32,
     _pad0: u32,
     _pad1: u32,
     _pad2: u32,
@@ -34,8 +40,11 @@ fn main(
 ) {
     let stride = groups.x * WORKGROUP;
     var best = bitcast<f32>(0xff800000u); // −∞
-    for (var i = global_id.x; i < params.count; i += stride) {
-        best = max(best, cornerness[i]);
+    let count = params.rect_width * params.rect_height;
+    for (var i = global_id.x; i < count; i += stride) {
+        let x = params.x0 + i % params.rect_width;
+        let y = params.y0 + i / params.rect_width;
+        best = max(best, cornerness[y * params.width + x]);
     }
     partial[local] = best;
     workgroupBarrier();
@@ -45,7 +54,7 @@ fn main(
         }
         workgroupBarrier();
     }
-    if local == 0u && params.count > 0u {
+    if local == 0u && count > 0u {
         atomicMax(&maximum, ordered(partial[0]));
     }
 }

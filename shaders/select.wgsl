@@ -2,12 +2,30 @@
 // suppression among the gate's survivors over a square radius (ties go to
 // the earlier pixel in row-major order), then compaction into a list with an
 // atomic counter. The list's order depends on scheduling; the host sorts it.
+// On a tile, only the core is listed, ties are broken by the position in the
+// whole image and coordinates are the whole image's, so tiles add up to the
+// untiled result.
 
 struct Params {
+    // this run's plane (the whole image, or a tile with its apron)
     width: u32,
     height: u32,
-    _pad: u32,
+    // the plane's place in the whole image
+    origin_x: u32,
+    origin_y: u32,
+    image_width: u32,
     capacity: u32,
+    // the part of the plane whose corners are listed: [x0, x1) × [y0, y1)
+    core_x0: u32,
+    core_y0: u32,
+    core_x1: u32,
+    core_y1: u32,
+    _pad0: u32,
+    _pad1: u32,
+}
+
+fn image_index(p: vec2<i32>) -> u32 {
+    return (u32(p.y) + params.origin_y) * params.image_width + u32(p.x) + params.origin_x;
 }
 
 struct Corner {
@@ -28,23 +46,23 @@ override NMS_RADIUS: u32;
 
 @compute @workgroup_size(16, 16)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    if id.x >= params.width || id.y >= params.height {
+    if id.x < params.core_x0 || id.y < params.core_y0 || id.x >= params.core_x1 || id.y >= params.core_y1 {
         return;
     }
-    let me = id.y * params.width + id.x;
-    let response = survivors[me];
+    let local_index = id.y * params.width + id.x;
+    let response = survivors[local_index];
     if response <= 0.0 {
         return;
     }
     let radius = i32(NMS_RADIUS);
     let p = vec2<i32>(id.xy);
+    let me = image_index(p);
     for (var dy = -radius; dy <= radius; dy++) {
         for (var dx = -radius; dx <= radius; dx++) {
             let q = p + vec2<i32>(dx, dy);
             if q.x >= 0 && q.y >= 0 && q.x < i32(params.width) && q.y < i32(params.height) {
-                let other_index = u32(q.y) * params.width + u32(q.x);
-                let other = survivors[other_index];
-                if other > response || (other == response && other_index < me) {
+                let other = survivors[u32(q.y) * params.width + u32(q.x)];
+                if other > response || (other == response && image_index(q) < me) {
                     return;
                 }
             }
@@ -52,6 +70,6 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let slot = atomicAdd(&count, 1u);
     if slot < params.capacity {
-        corners[slot] = Corner(id.x, id.y, response, corner_type[me]);
+        corners[slot] = Corner(id.x + params.origin_x, id.y + params.origin_y, response, corner_type[local_index]);
     }
 }

@@ -73,6 +73,12 @@ pub struct DetectorConfig {
     pub border_margin: u32,
     /// Keep at most this many corners, strongest first. Default: all.
     pub max_corners: Option<usize>,
+    /// GPU backend only: process the image in tiles of this many pixels a
+    /// side (plus an apron wide enough for every filter), with the same
+    /// result as in one piece. Default `None`: tiles only for images larger
+    /// than the adapter can bind (128 MiB a buffer on lavapipe: about
+    /// 2800×2800).
+    pub tile_size: Option<u32>,
 }
 
 impl Default for DetectorConfig {
@@ -90,6 +96,7 @@ impl Default for DetectorConfig {
             nms_radius: 3,
             border_margin: PAPER_HALF_SIZE as u32,
             max_corners: None,
+            tile_size: None,
         }
     }
 }
@@ -150,6 +157,11 @@ impl DetectorConfig {
         {
             return bad(format!("edge_radius and nms_radius must be ≤ {MAX_RADIUS}"));
         }
+        if let Some(t) = self.tile_size {
+            if !(16..=1 << 15).contains(&t) {
+                return bad(format!("tile_size must be in 16..=32768, got {t}"));
+            }
+        }
         if !(0.0..90.0).contains(&self.angle_tolerance_degrees) {
             return bad(format!(
                 "angle_tolerance_degrees must be in [0, 90), got {}",
@@ -157,6 +169,15 @@ impl DetectorConfig {
             ));
         }
         Ok(())
+    }
+
+    /// How far any corner decision reaches, in pixels: a tile needs an apron
+    /// this wide for its core to match an untiled run (hysteresis aside,
+    /// which the tiled run makes global separately).
+    pub fn reach(&self) -> u32 {
+        let gaussian = (3.0 * self.canny.sigma).ceil() as u32;
+        let window = self.edge_radius.max(1);
+        self.nms_radius + (self.half_size as u32).max(window + gaussian + 1)
     }
 
     /// The 1-D Gaussian kernel for Canny's smoothing: radius `ceil(3σ)`,

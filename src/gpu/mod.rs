@@ -2,9 +2,14 @@
 
 pub mod context;
 mod detector;
+mod pipelines;
 mod recorder;
+mod resources;
 pub mod shaders;
+mod stages;
+mod tiling;
 
 pub use context::{AdapterSummary, GpuContext};
-pub use detector::{GpuDetector, GpuStages};
+pub use detector::GpuDetector;
 pub use recorder::StageTiming;
+pub use stages::GpuStages;

@@ -1,0 +1,89 @@
+//! Every compute pipeline, built once per detector from the shaders and the
+//! configuration.
+
+use super::context::GpuContext;
+use super::shaders;
+use crate::config::DetectorConfig;
+use crate::submask::{CombineTable, SubMaskProfiles};
+
+pub(super) struct Pipelines {
+    pub decode: wgpu::ComputePipeline,
+    pub horizontal: wgpu::ComputePipeline,
+    pub vertical: wgpu::ComputePipeline,
+    pub combine: wgpu::ComputePipeline,
+    pub reduce_max: wgpu::ComputePipeline,
+    pub gaussian: wgpu::ComputePipeline,
+    pub sobel: wgpu::ComputePipeline,
+    pub canny_nms: wgpu::ComputePipeline,
+    pub hysteresis_seed: wgpu::ComputePipeline,
+    pub hysteresis: wgpu::ComputePipeline,
+    pub gate: wgpu::ComputePipeline,
+    pub select: wgpu::ComputePipeline,
+}
+
+impl Pipelines {
+    pub fn new(c: &GpuContext, config: &DetectorConfig) -> Pipelines {
+        let sources = SpecializedSources::new(config);
+        let half_size = [("HALF_SIZE", config.half_size as f64)];
+        let radius = [("RADIUS", sources.gaussian_radius as f64)];
+        let edge_radius = [("EDGE_RADIUS", config.edge_radius as f64)];
+        let nms_radius = [("NMS_RADIUS", config.nms_radius as f64)];
+        Pipelines {
+            decode: c.compute_pipeline("decode", shaders::DECODE, &[]),
+            horizontal: c.compute_pipeline("submask_horizontal", &sources.horizontal, &half_size),
+            vertical: c.compute_pipeline("submask_vertical", &sources.vertical, &half_size),
+            combine: c.compute_pipeline("combine", &sources.combine, &half_size),
+            reduce_max: c.compute_pipeline("reduce_max", shaders::REDUCE_MAX, &[]),
+            gaussian: c.compute_pipeline("gaussian", &sources.gaussian, &radius),
+            sobel: c.compute_pipeline("sobel", shaders::SOBEL, &[]),
+            canny_nms: c.compute_pipeline("canny_nms", shaders::CANNY_NMS, &[]),
+            hysteresis_seed: c.compute_pipeline("hysteresis_seed", shaders::HYSTERESIS_SEED, &[]),
+            hysteresis: c.compute_pipeline("hysteresis", shaders::HYSTERESIS, &[]),
+            gate: c.compute_pipeline("gate", shaders::GATE, &edge_radius),
+            select: c.compute_pipeline("select", shaders::SELECT, &nms_radius),
+        }
+    }
+}
+
+/// The shaders whose weight tables depend on the configuration, with the
+/// configuration's tables written in.
+struct SpecializedSources {
+    horizontal: String,
+    vertical: String,
+    combine: String,
+    gaussian: String,
+    gaussian_radius: usize,
+}
+
+impl SpecializedSources {
+    fn new(config: &DetectorConfig) -> SpecializedSources {
+        let profiles = SubMaskProfiles::new(config.half_size, config.z);
+        let floats =
+            |v: &[f64]| -> Vec<String> { v.iter().map(|&x| shaders::float(x as f32)).collect() };
+        let with_profiles = |source: &str| {
+            let s = shaders::with_const_array(source, "SINE", "f32", &floats(&profiles.sine));
+            let s = shaders::with_const_array(&s, "CONE", "f32", &floats(&profiles.cone));
+            shaders::with_const_array(&s, "CONE_REVERSED", "f32", &floats(&profiles.cone_reversed))
+        };
+        let table = CombineTable::new(
+            config.half_size,
+            config.z,
+            config.cone_reference,
+            config.zero_mean,
+        );
+        let weights: Vec<String> = table.to_gpu().into_iter().map(shaders::vec4).collect();
+        let kernel = config.gaussian_kernel();
+        SpecializedSources {
+            horizontal: with_profiles(shaders::SUBMASK_HORIZONTAL),
+            vertical: with_profiles(shaders::SUBMASK_VERTICAL),
+            combine: shaders::with_const_array(shaders::COMBINE, "WEIGHTS", "vec4<f32>", &weights),
+            gaussian: shaders::with_const_array(
+                shaders::GAUSSIAN,
+                "KERNEL",
+                "f32",
+                &floats(&kernel),
+            ),
+            gaussian_radius: kernel.len() / 2,
+        }
+    }
+}

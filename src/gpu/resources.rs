@@ -1,0 +1,407 @@
+//! Buffers, uniforms and bind groups for images up to a capacity size,
+//! reused from run to run. Every uniform is rewritten before a run, so one
+//! set of buffers serves any plane that fits: a whole image or a tile.
+
+use bytemuck::{Pod, Zeroable};
+
+use super::context::GpuContext;
+use super::pipelines::Pipelines;
+use crate::config::DetectorConfig;
+use crate::reference::gating::GateParams;
+use crate::Error;
+
+/// Invocations per workgroup side of the 2-D shaders.
+pub(super) const TILE: u32 = 16;
+
+pub(super) fn groups(n: u32) -> u32 {
+    n.div_ceil(TILE)
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub(super) struct DecodeParams {
+    pub width: u32,
+    pub height: u32,
+    pub format: u32,
+    pub scale: f32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct ThresholdParams {
+    width: u32,
+    height: u32,
+    low_squared: f32,
+    high_squared: f32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct GateUniform {
+    width: u32,
+    height: u32,
+    origin_x: u32,
+    origin_y: u32,
+    image_width: u32,
+    image_height: u32,
+    border_margin: u32,
+    _pad: u32,
+    threshold_relative: f32,
+    threshold_absolute: f32,
+    angle_cos2: f32,
+    _pad1: u32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct SelectUniform {
+    width: u32,
+    height: u32,
+    origin_x: u32,
+    origin_y: u32,
+    image_width: u32,
+    capacity: u32,
+    core: [u32; 4],
+    _pad: [u32; 2],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub(super) struct CornerRecord {
+    pub x: u32,
+    pub y: u32,
+    pub response: f32,
+    pub corner_type: u32,
+}
+
+/// Where this run's plane lies in the whole image, and which part of it
+/// (the core) counts: for the maximum and for the listed corners.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Placement {
+    pub width: u32,
+    pub height: u32,
+    pub origin_x: u32,
+    pub origin_y: u32,
+    pub image_width: u32,
+    pub image_height: u32,
+    /// `[x0, y0, x1, y1)` in the plane's coordinates.
+    pub core: [u32; 4],
+}
+
+impl Placement {
+    /// The whole image as one plane.
+    pub fn whole(width: u32, height: u32) -> Placement {
+        Placement {
+            width,
+            height,
+            origin_x: 0,
+            origin_y: 0,
+            image_width: width,
+            image_height: height,
+            core: [0, 0, width, height],
+        }
+    }
+}
+
+struct Uniforms {
+    decode: wgpu::Buffer,
+    size: wgpu::Buffer,
+    reduce: wgpu::Buffer,
+    gaussian_rows: wgpu::Buffer,
+    gaussian_columns: wgpu::Buffer,
+    canny: wgpu::Buffer,
+    hysteresis_forward: wgpu::Buffer,
+    hysteresis_backward: wgpu::Buffer,
+    gate: wgpu::Buffer,
+    select: wgpu::Buffer,
+}
+
+pub(super) struct BindGroups {
+    pub decode: wgpu::BindGroup,
+    pub horizontal: wgpu::BindGroup,
+    pub vertical: wgpu::BindGroup,
+    pub combine: wgpu::BindGroup,
+    pub reduce_max: wgpu::BindGroup,
+    pub gaussian_rows: wgpu::BindGroup,
+    pub gaussian_columns: wgpu::BindGroup,
+    pub sobel: wgpu::BindGroup,
+    pub canny_nms: wgpu::BindGroup,
+    pub hysteresis_seed: wgpu::BindGroup,
+    /// Forward and backward through the list of weak pixels.
+    pub hysteresis: [wgpu::BindGroup; 2],
+    pub gate: wgpu::BindGroup,
+    pub select: wgpu::BindGroup,
+}
+
+/// Buffers for planes of up to `capacity_width × capacity_height` pixels.
+pub(super) struct SizedResources {
+    pub capacity_width: u32,
+    pub capacity_height: u32,
+    uniforms: Uniforms,
+    pub words: wgpu::Buffer,
+    pub image: wgpu::Buffer,
+    pub horizontal: wgpu::Buffer,
+    pub plane_a: wgpu::Buffer,
+    pub plane_b: wgpu::Buffer,
+    pub cornerness: wgpu::Buffer,
+    pub types: wgpu::Buffer,
+    pub maximum: wgpu::Buffer,
+    pub smoothed_rows: wgpu::Buffer,
+    pub smoothed: wgpu::Buffer,
+    pub gradient: wgpu::Buffer,
+    pub edges: wgpu::Buffer,
+    pub nms_snapshot: wgpu::Buffer,
+    pub survivors: wgpu::Buffer,
+    pub changed: wgpu::Buffer,
+    pub weak_count: wgpu::Buffer,
+    pub count: wgpu::Buffer,
+    pub corners: wgpu::Buffer,
+    /// Entries in `corners`.
+    pub corner_capacity: u32,
+    pub groups: BindGroups,
+}
+
+/// The largest buffer a plane of this size needs, in bytes.
+pub(super) fn largest_buffer(config: &DetectorConfig, width: u32, height: u32) -> u64 {
+    let w = config.half_size as u64 + 1;
+    (width as u64 + w) * (height as u64 + w) * 16
+}
+
+/// Why a plane of this size cannot run on this adapter in one piece, if so.
+pub(super) fn too_large(
+    context: &GpuContext,
+    config: &DetectorConfig,
+    width: u32,
+    height: u32,
+) -> Option<String> {
+    let s = &context.summary;
+    let largest = largest_buffer(config, width, height);
+    let limit = s.max_storage_buffer_binding_size.min(s.max_buffer_size);
+    if largest > limit {
+        return Some(format!(
+            "its largest plane needs {largest} bytes, the adapter binds at most {limit}"
+        ));
+    }
+    let w = config.half_size as u32 + 1;
+    let max_groups = s.max_compute_workgroups_per_dimension;
+    if groups(width.saturating_add(w)) > max_groups || groups(height.saturating_add(w)) > max_groups
+    {
+        return Some(format!("more than {max_groups} workgroups per dimension"));
+    }
+    None
+}
+
+impl SizedResources {
+    pub fn new(
+        c: &GpuContext,
+        p: &Pipelines,
+        config: &DetectorConfig,
+        capacity_width: u32,
+        capacity_height: u32,
+    ) -> Result<SizedResources, Error> {
+        let w = config.half_size as u64 + 1;
+        let pixels = capacity_width as u64 * capacity_height as u64;
+        let extended_rows = (capacity_width as u64 + w) * capacity_height as u64;
+        let extended = (capacity_width as u64 + w) * (capacity_height as u64 + w);
+        let r = config.nms_radius + 1;
+        let corner_capacity = (capacity_width.div_ceil(r) as u64
+            * capacity_height.div_ceil(r) as u64)
+            .min(pixels) as u32;
+
+        let uniform = |label: &str, size: usize| {
+            c.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: size as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        };
+        let u = Uniforms {
+            decode: uniform("decode params", 16),
+            size: uniform("size params", 16),
+            reduce: uniform("reduce params", 32),
+            gaussian_rows: uniform("gaussian rows", 16),
+            gaussian_columns: uniform("gaussian columns", 16),
+            canny: uniform("canny params", 16),
+            hysteresis_forward: uniform("hysteresis forward", 16),
+            hysteresis_backward: uniform("hysteresis backward", 16),
+            gate: uniform("gate params", std::mem::size_of::<GateUniform>()),
+            select: uniform("select params", std::mem::size_of::<SelectUniform>()),
+        };
+        let words = c.storage("input words", pixels * 4);
+        let image = c.storage("image", pixels * 4);
+        let horizontal = c.storage("horizontal pass", extended_rows * 16);
+        let plane_a = c.storage("plane A", extended * 16);
+        let plane_b = c.storage("plane B", extended * 16);
+        let cornerness = c.storage("cornerness", pixels * 4);
+        let types = c.storage("types", pixels * 4);
+        let maximum = c.storage("maximum", 4);
+        let smoothed_rows = c.storage("smoothed rows", pixels * 4);
+        let smoothed = c.storage("smoothed", pixels * 4);
+        let gradient = c.storage("gradient", pixels * 8);
+        let edges = c.storage("edges", pixels * 4);
+        let nms_snapshot = c.storage("nms snapshot", pixels * 4);
+        let survivors = c.storage("survivors", pixels * 4);
+        let changed = c.storage("changed", 4);
+        let weak_count = c.storage("weak count", 4);
+        let weak_pixels = c.storage("weak pixels", pixels * 4);
+        let count = c.storage("count", 4);
+        let corners = c.storage("corners", corner_capacity as u64 * 16);
+
+        let groups = BindGroups {
+            decode: c.bind_group(&p.decode, &[&u.decode, &words, &image]),
+            horizontal: c.bind_group(&p.horizontal, &[&u.size, &image, &horizontal]),
+            vertical: c.bind_group(
+                &p.vertical,
+                &[&u.size, &horizontal, &image, &plane_a, &plane_b],
+            ),
+            combine: c.bind_group(
+                &p.combine,
+                &[&u.size, &plane_a, &plane_b, &cornerness, &types],
+            ),
+            reduce_max: c.bind_group(&p.reduce_max, &[&u.reduce, &cornerness, &maximum]),
+            gaussian_rows: c.bind_group(&p.gaussian, &[&u.gaussian_rows, &image, &smoothed_rows]),
+            gaussian_columns: c.bind_group(
+                &p.gaussian,
+                &[&u.gaussian_columns, &smoothed_rows, &smoothed],
+            ),
+            sobel: c.bind_group(&p.sobel, &[&u.size, &smoothed, &gradient]),
+            canny_nms: c.bind_group(&p.canny_nms, &[&u.canny, &gradient, &edges]),
+            hysteresis_seed: c.bind_group(
+                &p.hysteresis_seed,
+                &[&u.size, &edges, &weak_count, &weak_pixels],
+            ),
+            hysteresis: [&u.hysteresis_forward, &u.hysteresis_backward].map(|direction| {
+                c.bind_group(
+                    &p.hysteresis,
+                    &[direction, &edges, &weak_count, &weak_pixels, &changed],
+                )
+            }),
+            gate: c.bind_group(
+                &p.gate,
+                &[
+                    &u.gate,
+                    &cornerness,
+                    &maximum,
+                    &gradient,
+                    &edges,
+                    &survivors,
+                ],
+            ),
+            select: c.bind_group(
+                &p.select,
+                &[&u.select, &survivors, &types, &count, &corners],
+            ),
+        };
+        c.take_error()?;
+        Ok(SizedResources {
+            capacity_width,
+            capacity_height,
+            uniforms: u,
+            words,
+            image,
+            horizontal,
+            plane_a,
+            plane_b,
+            cornerness,
+            types,
+            maximum,
+            smoothed_rows,
+            smoothed,
+            gradient,
+            edges,
+            nms_snapshot,
+            survivors,
+            changed,
+            weak_count,
+            count,
+            corners,
+            corner_capacity,
+            groups,
+        })
+    }
+
+    pub fn fits(&self, width: u32, height: u32) -> bool {
+        width <= self.capacity_width && height <= self.capacity_height
+    }
+
+    /// Writes every uniform for a run over the plane `at` describes.
+    pub fn write_params(
+        &self,
+        queue: &wgpu::Queue,
+        config: &DetectorConfig,
+        at: &Placement,
+        decode: DecodeParams,
+    ) {
+        let u = &self.uniforms;
+        let (w, h) = (at.width, at.height);
+        let write = |buffer: &wgpu::Buffer, bytes: &[u8]| queue.write_buffer(buffer, 0, bytes);
+        write(&u.decode, bytemuck::bytes_of(&decode));
+        write(&u.size, bytemuck::cast_slice(&[w, h, 0, 0]));
+        let [x0, y0, x1, y1] = at.core;
+        write(
+            &u.reduce,
+            bytemuck::cast_slice(&[w, x0, y0, x1 - x0, y1 - y0, 0, 0, 0]),
+        );
+        write(&u.gaussian_rows, bytemuck::cast_slice(&[w, h, 0, 0]));
+        write(&u.gaussian_columns, bytemuck::cast_slice(&[w, h, 0, 1]));
+        let (low, high) = (
+            config.canny.low_threshold as f32,
+            config.canny.high_threshold as f32,
+        );
+        let canny = ThresholdParams {
+            width: w,
+            height: h,
+            low_squared: low * low,
+            high_squared: high * high,
+        };
+        write(&u.canny, bytemuck::bytes_of(&canny));
+        write(&u.hysteresis_forward, bytemuck::cast_slice(&[w, h, 0, 0]));
+        write(&u.hysteresis_backward, bytemuck::cast_slice(&[w, h, 1, 0]));
+        let gate = GateParams::new(config);
+        let gate = GateUniform {
+            width: w,
+            height: h,
+            origin_x: at.origin_x,
+            origin_y: at.origin_y,
+            image_width: at.image_width,
+            image_height: at.image_height,
+            border_margin: gate.border_margin,
+            _pad: 0,
+            threshold_relative: gate.threshold_relative as f32,
+            threshold_absolute: gate.threshold_absolute as f32,
+            angle_cos2: gate.angle_cos2 as f32,
+            _pad1: 0,
+        };
+        write(&u.gate, bytemuck::bytes_of(&gate));
+        let select = SelectUniform {
+            width: w,
+            height: h,
+            origin_x: at.origin_x,
+            origin_y: at.origin_y,
+            image_width: at.image_width,
+            capacity: self.corner_capacity,
+            core: at.core,
+            _pad: [0; 2],
+        };
+        write(&u.select, bytemuck::bytes_of(&select));
+    }
+
+    /// Every buffer a stage writes, for poisoning before a test run.
+    pub fn intermediates(&self) -> [&wgpu::Buffer; 12] {
+        [
+            &self.image,
+            &self.horizontal,
+            &self.plane_a,
+            &self.plane_b,
+            &self.cornerness,
+            &self.types,
+            &self.smoothed_rows,
+            &self.smoothed,
+            &self.gradient,
+            &self.edges,
+            &self.survivors,
+            &self.corners,
+        ]
+    }
+}

@@ -1,0 +1,103 @@
+//! Every intermediate plane of one GPU run, read back for the stage tests.
+
+use super::context::GpuContext;
+use super::resources::SizedResources;
+use crate::corner::Corner;
+use crate::plane::Plane;
+use crate::Error;
+
+/// Every intermediate plane of one GPU run. Extended planes start at column
+/// and row `−W` (see [`crate::submask`]).
+pub struct GpuStages {
+    pub image: Plane<f32>,
+    pub horizontal: Plane<[f32; 4]>,
+    pub plane_a: Plane<[f32; 4]>,
+    pub plane_b: Plane<[f32; 4]>,
+    pub cornerness: Plane<f32>,
+    pub types: Plane<u32>,
+    /// The reduction's result, decoded (`None` when it wrote nothing).
+    pub maximum: Option<f32>,
+    pub smoothed_rows: Plane<f32>,
+    pub smoothed: Plane<f32>,
+    pub gradient: Plane<[f32; 2]>,
+    /// Edge classes after non-maximum suppression, before hysteresis.
+    pub nms_classes: Plane<u32>,
+    /// Edge classes after hysteresis.
+    pub edges: Plane<u32>,
+    /// The gate's output: the cornerness where a pixel survives, else 0.
+    pub survivors: Plane<f32>,
+    /// The gated corners, sorted, before `max_corners`.
+    pub corners: Vec<Corner>,
+}
+
+/// The float whose order-preserving encoding `reduce_max.wgsl` wrote.
+pub(super) fn decode_ordered(encoded: u32) -> Option<f32> {
+    match encoded {
+        0 => None,
+        e if e & 0x8000_0000 != 0 => Some(f32::from_bits(e & 0x7fff_ffff)),
+        e => Some(f32::from_bits(!e)),
+    }
+}
+
+impl GpuStages {
+    pub(super) fn read(
+        c: &GpuContext,
+        s: &SizedResources,
+        half_size: usize,
+        (width, height): (usize, usize),
+        corners: Vec<Corner>,
+    ) -> Result<GpuStages, Error> {
+        let w = half_size as i64 + 1;
+        let wu = w as usize;
+        let pixels = (width * height) as u64;
+        let read = |b: &wgpu::Buffer, elements: u64, size: u64| -> Result<Vec<f32>, Error> {
+            c.read(b, 0, elements * size)
+        };
+        let read_u32 = |b: &wgpu::Buffer| -> Result<Vec<u32>, Error> { c.read(b, 0, pixels * 4) };
+        let vec4 = |raw: Vec<f32>| -> Vec<[f32; 4]> {
+            raw.chunks(4).map(|v| [v[0], v[1], v[2], v[3]]).collect()
+        };
+        let extended_rows = ((width + wu) * height) as u64;
+        let extended = ((width + wu) * (height + wu)) as u64;
+        let maximum: Vec<u32> = c.read(&s.maximum, 0, 4)?;
+        let gradient = read(&s.gradient, pixels, 8)?;
+        Ok(GpuStages {
+            image: Plane::new(width, height, read(&s.image, pixels, 4)?),
+            horizontal: Plane::with_origin(
+                -w,
+                0,
+                width + wu,
+                height,
+                vec4(read(&s.horizontal, extended_rows, 16)?),
+            ),
+            plane_a: Plane::with_origin(
+                -w,
+                -w,
+                width + wu,
+                height + wu,
+                vec4(read(&s.plane_a, extended, 16)?),
+            ),
+            plane_b: Plane::with_origin(
+                -w,
+                -w,
+                width + wu,
+                height + wu,
+                vec4(read(&s.plane_b, extended, 16)?),
+            ),
+            cornerness: Plane::new(width, height, read(&s.cornerness, pixels, 4)?),
+            types: Plane::new(width, height, read_u32(&s.types)?),
+            maximum: decode_ordered(maximum[0]),
+            smoothed_rows: Plane::new(width, height, read(&s.smoothed_rows, pixels, 4)?),
+            smoothed: Plane::new(width, height, read(&s.smoothed, pixels, 4)?),
+            gradient: Plane::new(
+                width,
+                height,
+                gradient.chunks(2).map(|g| [g[0], g[1]]).collect(),
+            ),
+            nms_classes: Plane::new(width, height, read_u32(&s.nms_snapshot)?),
+            edges: Plane::new(width, height, read_u32(&s.edges)?),
+            survivors: Plane::new(width, height, read(&s.survivors, pixels, 4)?),
+            corners,
+        })
+    }
+}

@@ -1,0 +1,302 @@
+//! Images larger than one GPU buffer, in tiles, with the untiled result.
+//!
+//! Every stage but two is local: a corner decision at a pixel depends on the
+//! image within [`DetectorConfig::reach`] of it. A tile therefore runs on its
+//! core plus an apron that wide, and keeps only its core. The two global
+//! steps are done across tiles:
+//!
+//! 1. each tile computes its core's Canny edge classes and cornerness
+//!    maximum; the maxima reduce to the global one, and the classes go to
+//!    one plane on the host (a byte a pixel);
+//! 2. hysteresis runs tile by tile (core plus a one-pixel halo) on that plane
+//!    until no tile changes: the same fixed point as in one piece;
+//! 3. each tile recomputes its cornerness and gradient, takes its edges from
+//!    the plane and the global maximum, and gates and selects its core, with
+//!    ties broken by position in the whole image.
+//!
+//! [`DetectorConfig::reach`]: crate::DetectorConfig::reach
+
+use super::detector::GpuDetector;
+use super::recorder::Recorder;
+use super::resources::{largest_buffer, too_large, DecodeParams, Placement};
+use crate::corner::{sort_corners, Corner};
+use crate::input::{GrayInput, Pixels};
+use crate::Error;
+
+/// The largest tile core chosen automatically.
+const MAX_AUTO_CORE: u32 = 4096;
+
+/// A rectangle `[x0, x1) × [y0, y1)` of the image.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Rect {
+    x0: u32,
+    y0: u32,
+    x1: u32,
+    y1: u32,
+}
+
+impl Rect {
+    fn width(&self) -> u32 {
+        self.x1 - self.x0
+    }
+
+    fn height(&self) -> u32 {
+        self.y1 - self.y0
+    }
+
+    /// Grown by `by` on every side, clipped to a `width × height` image.
+    fn grown(&self, by: u32, width: u32, height: u32) -> Rect {
+        Rect {
+            x0: self.x0.saturating_sub(by),
+            y0: self.y0.saturating_sub(by),
+            x1: (self.x1 + by).min(width),
+            y1: (self.y1 + by).min(height),
+        }
+    }
+
+    /// Where a run over `self` sits, listing corners of `core` only.
+    fn placement(&self, core: &Rect, width: u32, height: u32) -> Placement {
+        Placement {
+            width: self.width(),
+            height: self.height(),
+            origin_x: self.x0,
+            origin_y: self.y0,
+            image_width: width,
+            image_height: height,
+            core: [
+                core.x0 - self.x0,
+                core.y0 - self.y0,
+                core.x1 - self.x0,
+                core.y1 - self.y0,
+            ],
+        }
+    }
+}
+
+/// A rectangle of an image's pixels, copied out row by row.
+enum OwnedPixels {
+    U8(Vec<u8>),
+    U16(Vec<u16>),
+    F32(Vec<f32>),
+}
+
+impl OwnedPixels {
+    fn crop(input: &GrayInput, r: &Rect) -> OwnedPixels {
+        fn rows<T: Copy>(p: &[T], width: u32, r: &Rect) -> Vec<T> {
+            let mut out = Vec::with_capacity((r.width() * r.height()) as usize);
+            for y in r.y0..r.y1 {
+                let start = (y * width + r.x0) as usize;
+                out.extend_from_slice(&p[start..start + r.width() as usize]);
+            }
+            out
+        }
+        match input.pixels {
+            Pixels::U8(p) => OwnedPixels::U8(rows(p, input.width, r)),
+            Pixels::U16(p) => OwnedPixels::U16(rows(p, input.width, r)),
+            Pixels::F32(p) => OwnedPixels::F32(rows(p, input.width, r)),
+        }
+    }
+
+    fn pixels(&self) -> Pixels<'_> {
+        match self {
+            OwnedPixels::U8(p) => Pixels::U8(p),
+            OwnedPixels::U16(p) => Pixels::U16(p),
+            OwnedPixels::F32(p) => Pixels::F32(p),
+        }
+    }
+}
+
+/// The edge classes of the whole image, a byte a pixel.
+struct ClassPlane {
+    width: u32,
+    classes: Vec<u8>,
+}
+
+impl ClassPlane {
+    fn read(&self, r: &Rect) -> Vec<u32> {
+        let mut out = Vec::with_capacity((r.width() * r.height()) as usize);
+        for y in r.y0..r.y1 {
+            let start = (y * self.width + r.x0) as usize;
+            out.extend(
+                self.classes[start..start + r.width() as usize]
+                    .iter()
+                    .map(|&c| c as u32),
+            );
+        }
+        out
+    }
+
+    /// Stores the `core` part of `region`'s classes; whether any changed.
+    fn write(&mut self, region: &Rect, core: &Rect, values: &[u32]) -> bool {
+        let mut changed = false;
+        for y in core.y0..core.y1 {
+            for x in core.x0..core.x1 {
+                let v = values[((y - region.y0) * region.width() + x - region.x0) as usize] as u8;
+                let slot = &mut self.classes[(y * self.width + x) as usize];
+                changed |= *slot != v;
+                *slot = v;
+            }
+        }
+        changed
+    }
+}
+
+impl GpuDetector {
+    /// The core side of the tiles: `tile_size`, or the largest whose tile
+    /// with apron fits the adapter.
+    fn tile_core(&self, apron: u32) -> Result<u32, Error> {
+        if let Some(t) = self.config.tile_size {
+            return Ok(t);
+        }
+        let s = &self.context.summary;
+        let limit = s.max_storage_buffer_binding_size.min(s.max_buffer_size);
+        let mut core = (((limit / 16) as f64).sqrt() as u32).min(MAX_AUTO_CORE + 2 * apron);
+        core = core.saturating_sub(2 * apron + self.config.half_size as u32 + 1);
+        while core > 16 {
+            let side = core + 2 * apron;
+            if too_large(&self.context, &self.config, side, side).is_none() {
+                return Ok(core);
+            }
+            core -= 16;
+        }
+        Err(Error::ImageTooLarge {
+            width: 0,
+            height: 0,
+            reason: format!(
+                "the adapter cannot bind even a small tile ({} bytes)",
+                largest_buffer(&self.config, 16 + 2 * apron, 16 + 2 * apron)
+            ),
+        })
+    }
+
+    pub(super) fn detect_tiled(&self, input: &GrayInput) -> Result<Vec<Corner>, Error> {
+        let (width, height) = (input.width, input.height);
+        let apron = self.config.reach();
+        let side = self.tile_core(apron)?;
+        let mut cores = Vec::new();
+        for y0 in (0..height).step_by(side as usize) {
+            for x0 in (0..width).step_by(side as usize) {
+                let (x1, y1) = ((x0 + side).min(width), (y0 + side).min(height));
+                cores.push(Rect { x0, y0, x1, y1 });
+            }
+        }
+        let (maximum, mut plane) = self.classes_and_maximum(input, &cores, apron)?;
+        self.tiled_hysteresis(&mut plane, &cores, side)?;
+        let mut corners = Vec::new();
+        for core in &cores {
+            let region = core.grown(apron, width, height);
+            let at = region.placement(core, width, height);
+            let pixels = OwnedPixels::crop(input, &region);
+            let edges = plane.read(&region);
+            corners.extend(self.with_resources(region.width(), region.height(), |s| {
+                self.upload(s, &at, pixels.pixels(), input.scale());
+                let queue = &self.context.queue;
+                queue.write_buffer(&s.edges, 0, bytemuck::cast_slice(&edges));
+                queue.write_buffer(&s.maximum, 0, bytemuck::bytes_of(&maximum));
+                let mut rec = Recorder::new(&self.context, false);
+                self.encode_cornerness_and_gradient(&mut rec, s, &at)?;
+                self.encode_gate_and_select(&mut rec, s, &at)?;
+                self.read_corners(&mut rec, s)
+            })?);
+        }
+        sort_corners(&mut corners);
+        Ok(corners)
+    }
+
+    /// Step 1: every core's edge classes (before hysteresis) into one plane,
+    /// and the cornerness maximum over all cores, as `reduce_max` encodes it.
+    fn classes_and_maximum(
+        &self,
+        input: &GrayInput,
+        cores: &[Rect],
+        apron: u32,
+    ) -> Result<(u32, ClassPlane), Error> {
+        let (width, height) = (input.width, input.height);
+        let mut plane = ClassPlane {
+            width,
+            classes: vec![0; width as usize * height as usize],
+        };
+        let mut maximum = 0u32;
+        for core in cores {
+            let region = core.grown(apron, width, height);
+            let at = region.placement(core, width, height);
+            let pixels = OwnedPixels::crop(input, &region);
+            let (tile_maximum, classes) =
+                self.with_resources(region.width(), region.height(), |s| {
+                    self.upload(s, &at, pixels.pixels(), input.scale());
+                    let mut rec = Recorder::new(&self.context, false);
+                    self.encode_cornerness_and_gradient(&mut rec, s, &at)?;
+                    self.encode_maximum(&mut rec, s)?;
+                    self.encode_edge_classes(&mut rec, s, &at, false)?;
+                    rec.flush()?;
+                    let m: Vec<u32> = self.context.read(&s.maximum, 0, 4)?;
+                    let pixels = region.width() as u64 * region.height() as u64;
+                    let classes: Vec<u32> = self.context.read(&s.edges, 0, pixels * 4)?;
+                    Ok((m[0], classes))
+                })?;
+            // The encoding preserves order, so the largest code is the maximum.
+            maximum = maximum.max(tile_maximum);
+            plane.write(&region, core, &classes);
+        }
+        Ok((maximum, plane))
+    }
+
+    /// Step 2: hysteresis on each core with a one-pixel halo, again on the
+    /// neighbours of any core that changed, until none does.
+    fn tiled_hysteresis(
+        &self,
+        plane: &mut ClassPlane,
+        cores: &[Rect],
+        side: u32,
+    ) -> Result<(), Error> {
+        let height = plane.classes.len() as u32 / plane.width.max(1);
+        let width = plane.width;
+        let columns = width.div_ceil(side) as usize;
+        let mut dirty = vec![true; cores.len()];
+        while dirty.iter().any(|&d| d) {
+            for i in 0..cores.len() {
+                if !std::mem::take(&mut dirty[i]) {
+                    continue;
+                }
+                let core = &cores[i];
+                let region = core.grown(1, width, height);
+                let at = region.placement(core, width, height);
+                let classes = plane.read(&region);
+                let after = self.with_resources(region.width(), region.height(), |s| {
+                    let unused = DecodeParams {
+                        width: at.width,
+                        height: at.height,
+                        format: 0,
+                        scale: 1.0,
+                    };
+                    s.write_params(&self.context.queue, &self.config, &at, unused);
+                    self.context
+                        .queue
+                        .write_buffer(&s.edges, 0, bytemuck::cast_slice(&classes));
+                    let mut rec = Recorder::new(&self.context, false);
+                    self.hysteresis(&mut rec, s, &at)?;
+                    self.context
+                        .read::<u32>(&s.edges, 0, classes.len() as u64 * 4)
+                })?;
+                if plane.write(&region, core, &after) {
+                    let (row, column) = ((i / columns) as i64, (i % columns) as i64);
+                    for dy in -1..=1 {
+                        for dx in -1..=1 {
+                            let (r, c) = (row + dy, column + dx);
+                            let rows = cores.len().div_ceil(columns) as i64;
+                            if (dx, dy) != (0, 0)
+                                && r >= 0
+                                && c >= 0
+                                && r < rows
+                                && c < columns as i64
+                            {
+                                dirty[(r as usize) * columns + c as usize] = true;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
