@@ -209,20 +209,24 @@ fn process(
         settings.max_pixels,
         task.overlay.is_some(),
     )?;
-    let t1 = Instant::now();
-    let corners = {
+    let decode_time = t0.elapsed();
+    // For the GPU the clock runs inside the lock: time on the device, not
+    // time waiting for it.
+    let (corners, detect_time) = {
         let _guard = match detector.backend() {
             Backend::Gpu => Some(gpu_lock.lock().unwrap_or_else(|e| e.into_inner())),
             Backend::Reference => None,
         };
-        match &image.gray {
+        let t = Instant::now();
+        let corners = match &image.gray {
             Gray::U8(i) => detector.detect(i),
             Gray::U16(i) => detector.detect(i),
             Gray::F32(i) => detector.detect(i),
-        }
-    }
-    .map_err(|e| format!("detection failed: {e}"))?;
-    let t2 = Instant::now();
+        };
+        (corners, t.elapsed())
+    };
+    let corners = corners.map_err(|e| format!("detection failed: {e}"))?;
+    let t_write = Instant::now();
     let record = ImageOut {
         image: &task.shown,
         width: image.width,
@@ -258,9 +262,9 @@ fn process(
         height: image.height,
         corners: corners.len(),
         line,
-        decode: t1 - t0,
-        detect: t2 - t1,
-        write: t2.elapsed(),
+        decode: decode_time,
+        detect: detect_time,
+        write: t_write.elapsed(),
     })
 }
 
