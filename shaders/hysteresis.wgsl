@@ -1,6 +1,6 @@
 // Canny, step 4: hysteresis. A weak edge pixel (1) next to a strong one (2)
-// becomes strong, in place, so a pass can carry a promotion along a whole
-// chain of weak pixels. The host repeats passes over the weak pixels listed
+// becomes strong, in place, and the invocation that promoted it walks on
+// along the chain of weak pixels, so one pass carries strength far. The host repeats passes over the weak pixels listed
 // by hysteresis_seed.wgsl, alternating the direction through the list, until
 // one changes nothing: the result is the unique fixed point whatever the
 // order, so there is no iteration cap.
@@ -20,6 +20,12 @@ struct Params {
 
 const WEAK: u32 = 1u;
 const STRONG: u32 = 2u;
+// The longest chain one invocation follows in a pass.
+const WALK: u32 = 256u;
+const NEIGHBOURS = array<vec2<i32>, 8>(
+    vec2<i32>(-1, -1), vec2<i32>(0, -1), vec2<i32>(1, -1), vec2<i32>(-1, 0),
+    vec2<i32>(1, 0), vec2<i32>(-1, 1), vec2<i32>(0, 1), vec2<i32>(1, 1),
+);
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read_write> classes: array<u32>;
@@ -32,6 +38,35 @@ fn is_strong(x: i32, y: i32) -> bool {
         return false;
     }
     return classes[u32(y) * params.width + u32(x)] == STRONG;
+}
+
+fn is_weak(p: vec2<i32>) -> bool {
+    if p.x < 0 || p.y < 0 || p.x >= i32(params.width) || p.y >= i32(params.height) {
+        return false;
+    }
+    return classes[u32(p.y) * params.width + u32(p.x)] == WEAK;
+}
+
+// From a pixel just promoted, follow the chain of weak pixels for up to
+// WALK steps, promoting each: a pass then carries strength along a chain
+// whatever order the list is in. Where the chain branches, the other branch
+// is left to other invocations and later passes.
+fn walk_from(start: vec2<i32>) {
+    var p = start;
+    for (var step = 0u; step < WALK; step++) {
+        var next = vec2<i32>(-1, -1);
+        for (var k = 0u; k < 8u; k++) {
+            let q = p + NEIGHBOURS[k];
+            if next.x < 0 && is_weak(q) {
+                next = q;
+            }
+        }
+        if next.x < 0 {
+            return;
+        }
+        classes[u32(next.y) * params.width + u32(next.x)] = STRONG;
+        p = next;
+    }
 }
 
 @compute @workgroup_size(256)
@@ -52,6 +87,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) g
                 || is_strong(x - 1, y + 1) || is_strong(x, y + 1) || is_strong(x + 1, y + 1) {
                 classes[pixel] = STRONG;
                 atomicStore(&changed, 1u);
+                walk_from(vec2<i32>(x, y));
             }
         }
     }

@@ -20,7 +20,7 @@ use crate::masks::CornerType;
 use crate::Error;
 
 /// Hysteresis passes per check of the `changed` flag.
-const HYSTERESIS_BATCH: usize = 8;
+const HYSTERESIS_BATCH: usize = 4;
 
 /// The detector on a GPU. Pipelines are built once; buffers are kept and
 /// reused for every image (or tile) that fits them.
