@@ -65,6 +65,9 @@ enum Command {
         /// Results JSON (default DIR/results.json).
         #[arg(long)]
         results: Option<PathBuf>,
+        /// Match tolerance, pixels.
+        #[arg(long, default_value_t = metrics::TOLERANCE)]
+        tolerance: f64,
     },
     /// Score detection files side by side.
     Score {
@@ -73,6 +76,9 @@ enum Command {
         /// Results JSON (default DIR/results.json).
         #[arg(long)]
         results: Option<PathBuf>,
+        /// Match tolerance, pixels.
+        #[arg(long, default_value_t = metrics::TOLERANCE)]
+        tolerance: f64,
     },
     /// Vary one DetectorConfig knob, print AP / best F1 / F1 at default.
     Sweep {
@@ -92,6 +98,9 @@ enum Command {
         /// Use at most this many images per noise level.
         #[arg(long)]
         limit: Option<usize>,
+        /// Match tolerance, pixels.
+        #[arg(long, default_value_t = metrics::TOLERANCE)]
+        tolerance: f64,
     },
 }
 
@@ -179,6 +188,7 @@ fn main() -> AnyResult<()> {
             backend,
             with,
             results,
+            tolerance,
         } => {
             let gt = load_truth(&dir)?;
             let config = preset_config(&preset)?;
@@ -198,19 +208,20 @@ fn main() -> AnyResult<()> {
             for f in with {
                 files.push(load_detections(&f)?);
             }
-            report(&dir, &gt, &files, results)
+            report(&dir, &gt, &files, results, tolerance)
         }
         Command::Score {
             dir,
             files,
             results,
+            tolerance,
         } => {
             let gt = load_truth(&dir)?;
             let files = files
                 .iter()
                 .map(|f| load_detections(f))
                 .collect::<AnyResult<Vec<_>>>()?;
-            report(&dir, &gt, &files, results)
+            report(&dir, &gt, &files, results, tolerance)
         }
         Command::Sweep {
             dir,
@@ -219,6 +230,7 @@ fn main() -> AnyResult<()> {
             preset,
             backend,
             limit,
+            tolerance,
         } => sweep(
             &dir,
             &knob,
@@ -226,6 +238,7 @@ fn main() -> AnyResult<()> {
             &preset,
             parse_backend(&backend)?,
             limit,
+            tolerance,
         ),
     }
 }
@@ -395,7 +408,11 @@ fn points(p: &[[f64; 3]]) -> Vec<Detection> {
 }
 
 /// Scores one detector per (σ, polarity) and per σ over both polarities.
-fn score_file(gt: &GroundTruth, det: &DetectionFile) -> AnyResult<Vec<GroupResult>> {
+fn score_file(
+    gt: &GroundTruth,
+    det: &DetectionFile,
+    tolerance: f64,
+) -> AnyResult<Vec<GroupResult>> {
     let by_file: BTreeMap<&str, &ImageDetections> =
         det.images.iter().map(|i| (i.file.as_str(), i)).collect();
     let mut acc: BTreeMap<(u64, String), Accumulator> = BTreeMap::new();
@@ -407,7 +424,7 @@ fn score_file(gt: &GroundTruth, det: &DetectionFile) -> AnyResult<Vec<GroupResul
         let (ranked, default) = (points(&d.ranked), points(&d.default));
         for pol in [im.polarity.clone(), "both".to_string()] {
             acc.entry((im.noise_sigma.to_bits(), pol))
-                .or_default()
+                .or_insert_with(|| Accumulator::with_tolerance(tolerance))
                 .add(&truth, &ranked, &default, im.width, im.height);
         }
     }
@@ -456,6 +473,7 @@ fn report(
     gt: &GroundTruth,
     files: &[DetectionFile],
     results_path: Option<PathBuf>,
+    tolerance: f64,
 ) -> AnyResult<()> {
     let mut detectors = Vec::new();
     for det in files {
@@ -465,12 +483,12 @@ fn report(
             params: det.params.clone(),
             adapter: det.adapter.clone(),
             seconds: det.seconds,
-            groups: score_file(gt, det)?,
+            groups: score_file(gt, det, tolerance)?,
         });
     }
-    print_tables(&detectors);
+    print_tables(&detectors, tolerance);
     let results = Results {
-        tolerance_px: metrics::TOLERANCE,
+        tolerance_px: tolerance,
         border_exclusion_px: metrics::BORDER_EXCLUSION,
         angle_buckets: BUCKETS,
         detectors,
@@ -498,7 +516,7 @@ fn group<'a>(d: &'a DetectorResult, sigma: f64, polarity: &str) -> Option<&'a Sc
         .map(|g| &g.scores)
 }
 
-fn print_tables(detectors: &[DetectorResult]) {
+fn print_tables(detectors: &[DetectorResult], tolerance: f64) {
     let sigmas = sigmas_of(detectors);
     let Some(first) = detectors.first() else {
         return;
@@ -506,7 +524,7 @@ fn print_tables(detectors: &[DetectorResult]) {
     let n = |s: f64| group(first, s, "both").map(|g| (g.n_images, g.n_truth, g.n_truth_bucket));
     println!(
         "Match tolerance {} px, one detection per true corner (greedy, strongest first); detections within {} px of the border dropped for every detector.\n",
-        metrics::TOLERANCE,
+        tolerance,
         metrics::BORDER_EXCLUSION
     );
     // Summary.
@@ -631,6 +649,7 @@ fn sweep(
     preset: &str,
     backend: Backend,
     limit: Option<usize>,
+    tolerance: f64,
 ) -> AnyResult<()> {
     let mut gt = load_truth(dir)?;
     if let Some(limit) = limit {
@@ -648,12 +667,12 @@ fn sweep(
             params: det.params.clone(),
             adapter: det.adapter.clone(),
             seconds: det.seconds,
-            groups: score_file(&gt, &det)?,
+            groups: score_file(&gt, &det, tolerance)?,
         });
     }
     let sigmas = sigmas_of(&rows);
     println!(
-        "Sweep of `{knob}` from preset `{preset}` ({} images per noise level, both polarities): AP / best F1 / F1 at the configured threshold.\n",
+        "Sweep of `{knob}` from preset `{preset}` ({} images per noise level, both polarities, tolerance {tolerance} px): AP / best F1 / F1 at the configured threshold.\n",
         gt.images.iter().filter(|i| i.noise_sigma == sigmas[0]).count()
     );
     let head: Vec<String> = sigmas.iter().map(|s| format!("σ={s}")).collect();

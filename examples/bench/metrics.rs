@@ -78,9 +78,11 @@ pub fn inside(dets: &[Detection], width: u32, height: u32) -> Vec<Detection> {
         .collect()
 }
 
-/// Matches of one list in one image: (score, matched bucket and error).
+/// The matches of a group of images.
 #[derive(Default)]
 pub struct Accumulator {
+    /// Match tolerance, pixels (0 means `TOLERANCE`).
+    pub tolerance: f64,
     pub n_truth: usize,
     pub n_truth_bucket: [usize; 5],
     pub n_images: usize,
@@ -93,6 +95,13 @@ pub struct Accumulator {
 }
 
 impl Accumulator {
+    pub fn with_tolerance(tolerance: f64) -> Accumulator {
+        Accumulator {
+            tolerance,
+            ..Accumulator::default()
+        }
+    }
+
     /// Adds one image: its true corners (x, y, angle) and both lists.
     pub fn add(
         &mut self,
@@ -108,18 +117,23 @@ impl Accumulator {
             self.n_truth_bucket[bucket(t.2)] += 1;
         }
         let pts: Vec<(f64, f64)> = truth.iter().map(|t| (t.0, t.1)).collect();
+        let tolerance = if self.tolerance > 0.0 {
+            self.tolerance
+        } else {
+            TOLERANCE
+        };
         let mut ranked = inside(ranked, width, height);
         ranked.sort_by(|a, b| b.score.total_cmp(&a.score));
         for (d, m) in ranked
             .iter()
-            .zip(match_detections(&pts, &ranked, TOLERANCE))
+            .zip(match_detections(&pts, &ranked, tolerance))
         {
             self.ranked
                 .push((d.score, m.map(|(i, e)| (bucket(truth[i].2), e))));
         }
         let mut default = inside(default, width, height);
         default.sort_by(|a, b| b.score.total_cmp(&a.score));
-        for m in match_detections(&pts, &default, TOLERANCE) {
+        for m in match_detections(&pts, &default, tolerance) {
             match m {
                 Some((i, e)) => {
                     self.default_tp += 1;
