@@ -157,6 +157,17 @@ def run(args):
         print(f"{label}: {len(images)} images in {seconds:.1f} s -> {path}", file=sys.stderr)
 
 
+def save_small(fig, path, dpi):
+    """Saves a figure as a palette PNG (a few tens of KB)."""
+    fig.savefig(path, dpi=dpi)
+    try:
+        from PIL import Image
+
+        Image.open(path).convert("RGB").quantize(colors=64).save(path, optimize=True)
+    except ImportError:
+        pass
+
+
 def plot(args):
     import matplotlib
 
@@ -189,7 +200,7 @@ def plot(args):
     fig.suptitle(f"Precision-recall, tolerance {res['tolerance_px']:g} px, both polarities")
     fig.tight_layout()
     path = os.path.join(args.outdir, "pr_curves.png")
-    fig.savefig(path, dpi=80)
+    save_small(fig, path, 80)
     print(f"wrote {path}", file=sys.stderr)
 
     if args.images:
@@ -218,7 +229,7 @@ def plot(args):
             fig.suptitle(f"{file}: σ = {im['noise_sigma']:g}, {im['polarity']}", fontsize=10)
             fig.tight_layout()
             path = os.path.join(args.outdir, f"overlay_{os.path.splitext(file)[0]}.png")
-            fig.savefig(path, dpi=72)
+            save_small(fig, path, 72)
             print(f"wrote {path}", file=sys.stderr)
 
 
