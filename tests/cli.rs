@@ -314,6 +314,7 @@ fn invalid_detector_settings_exit_2_naming_the_flag() {
         (vec!["--edge-radius", "99"], "--edge-radius"),
         (vec!["--nms-radius", "99"], "--nms-radius"),
         (vec!["--angle-tolerance", "95"], "--angle-tolerance"),
+        (vec!["--tile-size", "8"], "--tile-size"),
     ] {
         let mut args = vec!["detect", SAMPLE, "--out", out, "--backend", "reference"];
         args.extend(&extra);

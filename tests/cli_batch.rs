@@ -525,6 +525,7 @@ fn parameter_flags_change_the_recorded_parameters() {
                   "high_threshold": d.canny.high_threshold},
         "edge_radius": d.edge_radius, "angle_tolerance_degrees": d.angle_tolerance_degrees,
         "nms_radius": d.nms_radius, "border_margin": d.border_margin, "max_corners": null,
+        "tile_size": null,
     });
     assert_eq!(p, expected);
 
@@ -557,13 +558,15 @@ fn parameter_flags_change_the_recorded_parameters() {
         "5",
         "--max-corners",
         "7",
+        "--tile-size",
+        "64",
     ]);
     let expected = serde_json::json!({
         "half_size": 3, "z": 0.3, "cone_reference": "symmetric", "zero_mean": false,
         "threshold_relative": 0.4, "threshold_absolute": 5.0,
         "canny": {"sigma": 1.5, "low_threshold": 3.0, "high_threshold": 9.0},
         "edge_radius": 1, "angle_tolerance_degrees": 15.0, "nms_radius": 2,
-        "border_margin": 5, "max_corners": 7,
+        "border_margin": 5, "max_corners": 7, "tile_size": 64,
     });
     assert_eq!(p, expected);
 

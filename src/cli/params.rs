@@ -85,6 +85,25 @@ pub struct ParamArgs {
     #[arg(long = "max-corners", value_name = "N",
           value_parser = clap::value_parser!(u64).range(1..), help_heading = "Detector")]
     pub max_corners: Option<u64>,
+
+    /// GPU only: process the image in tiles of this many pixels a side
+    /// (same result as in one piece); `auto` tiles only images too large
+    /// for the adapter.
+    #[arg(long = "tile-size", value_name = "PX", value_parser = parse_tile, help_heading = "Detector")]
+    pub tile_size: Option<TileSize>,
+}
+
+/// `--tile-size`: a side in pixels, or `auto` (the library's `None`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TileSize(pub Option<u32>);
+
+fn parse_tile(s: &str) -> Result<TileSize, String> {
+    if s == "auto" {
+        return Ok(TileSize(None));
+    }
+    s.parse::<u32>()
+        .map(|t| TileSize(Some(t)))
+        .map_err(|_| format!("`{s}` is neither a whole number nor `auto`"))
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -143,6 +162,9 @@ impl ParamArgs {
         if let Some(n) = self.max_corners {
             c.max_corners = Some(usize::try_from(n).unwrap_or(usize::MAX));
         }
+        if let Some(TileSize(t)) = self.tile_size {
+            c.tile_size = t;
+        }
         c.validate().map_err(|e| ConfigError {
             flag: self.blame(&e.to_string()),
             reason: e.to_string(),
@@ -155,6 +177,7 @@ impl ParamArgs {
     fn blame(&self, message: &str) -> &'static str {
         let m = message.to_lowercase();
         let candidates: &[(&str, &[(&'static str, bool)])] = &[
+            ("tile_size", &[("--tile-size", true)]),
             ("half_size", &[("--half-size", true)]),
             ("threshold_relative", &[("--threshold-rel", true)]),
             ("threshold_absolute", &[("--threshold-abs", true)]),
@@ -242,6 +265,12 @@ fn describe(c: &DetectorConfig) -> Vec<(&'static str, String)> {
                 .max_corners
                 .map_or_else(|| "all".to_string(), |n| n.to_string()),
         ),
+        (
+            "tile_size",
+            params
+                .tile_size
+                .map_or_else(|| "auto".to_string(), |n| n.to_string()),
+        ),
     ]
 }
 
@@ -260,6 +289,7 @@ pub struct Parameters {
     pub nms_radius: u32,
     pub border_margin: u32,
     pub max_corners: Option<usize>,
+    pub tile_size: Option<u32>,
 }
 
 #[derive(Serialize, Debug, Clone)]
@@ -287,6 +317,7 @@ impl From<&DetectorConfig> for Parameters {
             nms_radius,
             border_margin,
             max_corners,
+            tile_size,
             ..
         } = *c;
         let CannyConfig {
@@ -314,6 +345,7 @@ impl From<&DetectorConfig> for Parameters {
             nms_radius,
             border_margin,
             max_corners,
+            tile_size,
         }
     }
 }
