@@ -5,16 +5,22 @@
 //! cargo run --release --example compare_backends -- IMAGE...
 //! ```
 
-use std::collections::BTreeSet;
 use std::time::Instant;
 
 use optcorner::{Backend, Corner, Detector, DetectorConfig};
 
-fn key(corners: &[Corner]) -> BTreeSet<(u32, u32, u32)> {
-    corners
-        .iter()
-        .map(|c| (c.x as u32, c.y as u32, c.corner_type.number()))
-        .collect()
+/// Corners of `a` with a corner of the same type in `b` within 1/1000 px
+/// (sub-pixel positions: f32 on the GPU against f64).
+fn matched(a: &[Corner], b: &[Corner]) -> usize {
+    a.iter()
+        .filter(|c| {
+            b.iter().any(|d| {
+                d.corner_type == c.corner_type
+                    && (d.x - c.x).abs() <= 1e-3
+                    && (d.y - c.y).abs() <= 1e-3
+            })
+        })
+        .count()
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -31,17 +37,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let started = Instant::now();
         let r = reference.detect(&image)?;
         let reference_ms = started.elapsed().as_secs_f64() * 1e3;
-        let (kg, kr) = (key(&g), key(&r));
-        let same = kg.intersection(&kr).count();
-        all_agree &= kg == kr;
+        let same = matched(&g, &r);
+        all_agree &= same == g.len() && same == r.len();
         println!(
             "| {path} | {}×{} | {} | {} | {same} | {} | {} | {gpu_ms:.0} | {reference_ms:.0} |",
             image.width(),
             image.height(),
             g.len(),
             r.len(),
-            kg.difference(&kr).count(),
-            kr.difference(&kg).count(),
+            g.len() - same,
+            r.len() - matched(&r, &g),
         );
     }
     if !all_agree {

@@ -16,7 +16,11 @@ use optcorner::{Backend, Detector, DetectorConfig};
 
 fn resident_mib() -> f64 {
     let statm = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
-    let pages: f64 = statm.split_whitespace().nth(1).and_then(|v| v.parse().ok()).unwrap_or(0.0);
+    let pages: f64 = statm
+        .split_whitespace()
+        .nth(1)
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0.0);
     pages * 4096.0 / (1024.0 * 1024.0)
 }
 
@@ -48,7 +52,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let seconds = started.elapsed().as_secs_f64();
     let end = resident_mib();
-    println!("after {count} images: {end:.1} MiB resident ({:+.1} MiB since {})", end - at_tenth, count / 10);
+    println!(
+        "after {count} images: {end:.1} MiB resident ({:+.1} MiB since {})",
+        end - at_tenth,
+        count / 10
+    );
     println!("{:.1} images/s, {corners} corners", count as f64 / seconds);
     Ok(())
 }

@@ -29,8 +29,8 @@ fn image_index(p: vec2<i32>) -> u32 {
 }
 
 struct Corner {
-    x: u32,
-    y: u32,
+    x: f32,
+    y: f32,
     response: f32,
     corner_type: u32,
 }
@@ -70,6 +70,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let slot = atomicAdd(&count, 1u);
     if slot < params.capacity {
-        corners[slot] = Corner(id.x + params.origin_x, id.y + params.origin_y, response, corner_type[local_index]);
+        let x = f32(id.x + params.origin_x);
+        let y = f32(id.y + params.origin_y);
+        corners[slot] = Corner(x, y, response, corner_type[local_index]);
     }
 }

@@ -71,6 +71,12 @@ pub struct DetectorConfig {
     /// image at a slant bends there into a false corner. Default 4 (the mask
     /// half-size); 0 keeps everything, as in the paper.
     pub border_margin: u32,
+    /// Sub-pixel refinement: each corner moves to where the edges in a
+    /// window of this radius (pixels) meet, in least squares (see
+    /// [`crate::reference::refine`]). 0 keeps whole-pixel maxima, as in the
+    /// paper. Default 5: wider than the mask half-size, since acute corners
+    /// peak up to that far inside their apex.
+    pub refine_radius: u32,
     /// Keep at most this many corners, strongest first. Default: all.
     pub max_corners: Option<usize>,
     /// GPU backend only: process the image in tiles of this many pixels a
@@ -95,6 +101,7 @@ impl Default for DetectorConfig {
             angle_tolerance_degrees: 10.0,
             nms_radius: 3,
             border_margin: PAPER_HALF_SIZE as u32,
+            refine_radius: PAPER_HALF_SIZE as u32 + 1,
             max_corners: None,
             tile_size: None,
         }
@@ -110,6 +117,7 @@ impl DetectorConfig {
             edge_radius: 0,
             nms_radius: 0,
             border_margin: 0,
+            refine_radius: 0,
             ..DetectorConfig::default()
         }
     }
@@ -151,11 +159,21 @@ impl DetectorConfig {
                 c.low_threshold, c.high_threshold
             ));
         }
-        if self.edge_radius > MAX_RADIUS
-            || self.nms_radius > MAX_RADIUS
-            || self.border_margin > 1 << 20
-        {
-            return bad(format!("edge_radius and nms_radius must be ≤ {MAX_RADIUS}"));
+        for (name, value) in [
+            ("edge_radius", self.edge_radius),
+            ("nms_radius", self.nms_radius),
+            ("refine_radius", self.refine_radius),
+        ] {
+            if value > MAX_RADIUS {
+                return bad(format!("{name} must be ≤ {MAX_RADIUS}, got {value}"));
+            }
+        }
+        if self.border_margin > 1 << 20 {
+            return bad(format!(
+                "border_margin must be ≤ {}, got {}",
+                1 << 20,
+                self.border_margin
+            ));
         }
         if let Some(t) = self.tile_size {
             if !(16..=1 << 15).contains(&t) {
@@ -177,7 +195,11 @@ impl DetectorConfig {
     pub fn reach(&self) -> u32 {
         let gaussian = (3.0 * self.canny.sigma).ceil() as u32;
         let window = self.edge_radius.max(1);
-        self.nms_radius + (self.half_size as u32).max(window + gaussian + 1)
+        let refine = self.refine_radius + gaussian + 1;
+        self.nms_radius
+            + (self.half_size as u32)
+                .max(window + gaussian + 1)
+                .max(refine)
     }
 
     /// The 1-D Gaussian kernel for Canny's smoothing: radius `ceil(3σ)`,

@@ -37,7 +37,7 @@ struct Cli {
 enum Command {
     /// Detect corners in images, directories or a list on stdin; write JSON,
     /// CSV or JSON lines (and overlays).
-    Detect(cli::detect::DetectArgs),
+    Detect(Box<cli::detect::DetectArgs>),
     /// Print a corner mask (paper Figs. 2, 4, 5).
     Masks(cli::masks::MasksArgs),
     /// Describe the GPU adapter the detector would use (exit 1 if there is none).

@@ -362,7 +362,7 @@ fn overlays_have_the_input_dimensions() {
     // The sample is grey; markers add colour at the corners.
     let v = read_json(&t.join("out/sub/s.json"));
     for (x, y, _) in corners_of(&v) {
-        let p = overlay.get_pixel(x as u32 + 4, y as u32);
+        let p = overlay.get_pixel(x.round() as u32 + 4, y.round() as u32);
         assert!(
             p[0] != p[1] || p[1] != p[2],
             "no marker at ({x}, {y}): {p:?}"
@@ -411,11 +411,21 @@ fn sixteen_bit_gives_the_8_bit_corners() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let base = corners_of(&read_json(&t.join("out/base.json")));
     let wide = corners_of(&read_json(&t.join("out/wide.json")));
+    // By whole-pixel position: sub-pixel ones move a little between the two.
     let sorted = |mut v: Vec<(f32, f32, u64)>| {
-        v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        v.sort_by_key(|c| (c.1.round() as i64, c.0.round() as i64));
         v
     };
-    assert_eq!(sorted(wide), sorted(base));
+    // Quantisation moves sub-pixel positions by a few hundredths at most.
+    let (wide, base) = (sorted(wide), sorted(base));
+    assert_eq!(wide.len(), base.len());
+    for (w, b) in wide.iter().zip(&base) {
+        assert_eq!(w.2, b.2, "type: 16-bit {w:?}, 8-bit {b:?}");
+        assert!(
+            (w.0 - b.0).abs() <= 0.05 && (w.1 - b.1).abs() <= 0.05,
+            "16-bit {w:?}, 8-bit {b:?}"
+        );
+    }
 }
 
 /// A PNG whose header claims `w`×`h`, with a stub of image data.
@@ -524,8 +534,8 @@ fn parameter_flags_change_the_recorded_parameters() {
         "canny": {"sigma": d.canny.sigma, "low_threshold": d.canny.low_threshold,
                   "high_threshold": d.canny.high_threshold},
         "edge_radius": d.edge_radius, "angle_tolerance_degrees": d.angle_tolerance_degrees,
-        "nms_radius": d.nms_radius, "border_margin": d.border_margin, "max_corners": null,
-        "tile_size": null,
+        "nms_radius": d.nms_radius, "border_margin": d.border_margin,
+        "refine_radius": d.refine_radius, "max_corners": null, "tile_size": null,
     });
     assert_eq!(p, expected);
 
@@ -556,6 +566,8 @@ fn parameter_flags_change_the_recorded_parameters() {
         "2",
         "--border-margin",
         "5",
+        "--refine-radius",
+        "3",
         "--max-corners",
         "7",
         "--tile-size",
@@ -566,7 +578,7 @@ fn parameter_flags_change_the_recorded_parameters() {
         "threshold_relative": 0.4, "threshold_absolute": 5.0,
         "canny": {"sigma": 1.5, "low_threshold": 3.0, "high_threshold": 9.0},
         "edge_radius": 1, "angle_tolerance_degrees": 15.0, "nms_radius": 2,
-        "border_margin": 5, "max_corners": 7, "tile_size": 64,
+        "border_margin": 5, "refine_radius": 3, "max_corners": 7, "tile_size": 64,
     });
     assert_eq!(p, expected);
 
@@ -616,7 +628,16 @@ fn gpu_batch_matches_reference() {
             v.sort_by(|a, b| a.partial_cmp(b).unwrap());
             v
         };
-        assert_eq!(sorted("gpu"), sorted("ref"), "{name}");
+        let (gpu, reference) = (sorted("gpu"), sorted("ref"));
+        assert_eq!(gpu.len(), reference.len(), "{name}");
+        for (g, r) in gpu.iter().zip(&reference) {
+            assert_eq!(g.2, r.2, "{name}: type");
+            // Sub-pixel positions: f32 on the GPU against f64.
+            assert!(
+                (g.0 - r.0).abs() <= 1e-3 && (g.1 - r.1).abs() <= 1e-3,
+                "{name}: GPU {g:?}, reference {r:?}"
+            );
+        }
     }
 }
 

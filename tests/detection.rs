@@ -76,11 +76,11 @@ fn figure_3_sixty_degree_corner_with_noise_gives_one_corner() {
             let corners = detector.detect(&image).unwrap();
             let what = format!("{:?} seed {seed}", detector.backend());
             assert_eq!(corners.len(), 1, "{what}: {corners:?}");
-            // The two-quadrant mask that fits an acute corner peaks inside it,
-            // up to the mask half-size along the bisector.
+            // The two-quadrant mask that fits an acute corner peaks up to the
+            // mask half-size inside it; refinement moves it back to the apex.
             let c = corners[0];
             assert!(
-                c.x >= 20.0 && c.x <= 24.0 && (c.y - 32.0).abs() <= 1.0,
+                (c.x - 20.0).abs() <= 1.0 && (c.y - 32.0).abs() <= 1.0,
                 "{what}: {c:?}"
             );
             assert_eq!(c.corner_type, CornerType::QuadrantsIVAndI, "{what}");
@@ -247,5 +247,25 @@ fn non_finite_float_pixels_count_as_zero() {
         assert_eq!(corners.len(), 4, "{:?}: {corners:?}", detector.backend());
         assert!(corners.iter().all(|c| c.response.is_finite()));
         assert_eq!(corners, detector.detect(&clean).unwrap());
+    }
+}
+
+#[test]
+fn refined_positions_sit_on_the_apex_for_acute_and_obtuse_corners() {
+    for detector in detectors() {
+        for (angle, bisector) in [(40.0, 0.0), (60.0, 100.0), (90.0, 200.0), (120.0, 300.0)] {
+            let (ax, ay) = (32.3, 31.6);
+            let image = scene(50.0, 170.0, 0.0, 9, wedge(ax, ay, bisector, angle));
+            let corners = detector.detect(&image).unwrap();
+            let what = format!("{:?} {angle}° at {bisector}°", detector.backend());
+            let best = corners
+                .iter()
+                .map(|c| ((c.x as f64 - ax).powi(2) + (c.y as f64 - ay).powi(2)).sqrt())
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                best <= 0.5,
+                "{what}: nearest corner {best:.2} px from the apex in {corners:?}"
+            );
+        }
     }
 }

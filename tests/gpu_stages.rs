@@ -6,7 +6,7 @@ mod common;
 
 use optcorner::gpu::{GpuDetector, GpuStages};
 use optcorner::plane::Plane;
-use optcorner::reference::{self, canny, gating, submask};
+use optcorner::reference::{self, canny, gating, refine, submask};
 use optcorner::submask::{CombineTable, SubMaskProfiles};
 use optcorner::{AsGrayInput, DetectorConfig, GrayInput};
 
@@ -173,18 +173,30 @@ fn check_stages(detector: &GpuDetector, input: &GrayInput, size: (u32, u32)) -> 
         survivors,
         "gate at {size:?}"
     );
+    // Selection is exact on the GPU's survivors; refinement (sub-pixel
+    // positions) agrees within f32 rounding of its window sums.
     let mut corners = gating::select(
         &gpu.survivors.map(|v| v as f64),
         &gpu.types,
         params.nms_radius,
     );
+    refine::refine(&mut corners, &gpu_gradient, config.refine_radius);
     corners.sort_by(|p, q| {
         q.response
             .total_cmp(&p.response)
             .then(p.y.total_cmp(&q.y))
             .then(p.x.total_cmp(&q.x))
     });
-    assert_eq!(gpu.corners, corners, "select at {size:?}");
+    assert_eq!(gpu.corners.len(), corners.len(), "select at {size:?}");
+    for (g, c) in gpu.corners.iter().zip(&corners) {
+        assert_eq!(
+            (g.response, g.corner_type),
+            (c.response, c.corner_type),
+            "select at {size:?}"
+        );
+        let error = (g.x - c.x).abs().max((g.y - c.y).abs());
+        assert!(error <= 1e-3, "refine at {size:?}: GPU {g:?}, f64 {c:?}");
+    }
     gpu
 }
 

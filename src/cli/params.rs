@@ -81,6 +81,10 @@ pub struct ParamArgs {
     #[arg(long = "border-margin", value_name = "PX", help_heading = "Detector")]
     pub border_margin: Option<u32>,
 
+    /// Sub-pixel refinement window radius (px; 0: whole-pixel maxima).
+    #[arg(long = "refine-radius", value_name = "PX", help_heading = "Detector")]
+    pub refine_radius: Option<u32>,
+
     /// Keep at most N corners per image, strongest first.
     #[arg(long = "max-corners", value_name = "N",
           value_parser = clap::value_parser!(u64).range(1..), help_heading = "Detector")]
@@ -159,6 +163,7 @@ impl ParamArgs {
         set(&mut c.angle_tolerance_degrees, self.angle_tolerance);
         set(&mut c.nms_radius, self.nms_radius);
         set(&mut c.border_margin, self.border_margin);
+        set(&mut c.refine_radius, self.refine_radius);
         if let Some(n) = self.max_corners {
             c.max_corners = Some(usize::try_from(n).unwrap_or(usize::MAX));
         }
@@ -178,6 +183,10 @@ impl ParamArgs {
         let m = message.to_lowercase();
         let candidates: &[(&str, &[(&'static str, bool)])] = &[
             ("tile_size", &[("--tile-size", true)]),
+            ("edge_radius", &[("--edge-radius", true)]),
+            ("nms_radius", &[("--nms-radius", true)]),
+            ("refine_radius", &[("--refine-radius", true)]),
+            ("border_margin", &[("--border-margin", true)]),
             ("half_size", &[("--half-size", true)]),
             ("threshold_relative", &[("--threshold-rel", true)]),
             ("threshold_absolute", &[("--threshold-abs", true)]),
@@ -259,6 +268,7 @@ fn describe(c: &DetectorConfig) -> Vec<(&'static str, String)> {
         ),
         ("nms_radius", params.nms_radius.to_string()),
         ("border_margin", params.border_margin.to_string()),
+        ("refine_radius", params.refine_radius.to_string()),
         (
             "max_corners",
             params
@@ -288,6 +298,7 @@ pub struct Parameters {
     pub angle_tolerance_degrees: f64,
     pub nms_radius: u32,
     pub border_margin: u32,
+    pub refine_radius: u32,
     pub max_corners: Option<usize>,
     pub tile_size: Option<u32>,
 }
@@ -316,9 +327,9 @@ impl From<&DetectorConfig> for Parameters {
             angle_tolerance_degrees,
             nms_radius,
             border_margin,
+            refine_radius,
             max_corners,
             tile_size,
-            ..
         } = *c;
         let CannyConfig {
             sigma,
@@ -344,6 +355,7 @@ impl From<&DetectorConfig> for Parameters {
             angle_tolerance_degrees,
             nms_radius,
             border_margin,
+            refine_radius,
             max_corners,
             tile_size,
         }

@@ -334,7 +334,8 @@ impl GpuDetector {
         }
     }
 
-    /// The threshold, edge and angle gates, then selection (§7 steps 2–5).
+    /// The threshold, edge and angle gates, selection (§7 steps 2–5), and
+    /// sub-pixel refinement of the selected corners.
     pub(super) fn encode_gate_and_select(
         &self,
         rec: &mut Recorder,
@@ -349,6 +350,14 @@ impl GpuDetector {
         rec.stage("select", |e| {
             e.encoder.clear_buffer(&s.count, 0, None);
             e.dispatch(&p.select, &g.select, groups(width), groups(height));
+        })?;
+        if self.config.refine_radius == 0 {
+            return Ok(());
+        }
+        let limit = self.context.summary.max_compute_workgroups_per_dimension;
+        let list_groups = s.corner_capacity.div_ceil(64).clamp(1, limit);
+        rec.stage("refine", |e| {
+            e.dispatch(&p.refine, &g.refine, list_groups, 1)
         })
     }
 
@@ -371,8 +380,8 @@ impl GpuDetector {
                     Error::Gpu(format!("corner type {} out of range", r.corner_type))
                 })?;
                 Ok(Corner {
-                    x: r.x as f32,
-                    y: r.y as f32,
+                    x: r.x,
+                    y: r.y,
                     response: r.response,
                     corner_type,
                 })

@@ -19,6 +19,7 @@ pub(super) struct Pipelines {
     pub hysteresis: wgpu::ComputePipeline,
     pub gate: wgpu::ComputePipeline,
     pub select: wgpu::ComputePipeline,
+    pub refine: wgpu::ComputePipeline,
 }
 
 impl Pipelines {
@@ -28,6 +29,7 @@ impl Pipelines {
         let radius = [("RADIUS", sources.gaussian_radius as f64)];
         let edge_radius = [("EDGE_RADIUS", config.edge_radius as f64)];
         let nms_radius = [("NMS_RADIUS", config.nms_radius as f64)];
+        let refine_radius = [("REFINE_RADIUS", config.refine_radius as f64)];
         Pipelines {
             decode: c.compute_pipeline("decode", shaders::DECODE, &[]),
             horizontal: c.compute_pipeline("submask_horizontal", &sources.horizontal, &half_size),
@@ -41,6 +43,7 @@ impl Pipelines {
             hysteresis: c.compute_pipeline("hysteresis", shaders::HYSTERESIS, &[]),
             gate: c.compute_pipeline("gate", shaders::GATE, &edge_radius),
             select: c.compute_pipeline("select", shaders::SELECT, &nms_radius),
+            refine: c.compute_pipeline("refine", shaders::REFINE, &refine_radius),
         }
     }
 }

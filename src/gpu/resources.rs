@@ -68,8 +68,8 @@ struct SelectUniform {
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 pub(super) struct CornerRecord {
-    pub x: u32,
-    pub y: u32,
+    pub x: f32,
+    pub y: f32,
     pub response: f32,
     pub corner_type: u32,
 }
@@ -103,7 +103,19 @@ impl Placement {
     }
 }
 
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct RefineUniform {
+    width: u32,
+    height: u32,
+    origin_x: u32,
+    origin_y: u32,
+    capacity: u32,
+    _pad: [u32; 3],
+}
+
 struct Uniforms {
+    refine: wgpu::Buffer,
     decode: wgpu::Buffer,
     size: wgpu::Buffer,
     reduce: wgpu::Buffer,
@@ -131,6 +143,7 @@ pub(super) struct BindGroups {
     pub hysteresis: [wgpu::BindGroup; 2],
     pub gate: wgpu::BindGroup,
     pub select: wgpu::BindGroup,
+    pub refine: wgpu::BindGroup,
 }
 
 /// Buffers for planes of up to `capacity_width × capacity_height` pixels.
@@ -217,6 +230,7 @@ impl SizedResources {
             })
         };
         let u = Uniforms {
+            refine: uniform("refine params", std::mem::size_of::<RefineUniform>()),
             decode: uniform("decode params", 16),
             size: uniform("size params", 16),
             reduce: uniform("reduce params", 32),
@@ -292,6 +306,7 @@ impl SizedResources {
                 &p.select,
                 &[&u.select, &survivors, &types, &count, &corners],
             ),
+            refine: c.bind_group(&p.refine, &[&u.refine, &gradient, &count, &corners]),
         };
         c.take_error()?;
         Ok(SizedResources {
@@ -385,6 +400,15 @@ impl SizedResources {
             _pad: [0; 2],
         };
         write(&u.select, bytemuck::bytes_of(&select));
+        let refine = RefineUniform {
+            width: w,
+            height: h,
+            origin_x: at.origin_x,
+            origin_y: at.origin_y,
+            capacity: self.corner_capacity,
+            _pad: [0; 3],
+        };
+        write(&u.refine, bytemuck::bytes_of(&refine));
     }
 
     /// Every buffer a stage writes, for poisoning before a test run.

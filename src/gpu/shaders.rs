@@ -12,6 +12,7 @@ pub const HYSTERESIS_SEED: &str = include_str!("../../shaders/hysteresis_seed.wg
 pub const HYSTERESIS: &str = include_str!("../../shaders/hysteresis.wgsl");
 pub const GATE: &str = include_str!("../../shaders/gate.wgsl");
 pub const SELECT: &str = include_str!("../../shaders/select.wgsl");
+pub const REFINE: &str = include_str!("../../shaders/refine.wgsl");
 
 /// Replaces the one-line declaration `const NAME ...;` in `source` by
 /// `const NAME = array<TYPE, len>(values);`. WGSL has no override arrays, so
@@ -54,7 +55,7 @@ pub fn vec4(v: [f32; 4]) -> String {
 }
 
 /// Every shader with its file name, for validation.
-pub const ALL: [(&str, &str); 12] = [
+pub const ALL: [(&str, &str); 13] = [
     ("decode.wgsl", DECODE),
     ("submask_horizontal.wgsl", SUBMASK_HORIZONTAL),
     ("submask_vertical.wgsl", SUBMASK_VERTICAL),
@@ -67,4 +68,5 @@ pub const ALL: [(&str, &str); 12] = [
     ("hysteresis.wgsl", HYSTERESIS),
     ("gate.wgsl", GATE),
     ("select.wgsl", SELECT),
+    ("refine.wgsl", REFINE),
 ];

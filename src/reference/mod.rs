@@ -4,6 +4,7 @@
 
 pub mod canny;
 pub mod gating;
+pub mod refine;
 pub mod submask;
 
 use crate::config::DetectorConfig;
@@ -65,6 +66,7 @@ impl ReferenceDetector {
         let params = gating::GateParams::new(&self.config);
         let survivors = gating::gate(&cornerness, max, &gradient, &edges, &params);
         let mut corners = gating::select(&survivors, &types, params.nms_radius);
+        refine::refine(&mut corners, &gradient, self.config.refine_radius);
         sort_corners(&mut corners);
         if let Some(k) = self.config.max_corners {
             corners.truncate(k);
