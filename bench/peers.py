@@ -77,6 +77,24 @@ def shi_tomasi(img):
     return run(RANKED_CAP, 1e-4, 3), run(0, 0.01, 10)
 
 
+def shi_tomasi_subpix(img):
+    """Shi-Tomasi as people use it for accuracy: then cornerSubPix."""
+    import cv2
+
+    criteria = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 40, 0.01)
+
+    def refine(points):
+        if not points:
+            return points
+        xy = np.array([[p[0], p[1]] for p in points], dtype=np.float32).reshape(-1, 1, 2)
+        cv2.cornerSubPix(img, xy, (5, 5), (-1, -1), criteria)
+        xy = xy.reshape(-1, 2)
+        return [[float(x), float(y)] + list(p[2:]) for (x, y), p in zip(xy, points)]
+
+    ranked, default = shi_tomasi(img)
+    return refine(ranked), refine(default)
+
+
 def fast(img):
     import cv2
 
@@ -125,6 +143,8 @@ def peers():
         ("opencv-shi-tomasi", "OpenCV Shi-Tomasi", shi_tomasi, cv,
          "goodFeaturesToTrackWithQuality(blockSize=3); ranked: qualityLevel=1e-4, minDistance=3, "
          f"maxCorners={RANKED_CAP}; default: qualityLevel=0.01, minDistance=10, maxCorners=0"),
+        ("opencv-shi-tomasi-subpix", "OpenCV Shi-Tomasi + cornerSubPix", shi_tomasi_subpix, cv,
+         "as opencv-shi-tomasi, then cornerSubPix(winSize=(5,5), 40 iterations, eps 0.01)"),
         ("opencv-fast", "OpenCV FAST", fast, cv,
          "FastFeatureDetector(TYPE_9_16, nonmaxSuppression); ranked: threshold=1 by response; "
          "default: threshold=10"),

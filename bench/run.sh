@@ -18,9 +18,9 @@ $B evaluate "$DIR" --preset paper --backend "$BACKEND" --results "$DIR/results-o
 python3 bench/peers.py run "$DIR"
 D="$DIR/detections"
 $B score "$DIR" "$D/optcorner-default.json" "$D/optcorner-paper.json" \
-  "$D/opencv-harris.json" "$D/opencv-shi-tomasi.json" "$D/opencv-fast.json" \
+  "$D/opencv-harris.json" "$D/opencv-shi-tomasi.json" "$D/opencv-shi-tomasi-subpix.json" "$D/opencv-fast.json" \
   "$D/skimage-kr.json" "$D/skimage-kr-s1.json" --results "$DIR/results.json" | tee "$DIR/tables.md"
-$B score "$DIR" "$D/optcorner-default.json" "$D/opencv-harris.json" "$D/opencv-shi-tomasi.json" \
+$B score "$DIR" "$D/optcorner-default.json" "$D/opencv-harris.json" "$D/opencv-shi-tomasi.json" "$D/opencv-shi-tomasi-subpix.json" \
   "$D/opencv-fast.json" "$D/skimage-kr.json" "$D/skimage-kr-s1.json" --tolerance 4 \
   --results "$DIR/results-tol4.json" > "$DIR/tables-tol4.md"
 if python3 -c "import matplotlib" 2>/dev/null; then
