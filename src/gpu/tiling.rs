@@ -23,8 +23,9 @@ use crate::corner::{sort_corners, Corner};
 use crate::input::{GrayInput, Pixels};
 use crate::Error;
 
-/// The largest tile core chosen automatically.
-const MAX_AUTO_CORE: u32 = 4096;
+/// The largest tile core chosen automatically: on CPU drivers device memory
+/// is host memory, and a tile costs about 110 bytes a pixel there.
+const MAX_AUTO_CORE: u32 = 1024;
 
 /// A rectangle `[x0, x1) × [y0, y1)` of the image.
 #[derive(Clone, Copy, Debug, PartialEq)]
