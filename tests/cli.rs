@@ -109,8 +109,19 @@ fn read_output(path: &Path, image: &str) -> Vec<JsonCorner> {
     let obj = v.as_object().expect("top level is an object");
     let mut keys: Vec<&str> = obj.keys().map(|k| k.as_str()).collect();
     keys.sort();
-    assert_eq!(keys, ["corners", "height", "image", "parameters", "width"]);
+    assert_eq!(
+        keys,
+        [
+            "corners",
+            "height",
+            "image",
+            "orientation",
+            "parameters",
+            "width"
+        ]
+    );
     assert_eq!(v["image"], image);
+    assert_eq!(v["orientation"], 1, "a PNG without EXIF: no transform");
     assert_eq!(v["width"], 320);
     assert_eq!(v["height"], 240);
     v["corners"]

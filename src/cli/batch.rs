@@ -3,16 +3,27 @@
 //! lock, so decoding and writing on the other threads overlap them), and
 //! write its files. The main thread reports results in input order, writes
 //! JSON lines in input order, drives the progress bar and prints the summary.
+//!
+//! A GPU error while detecting one image (a lost device, say) fails that
+//! image; the GPU detector is then rebuilt for the images that follow, or,
+//! when that fails, the rest of the batch runs on the reference backend.
+//!
+//! Test hooks (hidden from `--help`, for the tests of that recovery):
+//! `OPTCORNER_TEST_FAIL_GPU_AT=K` makes the K-th detect call of the run
+//! (0-based, in the order the calls are made, which is input order with
+//! `--jobs 1`) return `Error::Gpu("test: simulated device loss")` before
+//! touching the GPU; `OPTCORNER_TEST_FAIL_GPU_REBUILD=1` makes rebuilding
+//! the GPU detector fail, so the batch goes on on the reference backend.
 
 use std::collections::BTreeMap;
 use std::io::{self, Write};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::{mpsc, Mutex};
+use std::sync::{mpsc, Arc, Mutex, RwLock};
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use optcorner::{Backend, Detector};
+use optcorner::{Backend, Corner, Detector, DetectorConfig, Error};
 
 use super::decode::{decode, Gray};
 use super::detect::Format;
@@ -20,6 +31,10 @@ use super::inputs::Input;
 use super::output::{self, AtomicFile, CornerOut, ImageOut};
 use super::params::Parameters;
 use super::{overlay, report_error};
+
+/// See the module documentation.
+pub const FAIL_GPU_AT_VAR: &str = "OPTCORNER_TEST_FAIL_GPU_AT";
+pub const FAIL_GPU_REBUILD_VAR: &str = "OPTCORNER_TEST_FAIL_GPU_REBUILD";
 
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
@@ -53,6 +68,110 @@ pub struct Settings {
     pub protected: std::collections::HashSet<PathBuf>,
 }
 
+/// The detector the batch runs, replaced when the GPU fails.
+pub struct Engine {
+    current: RwLock<Arc<Detector>>,
+    config: DetectorConfig,
+    /// Serializes GPU runs (and rebuilds), so the time inside is the GPU's.
+    gpu_lock: Mutex<()>,
+    calls: AtomicUsize,
+    fail_at: Option<usize>,
+    fail_rebuild: bool,
+}
+
+impl Engine {
+    pub fn new(detector: Detector, config: DetectorConfig) -> Result<Engine, String> {
+        let fail_at = match std::env::var(FAIL_GPU_AT_VAR) {
+            Ok(v) => Some(
+                v.trim()
+                    .parse()
+                    .map_err(|_| format!("{FAIL_GPU_AT_VAR}={v}: not a call number"))?,
+            ),
+            Err(_) => None,
+        };
+        Ok(Engine {
+            current: RwLock::new(Arc::new(detector)),
+            config,
+            gpu_lock: Mutex::new(()),
+            calls: AtomicUsize::new(0),
+            fail_at,
+            fail_rebuild: std::env::var_os(FAIL_GPU_REBUILD_VAR).is_some_and(|v| v == "1"),
+        })
+    }
+
+    fn current(&self) -> Arc<Detector> {
+        Arc::clone(&self.current.read().unwrap_or_else(|e| e.into_inner()))
+    }
+
+    pub fn backend(&self) -> Backend {
+        self.current().backend()
+    }
+
+    /// Detects `gray`'s corners; after a GPU error, also a notice saying
+    /// what the following images run on.
+    fn detect(&self, gray: &Gray) -> (Result<Vec<Corner>, Error>, Duration, Option<String>) {
+        // For the GPU the clock runs inside the lock: time on the device,
+        // not time waiting for it.
+        let _guard = (self.backend() == Backend::Gpu)
+            .then(|| self.gpu_lock.lock().unwrap_or_else(|e| e.into_inner()));
+        // Read after the lock: a detector replaced while this thread waited
+        // is not used again.
+        let detector = self.current();
+        let t = Instant::now();
+        let call = self.calls.fetch_add(1, Ordering::SeqCst);
+        let result = if self.fail_at == Some(call) {
+            Err(Error::Gpu("test: simulated device loss".into()))
+        } else {
+            match gray {
+                Gray::U8(i) => detector.detect(i),
+                Gray::U16(i) => detector.detect(i),
+                Gray::F32(i) => detector.detect(i),
+            }
+        };
+        let elapsed = t.elapsed();
+        let lost = matches!(result, Err(Error::Gpu(_) | Error::Device { .. }));
+        let notice = (lost && detector.backend() == Backend::Gpu)
+            .then(|| self.replace(&detector))
+            .flatten();
+        (result, elapsed, notice)
+    }
+
+    /// Replaces `failed` (unless another thread already did) with a fresh
+    /// GPU detector, or the reference one if none can be built. Called with
+    /// the GPU lock held, so no GPU run is in flight.
+    fn replace(&self, failed: &Arc<Detector>) -> Option<String> {
+        let mut current = self.current.write().unwrap_or_else(|e| e.into_inner());
+        if !Arc::ptr_eq(&current, failed) {
+            return None;
+        }
+        let fresh = if self.fail_rebuild {
+            Err(Error::Gpu("test: simulated rebuild failure".into()))
+        } else {
+            Detector::new(self.config, Backend::Gpu)
+        };
+        let (detector, notice) = match fresh {
+            Ok(d) => (
+                d,
+                "rebuilt the GPU device after a GPU error; continuing on the GPU".to_string(),
+            ),
+            Err(e) => match Detector::new(self.config, Backend::Reference) {
+                Ok(d) => (
+                    d,
+                    format!(
+                        "cannot rebuild the GPU device after a GPU error ({e}); \
+                         continuing on the reference backend"
+                    ),
+                ),
+                // The configuration was valid a moment ago; keep the old
+                // detector and let each image report what happens.
+                Err(e2) => return Some(format!("cannot rebuild the detector: {e}; {e2}")),
+            },
+        };
+        *current = Arc::new(detector);
+        Some(notice)
+    }
+}
+
 /// Where JSON lines go.
 pub enum Sink {
     /// Not JSON lines: every task writes its own file.
@@ -81,28 +200,26 @@ struct Success {
     write: Duration,
 }
 
-pub fn run(tasks: &[Task], detector: &Detector, settings: &Settings, mut sink: Sink) -> Summary {
+pub fn run(tasks: &[Task], engine: &Engine, settings: &Settings, mut sink: Sink) -> Summary {
     let start = Instant::now();
     let bar = progress_bar(settings.progress, tasks.len());
     let next = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
-    // GPU runs take this lock, so the time inside it is the GPU's share.
-    let gpu_lock = Mutex::new(());
-    let (sender, receiver) = mpsc::channel::<(usize, Result<Success, String>)>();
+    let (sender, receiver) = mpsc::channel::<(usize, Outcome)>();
     let mut summary = Summary::default();
     let mut detect_total = Duration::ZERO;
     std::thread::scope(|scope| {
         for _ in 0..settings.jobs.clamp(1, tasks.len().max(1)) {
             let sender = sender.clone();
-            let (next, stop, gpu_lock) = (&next, &stop, &gpu_lock);
+            let (next, stop) = (&next, &stop);
             scope.spawn(move || loop {
                 if INTERRUPTED.load(Ordering::SeqCst) || stop.load(Ordering::SeqCst) {
                     break;
                 }
                 let i = next.fetch_add(1, Ordering::SeqCst);
                 let Some(task) = tasks.get(i) else { break };
-                let result = process(task, detector, settings, gpu_lock);
-                if sender.send((i, result)).is_err() {
+                let outcome = process(task, engine, settings);
+                if sender.send((i, outcome)).is_err() {
                     break;
                 }
             });
@@ -111,13 +228,13 @@ pub fn run(tasks: &[Task], detector: &Detector, settings: &Settings, mut sink: S
         // Results arrive in any order; they are reported in input order.
         let mut pending = BTreeMap::new();
         let mut emitted = 0usize;
-        for (i, result) in receiver {
+        for (i, outcome) in receiver {
             bar.inc(1);
-            pending.insert(i, result);
-            while let Some(result) = pending.remove(&emitted) {
+            pending.insert(i, outcome);
+            while let Some(outcome) = pending.remove(&emitted) {
                 let task = &tasks[emitted];
                 emitted += 1;
-                match result {
+                match outcome.result {
                     Ok(s) => {
                         summary.done += 1;
                         summary.corners += s.corners;
@@ -142,6 +259,11 @@ pub fn run(tasks: &[Task], detector: &Detector, settings: &Settings, mut sink: S
                         summary.failed += 1;
                         bar.suspend(|| report_error(format_args!("{}: {reason}", task.shown)));
                     }
+                }
+                if let Some(notice) = &outcome.notice {
+                    bar.suspend(|| {
+                        let _ = writeln!(io::stderr().lock(), "warning: {notice}");
+                    });
                 }
             }
         }
@@ -168,7 +290,7 @@ pub fn run(tasks: &[Task], detector: &Detector, settings: &Settings, mut sink: S
         ));
     }
     if settings.verbosity != Verbosity::Quiet {
-        print_summary(&summary, wall, detect_total, detector.backend());
+        print_summary(&summary, wall, detect_total, engine.backend());
     }
     summary
 }
@@ -186,11 +308,24 @@ fn progress_bar(shown: bool, total: usize) -> ProgressBar {
     bar
 }
 
-fn process(
+struct Outcome {
+    result: Result<Success, String>,
+    /// Printed after the image's own line: what the batch does after a GPU
+    /// error.
+    notice: Option<String>,
+}
+
+fn process(task: &Task, engine: &Engine, settings: &Settings) -> Outcome {
+    let mut notice = None;
+    let result = process_inner(task, engine, settings, &mut notice);
+    Outcome { result, notice }
+}
+
+fn process_inner(
     task: &Task,
-    detector: &Detector,
+    engine: &Engine,
     settings: &Settings,
-    gpu_lock: &Mutex<()>,
+    notice: &mut Option<String>,
 ) -> Result<Success, String> {
     if let Some(problem) = &task.input.problem {
         return Err(problem.clone());
@@ -210,27 +345,22 @@ fn process(
         task.overlay.is_some(),
     )?;
     let decode_time = t0.elapsed();
-    // For the GPU the clock runs inside the lock: time on the device, not
-    // time waiting for it.
-    let (corners, detect_time) = {
-        let _guard = match detector.backend() {
-            Backend::Gpu => Some(gpu_lock.lock().unwrap_or_else(|e| e.into_inner())),
-            Backend::Reference => None,
-        };
-        let t = Instant::now();
-        let corners = match &image.gray {
-            Gray::U8(i) => detector.detect(i),
-            Gray::U16(i) => detector.detect(i),
-            Gray::F32(i) => detector.detect(i),
-        };
-        (corners, t.elapsed())
-    };
+    let (corners, detect_time, after) = engine.detect(&image.gray);
+    *notice = after;
     let corners = corners.map_err(|e| format!("detection failed: {e}"))?;
+    // JSON has no NaN or infinity; never write a record that would need one.
+    if corners
+        .iter()
+        .any(|c| !(c.x.is_finite() && c.y.is_finite() && c.response.is_finite()))
+    {
+        return Err("detection failed: a corner has a non-finite value".into());
+    }
     let t_write = Instant::now();
     let record = ImageOut {
         image: &task.shown,
         width: image.width,
         height: image.height,
+        orientation: image.orientation,
         corners: corners.iter().map(CornerOut::from).collect(),
         parameters: &settings.parameters,
     };

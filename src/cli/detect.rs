@@ -25,10 +25,14 @@ pub const DEFAULT_MAX_PIXELS: u64 = 500_000_000;
 #[command(after_help = AFTER_HELP)]
 pub struct DetectArgs {
     /// Input images, directories of images, or `-` to read paths from stdin,
-    /// one per line. Formats: PNG, JPEG, TIFF, BMP, PNM, WebP; 8- or 16-bit
-    /// or float; grey, grey+alpha, RGB or RGBA. Colour becomes grey with the
-    /// Rec. 709 luma weights 0.2126 R + 0.7152 G + 0.0722 B on the stored
-    /// values; alpha is ignored; 16-bit and float keep their precision.
+    /// one per line. Formats (known by content, else by extension): PNG,
+    /// JPEG, TIFF, BMP, PNM, WebP; 8- or 16-bit or float; grey, grey+alpha,
+    /// RGB or RGBA. Other formats (GIF, TGA, ICO, ...) are refused as
+    /// unsupported. Colour becomes grey with the Rec. 709 luma weights
+    /// 0.2126 R + 0.7152 G + 0.0722 B on the stored values; alpha is ignored;
+    /// 16-bit and float keep their precision; NaN and infinite float pixels
+    /// count as 0. An EXIF orientation is applied first, as photo viewers
+    /// do: corners, width and height are those of the displayed image.
     #[arg(value_name = "INPUT", required = true)]
     pub images: Vec<PathBuf>,
 
@@ -85,14 +89,21 @@ Outputs mirror each input's path relative to the directory given on the \
 command line (in/a/x.png -> DIR/a/x.json when `in` was given); a file given \
 by name goes to DIR/<stem>.json. Names that would collide get -2, -3, ... in \
 input order. JSON (and each JSON line):
-  {\"image\": PATH, \"width\": W, \"height\": H,
+  {\"image\": PATH, \"width\": W, \"height\": H, \"orientation\": O,
    \"corners\": [{\"x\", \"y\", \"response\", \"type\", \"type_name\"}, ...],
    \"parameters\": {every detector setting used}}
 Corners are strongest first; x is the column, y the row, from the top-left \
-pixel centre. Directories are read in name order; their files are picked by \
+pixel centre of the image as displayed: W, H and the corners come after the \
+EXIF orientation O (1-8, 1 when none: 6 means the stored pixels were turned \
+90 degrees clockwise) has been applied. Directories are read in name order; their files are picked by \
 extension (png jpg jpeg tif tiff bmp pgm ppm pnm pbm webp, any case; \
 *.overlay.png skipped). Outputs are written to a temporary name and renamed, \
-never over an input. Ctrl-C stops between images, keeping finished outputs.
+never over an input. A file that cannot be read or decoded (empty, \
+truncated, not an image, unsupported, over --max-pixels) is reported with \
+its reason and skipped. A GPU error fails that image; the GPU device is then \
+rebuilt for the rest, or, if it cannot be, the rest run on the reference \
+backend (said once on stderr). Ctrl-C stops between images, keeping finished \
+outputs.
 
 Exit status: 0 all done, 1 some inputs failed or interrupted, 2 usage error.
 
@@ -162,6 +173,10 @@ pub fn run(args: &DetectArgs) -> ExitCode {
             report_error(e);
             return ExitCode::FAILURE;
         }
+    };
+    let engine = match batch::Engine::new(detector, config) {
+        Ok(e) => e,
+        Err(message) => return usage_error(message),
     };
     let out_dir = if to_stdout {
         None
@@ -256,7 +271,7 @@ pub fn run(args: &DetectArgs) -> ExitCode {
         protected,
     };
     batch::install_interrupt_handler();
-    let summary = batch::run(&tasks, &detector, &settings, sink);
+    let summary = batch::run(&tasks, &engine, &settings, sink);
     if summary.failed > 0 || summary.interrupted || summary.broken_pipe {
         ExitCode::FAILURE
     } else {

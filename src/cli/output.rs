@@ -15,8 +15,13 @@ use super::params::Parameters;
 #[derive(Serialize)]
 pub struct ImageOut<'a> {
     pub image: &'a str,
+    /// Displayed size: after the EXIF orientation.
     pub width: u32,
     pub height: u32,
+    /// The EXIF orientation applied before detection (1: none; 6: the
+    /// stored pixels were turned 90° clockwise, …). Corners are in the
+    /// displayed orientation.
+    pub orientation: u8,
     pub corners: Vec<CornerOut>,
     pub parameters: &'a Parameters,
 }

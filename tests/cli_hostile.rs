@@ -1,0 +1,776 @@
+//! `optcorner detect` against hostile and odd inputs: EXIF orientation,
+//! broken and disguised files, degenerate sizes, non-finite float pixels,
+//! byte-for-byte determinism on the GPU, and a (simulated) lost GPU device
+//! mid-batch. The reference backend is used where the GPU is not the point.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use image::{DynamicImage, GrayImage, ImageBuffer, Luma, Rgb, Rgba};
+use serde_json::Value;
+
+const BIN: &str = env!("CARGO_BIN_EXE_optcorner");
+const SAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/data/blocks.png");
+
+/// A fresh directory under the system temp dir, removed on drop.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(tag: &str) -> TempDir {
+        static COUNTER: AtomicUsize = AtomicUsize::new(0);
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.as_nanos())
+            .unwrap_or(0);
+        let path = std::env::temp_dir().join(format!(
+            "optcorner-hostile-{tag}-{}-{}-{nanos}",
+            std::process::id(),
+            COUNTER.fetch_add(1, Ordering::Relaxed)
+        ));
+        std::fs::create_dir_all(&path).expect("create temp dir");
+        TempDir(path)
+    }
+
+    fn join(&self, rel: &str) -> PathBuf {
+        self.0.join(rel)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Runs the binary in `dir` with extra environment variables and, if given,
+/// `stdin` as its standard input.
+fn run_with(dir: &Path, args: &[&str], env: &[(&str, &str)], stdin: Option<&str>) -> Output {
+    let mut cmd = Command::new(BIN);
+    cmd.current_dir(dir)
+        .args(args)
+        .env_remove("OPTCORNER_TEST_FAIL_GPU_AT")
+        .env_remove("OPTCORNER_TEST_FAIL_GPU_REBUILD")
+        .envs(env.iter().copied())
+        .stdin(if stdin.is_some() {
+            Stdio::piped()
+        } else {
+            Stdio::null()
+        })
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    let mut child = cmd.spawn().expect("run optcorner");
+    if let Some(text) = stdin {
+        child
+            .stdin
+            .take()
+            .unwrap()
+            .write_all(text.as_bytes())
+            .unwrap();
+    }
+    child.wait_with_output().expect("wait for optcorner")
+}
+
+fn run_in(dir: &Path, args: &[&str]) -> Output {
+    run_with(dir, args, &[], None)
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn assert_no_panic(o: &Output) {
+    let err = stderr(o);
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(
+        o.status.code().is_some_and(|c| c <= 2),
+        "exit {:?}: {err}",
+        o.status
+    );
+}
+
+/// Whether a GPU run failed only because there is no adapter, in which case
+/// the caller skips — unless `CI=true`, where a missing adapter is a failure.
+fn no_adapter_skip(o: &Output, what: &str) -> bool {
+    if o.status.code() == Some(1) && stderr(o).contains("no GPU adapter") {
+        if std::env::var("CI").as_deref() == Ok("true") {
+            panic!("{what}: no GPU adapter under CI=true:\n{}", stderr(o));
+        }
+        eprintln!("skipping {what}: no GPU adapter ({})", stderr(o).trim());
+        return true;
+    }
+    false
+}
+
+/// Every file under `dir`, relative, sorted.
+fn files_under(dir: &Path) -> Vec<String> {
+    fn walk(root: &Path, dir: &Path, out: &mut Vec<String>) {
+        let Ok(entries) = std::fs::read_dir(dir) else {
+            return;
+        };
+        for e in entries {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                walk(root, &p, out);
+            } else {
+                out.push(p.strip_prefix(root).unwrap().to_string_lossy().into_owned());
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(dir, dir, &mut out);
+    out.sort();
+    out
+}
+
+fn read_json(path: &Path) -> Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+    serde_json::from_str(&text).expect("output is JSON")
+}
+
+/// (x, y, type) of each corner in a JSON output object.
+fn corners_of(v: &Value) -> Vec<(f64, f64, u64)> {
+    v["corners"]
+        .as_array()
+        .expect("corners")
+        .iter()
+        .map(|c| {
+            (
+                c["x"].as_f64().expect("finite x"),
+                c["y"].as_f64().expect("finite y"),
+                c["type"].as_u64().unwrap(),
+            )
+        })
+        .collect()
+}
+
+fn sample() -> DynamicImage {
+    image::open(SAMPLE).unwrap()
+}
+
+fn encode_jpeg(img: &DynamicImage, quality: u8) -> Vec<u8> {
+    let mut bytes = Vec::new();
+    let encoder = image::codecs::jpeg::JpegEncoder::new_with_quality(&mut bytes, quality);
+    img.write_with_encoder(encoder).unwrap();
+    bytes
+}
+
+/// `jpeg` with an APP1 Exif segment right after SOI: a big-endian TIFF
+/// header and IFD0 holding only Orientation (tag 0x0112, SHORT) = `value`.
+fn with_exif_orientation(jpeg: &[u8], value: u16) -> Vec<u8> {
+    assert_eq!(&jpeg[..2], [0xFF, 0xD8], "starts with SOI");
+    let mut tiff = b"MM\0\x2a".to_vec();
+    tiff.extend(8u32.to_be_bytes()); // IFD0 right after the header
+    tiff.extend(1u16.to_be_bytes()); // one entry
+    tiff.extend(0x0112u16.to_be_bytes()); // Orientation
+    tiff.extend(3u16.to_be_bytes()); // SHORT
+    tiff.extend(1u32.to_be_bytes()); // one value
+    tiff.extend(value.to_be_bytes());
+    tiff.extend([0, 0]); // the value field's padding
+    tiff.extend(0u32.to_be_bytes()); // no next IFD
+    let mut payload = b"Exif\0\0".to_vec();
+    payload.extend(tiff);
+    let mut out = jpeg[..2].to_vec();
+    out.extend([0xFF, 0xE1]);
+    out.extend((payload.len() as u16 + 2).to_be_bytes());
+    out.extend(payload);
+    out.extend(&jpeg[2..]);
+    out
+}
+
+/// Each corner of `a` has one of `b` of the same type within `tol` px.
+fn unmatched(a: &[(f64, f64, u64)], b: &[(f64, f64, u64)], tol: f64) -> Vec<(f64, f64, u64)> {
+    a.iter()
+        .filter(|p| {
+            !b.iter()
+                .any(|q| q.2 == p.2 && (q.0 - p.0).hypot(q.1 - p.1) <= tol)
+        })
+        .copied()
+        .collect()
+}
+
+type Turn = fn(&DynamicImage) -> DynamicImage;
+
+#[test]
+fn exif_orientation_is_applied_before_detection() {
+    let t = TempDir::new("exif");
+    let gray = DynamicImage::ImageLuma8(sample().to_luma8()); // 320×240
+    let plain = encode_jpeg(&gray, 95);
+    std::fs::write(t.join("plain.jpg"), &plain).unwrap();
+    // What a viewer shows for each orientation, built from the same JPEG
+    // pixels (so exactly the same corners) and from the lossless original.
+    let decoded = image::load_from_memory(&plain).unwrap();
+    let cases: [(u16, Turn, u32, u32); 3] = [
+        (6, DynamicImage::rotate90, 240, 320),
+        (3, DynamicImage::rotate180, 320, 240),
+        (8, DynamicImage::rotate270, 240, 320),
+    ];
+    let mut args = vec!["detect".to_string()];
+    for (value, turn, _, _) in &cases {
+        std::fs::write(
+            t.join(&format!("exif{value}.jpg")),
+            with_exif_orientation(&plain, *value),
+        )
+        .unwrap();
+        turn(&decoded)
+            .save(t.join(&format!("same{value}.png")))
+            .unwrap();
+        turn(&gray)
+            .save(t.join(&format!("true{value}.png")))
+            .unwrap();
+        for name in ["exif", "same", "true"] {
+            args.push(format!(
+                "{name}{value}.{}",
+                if name == "exif" { "jpg" } else { "png" }
+            ));
+        }
+    }
+    args.extend(["plain.jpg", "--out", "out", "--backend", "reference"].map(String::from));
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let o = run_in(&t.0, &args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+
+    let plain_out = read_json(&t.join("out/plain.json"));
+    assert_eq!(
+        (&plain_out["width"], &plain_out["height"]),
+        (&320.into(), &240.into())
+    );
+    assert_eq!(plain_out["orientation"], 1);
+    for (value, _, w, h) in cases {
+        let exif = read_json(&t.join(&format!("out/exif{value}.json")));
+        assert_eq!(exif["orientation"], value);
+        assert_eq!(exif["width"], w, "orientation {value}: displayed width");
+        assert_eq!(exif["height"], h, "orientation {value}: displayed height");
+        let got = corners_of(&exif);
+        assert!(!got.is_empty());
+        // Same decoded pixels, turned: the same corners exactly.
+        let same = corners_of(&read_json(&t.join(&format!("out/same{value}.json"))));
+        assert_eq!(got, same, "orientation {value}");
+        // Against the lossless original turned: JPEG moves them a little.
+        let truth = corners_of(&read_json(&t.join(&format!("out/true{value}.json"))));
+        let missing = unmatched(&truth, &got, 1.5);
+        let extra = unmatched(&got, &truth, 1.5);
+        assert!(
+            missing.len() <= 2 && extra.len() <= 2,
+            "orientation {value}: missing {missing:?}, extra {extra:?}"
+        );
+    }
+    // Orientation 1 in the file changes nothing.
+    std::fs::write(t.join("one.jpg"), with_exif_orientation(&plain, 1)).unwrap();
+    let o = run_in(
+        &t.0,
+        &[
+            "detect",
+            "one.jpg",
+            "--out",
+            "out1",
+            "--backend",
+            "reference",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let one = read_json(&t.join("out1/one.json"));
+    assert_eq!(corners_of(&one), corners_of(&plain_out));
+}
+
+/// A PNG whose header claims `w`×`h`, with a stub of image data.
+fn png_header_only(w: u32, h: u32) -> Vec<u8> {
+    fn crc32(bytes: &[u8]) -> u32 {
+        let mut crc = !0u32;
+        for &b in bytes {
+            crc ^= b as u32;
+            for _ in 0..8 {
+                crc = if crc & 1 != 0 {
+                    (crc >> 1) ^ 0xEDB8_8320
+                } else {
+                    crc >> 1
+                };
+            }
+        }
+        !crc
+    }
+    let mut chunk = b"IHDR".to_vec();
+    chunk.extend(w.to_be_bytes());
+    chunk.extend(h.to_be_bytes());
+    chunk.extend([8, 0, 0, 0, 0]);
+    let mut png = b"\x89PNG\r\n\x1a\n".to_vec();
+    for chunk in [chunk, b"IDAT\x78\x9c".to_vec(), b"IEND".to_vec()] {
+        png.extend((chunk.len() as u32 - 4).to_be_bytes());
+        png.extend(&chunk);
+        png.extend(crc32(&chunk).to_be_bytes());
+    }
+    png
+}
+
+#[test]
+fn broken_and_disguised_files_fail_alone_with_their_reason() {
+    let t = TempDir::new("bad");
+    let png = std::fs::read(SAMPLE).unwrap();
+    let jpeg = encode_jpeg(&sample(), 90);
+    let mut gif = Vec::new();
+    DynamicImage::ImageRgba8(sample().to_rgba8())
+        .write_to(&mut std::io::Cursor::new(&mut gif), image::ImageFormat::Gif)
+        .unwrap();
+    std::fs::create_dir_all(t.join("in")).unwrap();
+    let bad: [(&str, Vec<u8>, &str); 9] = [
+        ("empty.png", vec![], "cannot decode: the file is empty"),
+        ("cut.png", png[..png.len() / 2].to_vec(), "cannot decode"),
+        ("cut.jpg", jpeg[..jpeg.len() / 2].to_vec(), "truncated"),
+        ("header.jpg", jpeg[..40].to_vec(), "cannot decode"),
+        (
+            "text.png",
+            b"hello, not a picture\n".to_vec(),
+            "cannot decode",
+        ),
+        (
+            "text.jpg",
+            b"hello, not a picture\n".to_vec(),
+            "cannot decode",
+        ),
+        (
+            "huge.png",
+            png_header_only(100_000, 100_000),
+            "too large: 100000×100000 exceeds --max-pixels 500000000",
+        ),
+        ("anim.gif", gif.clone(), "unsupported format: GIF"),
+        ("gif.png", gif, "unsupported format: GIF"),
+    ];
+    let mut list = String::new();
+    for (i, (name, bytes, _)) in bad.iter().enumerate() {
+        std::fs::write(t.join(&format!("in/{name}")), bytes).unwrap();
+        list.push_str(&format!("in/{name}\n"));
+        // A good image between every bad one: the batch goes on.
+        std::fs::copy(SAMPLE, t.join(&format!("in/good{i}.png"))).unwrap();
+        list.push_str(&format!("in/good{i}.png\n"));
+    }
+    list.push_str("in/missing.png\n");
+    let o = run_with(
+        &t.0,
+        &["detect", "-", "--out", "out", "--backend", "reference"],
+        &[],
+        Some(&list),
+    );
+    assert_no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    for (name, _, reason) in &bad {
+        let line = err
+            .lines()
+            .find(|l| l.contains(&format!("in/{name}:")))
+            .unwrap_or_else(|| panic!("{name} not named: {err}"));
+        assert!(line.starts_with("error: "), "{line}");
+        assert!(line.contains(reason), "{name}: want {reason:?} in {line:?}");
+    }
+    assert!(err.contains("in/missing.png: cannot read"), "{err}");
+    assert!(err.contains("10 of 19 inputs failed"), "{err}");
+    let want: Vec<String> = (0..bad.len()).map(|i| format!("good{i}.json")).collect();
+    assert_eq!(
+        files_under(&t.join("out")),
+        want,
+        "only the good ones, no temporaries"
+    );
+    for f in &want {
+        assert_eq!(corners_of(&read_json(&t.join("out").join(f))).len(), 17);
+    }
+}
+
+#[test]
+fn directories_in_a_stdin_list_are_walked_not_decoded() {
+    let t = TempDir::new("dirs");
+    // A directory with an image's name, holding an image, and an empty one.
+    std::fs::create_dir_all(t.join("photo.png")).unwrap();
+    std::fs::copy(SAMPLE, t.join("photo.png/inner.png")).unwrap();
+    std::fs::create_dir_all(t.join("empty.jpg")).unwrap();
+    std::fs::copy(SAMPLE, t.join("plain.png")).unwrap();
+    let o = run_with(
+        &t.0,
+        &["detect", "-", "--out", "out", "--backend", "reference"],
+        &[],
+        Some("photo.png\nempty.jpg\nplain.png\n"),
+    );
+    assert_no_panic(&o);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(files_under(&t.join("out")), ["inner.json", "plain.json"]);
+}
+
+#[test]
+fn degenerate_sizes_flat_images_and_alpha_give_results() {
+    let t = TempDir::new("odd");
+    let ramp =
+        |w: u32, h: u32| GrayImage::from_fn(w, h, |x, y| Luma([((x * 37 + y * 11) % 256) as u8]));
+    ramp(1, 1).save(t.join("one.png")).unwrap();
+    ramp(1, 57).save(t.join("column.png")).unwrap();
+    ramp(57, 1).save(t.join("row.png")).unwrap();
+    ramp(2, 3).save(t.join("tiny.png")).unwrap();
+    GrayImage::from_pixel(64, 48, Luma([173]))
+        .save(t.join("flat.png"))
+        .unwrap();
+    // The sample with a varying alpha: alpha is ignored.
+    let rgb = sample().to_rgb8();
+    let rgba = ImageBuffer::from_fn(rgb.width(), rgb.height(), |x, y| {
+        let [r, g, b] = rgb.get_pixel(x, y).0;
+        Rgba([r, g, b, ((x * 3 + y * 5) % 256) as u8])
+    });
+    rgba.save(t.join("alpha.png")).unwrap();
+    std::fs::copy(SAMPLE, t.join("opaque.png")).unwrap();
+    let names = ["one", "column", "row", "tiny", "flat", "alpha", "opaque"];
+    for backend in ["reference", "gpu"] {
+        let out = format!("out-{backend}");
+        let mut args = vec!["detect"];
+        let files: Vec<String> = names.iter().map(|n| format!("{n}.png")).collect();
+        args.extend(files.iter().map(String::as_str));
+        args.extend(["--out", &out, "--backend", backend]);
+        let o = run_in(&t.0, &args);
+        if backend == "gpu" && no_adapter_skip(&o, "odd sizes on the GPU") {
+            continue;
+        }
+        assert_no_panic(&o);
+        assert_eq!(o.status.code(), Some(0), "{backend}: {}", stderr(&o));
+        let json = |n: &str| read_json(&t.join(&out).join(format!("{n}.json")));
+        for (n, w, h) in [
+            ("one", 1, 1),
+            ("column", 1, 57),
+            ("row", 57, 1),
+            ("tiny", 2, 3),
+        ] {
+            let v = json(n);
+            assert_eq!((&v["width"], &v["height"]), (&w.into(), &h.into()), "{n}");
+            assert!(v["corners"].is_array(), "{n}");
+        }
+        assert_eq!(corners_of(&json("flat")), [], "{backend}: flat image");
+        let opaque = corners_of(&json("opaque"));
+        assert_eq!(opaque.len(), 17);
+        assert_eq!(corners_of(&json("alpha")), opaque, "{backend}: alpha");
+    }
+}
+
+/// Every number in `v` (recursively) is finite, and nothing is `null`
+/// (what serde writes for NaN) but the unset optional parameters.
+fn assert_all_finite(v: &Value, at: &str) {
+    match v {
+        Value::Null => assert!(
+            at.contains(".parameters.max_corners") || at.contains(".parameters.tile_size"),
+            "null at {at}"
+        ),
+        Value::Number(n) => assert!(n.as_f64().is_some_and(f64::is_finite), "{n} at {at}"),
+        Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .for_each(|(i, x)| assert_all_finite(x, &format!("{at}[{i}]"))),
+        Value::Object(o) => o
+            .iter()
+            .for_each(|(k, x)| assert_all_finite(x, &format!("{at}.{k}"))),
+        _ => {}
+    }
+}
+
+#[test]
+fn float_tiff_with_nan_and_infinity_gives_finite_json() {
+    let t = TempDir::new("nan");
+    let gray = sample().to_luma8();
+    let mut float =
+        ImageBuffer::<Rgb<f32>, Vec<f32>>::from_fn(gray.width(), gray.height(), |x, y| {
+            let v = gray.get_pixel(x, y)[0] as f32 / 255.0;
+            Rgb([v, v, v])
+        });
+    // Scattered non-finite pixels, some inside the blocks, some on edges.
+    for (i, (x, y)) in [
+        (5, 5),
+        (100, 60),
+        (160, 120),
+        (200, 30),
+        (41, 210),
+        (319, 239),
+        (0, 0),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let bad = [f32::NAN, f32::INFINITY, f32::NEG_INFINITY][i % 3];
+        float.put_pixel(x, y, Rgb([bad, bad, bad]));
+    }
+    // One all-NaN row and one channel-only infinity.
+    for x in 0..gray.width() {
+        float.put_pixel(x, 150, Rgb([f32::NAN; 3]));
+    }
+    float.put_pixel(250, 200, Rgb([f32::INFINITY, 0.5, 0.5]));
+    let file = std::fs::File::create(t.join("float.tif")).unwrap();
+    DynamicImage::ImageRgb32F(float)
+        .write_with_encoder(image::codecs::tiff::TiffEncoder::new(
+            std::io::BufWriter::new(file),
+        ))
+        .unwrap();
+    // All NaN: nothing to find, nothing non-finite to write.
+    let nan = ImageBuffer::<Rgb<f32>, Vec<f32>>::from_pixel(40, 30, Rgb([f32::NAN; 3]));
+    let file = std::fs::File::create(t.join("allnan.tif")).unwrap();
+    DynamicImage::ImageRgb32F(nan)
+        .write_with_encoder(image::codecs::tiff::TiffEncoder::new(
+            std::io::BufWriter::new(file),
+        ))
+        .unwrap();
+    for backend in ["reference", "gpu"] {
+        let out = format!("out-{backend}");
+        for format in ["json", "jsonl"] {
+            let o = run_in(
+                &t.0,
+                &[
+                    "detect",
+                    "float.tif",
+                    "allnan.tif",
+                    "--out",
+                    &out,
+                    "--format",
+                    format,
+                    "--backend",
+                    backend,
+                ],
+            );
+            if backend == "gpu" && no_adapter_skip(&o, "NaN TIFF on the GPU") {
+                return;
+            }
+            assert_no_panic(&o);
+            assert_eq!(o.status.code(), Some(0), "{backend}: {}", stderr(&o));
+        }
+        let dir = t.join(&out);
+        let mut records = vec![
+            read_json(&dir.join("float.json")),
+            read_json(&dir.join("allnan.json")),
+        ];
+        let lines = std::fs::read_to_string(dir.join("corners.jsonl")).unwrap();
+        records.extend(
+            lines
+                .lines()
+                .map(|l| serde_json::from_str::<Value>(l).unwrap()),
+        );
+        assert_eq!(records.len(), 4);
+        for (i, r) in records.iter().enumerate() {
+            assert_all_finite(r, &format!("{backend} record {i}"));
+        }
+        assert!(
+            !corners_of(&records[0]).is_empty(),
+            "{backend}: the blocks are still found"
+        );
+        assert_eq!(corners_of(&records[1]), [], "{backend}: all-NaN image");
+    }
+}
+
+/// A folder of several images of different sizes and content.
+fn varied_folder(t: &TempDir) {
+    std::fs::create_dir_all(t.join("in")).unwrap();
+    let s = sample();
+    s.save(t.join("in/a.png")).unwrap();
+    s.rotate90().save(t.join("in/b.png")).unwrap();
+    s.crop_imm(17, 9, 201, 143)
+        .save(t.join("in/c.png"))
+        .unwrap();
+    let checker = GrayImage::from_fn(150, 97, |x, y| {
+        Luma([if (x / 23 + y / 19) % 2 == 0 { 40 } else { 210 }])
+    });
+    checker.save(t.join("in/d.png")).unwrap();
+    std::fs::write(t.join("in/e.jpg"), encode_jpeg(&s.fliph(), 92)).unwrap();
+}
+
+fn read_outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    files_under(dir)
+        .into_iter()
+        .map(|f| {
+            let bytes = std::fs::read(dir.join(&f)).unwrap();
+            (f, bytes)
+        })
+        .collect()
+}
+
+#[test]
+fn gpu_outputs_are_identical_across_runs_jobs_and_tiling() {
+    let t = TempDir::new("determinism");
+    varied_folder(&t);
+    let run = |out: &str, extra: &[&str]| {
+        let mut args = vec!["detect", "in", "--out", out, "--backend", "gpu"];
+        args.extend(extra);
+        run_in(&t.0, &args)
+    };
+    let o = run("first", &["--jobs", "1"]);
+    if no_adapter_skip(&o, "GPU determinism") {
+        return;
+    }
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let first = read_outputs(&t.join("first"));
+    assert_eq!(first.len(), 5);
+    for (out, extra) in [
+        ("again", &["--jobs", "1"][..]),
+        ("jobs2", &["--jobs", "2"][..]),
+    ] {
+        let o = run(out, extra);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let other = read_outputs(&t.join(out));
+        assert_eq!(other.len(), first.len());
+        for ((fa, a), (fb, b)) in first.iter().zip(&other) {
+            assert_eq!(fa, fb);
+            assert!(a == b, "{out}/{fb} differs from first/{fa}");
+        }
+    }
+    // Tiled: everything the same but the recorded tile size.
+    let o = run("tiled", &["--jobs", "2", "--tile-size", "64"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let tiled = read_outputs(&t.join("tiled"));
+    assert_eq!(tiled.len(), first.len());
+    for ((fa, a), (fb, b)) in first.iter().zip(&tiled) {
+        assert_eq!(fa, fb);
+        let mut a: Value = serde_json::from_slice(a).unwrap();
+        let mut b: Value = serde_json::from_slice(b).unwrap();
+        assert_eq!(b["parameters"]["tile_size"], 64, "{fb}");
+        a["parameters"].as_object_mut().unwrap().remove("tile_size");
+        b["parameters"].as_object_mut().unwrap().remove("tile_size");
+        assert!(
+            !a["corners"].as_array().unwrap().is_empty(),
+            "{fa}: something to compare"
+        );
+        assert!(a == b, "tiled/{fb} differs from first/{fa}");
+    }
+}
+
+fn four_images(t: &TempDir) -> Vec<String> {
+    std::fs::create_dir_all(t.join("in")).unwrap();
+    let s = sample();
+    let images = [
+        s.clone(),
+        s.rotate180(),
+        s.crop_imm(0, 0, 250, 200),
+        s.flipv(),
+    ];
+    images
+        .iter()
+        .enumerate()
+        .map(|(i, img)| {
+            let name = format!("in/{i}.png");
+            img.save(t.join(&name)).unwrap();
+            name
+        })
+        .collect()
+}
+
+#[test]
+fn a_lost_gpu_device_fails_one_image_and_the_batch_goes_on() {
+    let t = TempDir::new("lost");
+    let names = four_images(&t);
+    let o = run_in(&t.0, &["detect", "in", "--out", "normal", "--jobs", "1"]);
+    if no_adapter_skip(&o, "simulated device loss") {
+        return;
+    }
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = run_with(
+        &t.0,
+        &["detect", "in", "--out", "out", "--jobs", "1"],
+        &[("OPTCORNER_TEST_FAIL_GPU_AT", "1")],
+        None,
+    );
+    assert_no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains(&format!(
+            "error: {}: detection failed: GPU error: test: simulated device loss",
+            names[1]
+        )),
+        "{err}"
+    );
+    assert!(err.contains("rebuilt the GPU device"), "{err}");
+    assert!(!err.contains("reference backend"), "{err}");
+    assert!(err.contains("1 of 4 inputs failed"), "{err}");
+    assert_eq!(files_under(&t.join("out")), ["0.json", "2.json", "3.json"]);
+    for f in ["0.json", "2.json", "3.json"] {
+        let got = std::fs::read(t.join("out").join(f)).unwrap();
+        let want = std::fs::read(t.join("normal").join(f)).unwrap();
+        assert!(got == want, "{f}: same bytes as without the failure");
+    }
+}
+
+#[test]
+fn when_the_gpu_cannot_be_rebuilt_the_rest_runs_on_the_reference() {
+    let t = TempDir::new("fallback");
+    four_images(&t);
+    let o = run_in(
+        &t.0,
+        &["detect", "in", "--out", "ref", "--backend", "reference"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = run_with(
+        &t.0,
+        &["detect", "in", "--out", "out", "--jobs", "2"],
+        &[
+            ("OPTCORNER_TEST_FAIL_GPU_AT", "0"),
+            ("OPTCORNER_TEST_FAIL_GPU_REBUILD", "1"),
+        ],
+        None,
+    );
+    if no_adapter_skip(&o, "fallback to the reference backend") {
+        return;
+    }
+    assert_no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert_eq!(
+        err.matches("continuing on the reference backend").count(),
+        1,
+        "{err}"
+    );
+    assert!(err.contains("simulated device loss"), "{err}");
+    assert!(err.contains("1 of 4 inputs failed"), "{err}");
+    let files = files_under(&t.join("out"));
+    assert_eq!(files.len(), 3, "{files:?}");
+    // With two threads the failed call may be any image's; the images run
+    // after it ran on the reference backend and match it.
+    let mut on_reference = 0;
+    for f in &files {
+        let got = corners_of(&read_json(&t.join("out").join(f)));
+        let want = corners_of(&read_json(&t.join("ref").join(f)));
+        assert_eq!(got.len(), want.len(), "{f}");
+        assert!(unmatched(&got, &want, 1e-2).is_empty(), "{f}");
+        on_reference += usize::from(got == want);
+    }
+    assert!(
+        on_reference >= 1,
+        "some images ran on the reference backend"
+    );
+}
+
+#[test]
+fn the_test_hook_on_the_reference_backend_fails_just_that_image() {
+    let t = TempDir::new("hookref");
+    let names = four_images(&t);
+    let o = run_with(
+        &t.0,
+        &[
+            "detect",
+            "in",
+            "--out",
+            "out",
+            "--backend",
+            "reference",
+            "--jobs",
+            "1",
+        ],
+        &[("OPTCORNER_TEST_FAIL_GPU_AT", "2")],
+        None,
+    );
+    assert_no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains(&format!("{}: detection failed: GPU error", names[2])),
+        "{err}"
+    );
+    assert!(!err.contains("rebuilt"), "no GPU to rebuild: {err}");
+    assert_eq!(files_under(&t.join("out")), ["0.json", "1.json", "3.json"]);
+    // A malformed hook is a usage error, and the hook is not in --help.
+    let o = run_with(
+        &t.0,
+        &["detect", "in", "--out", "bad", "--backend", "reference"],
+        &[("OPTCORNER_TEST_FAIL_GPU_AT", "soon")],
+        None,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let help = run_in(&t.0, &["detect", "--help"]);
+    assert!(!String::from_utf8_lossy(&help.stdout).contains("OPTCORNER_TEST"));
+}
