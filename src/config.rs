@@ -38,7 +38,9 @@ impl Default for CannyConfig {
 /// [`DetectorConfig::paper`] is the paper's literal method.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DetectorConfig {
-    /// Mask half-size `n`: masks are `(2n+1)²`. Default 4 (the paper's 9×9).
+    /// Mask half-size `n`: masks are `(2n+1)²`. Default 2 (5×5): on the
+    /// quality benchmark it matches the paper's 4 (9×9) up to noise σ = 8 and
+    /// beats it at σ = 16 (AP 0.893 against 0.808, BENCHMARKS.md).
     pub half_size: usize,
     /// The cone's exponential constant `z` (Eq. 6). Default 0.2 (the paper's).
     pub z: f64,
@@ -68,14 +70,14 @@ pub struct DetectorConfig {
     pub nms_radius: u32,
     /// Corners closer than this many pixels to the image border are dropped.
     /// Filters read replicated border pixels, so an edge that leaves the
-    /// image at a slant bends there into a false corner. Default 4 (the mask
-    /// half-size); 0 keeps everything, as in the paper.
+    /// image at a slant bends there into a false corner. Default 4; 0 keeps
+    /// everything, as in the paper.
     pub border_margin: u32,
     /// Sub-pixel refinement: each corner moves to where the edges in a
     /// window of this radius (pixels) meet, in least squares (see
     /// [`crate::reference::refine`]). 0 keeps whole-pixel maxima, as in the
-    /// paper. Default 5: wider than the mask half-size, since acute corners
-    /// peak up to that far inside their apex.
+    /// paper. Default 5: wider than the paper's mask half-size, since acute
+    /// corners peak up to that far inside their apex.
     pub refine_radius: u32,
     /// Keep at most this many corners, strongest first. Default: all.
     pub max_corners: Option<usize>,
@@ -90,7 +92,7 @@ pub struct DetectorConfig {
 impl Default for DetectorConfig {
     fn default() -> Self {
         DetectorConfig {
-            half_size: PAPER_HALF_SIZE,
+            half_size: 2,
             z: PAPER_Z,
             cone_reference: ConeReference::Paper,
             zero_mean: true,
@@ -100,8 +102,8 @@ impl Default for DetectorConfig {
             edge_radius: 2,
             angle_tolerance_degrees: 10.0,
             nms_radius: 3,
-            border_margin: PAPER_HALF_SIZE as u32,
-            refine_radius: PAPER_HALF_SIZE as u32 + 1,
+            border_margin: 4,
+            refine_radius: 5,
             max_corners: None,
             tile_size: None,
         }
@@ -113,6 +115,7 @@ impl DetectorConfig {
     /// are themselves edge pixels, no non-maximum suppression.
     pub fn paper() -> DetectorConfig {
         DetectorConfig {
+            half_size: PAPER_HALF_SIZE,
             zero_mean: false,
             edge_radius: 0,
             nms_radius: 0,
