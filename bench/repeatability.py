@@ -13,7 +13,8 @@
 astronaut, coffee, chelsea, brick, motorcycle_left, rocket; colour ones to grey
 by luma, 0.299 R + 0.587 G + 0.114 B), writes each as a grey PNG and warps it
 by a fixed set of homographies (rotations about the centre, scalings about the
-centre, a mild perspective) with cv2.warpPerspective (INTER_LINEAR, black
+centre, a mild perspective, and as controls a half-pixel shift, which only
+resamples, and a 90° rotation, which only permutes pixels in square photos) with cv2.warpPerspective (INTER_LINEAR, black
 outside, same output size). DIR/pairs.json lists every pair and its 3x3
 homography H from original to warped pixel coordinates, pixel-centre
 convention (pixel (c, r) is the point (c, r); OpenCV's own convention).
@@ -59,9 +60,11 @@ PHOTOS = ["camera.png", "astronaut.png", "coffee.png", "chelsea.png", "brick.png
 
 # (name, label); the matrices are built per image size in homography().
 WARPS = [
+    ("shift0.5", "shift ½ px"),  # control: resampling only
     ("rot15", "rotation 15°"),
     ("rot30", "rotation 30°"),
     ("rot45", "rotation 45°"),
+    ("rot90", "rotation 90°"),  # exact pixel permutation where w + h is even
     ("scale0.8", "scale 0.8"),
     ("scale1.25", "scale 1.25"),
     ("persp", "perspective"),
@@ -88,6 +91,9 @@ def about_centre(m, w, h):
 def homography(name, w, h):
     import cv2
 
+    if name.startswith("shift"):
+        t = float(name[5:])
+        return np.array([[1, 0, t], [0, 1, t], [0, 0, 1]], dtype=np.float64)
     if name.startswith("rot"):
         a = math.radians(float(name[3:]))
         c, s = math.cos(a), math.sin(a)

@@ -31,3 +31,5 @@ else
   echo "matplotlib not installed: no plots" >&2
 fi
 echo "tables: $DIR/tables.md, $DIR/tables-tol4.md; results: $DIR/results.json" >&2
+# Repeatability on warped photographs (BENCHMARKS.md): DIR/repeatability/repeatability.md
+python3 bench/repeatability.py all "$DIR/repeatability" --backend "$BACKEND"

@@ -46,6 +46,14 @@ enum Command {
         /// Corners closer than this to the image border are dropped first, pixels.
         #[arg(long, default_value_t = 8.0)]
         border: f64,
+        /// Override knobs for diagnostics, e.g. `--set refine_radius=0
+        /// --set angle_tolerance=0` (refine_radius, nms_radius, edge_radius,
+        /// angle_tolerance, half_size, canny_sigma, canny_low, canny_high).
+        #[arg(long)]
+        set: Vec<String>,
+        /// Detection file name (default optcorner-<preset>).
+        #[arg(long)]
+        name: Option<String>,
     },
 }
 
@@ -82,7 +90,9 @@ fn main() -> AnyResult<()> {
             preset,
             keep,
             border,
-        } => detect(&dir, &backend, &preset, keep, border),
+            set,
+            name,
+        } => detect(&dir, &backend, &preset, keep, border, &set, name),
     }
 }
 
@@ -102,7 +112,33 @@ fn adapter_name(backend: Backend) -> String {
     }
 }
 
-fn detect(dir: &Path, backend: &str, preset: &str, keep: usize, border: f64) -> AnyResult<()> {
+fn set_knob(config: &mut DetectorConfig, assignment: &str) -> AnyResult<()> {
+    let (knob, value) = assignment
+        .split_once('=')
+        .ok_or_else(|| format!("--set wants KNOB=VALUE, got {assignment}"))?;
+    match knob {
+        "refine_radius" => config.refine_radius = value.parse()?,
+        "nms_radius" => config.nms_radius = value.parse()?,
+        "edge_radius" => config.edge_radius = value.parse()?,
+        "angle_tolerance" => config.angle_tolerance_degrees = value.parse()?,
+        "half_size" => config.half_size = value.parse()?,
+        "canny_sigma" => config.canny.sigma = value.parse()?,
+        "canny_low" => config.canny.low_threshold = value.parse()?,
+        "canny_high" => config.canny.high_threshold = value.parse()?,
+        _ => return Err(format!("unknown knob {knob}").into()),
+    }
+    Ok(())
+}
+
+fn detect(
+    dir: &Path,
+    backend: &str,
+    preset: &str,
+    keep: usize,
+    border: f64,
+    set: &[String],
+    name: Option<String>,
+) -> AnyResult<()> {
     let backend = match backend {
         "gpu" => Backend::Gpu,
         "reference" => Backend::Reference,
@@ -113,12 +149,16 @@ fn detect(dir: &Path, backend: &str, preset: &str, keep: usize, border: f64) -> 
         "paper" => DetectorConfig::paper(),
         _ => return Err(format!("--preset must be default or paper, got {preset}").into()),
     };
-    let config = DetectorConfig {
+    let mut config = DetectorConfig {
         threshold_relative: 0.0,
         threshold_absolute: 0.0,
         max_corners: None,
         ..preset_config
     };
+    for assignment in set {
+        set_knob(&mut config, assignment)?;
+    }
+    config.validate()?;
     let pairs_path = dir.join("pairs.json");
     let text = std::fs::read_to_string(&pairs_path).map_err(|e| {
         format!(
@@ -154,14 +194,19 @@ fn detect(dir: &Path, backend: &str, preset: &str, keep: usize, border: f64) -> 
         });
     }
     let seconds = started.elapsed().as_secs_f64();
-    let name = format!("optcorner-{preset}");
+    let tweaks = if set.is_empty() {
+        String::new()
+    } else {
+        format!(" ({})", set.join(", "))
+    };
+    let name = name.unwrap_or_else(|| format!("optcorner-{preset}"));
     eprintln!(
         "{name}: {} images in {seconds:.1} s on {adapter}, {:.0} corners per image kept",
         images.len(),
         total as f64 / images.len().max(1) as f64
     );
     let out = DetectionFile {
-        label: format!("optcorner {preset}"),
+        label: format!("optcorner {preset}{tweaks}"),
         params: format!(
             "preset {preset} with threshold_relative=0, threshold_absolute=0; \
              border {border} px dropped, strongest {keep} kept; {config:?}"
