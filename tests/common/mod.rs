@@ -74,3 +74,4 @@ pub fn max_abs(a: impl Iterator<Item = f64>) -> f64 {
 }
 
 pub mod scenes;
+pub mod temp_dir;
