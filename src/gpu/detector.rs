@@ -32,9 +32,11 @@ pub struct GpuDetector {
 }
 
 #[derive(Clone, Copy, Default)]
-struct RunMode {
+struct RunMode<'a> {
     poison: bool,
     profile: bool,
+    /// Where to keep the edge classes before hysteresis, for the stage tests.
+    snapshot: Option<&'a wgpu::Buffer>,
 }
 
 impl GpuDetector {
@@ -102,14 +104,26 @@ impl GpuDetector {
     /// reads every one back.
     pub fn run_stages(&self, input: &GrayInput) -> Result<GpuStages, Error> {
         check_not_empty(input)?;
+        let pixels = input.width as u64 * input.height as u64;
+        let snapshot = self
+            .context
+            .storage("edge classes before hysteresis", pixels * 4);
         let mode = RunMode {
             poison: true,
+            snapshot: Some(&snapshot),
             ..RunMode::default()
         };
         self.with_resources(input.width, input.height, |s| {
             let (corners, _) = self.run(s, input, mode)?;
             let size = (input.width as usize, input.height as usize);
-            GpuStages::read(&self.context, s, self.config.half_size, size, corners)
+            GpuStages::read(
+                &self.context,
+                s,
+                &snapshot,
+                self.config.half_size,
+                size,
+                corners,
+            )
         })
     }
 
@@ -171,7 +185,7 @@ impl GpuDetector {
         let mut rec = Recorder::new(&self.context, mode.profile);
         self.encode_cornerness_and_gradient(&mut rec, s, &at)?;
         self.encode_maximum(&mut rec, s)?;
-        self.encode_edge_classes(&mut rec, s, &at, mode.poison)?;
+        self.encode_edge_classes(&mut rec, s, &at, mode.snapshot)?;
         self.hysteresis(&mut rec, s, &at)?;
         self.encode_gate_and_select(&mut rec, s, &at)?;
         let mut corners = self.read_corners(&mut rec, s)?;
@@ -273,7 +287,7 @@ impl GpuDetector {
         rec: &mut Recorder,
         s: &SizedResources,
         at: &Placement,
-        snapshot: bool,
+        snapshot: Option<&wgpu::Buffer>,
     ) -> Result<(), Error> {
         let (p, g) = (&self.pipelines, &s.groups);
         rec.stage("canny nms", |e| {
@@ -283,10 +297,11 @@ impl GpuDetector {
                 groups(at.width),
                 groups(at.height),
             );
-            if snapshot {
+            if let Some(snapshot) = snapshot {
                 // Keep the classes before hysteresis overwrites them in place.
+                let bytes = at.width as u64 * at.height as u64 * 4;
                 e.encoder
-                    .copy_buffer_to_buffer(&s.edges, 0, &s.nms_snapshot, 0, s.edges.size());
+                    .copy_buffer_to_buffer(&s.edges, 0, snapshot, 0, bytes);
             }
         })
     }

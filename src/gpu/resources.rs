@@ -163,7 +163,6 @@ pub(super) struct SizedResources {
     pub smoothed: wgpu::Buffer,
     pub gradient: wgpu::Buffer,
     pub edges: wgpu::Buffer,
-    pub nms_snapshot: wgpu::Buffer,
     pub survivors: wgpu::Buffer,
     pub changed: wgpu::Buffer,
     pub weak_count: wgpu::Buffer,
@@ -254,7 +253,6 @@ impl SizedResources {
         let smoothed = c.storage("smoothed", pixels * 4);
         let gradient = c.storage("gradient", pixels * 8);
         let edges = c.storage("edges", pixels * 4);
-        let nms_snapshot = c.storage("nms snapshot", pixels * 4);
         let survivors = c.storage("survivors", pixels * 4);
         let changed = c.storage("changed", 4);
         let weak_count = c.storage("weak count", 4);
@@ -325,7 +323,6 @@ impl SizedResources {
             smoothed,
             gradient,
             edges,
-            nms_snapshot,
             survivors,
             changed,
             weak_count,

@@ -43,6 +43,7 @@ impl GpuStages {
     pub(super) fn read(
         c: &GpuContext,
         s: &SizedResources,
+        snapshot: &wgpu::Buffer,
         half_size: usize,
         (width, height): (usize, usize),
         corners: Vec<Corner>,
@@ -94,7 +95,7 @@ impl GpuStages {
                 height,
                 gradient.chunks(2).map(|g| [g[0], g[1]]).collect(),
             ),
-            nms_classes: Plane::new(width, height, read_u32(&s.nms_snapshot)?),
+            nms_classes: Plane::new(width, height, read_u32(snapshot)?),
             edges: Plane::new(width, height, read_u32(&s.edges)?),
             survivors: Plane::new(width, height, read(&s.survivors, pixels, 4)?),
             corners,

@@ -228,7 +228,7 @@ impl GpuDetector {
                     let mut rec = Recorder::new(&self.context, false);
                     self.encode_cornerness_and_gradient(&mut rec, s, &at)?;
                     self.encode_maximum(&mut rec, s)?;
-                    self.encode_edge_classes(&mut rec, s, &at, false)?;
+                    self.encode_edge_classes(&mut rec, s, &at, None)?;
                     rec.flush()?;
                     let m: Vec<u32> = self.context.read(&s.maximum, 0, 4)?;
                     let pixels = region.width() as u64 * region.height() as u64;
