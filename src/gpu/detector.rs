@@ -108,6 +108,8 @@ impl GpuDetector {
         let snapshot = self
             .context
             .storage("edge classes before hysteresis", pixels * 4);
+        let poison = vec![0xFFu8; snapshot.size() as usize];
+        self.context.queue.write_buffer(&snapshot, 0, &poison);
         let mode = RunMode {
             poison: true,
             snapshot: Some(&snapshot),
