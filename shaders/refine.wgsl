@@ -1,4 +1,5 @@
-// Sub-pixel corner positions (see `reference::refine` for the why): the
+// Sub-pixel corner positions and corner angles (see `reference::refine` and
+// `reference::angle` for the why). Positions: the
 // least-squares meeting point of the lines g · (x − q) = 0 through every
 // pixel q of a window around the detection, each perpendicular to its
 // gradient g. Ill-conditioned windows (one edge direction) and points beyond
@@ -32,6 +33,205 @@ const MIN_CONDITION: f32 = 0.01;
 @group(0) @binding(1) var<storage, read> gradient: array<vec2<f32>>;
 @group(0) @binding(2) var<storage, read> count: array<u32>;
 @group(0) @binding(3) var<storage, read_write> corners: array<Corner>;
+// Per corner: (opening, bisector) in degrees; opening −1 where unknown.
+@group(0) @binding(4) var<storage, read_write> angles: array<vec2<f32>>;
+
+// The angle estimate (see `reference::angle`).
+const ITERATIONS: u32 = 4u;
+const APEX_ZONE: f32 = 2.0;
+const MIN_SHARE: f32 = 0.1;
+const MAX_DOUBLED_COSINE: f32 = 0.9396926;
+const DEGREES: f32 = 57.29577951308232;
+
+fn gradient_at(column: i32, row: i32) -> vec2<f32> {
+    if column < 0 || row < 0 || column >= i32(params.width) || row >= i32(params.height) {
+        return vec2<f32>(0.0);
+    }
+    return gradient[u32(row) * params.width + u32(column)];
+}
+
+fn doubled(g: vec2<f32>) -> vec2<f32> {
+    return vec2<f32>(g.x * g.x - g.y * g.y, 2.0 * g.x * g.y);
+}
+
+fn unit(v: vec2<f32>) -> vec2<f32> {
+    let n = length(v);
+    if n > 0.0 {
+        return v / n;
+    }
+    return vec2<f32>(0.0);
+}
+
+// The least-squares meeting point of the edges' lines, as an offset from
+// the detection; zero where the window is ill-conditioned or it lands too far.
+fn refined_offset(column: i32, row: i32) -> vec2<f32> {
+    let r = i32(REFINE_RADIUS);
+    var a00 = 0.0;
+    var a01 = 0.0;
+    var a11 = 0.0;
+    var b0 = 0.0;
+    var b1 = 0.0;
+    for (var dy = -r; dy <= r; dy++) {
+        for (var dx = -r; dx <= r; dx++) {
+            let g = gradient_at(column + dx, row + dy);
+            let xx = g.x * g.x;
+            let xy = g.x * g.y;
+            let yy = g.y * g.y;
+            let qx = f32(dx);
+            let qy = f32(dy);
+            a00 += xx;
+            a01 += xy;
+            a11 += yy;
+            b0 += xx * qx + xy * qy;
+            b1 += xy * qx + yy * qy;
+        }
+    }
+    let det = a00 * a11 - a01 * a01;
+    let trace = a00 + a11;
+    if !(det > MIN_CONDITION * trace * trace) {
+        return vec2<f32>(0.0);
+    }
+    let offset = vec2<f32>(a11 * b0 - a01 * b1, a00 * b1 - a01 * b0) / det;
+    let reach = 2.0 * f32(REFINE_RADIUS);
+    if dot(offset, offset) > reach * reach {
+        return vec2<f32>(0.0);
+    }
+    return offset;
+}
+
+// Opening angle and bisector from two clusters of the window's gradients.
+fn corner_angle(column: i32, row: i32, apex: vec2<f32>) -> vec2<f32> {
+    let none = vec2<f32>(-1.0, 0.0);
+    let r = i32(REFINE_RADIUS);
+    var strongest = vec2<f32>(0.0);
+    var strongest_m = 0.0;
+    for (var dy = -r; dy <= r; dy++) {
+        for (var dx = -r; dx <= r; dx++) {
+            let g = gradient_at(column + dx, row + dy);
+            let m = dot(g, g);
+            if m > strongest_m {
+                strongest_m = m;
+                strongest = doubled(g);
+            }
+        }
+    }
+    if strongest_m <= 0.0 {
+        return none;
+    }
+    var first = strongest;
+    var second = vec2<f32>(0.0);
+    var lowest = 2.0;
+    let u = unit(first);
+    for (var dy = -r; dy <= r; dy++) {
+        for (var dx = -r; dx <= r; dx++) {
+            let g = gradient_at(column + dx, row + dy);
+            if dot(g, g) > 0.0 {
+                let v = doubled(g);
+                let cosine = dot(unit(v), u);
+                if cosine < lowest {
+                    lowest = cosine;
+                    second = v;
+                }
+            }
+        }
+    }
+    for (var i = 0u; i < ITERATIONS; i++) {
+        var s1 = vec2<f32>(0.0);
+        var s2 = vec2<f32>(0.0);
+        let u1 = unit(first);
+        let u2 = unit(second);
+        for (var dy = -r; dy <= r; dy++) {
+            for (var dx = -r; dx <= r; dx++) {
+                let g = gradient_at(column + dx, row + dy);
+                if dot(g, g) > 0.0 {
+                    let v = doubled(g);
+                    if dot(v, u1) >= dot(v, u2) {
+                        s1 += v;
+                    } else {
+                        s2 += v;
+                    }
+                }
+            }
+        }
+        first = s1;
+        second = s2;
+    }
+    var gradients = array<vec2<f32>, 2>(vec2<f32>(0.0), vec2<f32>(0.0));
+    var sides = array<vec2<f32>, 2>(vec2<f32>(0.0), vec2<f32>(0.0));
+    var weights = vec2<f32>(0.0);
+    let u1 = unit(first);
+    let u2 = unit(second);
+    for (var dy = -r; dy <= r; dy++) {
+        for (var dx = -r; dx <= r; dx++) {
+            let g = gradient_at(column + dx, row + dy);
+            let m = dot(g, g);
+            let from_apex = vec2<f32>(f32(dx), f32(dy)) - apex;
+            if m > 0.0 && dot(from_apex, from_apex) > APEX_ZONE * APEX_ZONE {
+                let v = doubled(g);
+                let side = m * from_apex;
+                if dot(v, u1) >= dot(v, u2) {
+                    gradients[0] += g;
+                    sides[0] += side;
+                    weights.x += m;
+                } else {
+                    gradients[1] += g;
+                    sides[1] += side;
+                    weights.y += m;
+                }
+            }
+        }
+    }
+    let total = weights.x + weights.y;
+    let separated = dot(u1, u2) <= MAX_DOUBLED_COSINE;
+    if !(weights.x >= MIN_SHARE * total && weights.y >= MIN_SHARE * total && separated) {
+        return none;
+    }
+    let n1 = unit(gradients[0]);
+    let n2 = unit(gradients[1]);
+    // Rays from the apex through each edge's weighted centroid, counting only
+    // the pixels ahead of a first estimate (the tip's pixels behind the apex
+    // pull a centroid off its edge).
+    let first_ray1 = unit(sides[0]);
+    let first_ray2 = unit(sides[1]);
+    var ahead1 = vec2<f32>(0.0);
+    var ahead2 = vec2<f32>(0.0);
+    for (var dy = -r; dy <= r; dy++) {
+        for (var dx = -r; dx <= r; dx++) {
+            let g = gradient_at(column + dx, row + dy);
+            let m = dot(g, g);
+            let from_apex = vec2<f32>(f32(dx), f32(dy)) - apex;
+            if m > 0.0 && dot(from_apex, from_apex) > APEX_ZONE * APEX_ZONE {
+                let v = doubled(g);
+                if dot(v, u1) >= dot(v, u2) {
+                    if dot(from_apex, first_ray1) > 0.0 {
+                        ahead1 += m * from_apex;
+                    }
+                } else if dot(from_apex, first_ray2) > 0.0 {
+                    ahead2 += m * from_apex;
+                }
+            }
+        }
+    }
+    let ray1 = unit(ahead1);
+    let ray2 = unit(ahead2);
+    let between = acos(clamp(dot(ray1, ray2), -1.0, 1.0)) * DEGREES;
+    let sum = ray1 + ray2;
+    if dot(sum, sum) < 1e-12 {
+        return none;
+    }
+    var b = unit(sum);
+    var opening = between;
+    if !(dot(n1, b) > 0.0 && dot(n2, b) > 0.0) {
+        opening = 360.0 - between;
+        b = -b;
+    }
+    // Image rows grow downward; the angle is measured with y up.
+    var bisector = atan2(-b.y, b.x) * DEGREES;
+    if bisector < 0.0 {
+        bisector += 360.0;
+    }
+    return vec2<f32>(opening, bisector);
+}
 
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -41,41 +241,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let corner = corners[id.x];
     let column = i32(corner.x) - i32(params.origin_x);
     let row = i32(corner.y) - i32(params.origin_y);
-    let r = i32(REFINE_RADIUS);
-    var a00 = 0.0;
-    var a01 = 0.0;
-    var a11 = 0.0;
-    var b0 = 0.0;
-    var b1 = 0.0;
-    for (var dy = -r; dy <= r; dy++) {
-        for (var dx = -r; dx <= r; dx++) {
-            let x = column + dx;
-            let y = row + dy;
-            if x >= 0 && y >= 0 && x < i32(params.width) && y < i32(params.height) {
-                let g = gradient[u32(y) * params.width + u32(x)];
-                let xx = g.x * g.x;
-                let xy = g.x * g.y;
-                let yy = g.y * g.y;
-                let qx = f32(dx);
-                let qy = f32(dy);
-                a00 += xx;
-                a01 += xy;
-                a11 += yy;
-                b0 += xx * qx + xy * qy;
-                b1 += xy * qx + yy * qy;
-            }
-        }
-    }
-    let det = a00 * a11 - a01 * a01;
-    let trace = a00 + a11;
-    if !(det > MIN_CONDITION * trace * trace) {
-        return;
-    }
-    let offset = vec2<f32>(a11 * b0 - a01 * b1, a00 * b1 - a01 * b0) / det;
-    let reach = 2.0 * f32(REFINE_RADIUS);
-    if dot(offset, offset) > reach * reach {
-        return;
-    }
+    let offset = refined_offset(column, row);
+    angles[id.x] = corner_angle(column, row, offset);
     corners[id.x].x = corner.x + offset.x;
     corners[id.x].y = corner.y + offset.y;
 }

@@ -40,7 +40,7 @@ pub mod reference;
 pub mod submask;
 
 pub use config::{CannyConfig, DetectorConfig};
-pub use corner::Corner;
+pub use corner::{Corner, CornerAngle};
 pub use error::Error;
 pub use input::{AsGrayInput, GrayInput, Pixels};
 pub use masks::{ConeReference, CornerType};

@@ -103,7 +103,18 @@ fn read_output(path: &Path, image: &str) -> Vec<JsonCorner> {
         .map(|c| {
             let mut keys: Vec<&str> = c.as_object().unwrap().keys().map(|k| k.as_str()).collect();
             keys.sort();
-            assert_eq!(keys, ["response", "type", "type_name", "x", "y"]);
+            assert_eq!(
+                keys,
+                [
+                    "bisector",
+                    "opening_angle",
+                    "response",
+                    "type",
+                    "type_name",
+                    "x",
+                    "y"
+                ]
+            );
             let kind = c["type"].as_u64().expect("type is an integer");
             assert!((1..=12).contains(&kind), "type {kind}");
             JsonCorner {

@@ -418,11 +418,15 @@ fn degenerate_sizes_flat_images_and_alpha_give_results() {
 }
 
 /// Every number in `v` (recursively) is finite, and nothing is `null`
-/// (what serde writes for NaN) but the unset optional parameters.
+/// (what serde writes for NaN) but the unset optional parameters and a
+/// corner angle the detector could not measure.
 fn assert_all_finite(v: &Value, at: &str) {
     match v {
         Value::Null => assert!(
-            at.contains(".parameters.max_corners") || at.contains(".parameters.tile_size"),
+            at.contains(".parameters.max_corners")
+                || at.contains(".parameters.tile_size")
+                || at.ends_with(".opening_angle")
+                || at.ends_with(".bisector"),
             "null at {at}"
         ),
         Value::Number(n) => assert!(n.as_f64().is_some_and(f64::is_finite), "{n} at {at}"),

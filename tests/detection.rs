@@ -269,3 +269,47 @@ fn refined_positions_sit_on_the_apex_for_acute_and_obtuse_corners() {
         }
     }
 }
+
+#[test]
+fn opening_angle_and_bisector_are_measured_from_the_edges() {
+    // Bright wedges of known opening (and their dark complements, reflex
+    // from the bright side), with noise σ = 4.
+    for detector in detectors() {
+        for (angle, bisector) in [(45.0, 20.0), (70.0, 135.0), (90.0, 240.0), (120.0, 300.0)] {
+            for dark in [false, true] {
+                let (ax, ay) = (32.0, 32.0);
+                let inside = wedge(ax, ay, bisector, angle);
+                let image = if dark {
+                    scene(170.0, 50.0, 4.0, 11, inside)
+                } else {
+                    scene(50.0, 170.0, 4.0, 11, inside)
+                };
+                let (want_opening, want_bisector) = if dark {
+                    (360.0 - angle, (bisector + 180.0) % 360.0)
+                } else {
+                    (angle, bisector)
+                };
+                let corners = detector.detect(&image).unwrap();
+                let what = format!(
+                    "{:?} {angle}° at {bisector}° dark={dark}",
+                    detector.backend()
+                );
+                let c = corners
+                    .iter()
+                    .find(|c| (c.x - ax as f32).abs() <= 1.5 && (c.y - ay as f32).abs() <= 1.5)
+                    .unwrap_or_else(|| panic!("{what}: no corner at the apex in {corners:?}"));
+                let a = c
+                    .angle
+                    .unwrap_or_else(|| panic!("{what}: no angle for {c:?}"));
+                let turn = (a.bisector_degrees as f64 - want_bisector).abs();
+                // Measured: openings within 2–8° (the narrower the corner,
+                // the wider it reads), bisectors within 1.5°.
+                assert!(
+                    (a.opening_degrees as f64 - want_opening).abs() <= 8.0,
+                    "{what}: {a:?}"
+                );
+                assert!(turn.min(360.0 - turn) <= 2.0, "{what}: {a:?}");
+            }
+        }
+    }
+}

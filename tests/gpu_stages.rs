@@ -196,6 +196,19 @@ fn check_stages(detector: &GpuDetector, input: &GrayInput, size: (u32, u32)) -> 
         );
         let error = (g.x - c.x).abs().max((g.y - c.y).abs());
         assert!(error <= 1e-3, "refine at {size:?}: GPU {g:?}, f64 {c:?}");
+        match (g.angle, c.angle) {
+            (Some(ga), Some(ca)) => {
+                let opening = (ga.opening_degrees - ca.opening_degrees).abs();
+                let turn = (ga.bisector_degrees - ca.bisector_degrees).abs();
+                let bisector = turn.min(360.0 - turn);
+                assert!(
+                    opening <= 0.01 && bisector <= 0.01,
+                    "angle at {size:?}: GPU {g:?}, f64 {c:?}"
+                );
+            }
+            (None, None) => {}
+            _ => panic!("angle at {size:?}: GPU {:?}, f64 {:?}", g.angle, c.angle),
+        }
     }
     gpu
 }

@@ -34,6 +34,11 @@ pub struct CornerOut {
     #[serde(rename = "type")]
     pub corner_type: u32,
     pub type_name: &'static str,
+    /// Degrees between the two edges, through the bright side (null where
+    /// unknown).
+    pub opening_angle: Option<f32>,
+    /// Degrees, counter-clockwise from +x with y up, into the bright side.
+    pub bisector: Option<f32>,
 }
 
 impl From<&Corner> for CornerOut {
@@ -44,6 +49,8 @@ impl From<&Corner> for CornerOut {
             response: c.response,
             corner_type: c.corner_type.number(),
             type_name: c.corner_type.name(),
+            opening_angle: c.angle.map(|a| a.opening_degrees),
+            bisector: c.angle.map(|a| a.bisector_degrees),
         }
     }
 }

@@ -14,7 +14,7 @@ use super::recorder::{Recorder, StageTiming};
 use super::resources::{groups, too_large, CornerRecord, DecodeParams, Placement, SizedResources};
 use super::stages::GpuStages;
 use crate::config::DetectorConfig;
-use crate::corner::{sort_corners, Corner};
+use crate::corner::{sort_corners, Corner, CornerAngle};
 use crate::input::{GrayInput, Pixels};
 use crate::masks::CornerType;
 use crate::Error;
@@ -385,22 +385,36 @@ impl GpuDetector {
         s: &SizedResources,
     ) -> Result<Vec<Corner>, Error> {
         rec.flush()?;
-        let records: Vec<CornerRecord> = rec.host("read back", || {
-            let count: Vec<u32> = self.context.read(&s.count, 0, 4)?;
-            let kept = count[0].min(s.corner_capacity) as u64;
-            self.context.read(&s.corners, 0, kept * 16)
-        })?;
+        let with_angles = self.config.refine_radius > 0;
+        let (records, angles): (Vec<CornerRecord>, Vec<[f32; 2]>) =
+            rec.host("read back", || {
+                let count: Vec<u32> = self.context.read(&s.count, 0, 4)?;
+                let kept = count[0].min(s.corner_capacity) as u64;
+                let records = self.context.read(&s.corners, 0, kept * 16)?;
+                let angles: Vec<f32> = if with_angles {
+                    self.context.read(&s.angles, 0, kept * 8)?
+                } else {
+                    Vec::new()
+                };
+                Ok((records, angles.chunks(2).map(|a| [a[0], a[1]]).collect()))
+            })?;
         records
             .iter()
-            .map(|r| {
+            .enumerate()
+            .map(|(i, r)| {
                 let corner_type = CornerType::from_number(r.corner_type).ok_or_else(|| {
                     Error::Gpu(format!("corner type {} out of range", r.corner_type))
                 })?;
+                let angle = angles.get(i).filter(|a| a[0] >= 0.0).map(|a| CornerAngle {
+                    opening_degrees: a[0],
+                    bisector_degrees: a[1],
+                });
                 Ok(Corner {
                     x: r.x,
                     y: r.y,
                     response: r.response,
                     corner_type,
+                    angle,
                 })
             })
             .collect()

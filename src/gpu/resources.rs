@@ -168,6 +168,8 @@ pub(super) struct SizedResources {
     pub weak_count: wgpu::Buffer,
     pub count: wgpu::Buffer,
     pub corners: wgpu::Buffer,
+    /// Per corner: (opening, bisector) degrees, opening −1 where unknown.
+    pub angles: wgpu::Buffer,
     /// Entries in `corners`.
     pub corner_capacity: u32,
     pub groups: BindGroups,
@@ -259,6 +261,7 @@ impl SizedResources {
         let weak_pixels = c.storage("weak pixels", pixels * 4);
         let count = c.storage("count", 4);
         let corners = c.storage("corners", corner_capacity as u64 * 16);
+        let angles = c.storage("corner angles", corner_capacity as u64 * 8);
 
         let groups = BindGroups {
             decode: c.bind_group(&p.decode, &[&u.decode, &words, &image]),
@@ -304,7 +307,10 @@ impl SizedResources {
                 &p.select,
                 &[&u.select, &survivors, &types, &count, &corners],
             ),
-            refine: c.bind_group(&p.refine, &[&u.refine, &gradient, &count, &corners]),
+            refine: c.bind_group(
+                &p.refine,
+                &[&u.refine, &gradient, &count, &corners, &angles],
+            ),
         };
         c.take_error()?;
         Ok(SizedResources {
@@ -328,6 +334,7 @@ impl SizedResources {
             weak_count,
             count,
             corners,
+            angles,
             corner_capacity,
             groups,
         })

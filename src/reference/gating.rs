@@ -157,6 +157,7 @@ pub fn select(survivors: &Plane<f64>, types: &Plane<u32>, nms_radius: u32) -> Ve
                 y: r as f32,
                 response: response as f32,
                 corner_type: CornerType::from_number(types.get(c, r)).expect("type 1..=12"),
+                angle: None,
             });
         }
     }

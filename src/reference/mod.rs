@@ -2,6 +2,7 @@
 //! the same conventions (clamped borders, correlation, type numbering). It is
 //! the oracle for the GPU tests and the fallback where there is no Vulkan.
 
+pub mod angle;
 pub mod canny;
 pub mod gating;
 pub mod refine;

@@ -53,13 +53,17 @@ pub fn refine_point(gradient: &Plane<[f64; 2]>, column: i64, row: i64, radius: u
     (column as f64 + ox, row as f64 + oy)
 }
 
-/// Refines every corner in place (no-op for radius 0).
+/// Refines every corner in place, and estimates its angle (no-op for
+/// radius 0).
 pub fn refine(corners: &mut [Corner], gradient: &Plane<[f64; 2]>, radius: u32) {
     if radius == 0 {
         return;
     }
     for c in corners {
-        let (x, y) = refine_point(gradient, c.x as i64, c.y as i64, radius);
+        let (column, row) = (c.x as i64, c.y as i64);
+        let (x, y) = refine_point(gradient, column, row, radius);
+        let apex = (x - column as f64, y - row as f64);
+        c.angle = super::angle::corner_angle(gradient, column, row, radius, apex);
         c.x = x as f32;
         c.y = y as f32;
     }

@@ -1,0 +1,152 @@
+//! f64 twin of the angle half of `shaders/refine.wgsl`: each corner's
+//! opening angle and bisector, from the gradients of its two edges.
+//!
+//! The window's gradients, in doubled-angle form (`(gx² − gy², 2 gx gy)`, so
+//! that both sides of an edge agree and the weight is |g|²), split into two
+//! clusters by 2-means: the two edges. Each edge's mean gradient `n` points
+//! to its bright side; its ray runs from the apex through the edge pixels'
+//! weighted centroid. The opening is the angle between the rays,
+//! measured through the bright side (over 180° for a reflex corner, a dark
+//! object's corner), and the bisector points into the bright side. Angles are
+//! in degrees, counter-clockwise from +x with y up, as the masks are.
+
+use crate::corner::CornerAngle;
+use crate::plane::Plane;
+
+/// Pixels this close to the apex (pixels), where the smoothed gradients of
+/// the two edges blend, do not vote for an edge's direction.
+pub const APEX_ZONE: f64 = 2.0;
+/// 2-means iterations.
+pub const ITERATIONS: usize = 4;
+/// Each edge must carry at least this share of the window's |g|².
+pub const MIN_SHARE: f64 = 0.1;
+/// The two edges' doubled angles must differ by more than this (cosine of
+/// 20°: edge orientations at least 10° apart).
+pub const MAX_DOUBLED_COSINE: f64 = 0.939_692_620_785_908_4;
+
+fn normalized(v: [f64; 2]) -> [f64; 2] {
+    let n = (v[0] * v[0] + v[1] * v[1]).sqrt();
+    if n > 0.0 {
+        [v[0] / n, v[1] / n]
+    } else {
+        [0.0, 0.0]
+    }
+}
+
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+/// The angle of the corner detected at pixel (column, row), whose apex is at
+/// `apex` (offsets from that pixel, image axes), from a window of `radius`.
+pub fn corner_angle(
+    gradient: &Plane<[f64; 2]>,
+    column: i64,
+    row: i64,
+    radius: u32,
+    apex: (f64, f64),
+) -> Option<CornerAngle> {
+    let r = radius as i64;
+    let mut pixels = Vec::new();
+    for dy in -r..=r {
+        for dx in -r..=r {
+            if !gradient.contains(column + dx, row + dy) {
+                continue;
+            }
+            let g = gradient.get(column + dx, row + dy);
+            let m = g[0] * g[0] + g[1] * g[1];
+            if m > 0.0 {
+                let doubled = [g[0] * g[0] - g[1] * g[1], 2.0 * g[0] * g[1]];
+                pixels.push((g, m, doubled, [dx as f64 - apex.0, dy as f64 - apex.1]));
+            }
+        }
+    }
+    let strongest = pixels
+        .iter()
+        .fold(None, |best: Option<&(_, f64, _, _)>, p| match best {
+            Some(b) if b.1 >= p.1 => Some(b),
+            _ => Some(p),
+        })?;
+    let mut first = strongest.2;
+    let unit = normalized(first);
+    let farthest = pixels
+        .iter()
+        .fold(None, |best: Option<(f64, [f64; 2])>, p| {
+            let cosine = dot(normalized(p.2), unit);
+            match best {
+                Some((c, _)) if c <= cosine => best,
+                _ => Some((cosine, p.2)),
+            }
+        })?;
+    let mut second = farthest.1;
+    let in_first =
+        |v: [f64; 2], a: [f64; 2], b: [f64; 2]| dot(v, normalized(a)) >= dot(v, normalized(b));
+    for _ in 0..ITERATIONS {
+        let (mut s1, mut s2) = ([0.0; 2], [0.0; 2]);
+        for p in &pixels {
+            let s = if in_first(p.2, first, second) {
+                &mut s1
+            } else {
+                &mut s2
+            };
+            s[0] += p.2[0];
+            s[1] += p.2[1];
+        }
+        (first, second) = (s1, s2);
+    }
+    let (mut gradients, mut sides, mut weights) = ([[0.0; 2]; 2], [[0.0; 2]; 2], [0.0; 2]);
+    for p in pixels
+        .iter()
+        .filter(|p| dot(p.3, p.3) > APEX_ZONE * APEX_ZONE)
+    {
+        let k = if in_first(p.2, first, second) { 0 } else { 1 };
+        gradients[k] = [gradients[k][0] + p.0[0], gradients[k][1] + p.0[1]];
+        sides[k] = [sides[k][0] + p.1 * p.3[0], sides[k][1] + p.1 * p.3[1]];
+        weights[k] += p.1;
+    }
+    let total = weights[0] + weights[1];
+    let separated = dot(normalized(first), normalized(second)) <= MAX_DOUBLED_COSINE;
+    if !(weights[0] >= MIN_SHARE * total && weights[1] >= MIN_SHARE * total && separated) {
+        return None;
+    }
+    let (n1, n2) = (normalized(gradients[0]), normalized(gradients[1]));
+    // Each edge's pixels straddle its line, so their |g|²-weighted centroid
+    // lies on it: the ray runs from the apex through that centroid. (The
+    // mean gradient would do too, but the blurred pixels at the apex, where
+    // the two edges' gradients blend, bias it towards the other edge.)
+    // Pixels behind the apex (at the tip of a narrow corner, where the
+    // blurred gradients of both edges meet) pull a centroid off its edge:
+    // recompute each centroid from the pixels ahead of its first estimate.
+    let first_rays = [normalized(sides[0]), normalized(sides[1])];
+    let mut ahead = [[0.0; 2]; 2];
+    for p in pixels
+        .iter()
+        .filter(|p| dot(p.3, p.3) > APEX_ZONE * APEX_ZONE)
+    {
+        let k = if in_first(p.2, first, second) { 0 } else { 1 };
+        if dot(p.3, first_rays[k]) > 0.0 {
+            ahead[k] = [ahead[k][0] + p.1 * p.3[0], ahead[k][1] + p.1 * p.3[1]];
+        }
+    }
+    let (u1, u2) = (normalized(ahead[0]), normalized(ahead[1]));
+    let between = dot(u1, u2).clamp(-1.0, 1.0).acos().to_degrees();
+    let sum = [u1[0] + u2[0], u1[1] + u2[1]];
+    if dot(sum, sum) < 1e-12 {
+        return None;
+    }
+    let b = normalized(sum);
+    let (opening, bisector) = if dot(n1, b) > 0.0 && dot(n2, b) > 0.0 {
+        (between, b)
+    } else {
+        (360.0 - between, [-b[0], -b[1]])
+    };
+    // Image rows grow downward; the angle is measured with y up.
+    let degrees = (-bisector[1])
+        .atan2(bisector[0])
+        .to_degrees()
+        .rem_euclid(360.0);
+    Some(CornerAngle {
+        opening_degrees: opening as f32,
+        bisector_degrees: degrees as f32,
+    })
+}
