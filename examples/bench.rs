@@ -378,13 +378,52 @@ fn run_optcorner(
     )?;
     let started = Instant::now();
     let mut images = Vec::new();
+    // Opening-angle errors of the default list's matches, per noise level.
+    let mut angle_errors: std::collections::BTreeMap<u32, Vec<f64>> = Default::default();
     for im in &gt.images {
         let img = image::open(dir.join(&im.file))?.to_luma8();
+        let found = default.detect(&img)?;
+        let errors = angle_errors.entry(im.noise_sigma as u32).or_default();
+        for truth in &im.corners {
+            // The opening is measured through the bright side.
+            let want = if im.polarity == "bright-on-dark" {
+                truth.angle
+            } else {
+                360.0 - truth.angle
+            };
+            let near = found
+                .iter()
+                .find(|c| (c.x as f64 - truth.x).hypot(c.y as f64 - truth.y) <= metrics::TOLERANCE);
+            if let Some(a) = near.and_then(|c| c.angle) {
+                errors.push((a.opening_degrees as f64 - want).abs());
+            }
+        }
         images.push(ImageDetections {
             file: im.file.clone(),
             ranked: to_points(&ranking.detect(&img)?),
-            default: to_points(&default.detect(&img)?),
+            default: to_points(&found),
         });
+    }
+    if name.contains("default") {
+        eprintln!(
+            "| σ | matched corners with an angle | median opening error ° | 90th percentile ° |"
+        );
+        eprintln!("|---|---:|---:|---:|");
+        for (sigma, errors) in &mut angle_errors {
+            errors.sort_by(f64::total_cmp);
+            let at = |q: f64| {
+                errors
+                    .get(((errors.len() as f64 - 1.0) * q).round() as usize)
+                    .copied()
+                    .unwrap_or(f64::NAN)
+            };
+            eprintln!(
+                "| {sigma} | {} | {:.1} | {:.1} |",
+                errors.len(),
+                at(0.5),
+                at(0.9)
+            );
+        }
     }
     let seconds = started.elapsed().as_secs_f64();
     eprintln!(
