@@ -10,7 +10,12 @@
 //! | §4–5 masks, 12 types | [`masks`] | — |
 //! | §6 sub-mask passes | [`submask`] | `submask_horizontal.wgsl`, `submask_vertical.wgsl` |
 //! | §6–7 combine, maximum | [`submask::CombineTable`] | `combine.wgsl`, `reduce_max.wgsl` |
-//! | §7 Canny, gating | [`reference::canny`], [`reference::gating`] | `gaussian`, `sobel`, `canny_nms`, `hysteresis`, `gate.wgsl` |
+//! | §7 Canny | [`reference::canny`] | `gaussian`, `sobel`, `canny_nms`, `hysteresis_seed`, `hysteresis.wgsl` |
+//! | §7 gating, selection | [`reference::gating`] | `gate.wgsl`, `select.wgsl` |
+//! | beyond: sub-pixel position, angle | [`reference::refine`], [`reference::angle`] | `refine.wgsl` |
+//!
+//! The GPU side: [`gpu::GpuDetector`] runs the stages in order; images beyond
+//! one GPU buffer run in tiles with the same result.
 //!
 //! ```
 //! use optcorner::{Backend, CornerType, Detector, DetectorConfig};
