@@ -6,6 +6,7 @@ use std::path::Path;
 use std::process::{Command, Output};
 
 mod common;
+use common::cli::{no_adapter_skip, stderr};
 use common::temp_dir::TempDir;
 
 const BIN: &str = env!("CARGO_BIN_EXE_optcorner");
@@ -44,25 +45,8 @@ fn run(args: &[&str]) -> Output {
         .expect("run optcorner")
 }
 
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
 fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-/// Whether a GPU run failed only because there is no adapter, in which case
-/// the caller skips — unless `CI=true`, where a missing adapter is a failure.
-fn no_adapter_skip(o: &Output, what: &str) -> bool {
-    if o.status.code() == Some(1) && stderr(o).contains("no GPU adapter") {
-        if std::env::var("CI").as_deref() == Ok("true") {
-            panic!("{what}: no GPU adapter under CI=true:\n{}", stderr(o));
-        }
-        eprintln!("skipping {what}: no GPU adapter ({})", stderr(o).trim());
-        return true;
-    }
-    false
 }
 
 #[derive(Debug, Clone, PartialEq)]

@@ -9,6 +9,7 @@ use std::process::{Command, Output, Stdio};
 use serde_json::Value;
 
 mod common;
+use common::cli::{files_under, png_header_only, read_json, stderr};
 use common::temp_dir::TempDir;
 
 const BIN: &str = env!("CARGO_BIN_EXE_optcorner");
@@ -22,31 +23,9 @@ fn run_in(dir: &Path, args: &[&str]) -> Output {
         .expect("run optcorner")
 }
 
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
 fn put_sample(path: &Path) {
     std::fs::create_dir_all(path.parent().unwrap()).unwrap();
     std::fs::copy(SAMPLE, path).unwrap();
-}
-
-/// Every file under `dir`, relative, sorted.
-fn files_under(dir: &Path) -> Vec<String> {
-    fn walk(root: &Path, dir: &Path, out: &mut Vec<String>) {
-        for e in std::fs::read_dir(dir).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                walk(root, &p, out);
-            } else {
-                out.push(p.strip_prefix(root).unwrap().to_string_lossy().into_owned());
-            }
-        }
-    }
-    let mut out = Vec::new();
-    walk(dir, dir, &mut out);
-    out.sort();
-    out
 }
 
 /// (x, y, type) of each corner in a JSON output object.
@@ -63,11 +42,6 @@ fn corners_of(v: &Value) -> Vec<(f32, f32, u64)> {
             )
         })
         .collect()
-}
-
-fn read_json(path: &Path) -> Value {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
-    serde_json::from_str(&text).expect("output is JSON")
 }
 
 /// A folder with nested subfolders, duplicate stems and bad files.
@@ -398,36 +372,6 @@ fn sixteen_bit_gives_the_8_bit_corners() {
             "16-bit {w:?}, 8-bit {b:?}"
         );
     }
-}
-
-/// A PNG whose header claims `w`×`h`, with a stub of image data.
-fn png_header_only(w: u32, h: u32) -> Vec<u8> {
-    fn crc32(bytes: &[u8]) -> u32 {
-        let mut crc = !0u32;
-        for &b in bytes {
-            crc ^= b as u32;
-            for _ in 0..8 {
-                crc = if crc & 1 != 0 {
-                    (crc >> 1) ^ 0xEDB8_8320
-                } else {
-                    crc >> 1
-                };
-            }
-        }
-        !crc
-    }
-    let mut chunk = b"IHDR".to_vec();
-    chunk.extend(w.to_be_bytes());
-    chunk.extend(h.to_be_bytes());
-    chunk.extend([8, 0, 0, 0, 0]); // 8-bit grey, deflate, no interlace
-    let mut png = b"\x89PNG\r\n\x1a\n".to_vec();
-    // The decoder reads up to the first image data, so add a stub of it.
-    for chunk in [chunk, b"IDAT\x78\x9c".to_vec(), b"IEND".to_vec()] {
-        png.extend((chunk.len() as u32 - 4).to_be_bytes());
-        png.extend(&chunk);
-        png.extend(crc32(&chunk).to_be_bytes());
-    }
-    png
 }
 
 #[test]

@@ -11,6 +11,7 @@ use image::{DynamicImage, GrayImage, ImageBuffer, Luma, Rgb, Rgba};
 use serde_json::Value;
 
 mod common;
+use common::cli::{files_under, no_adapter_skip, png_header_only, read_json, stderr};
 use common::temp_dir::TempDir;
 
 const BIN: &str = env!("CARGO_BIN_EXE_optcorner");
@@ -48,10 +49,6 @@ fn run_in(dir: &Path, args: &[&str]) -> Output {
     run_with(dir, args, &[], None)
 }
 
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
 fn assert_no_panic(o: &Output) {
     let err = stderr(o);
     assert!(!err.contains("panicked"), "{err}");
@@ -60,45 +57,6 @@ fn assert_no_panic(o: &Output) {
         "exit {:?}: {err}",
         o.status
     );
-}
-
-/// Whether a GPU run failed only because there is no adapter, in which case
-/// the caller skips — unless `CI=true`, where a missing adapter is a failure.
-fn no_adapter_skip(o: &Output, what: &str) -> bool {
-    if o.status.code() == Some(1) && stderr(o).contains("no GPU adapter") {
-        if std::env::var("CI").as_deref() == Ok("true") {
-            panic!("{what}: no GPU adapter under CI=true:\n{}", stderr(o));
-        }
-        eprintln!("skipping {what}: no GPU adapter ({})", stderr(o).trim());
-        return true;
-    }
-    false
-}
-
-/// Every file under `dir`, relative, sorted.
-fn files_under(dir: &Path) -> Vec<String> {
-    fn walk(root: &Path, dir: &Path, out: &mut Vec<String>) {
-        let Ok(entries) = std::fs::read_dir(dir) else {
-            return;
-        };
-        for e in entries {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                walk(root, &p, out);
-            } else {
-                out.push(p.strip_prefix(root).unwrap().to_string_lossy().into_owned());
-            }
-        }
-    }
-    let mut out = Vec::new();
-    walk(dir, dir, &mut out);
-    out.sort();
-    out
-}
-
-fn read_json(path: &Path) -> Value {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
-    serde_json::from_str(&text).expect("output is JSON")
 }
 
 /// (x, y, type) of each corner in a JSON output object.
@@ -244,35 +202,6 @@ fn exif_orientation_is_applied_before_detection() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let one = read_json(&t.join("out1/one.json"));
     assert_eq!(corners_of(&one), corners_of(&plain_out));
-}
-
-/// A PNG whose header claims `w`×`h`, with a stub of image data.
-fn png_header_only(w: u32, h: u32) -> Vec<u8> {
-    fn crc32(bytes: &[u8]) -> u32 {
-        let mut crc = !0u32;
-        for &b in bytes {
-            crc ^= b as u32;
-            for _ in 0..8 {
-                crc = if crc & 1 != 0 {
-                    (crc >> 1) ^ 0xEDB8_8320
-                } else {
-                    crc >> 1
-                };
-            }
-        }
-        !crc
-    }
-    let mut chunk = b"IHDR".to_vec();
-    chunk.extend(w.to_be_bytes());
-    chunk.extend(h.to_be_bytes());
-    chunk.extend([8, 0, 0, 0, 0]);
-    let mut png = b"\x89PNG\r\n\x1a\n".to_vec();
-    for chunk in [chunk, b"IDAT\x78\x9c".to_vec(), b"IEND".to_vec()] {
-        png.extend((chunk.len() as u32 - 4).to_be_bytes());
-        png.extend(&chunk);
-        png.extend(crc32(&chunk).to_be_bytes());
-    }
-    png
 }
 
 #[test]

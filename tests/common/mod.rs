@@ -73,5 +73,6 @@ pub fn max_abs(a: impl Iterator<Item = f64>) -> f64 {
     a.map(f64::abs).fold(0.0, f64::max)
 }
 
+pub mod cli;
 pub mod scenes;
 pub mod temp_dir;
