@@ -13,6 +13,7 @@
 //! | §7 Canny | [`reference::canny`] | `gaussian`, `sobel`, `canny_nms`, `hysteresis_seed`, `hysteresis.wgsl` |
 //! | §7 gating, selection | [`reference::gating`] | `gate.wgsl`, `select.wgsl` |
 //! | beyond: sub-pixel position, angle | [`reference::refine`], [`reference::angle`] | `refine.wgsl` |
+//! | beyond: mirrors and rotations | [`symmetry`] | — |
 //!
 //! The GPU side: [`gpu::GpuDetector`] runs the stages in order; images beyond
 //! one GPU buffer run in tiles with the same result.
@@ -43,12 +44,14 @@ pub mod masks;
 pub mod plane;
 pub mod reference;
 pub mod submask;
+pub mod symmetry;
 
 pub use config::{CannyConfig, DetectorConfig};
 pub use corner::{Corner, CornerAngle};
 pub use error::Error;
 pub use input::{AsGrayInput, GrayInput, Pixels};
 pub use masks::{ConeReference, CornerType};
+pub use symmetry::Symmetry;
 
 use gpu::GpuDetector;
 use reference::ReferenceDetector;
