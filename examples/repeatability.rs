@@ -48,7 +48,8 @@ enum Command {
         border: f64,
         /// Override knobs for diagnostics, e.g. `--set refine_radius=0
         /// --set angle_tolerance=0` (refine_radius, nms_radius, edge_radius,
-        /// angle_tolerance, half_size, canny_sigma, canny_low, canny_high).
+        /// angle_tolerance, half_size, canny_sigma, canny_low, canny_high,
+        /// cone_reference).
         #[arg(long)]
         set: Vec<String>,
         /// Detection file name (default optcorner-<preset>).
@@ -125,6 +126,15 @@ fn set_knob(config: &mut DetectorConfig, assignment: &str) -> AnyResult<()> {
         "canny_sigma" => config.canny.sigma = value.parse()?,
         "canny_low" => config.canny.low_threshold = value.parse()?,
         "canny_high" => config.canny.high_threshold = value.parse()?,
+        "cone_reference" => {
+            config.cone_reference = match value {
+                "paper" => optcorner::ConeReference::Paper,
+                "symmetric" => optcorner::ConeReference::Symmetric,
+                _ => {
+                    return Err(format!("cone_reference is paper or symmetric, got {value}").into())
+                }
+            }
+        }
         _ => return Err(format!("unknown knob {knob}").into()),
     }
     Ok(())

@@ -1,8 +1,8 @@
 // Canny, step 3: non-maximum suppression across the edge and the double
 // threshold. Classes: 0 not an edge, 1 weak, 2 strong. The gradient direction
-// is quantised to 0°, 45°, 90°, 135°; a pixel must beat the neighbour before
-// it and at least equal the one after (a deterministic tie-break). Neighbours
-// outside the image count as 0.
+// is quantised to 0°, 45°, 90°, 135°; neither neighbour across the edge may
+// beat a pixel, and it must beat one of them. Neighbours outside the
+// image count as 0.
 
 struct Params {
     width: u32,
@@ -12,6 +12,14 @@ struct Params {
 }
 
 const TAN_22_5: f32 = 0.41421356237;
+
+// The tie rule of `symmetry::beats`: `a` exceeds `b` by more than the tie
+// tolerance, so values that differ by rounding alone are equal.
+override TIE_TOLERANCE: f32;
+
+fn beats(a: f32, b: f32) -> bool {
+    return a > b * (1.0 + TIE_TOLERANCE);
+}
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> gradient: array<vec2<f32>>;
@@ -48,7 +56,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let before = magnitude_squared(p.x - step.x, p.y - step.y);
     let after = magnitude_squared(p.x + step.x, p.y + step.y);
     var edge_class = 0u;
-    if m > before && m >= after && m > 0.0 {
+    // A local maximum across the edge, above at least one side: two equal
+    // pixels astride an edge both count, whichever way the image is mirrored.
+    if !beats(before, m) && !beats(after, m) && (beats(m, before) || beats(m, after)) {
         if m >= params.high_squared {
             edge_class = 2u;
         } else if m >= params.low_squared {

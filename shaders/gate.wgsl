@@ -25,6 +25,14 @@ struct Params {
 
 const STRONG_EDGE: u32 = 2u;
 
+// The tie rule of `symmetry::beats`: `a` exceeds `b` by more than the tie
+// tolerance, so values that differ by rounding alone are equal.
+override TIE_TOLERANCE: f32;
+
+fn beats(a: f32, b: f32) -> bool {
+    return a > b * (1.0 + TIE_TOLERANCE);
+}
+
 // A candidate needs an edge pixel within this Chebyshev radius.
 override EDGE_RADIUS: u32;
 
@@ -66,13 +74,13 @@ fn similar_orientation(a: vec2<f32>, b: vec2<f32>) -> bool {
 // window of radius max(EDGE_RADIUS, 1): an edge pixel within EDGE_RADIUS;
 // fewer than two edge pixels sharing the candidate's own orientation (the
 // paper's test); and edge pixels spanning two orientations (at least two turn
-// away from the strongest by more than the tolerance).
+// away from a strongest one by more than the tolerance).
 fn passes_edge_and_angle_gates(p: vec2<i32>) -> bool {
     let radius = i32(EDGE_RADIUS);
     let window = max(radius, 1);
     let own = gradient[index(p)];
     var near_edge = false;
-    var strongest = vec2<f32>(0.0);
+    var strongest = 0.0;
     var along_own = 0u;
     for (var dy = -window; dy <= window; dy++) {
         for (var dx = -window; dx <= window; dx++) {
@@ -81,9 +89,7 @@ fn passes_edge_and_angle_gates(p: vec2<i32>) -> bool {
             if edges[q] == STRONG_EDGE {
                 near_edge = near_edge || (inside(raw) && abs(dx) <= radius && abs(dy) <= radius);
                 let g = gradient[q];
-                if dot(g, g) > dot(strongest, strongest) {
-                    strongest = g;
-                }
+                strongest = max(strongest, dot(g, g));
                 if (dx != 0 || dy != 0) && similar_orientation(own, g) {
                     along_own += 1u;
                 }
@@ -93,16 +99,30 @@ fn passes_edge_and_angle_gates(p: vec2<i32>) -> bool {
     if !near_edge || along_own >= 2u {
         return false;
     }
-    var turned = 0u;
-    for (var dy = -window; dy <= window; dy++) {
-        for (var dx = -window; dx <= window; dx++) {
-            let q = clamped(p + vec2<i32>(dx, dy));
-            if edges[q] == STRONG_EDGE && !similar_orientation(strongest, gradient[q]) {
-                turned += 1u;
+    // Every edge pixel that ties with the strongest is tried, so a tie does
+    // not depend on the scan's direction.
+    for (var sy = -window; sy <= window; sy++) {
+        for (var sx = -window; sx <= window; sx++) {
+            let s = clamped(p + vec2<i32>(sx, sy));
+            let reference = gradient[s];
+            if edges[s] != STRONG_EDGE || beats(strongest, dot(reference, reference)) {
+                continue;
+            }
+            var turned = 0u;
+            for (var dy = -window; dy <= window; dy++) {
+                for (var dx = -window; dx <= window; dx++) {
+                    let q = clamped(p + vec2<i32>(dx, dy));
+                    if edges[q] == STRONG_EDGE && !similar_orientation(reference, gradient[q]) {
+                        turned += 1u;
+                    }
+                }
+            }
+            if turned >= 2u {
+                return true;
             }
         }
     }
-    return turned >= 2u;
+    return false;
 }
 
 fn passes(p: vec2<i32>) -> bool {

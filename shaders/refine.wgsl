@@ -99,38 +99,71 @@ fn refined_offset(column: i32, row: i32) -> vec2<f32> {
     return offset;
 }
 
+// The tie tolerance of `symmetry::TIE_TOLERANCE`.
+override TIE_TOLERANCE: f32;
+
+// Which edge (cluster centres u1, u2, unit) the doubled gradient v belongs
+// to: 0, 1, or 2 where it lies as close to both (a pixel on a symmetric
+// corner's bisector), which then counts for neither.
+fn edge_of(v: vec2<f32>, u1: vec2<f32>, u2: vec2<f32>) -> u32 {
+    let to_first = dot(v, u1);
+    let to_second = dot(v, u2);
+    let tolerance = TIE_TOLERANCE * length(v);
+    if to_first > to_second + tolerance {
+        return 0u;
+    }
+    if to_second > to_first + tolerance {
+        return 1u;
+    }
+    return 2u;
+}
+
 // Opening angle and bisector from two clusters of the window's gradients.
 fn corner_angle(column: i32, row: i32, apex: vec2<f32>) -> vec2<f32> {
     let none = vec2<f32>(-1.0, 0.0);
     let r = i32(REFINE_RADIUS);
-    var strongest = vec2<f32>(0.0);
-    var strongest_m = 0.0;
+    // 2-means' start: the doubled gradients (unit vectors weighted by |g|²)
+    // split across their mean along the axis of largest spread (see
+    // `reference::angle::initial_split`): nothing picks one of two near-equal
+    // pixels, so a mirrored window starts mirrored.
+    var doubled_sum = vec2<f32>(0.0);
+    var total_weight = 0.0;
+    for (var dy = -r; dy <= r; dy++) {
+        for (var dx = -r; dx <= r; dx++) {
+            let g = gradient_at(column + dx, row + dy);
+            doubled_sum += doubled(g);
+            total_weight += dot(g, g);
+        }
+    }
+    if total_weight <= 0.0 {
+        return none;
+    }
+    let mean = doubled_sum / total_weight;
+    var spread = vec3<f32>(0.0);
     for (var dy = -r; dy <= r; dy++) {
         for (var dx = -r; dx <= r; dx++) {
             let g = gradient_at(column + dx, row + dy);
             let m = dot(g, g);
-            if m > strongest_m {
-                strongest_m = m;
-                strongest = doubled(g);
+            if m > 0.0 {
+                let d = unit(doubled(g)) - mean;
+                spread += m * vec3<f32>(d.x * d.x, d.x * d.y, d.y * d.y);
             }
         }
     }
-    if strongest_m <= 0.0 {
-        return none;
-    }
-    var first = strongest;
+    let axis_angle = 0.5 * atan2(2.0 * spread.y, spread.x - spread.z);
+    let axis = vec2<f32>(cos(axis_angle), sin(axis_angle));
+    var first = vec2<f32>(0.0);
     var second = vec2<f32>(0.0);
-    var lowest = 2.0;
-    let u = unit(first);
     for (var dy = -r; dy <= r; dy++) {
         for (var dx = -r; dx <= r; dx++) {
             let g = gradient_at(column + dx, row + dy);
             if dot(g, g) > 0.0 {
                 let v = doubled(g);
-                let cosine = dot(unit(v), u);
-                if cosine < lowest {
-                    lowest = cosine;
-                    second = v;
+                let along = dot(unit(v) - mean, axis);
+                if along > TIE_TOLERANCE {
+                    first += v;
+                } else if along < -TIE_TOLERANCE {
+                    second += v;
                 }
             }
         }
@@ -145,9 +178,10 @@ fn corner_angle(column: i32, row: i32, apex: vec2<f32>) -> vec2<f32> {
                 let g = gradient_at(column + dx, row + dy);
                 if dot(g, g) > 0.0 {
                     let v = doubled(g);
-                    if dot(v, u1) >= dot(v, u2) {
+                    let edge = edge_of(v, u1, u2);
+                    if edge == 0u {
                         s1 += v;
-                    } else {
+                    } else if edge == 1u {
                         s2 += v;
                     }
                 }
@@ -169,11 +203,12 @@ fn corner_angle(column: i32, row: i32, apex: vec2<f32>) -> vec2<f32> {
             if m > 0.0 && dot(from_apex, from_apex) > APEX_ZONE * APEX_ZONE {
                 let v = doubled(g);
                 let side = m * from_apex;
-                if dot(v, u1) >= dot(v, u2) {
+                let edge = edge_of(v, u1, u2);
+                if edge == 0u {
                     gradients[0] += g;
                     sides[0] += side;
                     weights.x += m;
-                } else {
+                } else if edge == 1u {
                     gradients[1] += g;
                     sides[1] += side;
                     weights.y += m;
@@ -201,12 +236,10 @@ fn corner_angle(column: i32, row: i32, apex: vec2<f32>) -> vec2<f32> {
             let m = dot(g, g);
             let from_apex = vec2<f32>(f32(dx), f32(dy)) - apex;
             if m > 0.0 && dot(from_apex, from_apex) > APEX_ZONE * APEX_ZONE {
-                let v = doubled(g);
-                if dot(v, u1) >= dot(v, u2) {
-                    if dot(from_apex, first_ray1) > 0.0 {
-                        ahead1 += m * from_apex;
-                    }
-                } else if dot(from_apex, first_ray2) > 0.0 {
+                let edge = edge_of(doubled(g), u1, u2);
+                if edge == 0u && dot(from_apex, first_ray1) > 0.0 {
+                    ahead1 += m * from_apex;
+                } else if edge == 1u && dot(from_apex, first_ray2) > 0.0 {
                     ahead2 += m * from_apex;
                 }
             }

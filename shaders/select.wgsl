@@ -1,9 +1,9 @@
 // Paper §7 step 5 and what every user expects beyond it: non-maximum
-// suppression among the gate's survivors over a square radius (ties go to
-// the earlier pixel in row-major order), then compaction into a list with an
-// atomic counter. The list's order depends on scheduling; the host sorts it.
-// On a tile, only the core is listed, ties are broken by the position in the
-// whole image and coordinates are the whole image's, so tiles add up to the
+// suppression among the gate's survivors over a square radius (a survivor
+// falls only to one that beats it: equal responses do not suppress each
+// other, so no tie depends on the scan's direction), then compaction into a list with an atomic counter. The list's
+// order depends on scheduling; the host sorts it. On a tile, only the core is
+// listed and coordinates are the whole image's, so tiles add up to the
 // untiled result.
 
 struct Params {
@@ -24,10 +24,6 @@ struct Params {
     _pad1: u32,
 }
 
-fn image_index(p: vec2<i32>) -> u32 {
-    return (u32(p.y) + params.origin_y) * params.image_width + u32(p.x) + params.origin_x;
-}
-
 struct Corner {
     x: f32,
     y: f32,
@@ -37,6 +33,14 @@ struct Corner {
 
 // Suppression radius.
 override NMS_RADIUS: u32;
+
+// The tie rule of `symmetry::beats`: `a` exceeds `b` by more than the tie
+// tolerance, so values that differ by rounding alone are equal.
+override TIE_TOLERANCE: f32;
+
+fn beats(a: f32, b: f32) -> bool {
+    return a > b * (1.0 + TIE_TOLERANCE);
+}
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> survivors: array<f32>;
@@ -56,13 +60,12 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let radius = i32(NMS_RADIUS);
     let p = vec2<i32>(id.xy);
-    let me = image_index(p);
     for (var dy = -radius; dy <= radius; dy++) {
         for (var dx = -radius; dx <= radius; dx++) {
             let q = p + vec2<i32>(dx, dy);
             if q.x >= 0 && q.y >= 0 && q.x < i32(params.width) && q.y < i32(params.height) {
                 let other = survivors[u32(q.y) * params.width + u32(q.x)];
-                if other > response || (other == response && image_index(q) < me) {
+                if beats(other, response) {
                     return;
                 }
             }

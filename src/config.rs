@@ -44,7 +44,11 @@ pub struct DetectorConfig {
     pub half_size: usize,
     /// The cone's exponential constant `z` (Eq. 6). Default 0.2 (the paper's).
     pub z: f64,
-    /// Reference half-axis of one-quadrant cones. Default [`ConeReference::Paper`].
+    /// Reference half-axis of one-quadrant cones. Default
+    /// [`ConeReference::Symmetric`]: its twelve masks are closed under the
+    /// eight symmetries of the grid, so a mirrored image gives mirrored
+    /// corners ([`crate::Symmetry`]). The paper preset keeps
+    /// [`ConeReference::Paper`], which reproduces Fig. 5.
     pub cone_reference: ConeReference,
     /// Subtract each mask's mean, so flat regions respond 0 however bright
     /// they are. The paper's masks are not zero-mean; default true.
@@ -94,7 +98,7 @@ impl Default for DetectorConfig {
         DetectorConfig {
             half_size: 2,
             z: PAPER_Z,
-            cone_reference: ConeReference::Paper,
+            cone_reference: ConeReference::Symmetric,
             zero_mean: true,
             threshold_relative: 0.5,
             threshold_absolute: 0.0,
@@ -116,6 +120,7 @@ impl DetectorConfig {
     pub fn paper() -> DetectorConfig {
         DetectorConfig {
             half_size: PAPER_HALF_SIZE,
+            cone_reference: ConeReference::Paper,
             zero_mean: false,
             edge_radius: 0,
             nms_radius: 0,

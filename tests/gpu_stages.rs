@@ -282,7 +282,9 @@ fn gpu_cornerness_is_the_maximum_of_twelve_direct_correlations() {
         let direct: Vec<Plane<f64>> = CornerType::ALL
             .iter()
             .map(|&t| {
-                let mut mask = TypeMask::new(t, config.half_size, config.z).mask;
+                let mut mask =
+                    TypeMask::with_reference(t, config.half_size, config.z, config.cone_reference)
+                        .mask;
                 let mean = mask.sum() / mask.values.len() as f64;
                 mask.values.iter_mut().for_each(|v| *v -= mean);
                 submask::correlate(&image, &mask)

@@ -27,9 +27,10 @@ impl Pipelines {
         let sources = SpecializedSources::new(config);
         let half_size = [("HALF_SIZE", config.half_size as f64)];
         let radius = [("RADIUS", sources.gaussian_radius as f64)];
-        let edge_radius = [("EDGE_RADIUS", config.edge_radius as f64)];
-        let nms_radius = [("NMS_RADIUS", config.nms_radius as f64)];
-        let refine_radius = [("REFINE_RADIUS", config.refine_radius as f64)];
+        let tie = ("TIE_TOLERANCE", crate::symmetry::TIE_TOLERANCE);
+        let edge_radius = [("EDGE_RADIUS", config.edge_radius as f64), tie];
+        let nms_radius = [("NMS_RADIUS", config.nms_radius as f64), tie];
+        let refine_radius = [("REFINE_RADIUS", config.refine_radius as f64), tie];
         Pipelines {
             decode: c.compute_pipeline("decode", shaders::DECODE, &[]),
             horizontal: c.compute_pipeline("submask_horizontal", &sources.horizontal, &half_size),
@@ -38,7 +39,7 @@ impl Pipelines {
             reduce_max: c.compute_pipeline("reduce_max", shaders::REDUCE_MAX, &[]),
             gaussian: c.compute_pipeline("gaussian", &sources.gaussian, &radius),
             sobel: c.compute_pipeline("sobel", shaders::SOBEL, &[]),
-            canny_nms: c.compute_pipeline("canny_nms", shaders::CANNY_NMS, &[]),
+            canny_nms: c.compute_pipeline("canny_nms", shaders::CANNY_NMS, &[tie]),
             hysteresis_seed: c.compute_pipeline("hysteresis_seed", shaders::HYSTERESIS_SEED, &[]),
             hysteresis: c.compute_pipeline("hysteresis", shaders::HYSTERESIS, &[]),
             gate: c.compute_pipeline("gate", shaders::GATE, &edge_radius),

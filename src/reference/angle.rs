@@ -3,7 +3,8 @@
 //!
 //! The window's gradients, in doubled-angle form (`(gx² − gy², 2 gx gy)`, so
 //! that both sides of an edge agree and the weight is |g|²), split into two
-//! clusters by 2-means: the two edges. Each edge's mean gradient `n` points
+//! clusters by 2-means, started from their split along the axis of largest
+//! spread: the two edges. Each edge's mean gradient `n` points
 //! to its bright side; its ray runs from the apex through the edge pixels'
 //! weighted centroid. The opening is the angle between the rays,
 //! measured through the bright side (over 180° for a reflex corner, a dark
@@ -12,6 +13,7 @@
 
 use crate::corner::CornerAngle;
 use crate::plane::Plane;
+use crate::symmetry::TIE_TOLERANCE;
 
 /// Pixels this close to the apex (pixels), where the smoothed gradients of
 /// the two edges blend, do not vote for an edge's direction.
@@ -24,6 +26,17 @@ pub const MIN_SHARE: f64 = 0.1;
 /// 20°: edge orientations at least 10° apart).
 pub const MAX_DOUBLED_COSINE: f64 = 0.939_692_620_785_908_4;
 
+/// A window pixel with a gradient.
+struct WindowPixel {
+    gradient: [f64; 2],
+    /// |g|², the pixel's weight.
+    weight: f64,
+    /// `(gx² − gy², 2 gx gy)`: both sides of an edge agree.
+    doubled: [f64; 2],
+    /// From the apex, pixels (image axes).
+    offset: [f64; 2],
+}
+
 fn normalized(v: [f64; 2]) -> [f64; 2] {
     let n = (v[0] * v[0] + v[1] * v[1]).sqrt();
     if n > 0.0 {
@@ -35,6 +48,59 @@ fn normalized(v: [f64; 2]) -> [f64; 2] {
 
 fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
     a[0] * b[0] + a[1] * b[1]
+}
+
+/// 2-means' start: the window's doubled gradients (as unit vectors weighted
+/// by |g|²) split across their mean, along the axis of their largest spread,
+/// which runs from one edge's orientation to the other's. Nothing here
+/// depends on the order of the pixels or picks one of two near-equal ones,
+/// so a mirrored window starts, and ends, mirrored.
+fn initial_split(pixels: &[WindowPixel]) -> [[f64; 2]; 2] {
+    let total: f64 = pixels.iter().map(|p| p.weight).sum();
+    let sum = pixels
+        .iter()
+        .fold([0.0; 2], |s, p| [s[0] + p.doubled[0], s[1] + p.doubled[1]]);
+    let mean = [sum[0] / total, sum[1] / total];
+    let (mut xx, mut xy, mut yy) = (0.0, 0.0, 0.0);
+    for p in pixels {
+        let u = normalized(p.doubled);
+        let d = [u[0] - mean[0], u[1] - mean[1]];
+        xx += p.weight * d[0] * d[0];
+        xy += p.weight * d[0] * d[1];
+        yy += p.weight * d[1] * d[1];
+    }
+    let axis = 0.5 * (2.0 * xy).atan2(xx - yy);
+    let axis = [axis.cos(), axis.sin()];
+    let mut halves = [[0.0; 2]; 2];
+    for p in pixels {
+        let u = normalized(p.doubled);
+        let along = dot([u[0] - mean[0], u[1] - mean[1]], axis);
+        let k = if along > TIE_TOLERANCE {
+            0
+        } else if along < -TIE_TOLERANCE {
+            1
+        } else {
+            continue;
+        };
+        halves[k] = [halves[k][0] + p.doubled[0], halves[k][1] + p.doubled[1]];
+    }
+    halves
+}
+
+/// Which of the two edges (cluster centres `a`, `b`) the doubled gradient
+/// `v` belongs to; `None` where it lies as close to both (up to
+/// [`crate::symmetry::TIE_TOLERANCE`]), as a pixel on a symmetric corner's
+/// bisector does: giving it to either edge would depend on the scan.
+fn edge_of(v: [f64; 2], a: [f64; 2], b: [f64; 2]) -> Option<usize> {
+    let (to_a, to_b) = (dot(v, normalized(a)), dot(v, normalized(b)));
+    let tolerance = TIE_TOLERANCE * dot(v, v).sqrt();
+    if to_a > to_b + tolerance {
+        Some(0)
+    } else if to_b > to_a + tolerance {
+        Some(1)
+    } else {
+        None
+    }
 }
 
 /// The angle of the corner detected at pixel (column, row), whose apex is at
@@ -57,52 +123,45 @@ pub fn corner_angle(
             let m = g[0] * g[0] + g[1] * g[1];
             if m > 0.0 {
                 let doubled = [g[0] * g[0] - g[1] * g[1], 2.0 * g[0] * g[1]];
-                pixels.push((g, m, doubled, [dx as f64 - apex.0, dy as f64 - apex.1]));
+                pixels.push(WindowPixel {
+                    gradient: g,
+                    weight: m,
+                    doubled,
+                    offset: [dx as f64 - apex.0, dy as f64 - apex.1],
+                });
             }
         }
     }
-    let strongest = pixels
-        .iter()
-        .fold(None, |best: Option<&(_, f64, _, _)>, p| match best {
-            Some(b) if b.1 >= p.1 => Some(b),
-            _ => Some(p),
-        })?;
-    let mut first = strongest.2;
-    let unit = normalized(first);
-    let farthest = pixels
-        .iter()
-        .fold(None, |best: Option<(f64, [f64; 2])>, p| {
-            let cosine = dot(normalized(p.2), unit);
-            match best {
-                Some((c, _)) if c <= cosine => best,
-                _ => Some((cosine, p.2)),
-            }
-        })?;
-    let mut second = farthest.1;
-    let in_first =
-        |v: [f64; 2], a: [f64; 2], b: [f64; 2]| dot(v, normalized(a)) >= dot(v, normalized(b));
+    if pixels.is_empty() {
+        return None;
+    }
+    let [mut first, mut second] = initial_split(&pixels);
     for _ in 0..ITERATIONS {
-        let (mut s1, mut s2) = ([0.0; 2], [0.0; 2]);
+        let mut sums = [[0.0; 2]; 2];
         for p in &pixels {
-            let s = if in_first(p.2, first, second) {
-                &mut s1
-            } else {
-                &mut s2
-            };
-            s[0] += p.2[0];
-            s[1] += p.2[1];
+            if let Some(k) = edge_of(p.doubled, first, second) {
+                sums[k] = [sums[k][0] + p.doubled[0], sums[k][1] + p.doubled[1]];
+            }
         }
-        (first, second) = (s1, s2);
+        [first, second] = sums;
     }
     let (mut gradients, mut sides, mut weights) = ([[0.0; 2]; 2], [[0.0; 2]; 2], [0.0; 2]);
     for p in pixels
         .iter()
-        .filter(|p| dot(p.3, p.3) > APEX_ZONE * APEX_ZONE)
+        .filter(|p| dot(p.offset, p.offset) > APEX_ZONE * APEX_ZONE)
     {
-        let k = if in_first(p.2, first, second) { 0 } else { 1 };
-        gradients[k] = [gradients[k][0] + p.0[0], gradients[k][1] + p.0[1]];
-        sides[k] = [sides[k][0] + p.1 * p.3[0], sides[k][1] + p.1 * p.3[1]];
-        weights[k] += p.1;
+        let Some(k) = edge_of(p.doubled, first, second) else {
+            continue;
+        };
+        gradients[k] = [
+            gradients[k][0] + p.gradient[0],
+            gradients[k][1] + p.gradient[1],
+        ];
+        sides[k] = [
+            sides[k][0] + p.weight * p.offset[0],
+            sides[k][1] + p.weight * p.offset[1],
+        ];
+        weights[k] += p.weight;
     }
     let total = weights[0] + weights[1];
     let separated = dot(normalized(first), normalized(second)) <= MAX_DOUBLED_COSINE;
@@ -121,11 +180,16 @@ pub fn corner_angle(
     let mut ahead = [[0.0; 2]; 2];
     for p in pixels
         .iter()
-        .filter(|p| dot(p.3, p.3) > APEX_ZONE * APEX_ZONE)
+        .filter(|p| dot(p.offset, p.offset) > APEX_ZONE * APEX_ZONE)
     {
-        let k = if in_first(p.2, first, second) { 0 } else { 1 };
-        if dot(p.3, first_rays[k]) > 0.0 {
-            ahead[k] = [ahead[k][0] + p.1 * p.3[0], ahead[k][1] + p.1 * p.3[1]];
+        let Some(k) = edge_of(p.doubled, first, second) else {
+            continue;
+        };
+        if dot(p.offset, first_rays[k]) > 0.0 {
+            ahead[k] = [
+                ahead[k][0] + p.weight * p.offset[0],
+                ahead[k][1] + p.weight * p.offset[1],
+            ];
         }
     }
     let (u1, u2) = (normalized(ahead[0]), normalized(ahead[1]));

@@ -2,6 +2,7 @@
 //! hysteresis) used for edge and gradient-angle gating (paper §7).
 
 use crate::plane::Plane;
+use crate::symmetry::beats;
 
 /// Edge classes as the shaders store them.
 pub const NOT_EDGE: u32 = 0;
@@ -56,8 +57,10 @@ pub fn across_edge(gx: f64, gy: f64) -> [(i64, i64); 2] {
 }
 
 /// Twin of `shaders/canny_nms.wgsl`: a pixel is a (weak or strong) edge when
-/// its squared gradient beats the neighbour before it across the edge, is at
-/// least the one after (a deterministic tie-break) and reaches the threshold.
+/// neither neighbour across the edge beats its squared gradient and it beats
+/// one of them ([`crate::symmetry::beats`]: two equal pixels astride an edge
+/// both count, since a rule that kept one would depend on the scan's
+/// direction) and it reaches the threshold.
 /// Neighbours outside the image count as 0.
 pub fn non_maximum_suppression(gradient: &Plane<[f64; 2]>, low: f64, high: f64) -> Plane<u32> {
     let magnitude2 = |c: i64, r: i64| {
@@ -73,9 +76,12 @@ pub fn non_maximum_suppression(gradient: &Plane<[f64; 2]>, low: f64, high: f64) 
         let [gx, gy] = gradient.get(c, r);
         let m = gx * gx + gy * gy;
         let [before, after] = across_edge(gx, gy);
-        let is_max =
-            m > magnitude2(c + before.0, r + before.1) && m >= magnitude2(c + after.0, r + after.1);
-        let class = if !is_max || m <= 0.0 {
+        let (before, after) = (
+            magnitude2(c + before.0, r + before.1),
+            magnitude2(c + after.0, r + after.1),
+        );
+        let is_max = !beats(before, m) && !beats(after, m) && (beats(m, before) || beats(m, after));
+        let class = if !is_max {
             NOT_EDGE
         } else if m >= high * high {
             STRONG_EDGE

@@ -11,6 +11,7 @@ use crate::corner::Corner;
 use crate::masks::CornerType;
 use crate::plane::Plane;
 use crate::reference::canny::STRONG_EDGE;
+use crate::symmetry::beats;
 
 /// The gates' parameters, as the shaders receive them.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -97,7 +98,9 @@ fn near_edge(edges: &Plane<u32>, c: i64, r: i64, radius: i64) -> bool {
 ///   the candidate's own gradient orientation. This drops pixels on or beside
 ///   a straight stretch of edge next to a corner;
 /// - the window's edge pixels span two orientations: at least two of them
-///   turn away from the strongest one by more than the tolerance. This drops
+///   turn away from a strongest one by more than the tolerance (every edge
+///   pixel of the window's largest magnitude is tried: ties do not depend on
+///   the scan's direction). This drops
 ///   candidates beside a noisy straight edge, whose own gradient is weak and
 ///   noisy and so passes the first test by chance.
 fn spans_two_orientations(
@@ -118,24 +121,32 @@ fn spans_two_orientations(
         .iter()
         .filter(|&&(d, g)| d != (0, 0) && similar_orientation(own, g, params.angle_cos2))
         .count();
-    let mut strongest = [0.0, 0.0];
-    for (_, g) in &window {
-        if g[0] * g[0] + g[1] * g[1] > strongest[0] * strongest[0] + strongest[1] * strongest[1] {
-            strongest = *g;
-        }
-    }
-    let turned = window
+    let strongest = window
         .iter()
-        .filter(|&&(_, g)| !similar_orientation(strongest, g, params.angle_cos2))
-        .count();
-    along_own < 2 && turned >= 2
+        .map(|(_, g)| g[0] * g[0] + g[1] * g[1])
+        .fold(0.0, f64::max);
+    // Every edge pixel that ties with the strongest is tried, so a tie does
+    // not depend on the scan's direction.
+    let spans = window
+        .iter()
+        .filter(|(_, s)| !beats(strongest, s[0] * s[0] + s[1] * s[1]))
+        .any(|&(_, s)| {
+            let turned = window
+                .iter()
+                .filter(|&&(_, g)| !similar_orientation(s, g, params.angle_cos2))
+                .count();
+            turned >= 2
+        });
+    along_own < 2 && spans
 }
 
-/// Survivors that are the strongest within `nms_radius` (ties go to the
-/// earlier pixel in row-major order), as corners in row-major order.
+/// Survivors that no other survivor within `nms_radius` beats
+/// ([`crate::symmetry::beats`]), as corners in row-major order. Equal
+/// responses do not suppress each other: any rule that picks one of them
+/// (the first in scan order, say) would depend on the scan's direction, and
+/// so on whether the image was mirrored.
 pub fn select(survivors: &Plane<f64>, types: &Plane<u32>, nms_radius: u32) -> Vec<Corner> {
     let radius = nms_radius as i64;
-    let index = |x: i64, y: i64| y * survivors.width as i64 + x;
     let mut corners = Vec::new();
     for (c, r) in survivors.coordinates() {
         let response = survivors.get(c, r);
@@ -145,10 +156,7 @@ pub fn select(survivors: &Plane<f64>, types: &Plane<u32>, nms_radius: u32) -> Ve
         let beaten = (-radius..=radius).any(|dr| {
             (-radius..=radius).any(|dc| {
                 let (x, y) = (c + dc, r + dr);
-                survivors.contains(x, y) && {
-                    let other = survivors.get(x, y);
-                    other > response || (other == response && index(x, y) < index(c, r))
-                }
+                survivors.contains(x, y) && beats(survivors.get(x, y), response)
             })
         });
         if !beaten {
@@ -162,4 +170,54 @@ pub fn select(survivors: &Plane<f64>, types: &Plane<u32>, nms_radius: u32) -> Ve
         }
     }
     corners
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 3×3 window whose two strongest edge pixels tie: A (at 0°) and B
+    /// (at 90°), with two more edge pixels near 0°. Against A only B turns
+    /// away (one pixel, not enough); against B three do. Turned by 180°,
+    /// B comes first in the scan instead of A; the gate must decide the
+    /// same both ways.
+    #[test]
+    fn a_tie_for_the_strongest_edge_does_not_depend_on_the_scan() {
+        let params = GateParams {
+            threshold_relative: 0.5,
+            threshold_absolute: 0.0,
+            edge_radius: 1,
+            angle_cos2: 10f64.to_radians().cos().powi(2),
+            nms_radius: 1,
+            border_margin: 0,
+        };
+        let none = [0.0, 0.0];
+        let own = [1.0, 1.0];
+        let (a, b) = ([2.0, 0.0], [0.0, 2.0]);
+        let (c, d) = ([1.0, 0.05], [1.0, -0.05]);
+        let upright = [a, c, none, d, own, none, none, none, b];
+        let turned: Vec<[f64; 2]> = upright.iter().rev().map(|g| [-g[0], -g[1]]).collect();
+        for (what, gradients) in [("upright", upright.to_vec()), ("turned by 180°", turned)] {
+            let edges: Vec<u32> = gradients
+                .iter()
+                .map(|g| {
+                    if *g == none || *g == own || *g == [-1.0, -1.0] {
+                        0
+                    } else {
+                        STRONG_EDGE
+                    }
+                })
+                .collect();
+            let mut cornerness = Plane::new(3, 3, vec![0.0; 9]);
+            cornerness.set(1, 1, 1.0);
+            let survivors = gate(
+                &cornerness,
+                1.0,
+                &Plane::new(3, 3, gradients),
+                &Plane::new(3, 3, edges),
+                &params,
+            );
+            assert_eq!(survivors.get(1, 1), 1.0, "{what}: the candidate survives");
+        }
+    }
 }

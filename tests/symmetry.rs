@@ -1,0 +1,263 @@
+//! A mirrored image gives mirrored corners: under each of the eight
+//! symmetries of the grid the default detector's corners move with the
+//! image (within 1e-3 px), their types follow `CornerType::transformed`,
+//! bisectors follow `Symmetry::map_degrees` and opening angles stay, on
+//! both backends.
+
+mod common;
+
+use common::scenes::{render, to_u8};
+use optcorner::plane::Plane;
+use optcorner::reference::{self, ReferenceDetector};
+use optcorner::{AsGrayInput, Backend, Corner, Detector, DetectorConfig, Symmetry};
+
+const POSITION_TOLERANCE: f32 = 1e-3;
+const DEGREES_TOLERANCE: f32 = 1e-2;
+
+fn detectors(config: DetectorConfig) -> Vec<Detector> {
+    let mut out = vec![Detector::new(config, Backend::Reference).unwrap()];
+    if common::gpu_detector(config).is_some() {
+        out.push(Detector::new(config, Backend::Gpu).unwrap());
+    }
+    out
+}
+
+fn bundled_sample() -> image::GrayImage {
+    image::open(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/data/blocks.png"
+    ))
+    .unwrap()
+    .to_luma8()
+}
+
+/// Polygons at angles off the axes, both polarities, with noise: 151×103.
+fn synthetic_scene() -> image::GrayImage {
+    let (width, height) = (151, 103);
+    let triangle = [(20.0, 80.0), (60.0, 14.0), (75.0, 70.0)];
+    let quadrilateral = [(95.0, 20.0), (140.0, 30.0), (128.0, 88.0), (88.0, 60.0)];
+    let inside_polygon = |poly: &[(f64, f64)], x: f64, y: f64| {
+        let mut inside = false;
+        for i in 0..poly.len() {
+            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+            if (a.1 > y) != (b.1 > y) && x < a.0 + (y - a.1) * (b.0 - a.0) / (b.1 - a.1) {
+                inside = !inside;
+            }
+        }
+        inside
+    };
+    let bright = render(width, height, 110.0, 210.0, |x, y| {
+        inside_polygon(&triangle, x, y)
+    });
+    let dark = render(width, height, 0.0, -95.0, |x, y| {
+        inside_polygon(&quadrilateral, x, y)
+    });
+    let values: Vec<f64> = bright.iter().zip(&dark).map(|(a, b)| a + b).collect();
+    to_u8(&values, width, height, 4.0, 7)
+}
+
+fn distance(a: &Corner, x: f32, y: f32) -> f32 {
+    ((a.x - x).powi(2) + (a.y - y).powi(2)).sqrt()
+}
+
+fn angle_difference(a: f32, b: f32) -> f32 {
+    let d = (a - b).rem_euclid(360.0);
+    d.min(360.0 - d)
+}
+
+/// Whether detecting on each transformed image gives the transformed
+/// corners; the first difference, or the number of corners compared.
+fn commutes(detector: &Detector, image: &image::GrayImage, what: &str) -> Result<usize, String> {
+    let original = detector.detect(image).unwrap();
+    assert!(!original.is_empty(), "{what}: no corners to compare");
+    let (width, height) = image.dimensions();
+    for symmetry in Symmetry::ALL {
+        let context = format!("{what}, {symmetry:?}, {:?}", detector.backend());
+        let transformed = detector.detect(&symmetry.apply(image)).unwrap();
+        if transformed.len() != original.len() {
+            return Err(format!(
+                "{context}: {} corners, then {}",
+                original.len(),
+                transformed.len()
+            ));
+        }
+        for corner in &original {
+            let (x, y) = symmetry.map_point(corner.x as f64, corner.y as f64, width, height);
+            let (x, y) = (x as f32, y as f32);
+            let found = transformed
+                .iter()
+                .min_by(|a, b| distance(a, x, y).total_cmp(&distance(b, x, y)))
+                .unwrap();
+            let at = format!("{context}: the corner at ({}, {})", corner.x, corner.y);
+            if distance(found, x, y) > POSITION_TOLERANCE {
+                return Err(format!(
+                    "{at} should be at ({x}, {y}); the nearest is at ({}, {})",
+                    found.x, found.y
+                ));
+            }
+            if found.corner_type != corner.corner_type.transformed(symmetry) {
+                return Err(format!(
+                    "{at}: type {} became {}",
+                    corner.corner_type, found.corner_type
+                ));
+            }
+            let relative = (found.response - corner.response).abs() / corner.response;
+            if relative >= 1e-4 {
+                return Err(format!(
+                    "{at}: response {} became {}",
+                    corner.response, found.response
+                ));
+            }
+            match (corner.angle, found.angle) {
+                (None, None) => {}
+                (Some(a), Some(b)) => {
+                    if (a.opening_degrees - b.opening_degrees).abs() > DEGREES_TOLERANCE {
+                        return Err(format!(
+                            "{at}: opening {} became {}",
+                            a.opening_degrees, b.opening_degrees
+                        ));
+                    }
+                    let expected = symmetry.map_degrees(a.bisector_degrees as f64) as f32;
+                    if angle_difference(b.bisector_degrees, expected) > DEGREES_TOLERANCE {
+                        return Err(format!(
+                            "{at}: bisector {} should map to {expected}, got {}",
+                            a.bisector_degrees, b.bisector_degrees
+                        ));
+                    }
+                }
+                (a, b) => return Err(format!("{at}: angle {a:?} became {b:?}")),
+            }
+        }
+    }
+    Ok(original.len())
+}
+
+fn assert_commutes(detector: &Detector, image: &image::GrayImage, what: &str) -> usize {
+    commutes(detector, image, what).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn the_bundled_sample_commutes_with_every_symmetry() {
+    for detector in detectors(DetectorConfig::default()) {
+        assert_commutes(&detector, &bundled_sample(), "blocks.png");
+    }
+}
+
+#[test]
+fn a_synthetic_scene_commutes_with_every_symmetry() {
+    for detector in detectors(DetectorConfig::default()) {
+        let found = assert_commutes(&detector, &synthetic_scene(), "polygons");
+        assert!(found >= 6, "the scene's corners are found: {found}");
+    }
+}
+
+#[test]
+fn random_texture_of_odd_size_commutes_with_every_symmetry() {
+    for detector in detectors(DetectorConfig::default()) {
+        assert_commutes(
+            &detector,
+            &common::random_blocks(97, 61, 11),
+            "random blocks",
+        );
+    }
+}
+
+#[test]
+fn tiles_commute_with_every_symmetry() {
+    let config = DetectorConfig {
+        tile_size: Some(37),
+        ..DetectorConfig::default()
+    };
+    if common::gpu_detector(config).is_some() {
+        let detector = Detector::new(config, Backend::Gpu).unwrap();
+        assert_commutes(
+            &detector,
+            &common::random_blocks(131, 89, 5),
+            "tiled random blocks",
+        );
+    }
+}
+
+/// The paper's one-quadrant masks are not closed under reflection (Fig. 5
+/// takes the counter-clockwise half-axis): what the default's symmetric
+/// reference fixes, and what the check above must be able to see.
+#[test]
+fn the_paper_reference_does_not_commute() {
+    let config = DetectorConfig {
+        cone_reference: optcorner::ConeReference::Paper,
+        ..DetectorConfig::default()
+    };
+    let detector = Detector::new(config, Backend::Reference).unwrap();
+    let image = common::random_blocks(97, 61, 11);
+    let outcome = commutes(&detector, &image, "random blocks, paper reference");
+    assert!(outcome.is_err(), "{outcome:?}");
+}
+
+/// Noise-free shapes whose image is its own mirror under all eight
+/// symmetries: a square, a plus sign and a diamond, centred in a 71×71
+/// image. Every pixel's value ties with its mirrors', up to rounding, so a
+/// decision that breaks ties by scan order shows here.
+fn mirror_symmetric_scene() -> image::GrayImage {
+    let values = render(71, 71, 70.0, 200.0, |x, y| {
+        let (dx, dy) = ((x - 35.0).abs(), (y - 35.0).abs());
+        // Edges between pixels: the two pixels astride each tie.
+        let square = (12.5..=18.5).contains(&dx.max(dy));
+        let plus = dx.min(dy) <= 3.5 && dx.max(dy) <= 8.5;
+        let diamond = (27.0..=31.0).contains(&(dx + dy)) && dx.min(dy) >= 4.0;
+        square || plus || diamond
+    });
+    to_u8(&values, 71, 71, 0.0, 1)
+}
+
+fn transformed_plane<T: Copy>(plane: &Plane<T>, symmetry: Symmetry) -> Plane<T> {
+    let (width, height) = (plane.width as u32, plane.height as u32);
+    let (new_width, new_height) = symmetry.transformed_size(width, height);
+    let back = symmetry.inverse();
+    let data = (0..new_height)
+        .flat_map(|y| (0..new_width).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let (sx, sy) = back.map_point(x as f64, y as f64, new_width, new_height);
+            plane.get(sx as i64, sy as i64)
+        })
+        .collect();
+    Plane::new(new_width as usize, new_height as usize, data)
+}
+
+#[test]
+fn ties_do_not_depend_on_the_scan_direction() {
+    let image = mirror_symmetric_scene();
+    for detector in detectors(DetectorConfig::default()) {
+        let found = assert_commutes(&detector, &image, "mirror-symmetric shapes");
+        assert!(found >= 12, "the shapes' corners are found: {found}");
+    }
+}
+
+#[test]
+fn edge_maps_commute_with_every_symmetry() {
+    let config = DetectorConfig::default();
+    let reference = ReferenceDetector::new(config).unwrap();
+    let gpu = common::gpu_detector(config);
+    for (image, what) in [
+        (mirror_symmetric_scene(), "mirror-symmetric shapes"),
+        (common::random_blocks(97, 61, 11), "random blocks"),
+    ] {
+        let edges = |image: &image::GrayImage| {
+            let plane = reference::decode(&image.as_gray_input());
+            let mut out = vec![reference.edges(&plane).1];
+            if let Some(gpu) = &gpu {
+                out.push(gpu.run_stages(&image.as_gray_input()).unwrap().edges);
+            }
+            out
+        };
+        let original = edges(&image);
+        for symmetry in Symmetry::ALL {
+            let transformed = edges(&symmetry.apply(&image));
+            for (backend, (a, b)) in original.iter().zip(&transformed).enumerate() {
+                assert!(
+                    transformed_plane(a, symmetry).data == b.data,
+                    "{what}, {symmetry:?}, backend {backend}: the edge map moved"
+                );
+            }
+        }
+    }
+}
