@@ -151,11 +151,14 @@ fn json_and_csv_agree() {
     let json = read_json(&t.join("out/s.json"));
     let csv = std::fs::read_to_string(t.join("out/s.csv")).unwrap();
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some("x,y,response,type"));
+    assert_eq!(
+        lines.next(),
+        Some("x,y,response,type,type_name,opening_angle,bisector")
+    );
     let rows: Vec<(f32, f32, f32, u64)> = lines
         .map(|l| {
             let f: Vec<&str> = l.split(',').collect();
-            assert_eq!(f.len(), 4, "{l}");
+            assert_eq!(f.len(), 7, "{l}");
             (
                 f[0].parse().unwrap(),
                 f[1].parse().unwrap(),

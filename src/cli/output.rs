@@ -26,32 +26,88 @@ pub struct ImageOut<'a> {
     pub parameters: &'a Parameters,
 }
 
-#[derive(Serialize)]
-pub struct CornerOut {
-    pub x: f32,
-    pub y: f32,
-    pub response: f32,
-    #[serde(rename = "type")]
-    pub corner_type: u32,
-    pub type_name: &'static str,
-    /// Degrees between the two edges, through the bright side (null where
-    /// unknown).
-    pub opening_angle: Option<f32>,
-    /// Degrees, counter-clockwise from +x with y up, into the bright side.
-    pub bisector: Option<f32>,
+/// One value of a corner's field, as every format writes it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FieldValue {
+    Number(f32),
+    Integer(u32),
+    Text(&'static str),
+    /// Not known for this corner: `null` in JSON, an empty CSV cell.
+    Absent,
 }
+
+/// A corner's field: its name (JSON key, CSV column) and how to read it.
+pub struct CornerField {
+    pub name: &'static str,
+    pub value: fn(&Corner) -> FieldValue,
+}
+
+/// A measured value, or [`FieldValue::Absent`] where there is none (or it
+/// is not finite, which JSON cannot hold).
+fn measured(v: Option<f32>) -> FieldValue {
+    match v {
+        Some(v) if v.is_finite() => FieldValue::Number(v),
+        _ => FieldValue::Absent,
+    }
+}
+
+/// The one description of a corner's fields, in output order. JSON, JSON
+/// lines and CSV are all written from it, so they carry the same fields.
+pub const CORNER_FIELDS: [CornerField; 7] = [
+    CornerField {
+        name: "x",
+        value: |c| FieldValue::Number(c.x),
+    },
+    CornerField {
+        name: "y",
+        value: |c| FieldValue::Number(c.y),
+    },
+    CornerField {
+        name: "response",
+        value: |c| FieldValue::Number(c.response),
+    },
+    CornerField {
+        name: "type",
+        value: |c| FieldValue::Integer(c.corner_type.number()),
+    },
+    CornerField {
+        name: "type_name",
+        value: |c| FieldValue::Text(c.corner_type.name()),
+    },
+    // Degrees between the two edges, through the bright side.
+    CornerField {
+        name: "opening_angle",
+        value: |c| measured(c.angle.map(|a| a.opening_degrees)),
+    },
+    // Degrees, counter-clockwise from +x with y up, into the bright side.
+    CornerField {
+        name: "bisector",
+        value: |c| measured(c.angle.map(|a| a.bisector_degrees)),
+    },
+];
+
+/// A corner as JSON: an object with [`CORNER_FIELDS`] in order.
+pub struct CornerOut(pub Corner);
 
 impl From<&Corner> for CornerOut {
     fn from(c: &Corner) -> Self {
-        CornerOut {
-            x: c.x,
-            y: c.y,
-            response: c.response,
-            corner_type: c.corner_type.number(),
-            type_name: c.corner_type.name(),
-            opening_angle: c.angle.map(|a| a.opening_degrees),
-            bisector: c.angle.map(|a| a.bisector_degrees),
+        CornerOut(*c)
+    }
+}
+
+impl Serialize for CornerOut {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(CORNER_FIELDS.len()))?;
+        for field in &CORNER_FIELDS {
+            match (field.value)(&self.0) {
+                FieldValue::Number(v) => map.serialize_entry(field.name, &v)?,
+                FieldValue::Integer(v) => map.serialize_entry(field.name, &v)?,
+                FieldValue::Text(v) => map.serialize_entry(field.name, v)?,
+                FieldValue::Absent => map.serialize_entry(field.name, &None::<f32>)?,
+            }
         }
+        map.end()
     }
 }
 
@@ -68,20 +124,56 @@ pub fn json_line(record: &ImageOut) -> Vec<u8> {
     bytes
 }
 
-/// `x,y,response,type` and one row per corner, strongest first; numbers in
-/// the shortest form that reads back to the same `f32`.
-pub fn csv(corners: &[Corner]) -> Vec<u8> {
-    let mut text = String::from("x,y,response,type\n");
+/// The CSV header: `image,` (when `with_image`) then [`CORNER_FIELDS`].
+pub fn csv_header(with_image: bool) -> Vec<u8> {
+    let mut names: Vec<&str> = CORNER_FIELDS.iter().map(|f| f.name).collect();
+    if with_image {
+        names.insert(0, "image");
+    }
+    let mut text = names.join(",");
+    text.push('\n');
+    text.into_bytes()
+}
+
+/// One CSV row per corner, strongest first, starting with the image's path
+/// when `image` is given; numbers in the shortest form that reads back to
+/// the same `f32`, absent values as empty cells.
+pub fn csv_rows(image: Option<&str>, corners: &[Corner]) -> Vec<u8> {
+    let mut text = String::new();
     for c in corners {
-        text.push_str(&format!(
-            "{},{},{},{}\n",
-            c.x,
-            c.y,
-            c.response,
-            c.corner_type.number()
-        ));
+        let mut cells: Vec<String> = Vec::with_capacity(CORNER_FIELDS.len() + 1);
+        if let Some(image) = image {
+            cells.push(csv_cell(image));
+        }
+        cells.extend(CORNER_FIELDS.iter().map(|f| match (f.value)(c) {
+            FieldValue::Number(v) => v.to_string(),
+            FieldValue::Integer(v) => v.to_string(),
+            FieldValue::Text(v) => csv_cell(v),
+            FieldValue::Absent => String::new(),
+        }));
+        text.push_str(&cells.join(","));
+        text.push('\n');
     }
     text.into_bytes()
+}
+
+/// A per-image CSV file: the header and one row per corner (no image column).
+pub fn csv(corners: &[Corner]) -> Vec<u8> {
+    let mut bytes = csv_header(false);
+    bytes.extend(csv_rows(None, corners));
+    bytes
+}
+
+/// `text` as a CSV cell (RFC 4180): quoted, with quotes doubled, when it
+/// holds a comma, a quote or a line break, or starts or ends with a space.
+fn csv_cell(text: &str) -> String {
+    let needs_quotes =
+        text.contains([',', '"', '\n', '\r']) || text.starts_with(' ') || text.ends_with(' ');
+    if needs_quotes {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_string()
+    }
 }
 
 /// A file written under a temporary name in its final directory and renamed
@@ -157,4 +249,69 @@ pub fn write_atomically(target: &Path, bytes: &[u8]) -> io::Result<()> {
     let mut file = AtomicFile::create(target)?;
     file.write_all(bytes)?;
     file.commit()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use optcorner::{CornerAngle, CornerType};
+
+    fn corner(angle: Option<CornerAngle>) -> Corner {
+        Corner {
+            x: 1.5,
+            y: 2.25,
+            response: 3.0,
+            corner_type: CornerType::ALL[0],
+            angle,
+        }
+    }
+
+    #[test]
+    fn json_and_csv_come_from_the_one_field_table() {
+        let names: Vec<&str> = CORNER_FIELDS.iter().map(|f| f.name).collect();
+        let c = corner(Some(CornerAngle {
+            opening_degrees: 90.0,
+            bisector_degrees: 45.0,
+        }));
+        let json = serde_json::to_value(CornerOut(c)).unwrap();
+        let keys: Vec<&str> = json
+            .as_object()
+            .unwrap()
+            .keys()
+            .map(String::as_str)
+            .collect();
+        let mut sorted = names.clone();
+        sorted.sort_unstable();
+        let mut keys_sorted = keys.clone();
+        keys_sorted.sort_unstable();
+        assert_eq!(keys_sorted, sorted);
+        let header = String::from_utf8(csv_header(true)).unwrap();
+        assert_eq!(header.trim_end(), format!("image,{}", names.join(",")));
+        let row = String::from_utf8(csv_rows(Some("a,b.png"), &[c])).unwrap();
+        assert_eq!(row, "\"a,b.png\",1.5,2.25,3,1,quadrant-I,90,45\n");
+    }
+
+    #[test]
+    fn absent_or_non_finite_angles_are_null_and_empty() {
+        for angle in [
+            None,
+            Some(CornerAngle {
+                opening_degrees: f32::NAN,
+                bisector_degrees: f32::INFINITY,
+            }),
+        ] {
+            let c = corner(angle);
+            let json = serde_json::to_value(CornerOut(c)).unwrap();
+            assert!(json["opening_angle"].is_null() && json["bisector"].is_null());
+            let row = String::from_utf8(csv_rows(None, &[c])).unwrap();
+            assert_eq!(row, "1.5,2.25,3,1,quadrant-I,,\n");
+        }
+    }
+
+    #[test]
+    fn csv_cells_are_quoted_only_when_needed() {
+        assert_eq!(csv_cell("in/a.png"), "in/a.png");
+        assert_eq!(csv_cell("say \"hi\".png"), "\"say \"\"hi\"\".png\"");
+        assert_eq!(csv_cell("two\nlines"), "\"two\nlines\"");
+    }
 }
