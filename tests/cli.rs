@@ -238,7 +238,8 @@ fn usage_errors_exit_2() {
     let out = out.to_str().unwrap();
     for args in [
         vec!["detect", SAMPLE, "--out", out, "--format", "xml"],
-        vec!["detect", SAMPLE],
+        // No input at all (`detect SAMPLE` alone is fine: stdout).
+        vec!["detect"],
         vec!["detect", "--out", out],
         vec!["detect", SAMPLE, "--out", out, "--threshold-rel", "1.5"],
         vec!["detect", SAMPLE, "--out", out, "--backend", "cuda"],
@@ -247,7 +248,9 @@ fn usage_errors_exit_2() {
         vec!["masks", "--type", "13"],
         vec!["masks", "--type", "1", "--symmetric", "60"],
         vec!["masks", "--type", "1", "--all"],
-        vec!["detect", SAMPLE, "--out", "-"],
+        // Overlays are files: they need --out DIR, on stdout or not.
+        vec!["detect", SAMPLE, "--overlay"],
+        vec!["detect", SAMPLE, "--out", "-", "--overlay"],
         vec![
             "detect",
             SAMPLE,
@@ -257,6 +260,8 @@ fn usage_errors_exit_2() {
             "jsonl",
             "--overlay",
         ],
+        // One JSON document on stdout, but two images.
+        vec!["detect", SAMPLE, SAMPLE, "--format", "json"],
         vec!["detect", SAMPLE, "--out", out, "--jobs", "0"],
         vec!["detect", SAMPLE, "--out", out, "--max-pixels", "0"],
         vec!["detect", SAMPLE, "--out", out, "--zero-mean", "maybe"],
@@ -269,8 +274,32 @@ fn usage_errors_exit_2() {
         let o = run(&args);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
         assert!(stderr(&o).contains("error"), "{args:?}: {}", stderr(&o));
+        assert_eq!(stdout(&o), "", "{args:?}: usage errors print no results");
     }
     assert!(!Path::new(out).exists(), "usage errors write nothing");
+}
+
+/// The conflicts that remain on standard output say why, and what to do.
+#[test]
+fn stdout_conflicts_say_why() {
+    let o = run(&["detect", SAMPLE, "--overlay"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("'--overlay'") && err.contains("needs '--out DIR'"),
+        "{err}"
+    );
+    let o = run(&["detect", SAMPLE, SAMPLE, "--format", "json"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let err = stderr(&o);
+    for needle in [
+        "one JSON document per image",
+        "2 images",
+        "'--format jsonl'",
+        "'--out DIR'",
+    ] {
+        assert!(err.contains(needle), "lacks {needle}: {err}");
+    }
 }
 
 /// Values `DetectorConfig::validate` rejects are usage errors naming the flag.
@@ -316,7 +345,8 @@ fn help_shows_defaults() {
     for needle in [
         "--out",
         "--format",
-        "[default: json]",
+        "[default: jsonl on stdout, json with --out DIR]",
+        "optcorner detect photo.png",
         "[default: gpu]",
         "--max-corners",
         "--recursive",

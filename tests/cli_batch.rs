@@ -94,13 +94,84 @@ fn recursive_batch_mirrors_paths_and_skips_bad_files() {
         assert_eq!(corners_of(&v), expected);
     }
 
-    // Without --recursive only the directory's own files.
+    // Without --recursive only the directory's own files, and stderr says
+    // what was left out.
     let o = run_in(
         &t.0,
         &["detect", "in", "--out", "flat", "--backend", "reference"],
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert_eq!(files_under(&t.join("flat")), ["top.json"]);
+    assert!(
+        stderr(&o).contains("note: in: skipped 2 subdirectories; -r descends\n"),
+        "{}",
+        stderr(&o)
+    );
+    // -q: only errors.
+    let o = run_in(
+        &t.0,
+        &[
+            "detect",
+            "in",
+            "--out",
+            "quiet",
+            "-q",
+            "--backend",
+            "reference",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(stderr(&o), "");
+    // With -r nothing was skipped, so no note.
+    let o = run_in(&t.0, &["detect", "in/b", "-r", "--backend", "reference"]);
+    assert!(!stderr(&o).contains("skipped"), "{}", stderr(&o));
+}
+
+#[test]
+fn skipped_subdirectories_are_counted_once_and_never_the_output() {
+    let t = TempDir::new("skipped");
+    put_sample(&t.join("in/top.png"));
+    put_sample(&t.join("in/sub/x.png"));
+    put_sample(&t.join("only/deep/y.png"));
+    // The output directory inside the input is not "skipped": -r would not
+    // descend into it either.
+    let o = run_in(
+        &t.0,
+        &["detect", "in", "--out", "in/out", "--backend", "reference"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("note: in: skipped 1 subdirectory; -r descends\n"),
+        "{}",
+        stderr(&o)
+    );
+    let o = run_in(
+        &t.0,
+        &["detect", "in", "--out", "in/out", "--backend", "reference"],
+    );
+    assert!(
+        stderr(&o).contains("skipped 1 subdirectory;"),
+        "a rerun does not count its own output: {}",
+        stderr(&o)
+    );
+    // A folder of folders: nothing to do, and the error says why.
+    let o = run_in(&t.0, &["detect", "only", "--backend", "reference"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("only: skipped 1 subdirectory; -r descends"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(
+        stderr(&o).contains("no image files found in the inputs; -r descends"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(o.stdout.is_empty());
+    // With -r it is found.
+    let o = run_in(&t.0, &["detect", "only", "-r", "--backend", "reference"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(String::from_utf8(o.stdout).unwrap().lines().count(), 1);
 }
 
 #[test]
@@ -128,60 +199,166 @@ fn same_names_given_as_files_are_numbered_not_overwritten() {
     assert_eq!(read_json(&t.join("out/x-2.json"))["image"], "q/x.png");
 }
 
-#[test]
-fn json_and_csv_agree() {
-    let t = TempDir::new("csv");
-    put_sample(&t.join("in/s.png"));
-    for format in ["json", "csv"] {
-        let o = run_in(
-            &t.0,
-            &[
-                "detect",
-                "in",
-                "--out",
-                "out",
-                "--format",
-                format,
-                "--backend",
-                "reference",
-            ],
-        );
-        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+/// The cells of a CSV text (RFC 4180 quoting), row by row.
+fn parse_csv(text: &str) -> Vec<Vec<String>> {
+    let mut rows = Vec::new();
+    let mut row = Vec::new();
+    let mut cell = String::new();
+    let mut quoted = false;
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        match (quoted, c) {
+            (true, '"') if chars.peek() == Some(&'"') => {
+                cell.push('"');
+                chars.next();
+            }
+            (true, '"') => quoted = false,
+            (true, c) => cell.push(c),
+            (false, '"') => quoted = true,
+            (false, ',') => row.push(std::mem::take(&mut cell)),
+            (false, '\n') => {
+                row.push(std::mem::take(&mut cell));
+                rows.push(std::mem::take(&mut row));
+            }
+            (false, c) => cell.push(c),
+        }
     }
-    let json = read_json(&t.join("out/s.json"));
-    let csv = std::fs::read_to_string(t.join("out/s.csv")).unwrap();
-    let mut lines = csv.lines();
-    assert_eq!(
-        lines.next(),
-        Some("x,y,response,type,type_name,opening_angle,bisector")
+    assert!(
+        cell.is_empty() && row.is_empty(),
+        "CSV ends with a line break"
     );
-    let rows: Vec<(f32, f32, f32, u64)> = lines
-        .map(|l| {
-            let f: Vec<&str> = l.split(',').collect();
-            assert_eq!(f.len(), 7, "{l}");
-            (
-                f[0].parse().unwrap(),
-                f[1].parse().unwrap(),
-                f[2].parse().unwrap(),
-                f[3].parse().unwrap(),
-            )
+    rows
+}
+
+/// CSV rows (header first) as JSON-like corners: a number where the cell
+/// reads as one, `null` where it is empty, else the text.
+fn csv_corners(rows: &[Vec<String>]) -> Vec<serde_json::Map<String, Value>> {
+    let header = &rows[0];
+    rows[1..]
+        .iter()
+        .map(|row| {
+            assert_eq!(row.len(), header.len(), "{row:?}");
+            header
+                .iter()
+                .zip(row)
+                .map(|(name, cell)| {
+                    let value = if cell.is_empty() {
+                        Value::Null
+                    } else if let Ok(v) = cell.parse::<f32>() {
+                        Value::from(v as f64)
+                    } else {
+                        Value::from(cell.as_str())
+                    };
+                    (name.clone(), value)
+                })
+                .collect()
         })
-        .collect();
-    let from_json: Vec<(f32, f32, f32, u64)> = json["corners"]
+        .collect()
+}
+
+/// A JSON record's corners, numbers brought to `f32` as CSV reads them.
+fn json_corners(v: &Value) -> Vec<serde_json::Map<String, Value>> {
+    v["corners"]
         .as_array()
-        .unwrap()
+        .expect("corners")
         .iter()
         .map(|c| {
-            (
-                c["x"].as_f64().unwrap() as f32,
-                c["y"].as_f64().unwrap() as f32,
-                c["response"].as_f64().unwrap() as f32,
-                c["type"].as_u64().unwrap(),
-            )
+            c.as_object()
+                .unwrap()
+                .iter()
+                .map(|(k, x)| {
+                    let x = match x.as_f64() {
+                        Some(f) => Value::from(f as f32 as f64),
+                        None => x.clone(),
+                    };
+                    (k.clone(), x)
+                })
+                .collect()
         })
-        .collect();
-    assert_eq!(rows.len(), 17);
-    assert_eq!(rows, from_json);
+        .collect()
+}
+
+/// JSON files, JSON lines (file and stdout), one JSON document on stdout,
+/// CSV files and the CSV table on stdout carry the same fields with the
+/// same values, absent angles included (null in JSON, empty in CSV).
+#[test]
+fn every_format_carries_the_same_fields_and_values() {
+    let t = TempDir::new("formats");
+    put_sample(&t.join("s.png"));
+    let corner_fields = [
+        "x",
+        "y",
+        "response",
+        "type",
+        "type_name",
+        "opening_angle",
+        "bisector",
+    ];
+    // Default: angles measured; --refine-radius 0: no angles at all.
+    for (case, extra) in [("refined", vec![]), ("whole", vec!["--refine-radius", "0"])] {
+        let run = |args: &[&str]| {
+            let mut all = vec!["detect", "s.png", "--backend", "reference", "-q"];
+            all.extend(args);
+            all.extend(&extra);
+            let o = run_in(&t.0, &all);
+            assert_eq!(o.status.code(), Some(0), "{all:?}: {}", stderr(&o));
+            String::from_utf8(o.stdout).unwrap()
+        };
+        let dir = format!("out-{case}");
+        for format in ["json", "csv", "jsonl"] {
+            assert_eq!(run(&["--out", &dir, "--format", format]), "");
+        }
+        let json_file = read_json(&t.join(&dir).join("s.json"));
+        let jsonl_file: Value = serde_json::from_str(
+            &std::fs::read_to_string(t.join(&dir).join("corners.jsonl")).unwrap(),
+        )
+        .unwrap();
+        let stdout_jsonl: Value = serde_json::from_str(&run(&[])).unwrap();
+        let stdout_json: Value = serde_json::from_str(&run(&["--format", "json"])).unwrap();
+        let csv_file = parse_csv(&std::fs::read_to_string(t.join(&dir).join("s.csv")).unwrap());
+        let mut csv_stdout = parse_csv(&run(&["--format", "csv"]));
+
+        assert_eq!(csv_file[0], corner_fields, "{case}: CSV file header");
+        assert_eq!(csv_stdout[0][0], "image", "{case}");
+        assert_eq!(
+            csv_stdout[0][1..],
+            corner_fields,
+            "{case}: CSV table header"
+        );
+        assert!(csv_stdout[1..].iter().all(|r| r[0] == "s.png"), "{case}");
+        for row in &mut csv_stdout {
+            row.remove(0);
+        }
+
+        let reference = json_corners(&json_file);
+        assert_eq!(reference.len(), 17, "{case}");
+        for c in &reference {
+            let mut keys: Vec<&str> = c.keys().map(String::as_str).collect();
+            let mut want = corner_fields.to_vec();
+            keys.sort_unstable();
+            want.sort_unstable();
+            assert_eq!(keys, want, "{case}: JSON corner fields");
+        }
+        let measured = reference
+            .iter()
+            .filter(|c| !c["opening_angle"].is_null())
+            .count();
+        match case {
+            "refined" => assert!(measured > 10, "{case}: angles measured: {measured}"),
+            _ => assert_eq!(measured, 0, "{case}: no refinement, no angles"),
+        }
+        for (name, corners) in [
+            ("JSON lines file", json_corners(&jsonl_file)),
+            ("JSON lines on stdout", json_corners(&stdout_jsonl)),
+            ("JSON on stdout", json_corners(&stdout_json)),
+            ("CSV file", csv_corners(&csv_file)),
+            ("CSV on stdout", csv_corners(&csv_stdout)),
+        ] {
+            assert_eq!(corners, reference, "{case}: {name}");
+        }
+        assert_eq!(stdout_json, json_file, "{case}: the same document");
+        assert_eq!(stdout_jsonl, json_file, "{case}: the same record");
+    }
 }
 
 /// Three distinct images: the sample, flipped, and shifted.
@@ -224,6 +401,15 @@ fn jsonl_on_stdout_has_one_line_per_good_input_in_input_order() {
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("bad.png"), "{}", stderr(&o));
     let text = String::from_utf8(o.stdout).unwrap();
+    // `--out -` alone and no `--out` at all: the same JSON lines.
+    for args in [&["--out", "-"][..], &[]] {
+        let mut all = vec!["detect", &names[0], "bad.png", &names[1], &names[2]];
+        all.extend(args);
+        all.extend(["--backend", "reference"]);
+        let other = run_in(&t.0, &all);
+        assert_eq!(other.status.code(), Some(1), "{all:?}: {}", stderr(&other));
+        assert_eq!(String::from_utf8(other.stdout).unwrap(), text, "{all:?}");
+    }
     let lines: Vec<Value> = text
         .lines()
         .map(|l| serde_json::from_str(l).expect("each line is JSON"))
@@ -649,4 +835,102 @@ fn parameters_name_every_detector_config_field() {
     canny.sort();
     let fields = debug_field_names(&format!("{:?}", optcorner::CannyConfig::default()));
     assert_eq!(canny, fields);
+}
+
+/// The first command a person types: corners on stdout, the summary on
+/// stderr, nothing written to disk.
+#[test]
+fn without_out_the_corners_go_to_stdout() {
+    let t = TempDir::new("first");
+    put_sample(&t.join("photo.png"));
+    let o = run_in(&t.0, &["detect", "photo.png", "--backend", "reference"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = String::from_utf8(o.stdout.clone()).unwrap();
+    assert_eq!(text.lines().count(), 1, "one JSON line: {text}");
+    let v: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(v["image"], "photo.png");
+    assert_eq!(corners_of(&v).len(), 17);
+    assert!(
+        stderr(&o).contains("1 images, 17 corners, 0 failed"),
+        "summary on stderr: {}",
+        stderr(&o)
+    );
+    assert_eq!(files_under(&t.0), ["photo.png"], "nothing written");
+    let o = run_in(
+        &t.0,
+        &["detect", "photo.png", "-q", "--backend", "reference"],
+    );
+    assert_eq!(o.status.code(), Some(0));
+    assert_eq!(stderr(&o), "", "-q silences the summary");
+    assert_eq!(String::from_utf8(o.stdout).unwrap(), text);
+}
+
+/// `--format csv` on stdout: one header, then every good image's rows in
+/// input order, its path (CSV-quoted where needed) in the first column; a
+/// bad file is named on stderr and the table goes on.
+#[test]
+fn csv_on_stdout_is_one_table_with_an_image_column() {
+    let t = TempDir::new("csvtable");
+    let names = three_images(&t);
+    std::fs::copy(t.join(&names[1]), t.join("odd, \"name\".png")).unwrap();
+    std::fs::write(t.join("bad.png"), "nope").unwrap();
+    let o = run_in(
+        &t.0,
+        &[
+            "detect",
+            &names[0],
+            "bad.png",
+            "odd, \"name\".png",
+            &names[2],
+            "--format",
+            "csv",
+            "--backend",
+            "reference",
+            "--jobs",
+            "3",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("bad.png: cannot decode"),
+        "{}",
+        stderr(&o)
+    );
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        text.starts_with("image,x,y,response,type,type_name,opening_angle,bisector\n"),
+        "{text}"
+    );
+    assert_eq!(text.matches("image,x").count(), 1, "one header");
+    assert!(text.contains("\n\"odd, \"\"name\"\".png\","), "{text}");
+    let rows = parse_csv(&text);
+    let mut order: Vec<&str> = Vec::new();
+    for r in &rows[1..] {
+        if order.last() != Some(&r[0].as_str()) {
+            order.push(&r[0]);
+        }
+    }
+    assert_eq!(
+        order,
+        [names[0].as_str(), "odd, \"name\".png", names[2].as_str()]
+    );
+    // The same rows as each image's own JSON line.
+    let lines = run_in(
+        &t.0,
+        &[
+            "detect",
+            &names[0],
+            "odd, \"name\".png",
+            &names[2],
+            "--backend",
+            "reference",
+        ],
+    );
+    let from_json: usize = String::from_utf8(lines.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| corners_of(&serde_json::from_str(l).unwrap()).len())
+        .sum();
+    assert_eq!(rows.len() - 1, from_json);
+    assert_eq!(files_under(&t.0).len(), 5, "nothing written");
 }

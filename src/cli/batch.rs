@@ -172,9 +172,10 @@ impl Engine {
     }
 }
 
-/// Where JSON lines go.
+/// Where the records that are not files of their own go: JSON lines, or
+/// anything on stdout (where CSV rows follow one header).
 pub enum Sink {
-    /// Not JSON lines: every task writes its own file.
+    /// Every task writes its own file.
     Files,
     Stdout,
     File(AtomicFile),
@@ -208,6 +209,18 @@ pub fn run(tasks: &[Task], engine: &Engine, settings: &Settings, mut sink: Sink)
     let (sender, receiver) = mpsc::channel::<(usize, Outcome)>();
     let mut summary = Summary::default();
     let mut detect_total = Duration::ZERO;
+    // One CSV table on stdout: its header first, even with no rows.
+    if matches!(sink, Sink::Stdout) && settings.format == Format::Csv {
+        if let Err(e) = emit_line(&mut sink, &output::csv_header(true)) {
+            stop.store(true, Ordering::SeqCst);
+            if e.kind() == io::ErrorKind::BrokenPipe {
+                summary.broken_pipe = true;
+            } else {
+                summary.failed += 1;
+                report_error(format_args!("cannot write to standard output: {e}"));
+            }
+        }
+    }
     std::thread::scope(|scope| {
         for _ in 0..settings.jobs.clamp(1, tasks.len().max(1)) {
             let sender = sender.clone();
@@ -372,7 +385,10 @@ fn process_inner(
     match (settings.format, &task.record) {
         (Format::Json, Some(t)) => write(t, &output::json_pretty(&record))?,
         (Format::Csv, Some(t)) => write(t, &output::csv(&corners))?,
-        _ => line = Some(output::json_line(&record)),
+        // On stdout (one image only, see `detect`).
+        (Format::Json, None) => line = Some(output::json_pretty(&record)),
+        (Format::Csv, None) => line = Some(output::csv_rows(Some(&task.shown), &corners)),
+        (Format::Jsonl, _) => line = Some(output::json_line(&record)),
     }
     if let (Some(t), Some(original)) = (&task.overlay, &image.original) {
         let canvas = overlay::render(original, &corners);

@@ -1,12 +1,15 @@
 //! `optcorner detect`: corners of a batch of images.
 //!
 //! Inputs are files, directories or `-` (paths on stdin), see [`super::inputs`].
-//! Each result is written under `--out DIR` at the input's path relative to
-//! the directory it was found in, as JSON or CSV, or all of them as JSON
-//! lines (`DIR/corners.jsonl`, or stdout with `--out -`). A bad input is
-//! reported on stderr and skipped; the batch goes on and the exit status is 1.
+//! Without `--out` (or with `--out -`) the results go to standard output:
+//! JSON lines by default, one CSV table with `--format csv`, or one JSON
+//! document with `--format json` for a single image. With `--out DIR` each
+//! result is written under DIR at the input's path relative to the directory
+//! it was found in, as JSON (the default there) or CSV, or all of them as
+//! JSON lines in `DIR/corners.jsonl`. A bad input is reported on stderr and
+//! skipped; the batch goes on and the exit status is 1.
 
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -36,27 +39,30 @@ pub struct DetectArgs {
     #[arg(value_name = "INPUT", required = true)]
     pub images: Vec<PathBuf>,
 
-    /// Output directory, created if missing; `-` writes JSON lines to stdout
-    /// (needs --format jsonl).
+    /// Write one file per image under DIR (created if missing) instead of
+    /// to standard output; `-` is standard output, as without --out.
     #[arg(long, value_name = "DIR")]
-    pub out: PathBuf,
+    pub out: Option<PathBuf>,
 
-    /// Output format: `json` (DIR/<name>.json each), `csv` (DIR/<name>.csv
-    /// each: x,y,response,type), `jsonl` (one line per image, in input
-    /// order, in DIR/corners.jsonl or on stdout).
-    #[arg(long, value_enum, default_value_t = Format::Json)]
-    pub format: Format,
+    /// Output format: `jsonl` (one line per image, in input order, on stdout
+    /// or in DIR/corners.jsonl), `json` (DIR/<name>.json each; on stdout, one
+    /// document, for a single image only), `csv` (DIR/<name>.csv each; on
+    /// stdout, one table with an `image` column first) [default: jsonl on
+    /// stdout, json with --out DIR].
+    #[arg(long, value_enum)]
+    pub format: Option<Format>,
 
     /// Where the detector runs: `gpu` (any wgpu adapter, software Vulkan
     /// such as lavapipe included) or `reference` (f64 CPU code, no GPU).
     #[arg(long, value_enum, default_value_t = BackendArg::Gpu)]
     pub backend: BackendArg,
 
-    /// Descend into subdirectories of directory inputs.
+    /// Descend into subdirectories of directory inputs (without it they are
+    /// skipped, and stderr says how many).
     #[arg(short, long)]
     pub recursive: bool,
 
-    /// Also write <name>.overlay.png next to each output: the image with a
+    /// Also write DIR/<name>.overlay.png (needs --out DIR): the image with a
     /// marker at each corner, coloured by type (see below).
     #[arg(long)]
     pub overlay: bool,
@@ -85,18 +91,26 @@ pub struct DetectArgs {
 }
 
 const AFTER_HELP: &str = "\
-Outputs mirror each input's path relative to the directory given on the \
-command line (in/a/x.png -> DIR/a/x.json when `in` was given); a file given \
-by name goes to DIR/<stem>.json. Names that would collide get -2, -3, ... in \
-input order. JSON (and each JSON line):
+Without --out the results go to standard output (progress, errors and the \
+summary to stderr): one JSON line per image in input order, or with \
+--format csv one table, or with --format json one document (a single image \
+only: several would not make one JSON document). With --out DIR outputs \
+mirror each input's path relative to the directory given on the command \
+line (in/a/x.png -> DIR/a/x.json when `in` was given); a file given by name \
+goes to DIR/<stem>.json. Names that would collide get -2, -3, ... in input \
+order. JSON (and each JSON line):
   {\"image\": PATH, \"width\": W, \"height\": H, \"orientation\": O,
-   \"corners\": [{\"x\", \"y\", \"response\", \"type\", \"type_name\"}, ...],
+   \"corners\": [{\"x\", \"y\", \"response\", \"type\", \"type_name\",
+                \"opening_angle\", \"bisector\"}, ...],
    \"parameters\": {every detector setting used}}
-Corners are strongest first; x is the column, y the row, from the top-left \
+CSV has a row per corner with the same fields as columns (after an `image` \
+column on stdout); an angle that could not be measured is null in JSON and \
+an empty cell in CSV. Corners are strongest first; x is the column, y the row, from the top-left \
 pixel centre of the image as displayed: W, H and the corners come after the \
 EXIF orientation O (1-8, 1 when none: 6 means the stored pixels were turned \
-90 degrees clockwise) has been applied. Directories are read in name order; their files are picked by \
-extension (png jpg jpeg tif tiff bmp pgm ppm pnm pbm webp, any case; \
+90 degrees clockwise) has been applied. Directories are read in name order; \
+their subdirectories only with -r (else stderr says how many were skipped); \
+their files are picked by extension (png jpg jpeg tif tiff bmp pgm ppm pnm pbm webp, any case; \
 *.overlay.png skipped). Outputs are written to a temporary name and renamed, \
 never over an input. A file that cannot be read or decoded (empty, \
 truncated, not an image, unsupported, over --max-pixels) is reported with \
@@ -107,16 +121,18 @@ outputs.
 
 Exit status: 0 all done, 1 some inputs failed or interrupted, 2 usage error.
 
-Example:
-  optcorner detect photos --recursive --out corners --format json --overlay";
+Examples:
+  optcorner detect photo.png
+  optcorner detect photos -r --format csv > corners.csv
+  optcorner detect photos --recursive --out corners --overlay";
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Format {
-    /// One JSON object per image.
+    /// One JSON document per image (on stdout: a single image only).
     Json,
-    /// One CSV file per image.
+    /// One CSV file per image, or one table on stdout.
     Csv,
-    /// One JSON line per image, in one file or on stdout.
+    /// One JSON line per image, on stdout or in one file.
     Jsonl,
 }
 
@@ -156,12 +172,39 @@ pub fn run(args: &DetectArgs) -> ExitCode {
         Ok(c) => c,
         Err(e) => return usage_error(e),
     };
-    let to_stdout = args.out.as_os_str() == "-";
-    if to_stdout && args.format != Format::Jsonl {
-        return usage_error("'--out -' writes to standard output and needs '--format jsonl'");
-    }
+    // `--out -` is standard output, as no `--out` at all.
+    let out_arg = args.out.as_deref().filter(|p| p.as_os_str() != "-");
+    let to_stdout = out_arg.is_none();
+    let format = args.format.unwrap_or(if to_stdout {
+        Format::Jsonl
+    } else {
+        Format::Json
+    });
     if to_stdout && args.overlay {
-        return usage_error("'--overlay' needs an output directory, not '--out -'");
+        return usage_error(
+            "'--overlay' writes an image file per input and needs '--out DIR'; \
+             standard output carries only the corners",
+        );
+    }
+    // On stdout there is no output directory to keep out of the inputs, so
+    // they are listed first: a conflict is refused before the GPU starts.
+    let early = if to_stdout {
+        match expand_inputs(args, None) {
+            Ok(e) => Some(e),
+            Err(code) => return code,
+        }
+    } else {
+        None
+    };
+    if let Some(e) = &early {
+        if format == Format::Json && e.inputs.len() > 1 {
+            return usage_error(format_args!(
+                "'--format json' writes one JSON document per image, and standard output \
+                 holds one document; {} images were given: use '--format jsonl' (one line \
+                 per image, the default on standard output) or '--out DIR' (DIR/<name>.json each)",
+                e.inputs.len()
+            ));
+        }
     }
     let backend = match args.backend {
         BackendArg::Gpu => Backend::Gpu,
@@ -178,30 +221,48 @@ pub fn run(args: &DetectArgs) -> ExitCode {
         Ok(e) => e,
         Err(message) => return usage_error(message),
     };
-    let out_dir = if to_stdout {
-        None
-    } else {
-        match prepare_out_dir(&args.out) {
+    let out_dir = match out_arg {
+        None => None,
+        Some(dir) => match prepare_out_dir(dir) {
             Ok(d) => Some(d),
             Err(message) => {
                 report_error(message);
                 return ExitCode::FAILURE;
             }
-        }
+        },
     };
-    let inputs = match inputs::expand(&args.images, args.recursive, out_dir.as_deref()) {
-        Ok(i) => i,
-        Err(e) => {
-            report_error(format_args!("cannot read the list of inputs on stdin: {e}"));
-            return ExitCode::FAILURE;
-        }
+    let expanded = match early {
+        Some(e) => e,
+        None => match expand_inputs(args, out_dir.as_deref()) {
+            Ok(e) => e,
+            Err(code) => return code,
+        },
     };
+    if !args.quiet {
+        for (dir, n) in &expanded.skipped_subdirectories {
+            let noun = if *n == 1 {
+                "subdirectory"
+            } else {
+                "subdirectories"
+            };
+            let _ = writeln!(
+                std::io::stderr().lock(),
+                "note: {}: skipped {n} {noun}; -r descends",
+                dir.display()
+            );
+        }
+    }
+    let inputs = expanded.inputs;
     if inputs.is_empty() {
-        report_error("no image files found in the inputs");
+        if expanded.skipped_subdirectories.is_empty() {
+            report_error("no image files found in the inputs");
+        } else {
+            report_error("no image files found in the inputs; -r descends into subdirectories");
+        }
         return ExitCode::FAILURE;
     }
     let protected = inputs::protected_names(&inputs);
-    let sink = match (&out_dir, args.format) {
+    let sink = match (&out_dir, format) {
         (None, _) => Sink::Stdout,
         (Some(dir), Format::Jsonl) => {
             let target = dir.join("corners.jsonl");
@@ -222,7 +283,7 @@ pub fn run(args: &DetectArgs) -> ExitCode {
         }
         (Some(_), _) => Sink::Files,
     };
-    let shown_out = |rel: &std::path::Path| args.out.join(rel);
+    let shown_out = |rel: &std::path::Path| out_arg.unwrap_or(std::path::Path::new("")).join(rel);
     let tasks: Vec<Task> = inputs
         .into_iter()
         .map(|input| {
@@ -232,7 +293,7 @@ pub fn run(args: &DetectArgs) -> ExitCode {
                     (d.join(&rel), shown_out(&rel))
                 })
             };
-            let record = match args.format {
+            let record = match format {
                 Format::Json => file(".json"),
                 Format::Csv => file(".csv"),
                 Format::Jsonl => None,
@@ -262,7 +323,7 @@ pub fn run(args: &DetectArgs) -> ExitCode {
         Verbosity::Normal
     };
     let settings = Settings {
-        format: args.format,
+        format,
         max_pixels: args.max_pixels,
         jobs,
         verbosity,
@@ -277,6 +338,17 @@ pub fn run(args: &DetectArgs) -> ExitCode {
     } else {
         ExitCode::SUCCESS
     }
+}
+
+/// The inputs on the command line, expanded; on failure, the exit status.
+fn expand_inputs(
+    args: &DetectArgs,
+    skip_dir: Option<&std::path::Path>,
+) -> Result<inputs::Expanded, ExitCode> {
+    inputs::expand(&args.images, args.recursive, skip_dir).map_err(|e| {
+        report_error(format_args!("cannot read the list of inputs on stdin: {e}"));
+        ExitCode::FAILURE
+    })
 }
 
 /// Creates the output directory and returns its canonical path.

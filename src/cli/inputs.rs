@@ -2,7 +2,7 @@
 //!
 //! An input on the command line is a file (processed whatever its name), a
 //! directory (its image files, sorted by name; subdirectories only with
-//! `--recursive`) or `-` (paths on standard input, one per line, each a file
+//! `--recursive`, else counted and reported as skipped) or `-` (paths on standard input, one per line, each a file
 //! or directory as on the command line). Each image gets an output key: its
 //! path relative to the directory it was found under, without extension
 //! (`in/a/x.png` → `a/x` when `in` was given), or just its stem for a file
@@ -33,34 +33,45 @@ pub struct Input {
     pub problem: Option<String>,
 }
 
+/// The inputs, and what was left out of them.
+#[derive(Debug, Default)]
+pub struct Expanded {
+    pub inputs: Vec<Input>,
+    /// Each directory input (in order) whose subdirectories were not
+    /// descended into, without `--recursive`, and how many it has.
+    pub skipped_subdirectories: Vec<(PathBuf, usize)>,
+}
+
 /// Expands the command line's inputs in order. `skip_dir` (the output
-/// directory, canonical) is never descended into.
-pub fn expand(
-    args: &[PathBuf],
-    recursive: bool,
-    skip_dir: Option<&Path>,
-) -> io::Result<Vec<Input>> {
-    let mut inputs = Vec::new();
+/// directory, canonical) is never descended into, nor counted as skipped.
+pub fn expand(args: &[PathBuf], recursive: bool, skip_dir: Option<&Path>) -> io::Result<Expanded> {
+    let mut expanded = Expanded::default();
     for arg in args {
         if arg.as_os_str() == "-" {
             for line in io::stdin().lock().lines() {
                 let line = line?;
                 let line = line.strip_suffix('\r').unwrap_or(&line);
                 if !line.trim().is_empty() {
-                    add(Path::new(line), recursive, skip_dir, &mut inputs);
+                    add(Path::new(line), recursive, skip_dir, &mut expanded);
                 }
             }
         } else {
-            add(arg, recursive, skip_dir, &mut inputs);
+            add(arg, recursive, skip_dir, &mut expanded);
         }
     }
-    assign_unique_keys(&mut inputs);
-    Ok(inputs)
+    assign_unique_keys(&mut expanded.inputs);
+    Ok(expanded)
 }
 
-fn add(path: &Path, recursive: bool, skip_dir: Option<&Path>, inputs: &mut Vec<Input>) {
+fn add(path: &Path, recursive: bool, skip_dir: Option<&Path>, expanded: &mut Expanded) {
+    let inputs = &mut expanded.inputs;
     if fs::metadata(path).is_ok_and(|m| m.is_dir()) {
-        walk(path, path, recursive, skip_dir, inputs);
+        let skipped = walk(path, path, recursive, skip_dir, inputs);
+        if skipped > 0 {
+            expanded
+                .skipped_subdirectories
+                .push((path.to_path_buf(), skipped));
+        }
     } else {
         let key = path
             .file_stem()
@@ -74,14 +85,16 @@ fn add(path: &Path, recursive: bool, skip_dir: Option<&Path>, inputs: &mut Vec<I
 }
 
 /// Depth-first, entries sorted by name; symlinked files are followed,
-/// symlinked directories are not (no loops).
+/// symlinked directories are not (no loops). Returns how many
+/// subdirectories were left out for want of `recursive` (not counting
+/// `skip_dir`).
 fn walk(
     root: &Path,
     dir: &Path,
     recursive: bool,
     skip_dir: Option<&Path>,
     inputs: &mut Vec<Input>,
-) {
+) -> usize {
     let entries = fs::read_dir(dir).and_then(|rd| rd.collect::<io::Result<Vec<_>>>());
     let mut entries = match entries {
         Ok(e) => e,
@@ -91,19 +104,25 @@ fn walk(
                 key: PathBuf::new(),
                 problem: Some(format!("cannot list directory: {e}")),
             });
-            return;
+            return 0;
         }
     };
     entries.sort_by_key(|e| e.file_name());
+    let mut skipped_subdirectories = 0;
     for entry in entries {
         let path = entry.path();
         let Ok(file_type) = entry.file_type() else {
             continue;
         };
         if file_type.is_dir() {
-            let skipped = skip_dir.is_some_and(|s| fs::canonicalize(&path).is_ok_and(|c| c == s));
-            if recursive && !skipped {
+            let is_out = skip_dir.is_some_and(|s| fs::canonicalize(&path).is_ok_and(|c| c == s));
+            if is_out {
+                continue;
+            }
+            if recursive {
                 walk(root, &path, recursive, skip_dir, inputs);
+            } else {
+                skipped_subdirectories += 1;
             }
             continue;
         }
@@ -124,6 +143,7 @@ fn walk(
             problem: None,
         });
     }
+    skipped_subdirectories
 }
 
 /// Whether a directory entry's name has an image extension (and is not one
