@@ -3,9 +3,13 @@
 
 mod common;
 
-use optcorner::{Backend, Corner, Detector, DetectorConfig};
+use optcorner::gpu::{GpuDetector, RunStats};
+use optcorner::{AsGrayInput, Corner, DetectorConfig};
 
-fn bits(corners: &[Corner]) -> Vec<(u32, u32, u32, u32)> {
+/// Every bit of every corner, the angle's included.
+type CornerBits = (u32, u32, u32, u32, Option<(u32, u32)>);
+
+fn bits(corners: &[Corner]) -> Vec<CornerBits> {
     corners
         .iter()
         .map(|c| {
@@ -14,9 +18,34 @@ fn bits(corners: &[Corner]) -> Vec<(u32, u32, u32, u32)> {
                 c.y.to_bits(),
                 c.response.to_bits(),
                 c.corner_type.number(),
+                c.angle
+                    .map(|a| (a.opening_degrees.to_bits(), a.bisector_degrees.to_bits())),
             )
         })
         .collect()
+}
+
+/// The tiles of a `width × height` image in cores of side `core`.
+fn tile_count(width: u32, height: u32, core: u32) -> usize {
+    (width.div_ceil(core) * height.div_ceil(core)) as usize
+}
+
+/// Detects in tiles, checking that it did run in the tiles `tile_size` asks for.
+fn detect_in_tiles(gpu: &GpuDetector, image: &image::GrayImage) -> Vec<Corner> {
+    let core = gpu.config().tile_size.expect("a tile size");
+    let (corners, stats) = gpu.detect_with_stats(&image.as_gray_input()).unwrap();
+    assert_eq!(
+        stats,
+        RunStats {
+            tiles: tile_count(image.width(), image.height(), core),
+            tile_core: Some(core),
+        },
+        "{}×{} in tiles of {core}",
+        image.width(),
+        image.height()
+    );
+    assert!(stats.tiles > 1, "more than one tile");
+    corners
 }
 
 #[test]
@@ -25,27 +54,28 @@ fn small_tiles_give_the_untiled_result_bit_for_bit() {
         ("default", DetectorConfig::default()),
         ("paper", DetectorConfig::paper()),
     ] {
-        let Some(_) = common::gpu_detector(base) else {
+        let Some(whole) = common::gpu_detector(base) else {
             return;
         };
-        let whole = Detector::new(base, Backend::Gpu).unwrap();
         for (w, h, seed) in [(257, 129, 31), (131, 211, 32)] {
             let image = common::random_blocks(w, h, seed);
-            let expected = whole.detect(&image).unwrap();
+            let (expected, stats) = whole.detect_with_stats(&image.as_gray_input()).unwrap();
+            assert_eq!(stats.tiles, 1, "{name} {w}×{h} in one piece");
             assert!(
                 expected.len() > 10,
                 "{name} {w}×{h}: {} corners",
                 expected.len()
+            );
+            assert!(
+                base.refine_radius == 0 || expected.iter().any(|c| c.angle.is_some()),
+                "{name}: angles to compare"
             );
             for tile in [16, 37, 64] {
                 let config = DetectorConfig {
                     tile_size: Some(tile),
                     ..base
                 };
-                let tiled = Detector::new(config, Backend::Gpu)
-                    .unwrap()
-                    .detect(&image)
-                    .unwrap();
+                let tiled = detect_in_tiles(&GpuDetector::new(config).unwrap(), &image);
                 assert_eq!(
                     bits(&tiled),
                     bits(&expected),
@@ -80,20 +110,33 @@ fn hysteresis_crosses_tiles() {
         ..base
     })
     .unwrap();
-    let input = optcorner::AsGrayInput::as_gray_input(&image);
-    let expected = whole.detect(&input).unwrap();
+    let expected = whole.detect(&image.as_gray_input()).unwrap();
     let far = |c: &&Corner| (c.x - 149.0).abs() <= 2.0 && (c.y - 30.0).abs() <= 2.0;
     assert!(
         expected.iter().any(|c| far(&c)),
         "no corner at the faint turn: {expected:?}"
     );
-    assert_eq!(bits(&tiled.detect(&input).unwrap()), bits(&expected));
+    assert_eq!(bits(&detect_in_tiles(&tiled, &image)), bits(&expected));
 }
 
 #[test]
 fn an_image_whose_f32_plane_exceeds_128_mib_runs_in_tiles() {
     // 6000×6000: one f32 plane is 144 MB, beyond lavapipe's 128 MiB binding.
     let (w, h) = (6000u32, 6000u32);
+    let Some(auto) = common::gpu_detector(DetectorConfig::default()) else {
+        return;
+    };
+    // An adapter that binds the whole image would run it in one piece:
+    // there, tiles are forced.
+    let gpu = if auto.runs_in_tiles(w, h) {
+        auto
+    } else {
+        GpuDetector::new(DetectorConfig {
+            tile_size: Some(2048),
+            ..DetectorConfig::default()
+        })
+        .unwrap()
+    };
     let squares: Vec<(u32, u32)> = (0..5)
         .flat_map(|i| (0..5).map(move |j| (700 + i * 1100, 700 + j * 1100)))
         .collect();
@@ -103,12 +146,10 @@ fn an_image_whose_f32_plane_exceeds_128_mib_runs_in_tiles() {
             .any(|&(sx, sy)| x >= sx && x < sx + 300 && y >= sy && y < sy + 300);
         image::Luma([if inside { 200 } else { 60 }])
     });
-    let Some(gpu) = common::gpu_detector(DetectorConfig::default()) else {
-        return;
-    };
-    let corners = gpu
-        .detect(&optcorner::AsGrayInput::as_gray_input(&image))
-        .unwrap();
+    let (corners, stats) = gpu.detect_with_stats(&image.as_gray_input()).unwrap();
+    let core = stats.tile_core.expect("it ran in tiles");
+    assert!(core < w, "tiles smaller than the image: {stats:?}");
+    assert_eq!(stats.tiles, tile_count(w, h, core), "{stats:?}");
     assert_eq!(
         corners.len(),
         4 * squares.len(),

@@ -31,6 +31,15 @@ pub struct GpuDetector {
     sized: Mutex<Option<SizedResources>>,
 }
 
+/// How [`GpuDetector::detect_with_stats`] laid an image out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RunStats {
+    /// The tiles the image ran in; 1 when it ran in one piece.
+    pub tiles: usize,
+    /// The side of the tiles' cores in pixels, when it ran in tiles.
+    pub tile_core: Option<u32>,
+}
+
 #[derive(Clone, Copy, Default)]
 struct RunMode<'a> {
     poison: bool,
@@ -68,21 +77,35 @@ impl GpuDetector {
     /// larger than the adapter can bind (or than `tile_size`) run in tiles,
     /// with the same result.
     pub fn detect(&self, input: &GrayInput) -> Result<Vec<Corner>, Error> {
+        Ok(self.detect_with_stats(input)?.0)
+    }
+
+    /// Whether a `width × height` image runs in tiles: when `tile_size` is
+    /// set, or when its planes exceed what the adapter binds.
+    pub fn runs_in_tiles(&self, width: u32, height: u32) -> bool {
+        self.config.tile_size.is_some()
+            || too_large(&self.context, &self.config, width, height).is_some()
+    }
+
+    /// Like [`detect`](Self::detect), also saying how the image was laid out.
+    pub fn detect_with_stats(&self, input: &GrayInput) -> Result<(Vec<Corner>, RunStats), Error> {
         check_not_empty(input)?;
-        let tiled = self.config.tile_size.is_some()
-            || too_large(&self.context, &self.config, input.width, input.height).is_some();
-        let mut corners = if tiled {
+        let (mut corners, stats) = if self.runs_in_tiles(input.width, input.height) {
             self.detect_tiled(input)?
         } else {
-            self.with_resources(input.width, input.height, |s| {
+            let (corners, _) = self.with_resources(input.width, input.height, |s| {
                 self.run(s, input, RunMode::default())
-            })?
-            .0
+            })?;
+            let stats = RunStats {
+                tiles: 1,
+                tile_core: None,
+            };
+            (corners, stats)
         };
         if let Some(k) = self.config.max_corners {
             corners.truncate(k);
         }
-        Ok(corners)
+        Ok((corners, stats))
     }
 
     /// Like [`detect`](Self::detect) on an image that fits in one piece, with

@@ -10,6 +10,6 @@ mod stages;
 mod tiling;
 
 pub use context::{AdapterSummary, GpuContext};
-pub use detector::GpuDetector;
+pub use detector::{GpuDetector, RunStats};
 pub use recorder::StageTiming;
 pub use stages::GpuStages;

@@ -16,7 +16,7 @@
 //!
 //! [`DetectorConfig::reach`]: crate::DetectorConfig::reach
 
-use super::detector::GpuDetector;
+use super::detector::{GpuDetector, RunStats};
 use super::recorder::Recorder;
 use super::resources::{largest_buffer, too_large, DecodeParams, Placement};
 use crate::corner::{sort_corners, Corner};
@@ -170,7 +170,7 @@ impl GpuDetector {
         })
     }
 
-    pub(super) fn detect_tiled(&self, input: &GrayInput) -> Result<Vec<Corner>, Error> {
+    pub(super) fn detect_tiled(&self, input: &GrayInput) -> Result<(Vec<Corner>, RunStats), Error> {
         let (width, height) = (input.width, input.height);
         let apron = self.config.reach();
         let side = self.tile_core(apron)?;
@@ -201,7 +201,11 @@ impl GpuDetector {
             })?);
         }
         sort_corners(&mut corners);
-        Ok(corners)
+        let stats = RunStats {
+            tiles: cores.len(),
+            tile_core: Some(side),
+        };
+        Ok((corners, stats))
     }
 
     /// Step 1: every core's edge classes (before hysteresis) into one plane,
