@@ -160,9 +160,11 @@ fn same_input_gives_the_same_output_bit_for_bit() {
     for detector in detectors() {
         let first = detector.detect(&image).unwrap();
         assert!(!first.is_empty());
+        assert!(first.iter().any(|c| c.angle.is_some()), "angles to compare");
         for _ in 0..3 {
             let again = detector.detect(&image).unwrap();
-            let bits = |cs: &[Corner]| -> Vec<(u32, u32, u32, u32)> {
+            type Bits = (u32, u32, u32, u32, Option<(u32, u32)>);
+            let bits = |cs: &[Corner]| -> Vec<Bits> {
                 cs.iter()
                     .map(|c| {
                         (
@@ -170,6 +172,9 @@ fn same_input_gives_the_same_output_bit_for_bit() {
                             c.y.to_bits(),
                             c.response.to_bits(),
                             c.corner_type.number(),
+                            c.angle.map(|a| {
+                                (a.opening_degrees.to_bits(), a.bisector_degrees.to_bits())
+                            }),
                         )
                     })
                     .collect()
@@ -179,6 +184,12 @@ fn same_input_gives_the_same_output_bit_for_bit() {
     }
 }
 
+/// Angles in degrees apart, the short way round.
+fn degrees_apart(a: f32, b: f32) -> f32 {
+    let d = (a - b).rem_euclid(360.0);
+    d.min(360.0 - d)
+}
+
 #[test]
 fn gpu_and_reference_agree_on_structured_random_scenes() {
     if common::gpu_detector(DetectorConfig::default()).is_none() {
@@ -186,22 +197,49 @@ fn gpu_and_reference_agree_on_structured_random_scenes() {
     }
     let gpu = Detector::new(DetectorConfig::default(), Backend::Gpu).unwrap();
     let reference = Detector::new(DetectorConfig::default(), Backend::Reference).unwrap();
+    // f32 on the GPU against f64: positions within 1e-3 px, responses within
+    // a relative 1e-4, angles within 0.01°; types and angle presence equal.
+    let (position, response, degrees) = (1e-3f32, 1e-4f32, 0.01f32);
     for (i, (w, h)) in [(257, 129), (131, 211)].into_iter().enumerate() {
         let image = common::random_blocks(w, h, 20 + i as u64);
-        let key = |cs: Vec<Corner>| -> Vec<(u32, u32, u32)> {
-            let mut k: Vec<_> = cs
-                .iter()
-                .map(|c| (c.x as u32, c.y as u32, c.corner_type.number()))
-                .collect();
-            k.sort();
-            k
-        };
         let (g, r) = (
             gpu.detect(&image).unwrap(),
             reference.detect(&image).unwrap(),
         );
-        assert!(!g.is_empty());
-        assert_eq!(key(g), key(r), "{w}×{h}");
+        assert!(g.len() > 10, "{w}×{h}: {} corners", g.len());
+        assert!(
+            g.iter().any(|c| c.angle.is_some()),
+            "{w}×{h}: angles to compare"
+        );
+        assert_eq!(g.len(), r.len(), "{w}×{h}: GPU {g:?}\nreference {r:?}");
+        for a in &g {
+            let b = r
+                .iter()
+                .find(|b| (a.x - b.x).abs() <= position && (a.y - b.y).abs() <= position)
+                .unwrap_or_else(|| {
+                    panic!("{w}×{h}: no reference corner within {position} px of {a:?}")
+                });
+            let what = format!("{w}×{h}: GPU {a:?}, reference {b:?}");
+            assert_eq!(a.corner_type, b.corner_type, "{what}");
+            assert!(
+                (a.response - b.response).abs() <= response * b.response.abs(),
+                "{what}: response"
+            );
+            match (a.angle, b.angle) {
+                (None, None) => {}
+                (Some(x), Some(y)) => {
+                    assert!(
+                        (x.opening_degrees - y.opening_degrees).abs() <= degrees,
+                        "{what}: opening"
+                    );
+                    assert!(
+                        degrees_apart(x.bisector_degrees, y.bisector_degrees) <= degrees,
+                        "{what}: bisector"
+                    );
+                }
+                _ => panic!("{what}: angle on one backend only"),
+            }
+        }
     }
 }
 
