@@ -9,7 +9,7 @@ use std::process::{Command, Output, Stdio};
 use serde_json::Value;
 
 mod common;
-use common::cli::{files_under, png_header_only, read_json, stderr};
+use common::cli::{files_under, no_adapter_skip, png_header_only, read_json, stderr};
 use common::temp_dir::TempDir;
 
 const BIN: &str = env!("CARGO_BIN_EXE_optcorner");
@@ -524,11 +524,7 @@ fn gpu_batch_matches_reference() {
             "2",
         ],
     );
-    if o.status.code() == Some(1) && stderr(&o).contains("no GPU adapter") {
-        if std::env::var("CI").as_deref() == Ok("true") {
-            panic!("no GPU adapter under CI=true: {}", stderr(&o));
-        }
-        eprintln!("skipping GPU batch: no GPU adapter ({})", stderr(&o).trim());
+    if no_adapter_skip(&o, "GPU batch") {
         return;
     }
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));

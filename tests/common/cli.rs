@@ -10,13 +10,17 @@ pub fn stderr(o: &Output) -> String {
 }
 
 /// Whether a GPU run failed only because there is no adapter, in which case
-/// the caller skips — unless `CI=true`, where a missing adapter is a failure.
+/// the caller skips — unless under CI ([`super::under_ci`]), where a missing
+/// adapter is a failure.
 pub fn no_adapter_skip(o: &Output, what: &str) -> bool {
     if o.status.code() == Some(1) && stderr(o).contains("no GPU adapter") {
-        if std::env::var("CI").as_deref() == Ok("true") {
-            panic!("{what}: no GPU adapter under CI=true:\n{}", stderr(o));
+        if super::under_ci() {
+            panic!("{what}: no GPU adapter under CI:\n{}", stderr(o));
         }
-        eprintln!("skipping {what}: no GPU adapter ({})", stderr(o).trim());
+        super::skip_note(format_args!(
+            "{what}: no GPU adapter ({})",
+            stderr(o).trim()
+        ));
         return true;
     }
     false

@@ -9,13 +9,38 @@ use rand_chacha::ChaCha8Rng;
 /// The awkward sizes every stage is checked on (width, height).
 pub const AWKWARD_SIZES: [(u32, u32); 5] = [(1, 1), (1, 17), (31, 7), (257, 129), (640, 480)];
 
+/// Whether a value of the `CI` variable means "this is CI": anything but
+/// unset, empty, `0` or `false` (any case, spaces trimmed).
+pub fn is_ci_value(value: Option<&str>) -> bool {
+    value.is_some_and(|v| {
+        let v = v.trim();
+        !(v.is_empty() || v == "0" || v.eq_ignore_ascii_case("false"))
+    })
+}
+
+/// Whether the tests run under CI, where a missing GPU adapter fails the GPU
+/// tests instead of skipping them. The one place that reads `CI`.
+pub fn under_ci() -> bool {
+    is_ci_value(std::env::var("CI").ok().as_deref())
+}
+
+/// Says on stderr that a test is skipped. Written to the stream itself, not
+/// through `eprintln!`, so the test harness's output capture cannot hide it.
+pub fn skip_note(message: impl std::fmt::Display) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr().lock(), "skipping {message}");
+}
+
 /// A GPU detector, or `None` (with a note) where no adapter exists outside CI.
-/// Under `CI=true` a missing adapter fails the test.
+/// Under CI (see [`under_ci`]) a missing adapter fails the test.
 pub fn gpu_detector(config: DetectorConfig) -> Option<GpuDetector> {
     match GpuDetector::new(config) {
         Ok(d) => Some(d),
-        Err(e @ Error::NoAdapter(_)) if std::env::var("CI").as_deref() != Ok("true") => {
-            eprintln!("skipping GPU test: {e}");
+        Err(e @ Error::NoAdapter(_)) => {
+            if under_ci() {
+                panic!("no GPU adapter under CI: {e}");
+            }
+            skip_note(format_args!("GPU test: {e}"));
             None
         }
         Err(e) => panic!("GPU detector could not be created: {e}"),
