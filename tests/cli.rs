@@ -3,13 +3,12 @@
 //! exit codes.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 mod common;
-use common::cli::{no_adapter_skip, stderr};
+use common::cli::{no_adapter_skip, optcorner_bin, stderr};
 use common::temp_dir::TempDir;
 
-const BIN: &str = env!("CARGO_BIN_EXE_optcorner");
 const SAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/data/blocks.png");
 
 /// Fig. 5 of the paper (Type-1 mask × 20, truncated), top row first.
@@ -39,10 +38,7 @@ const FIG_2: &str = "\
 ";
 
 fn run(args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .output()
-        .expect("run optcorner")
+    optcorner_bin().args(args).output().expect("run optcorner")
 }
 
 fn stdout(o: &Output) -> String {

@@ -9,14 +9,15 @@ use std::process::{Command, Output, Stdio};
 use serde_json::Value;
 
 mod common;
-use common::cli::{files_under, no_adapter_skip, png_header_only, read_json, stderr};
+use common::cli::{
+    files_under, no_adapter_skip, optcorner_bin, png_header_only, read_json, stderr,
+};
 use common::temp_dir::TempDir;
 
-const BIN: &str = env!("CARGO_BIN_EXE_optcorner");
 const SAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/data/blocks.png");
 
 fn run_in(dir: &Path, args: &[&str]) -> Output {
-    Command::new(BIN)
+    optcorner_bin()
         .current_dir(dir)
         .args(args)
         .output()
@@ -259,7 +260,7 @@ fn jsonl_on_stdout_has_one_line_per_good_input_in_input_order() {
 fn dash_reads_paths_from_stdin() {
     let t = TempDir::new("stdin");
     let names = three_images(&t);
-    let mut child = Command::new(BIN)
+    let mut child = optcorner_bin()
         .current_dir(&t.0)
         .args(["detect", "-", "--out", "out", "--backend", "reference"])
         .stdin(Stdio::piped())
@@ -561,7 +562,7 @@ fn interrupt_stops_cleanly_between_images() {
     for i in 0..200 {
         put_sample(&t.join(&format!("in/{i:03}.png")));
     }
-    let child = Command::new(BIN)
+    let child = optcorner_bin()
         .current_dir(&t.0)
         .args([
             "detect",

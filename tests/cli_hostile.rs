@@ -5,26 +5,25 @@
 
 use std::io::Write;
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
+use std::process::{Output, Stdio};
 
 use image::{DynamicImage, GrayImage, ImageBuffer, Luma, Rgb, Rgba};
 use serde_json::Value;
 
 mod common;
-use common::cli::{files_under, no_adapter_skip, png_header_only, read_json, stderr};
+use common::cli::{
+    files_under, no_adapter_skip, optcorner_bin, png_header_only, read_json, stderr,
+};
 use common::temp_dir::TempDir;
 
-const BIN: &str = env!("CARGO_BIN_EXE_optcorner");
 const SAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/data/blocks.png");
 
 /// Runs the binary in `dir` with extra environment variables and, if given,
 /// `stdin` as its standard input.
 fn run_with(dir: &Path, args: &[&str], env: &[(&str, &str)], stdin: Option<&str>) -> Output {
-    let mut cmd = Command::new(BIN);
+    let mut cmd = optcorner_bin();
     cmd.current_dir(dir)
         .args(args)
-        .env_remove("OPTCORNER_TEST_FAIL_GPU_AT")
-        .env_remove("OPTCORNER_TEST_FAIL_GPU_REBUILD")
         .envs(env.iter().copied())
         .stdin(if stdin.is_some() {
             Stdio::piped()

@@ -1,9 +1,25 @@
 //! Helpers shared by the tests that run the `optcorner` binary.
 
 use std::path::Path;
-use std::process::Output;
+use std::process::{Command, Output};
 
 use serde_json::Value;
+
+/// The variables of the binary's test hooks (`src/cli/batch.rs`).
+pub const TEST_HOOK_VARS: [&str; 2] = [
+    "OPTCORNER_TEST_FAIL_GPU_AT",
+    "OPTCORNER_TEST_FAIL_GPU_REBUILD",
+];
+
+/// The `optcorner` binary, with the test hooks' variables cleared so that
+/// none set in the environment changes what a test sees.
+pub fn optcorner_bin() -> Command {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_optcorner"));
+    for var in TEST_HOOK_VARS {
+        cmd.env_remove(var);
+    }
+    cmd
+}
 
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
