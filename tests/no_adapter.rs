@@ -3,26 +3,58 @@
 //! backend still works. Each check runs in a child process, since the loader
 //! reads its variables once per process.
 
-use std::process::Command;
+use std::process::{Command, Output};
 
 use optcorner::{Backend, Detector, DetectorConfig, Error};
 
-const CHILD: &str = "OPTCORNER_NO_ADAPTER_CHILD";
+mod common;
+use common::cli::optcorner_bin;
 
-/// Runs this test binary's test `name` again with no Vulkan driver.
-fn run_without_driver(name: &str) -> std::process::Output {
-    Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", name, "--nocapture", "--test-threads=1"])
-        .env(CHILD, "1")
+/// Set in a child: which check to run (the child's test returns at once
+/// when it names another).
+const CHILD: &str = "OPTCORNER_NO_ADAPTER_CHILD";
+/// What a child prints when its check ran to the end; the parent requires
+/// it, so a child that ran no test (a renamed one, say) cannot pass.
+const DONE: &str = "optcorner-no-adapter-child-done:";
+
+/// Runs this test binary's test `name` again with no Vulkan driver, `CHILD`
+/// set to `check`, and `env` on top.
+fn run_without_driver(name: &str, check: &str, env: &[(&str, Option<&str>)]) -> Output {
+    let mut cmd = Command::new(std::env::current_exe().unwrap());
+    cmd.args(["--exact", name, "--nocapture", "--test-threads=1"])
+        .env(CHILD, check)
         .env("VK_ICD_FILENAMES", "/nonexistent/no_driver.json")
-        .env("VK_DRIVER_FILES", "/nonexistent/no_driver.json")
-        .output()
-        .unwrap()
+        .env("VK_DRIVER_FILES", "/nonexistent/no_driver.json");
+    for (k, v) in env {
+        match v {
+            Some(v) => cmd.env(k, v),
+            None => cmd.env_remove(k),
+        };
+    }
+    cmd.output().unwrap()
+}
+
+/// Whether the child printed `DONE` for `check` (after the harness's
+/// `test … ...` on the same line).
+fn finished(out: &Output, check: &str) -> bool {
+    String::from_utf8_lossy(&out.stdout).contains(&format!("{DONE}{check}\n"))
+}
+
+fn describe(out: &Output) -> String {
+    format!(
+        "status {:?}\nstdout:\n{}\nstderr:\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
 }
 
 #[test]
 fn no_adapter_is_an_error_that_says_how_to_get_one() {
-    if std::env::var(CHILD).is_ok() {
+    if let Ok(check) = std::env::var(CHILD) {
+        if check != "library" {
+            return;
+        }
         match Detector::new(DetectorConfig::default(), Backend::Gpu) {
             Err(e @ Error::NoAdapter(_)) => {
                 let message = e.to_string();
@@ -41,24 +73,88 @@ fn no_adapter_is_an_error_that_says_how_to_get_one() {
             }])
         });
         assert_eq!(reference.detect(&image).unwrap().len(), 4);
+        println!("{DONE}library");
         return;
     }
-    let out = run_without_driver("no_adapter_is_an_error_that_says_how_to_get_one");
-    assert!(
-        out.status.success(),
-        "child failed:\n{}\n{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
+    let out = run_without_driver(
+        "no_adapter_is_an_error_that_says_how_to_get_one",
+        "library",
+        &[],
     );
+    assert!(out.status.success(), "child failed:\n{}", describe(&out));
+    assert!(
+        finished(&out, "library"),
+        "the child's check did not run:\n{}",
+        describe(&out)
+    );
+}
+
+/// With no adapter, the GPU tests' helpers skip (library and CLI alike)
+/// unless `CI` says this is CI: any value but unset, empty, `0` or `false`.
+#[test]
+fn without_an_adapter_gpu_tests_skip_outside_ci_and_fail_under_it() {
+    if let Ok(check) = std::env::var(CHILD) {
+        match check.as_str() {
+            "ci-library" => assert!(common::gpu_detector(DetectorConfig::default()).is_none()),
+            "ci-cli" => {
+                let o = optcorner_bin().arg("info").output().unwrap();
+                assert!(common::cli::no_adapter_skip(&o, "info"), "{}", describe(&o));
+            }
+            _ => return,
+        }
+        println!("{DONE}{check}");
+        return;
+    }
+    let name = "without_an_adapter_gpu_tests_skip_outside_ci_and_fail_under_it";
+    let skips = [None, Some(""), Some("0"), Some("false"), Some("FALSE")];
+    let fails = [Some("true"), Some("1"), Some("yes"), Some("True")];
+    for check in ["ci-library", "ci-cli"] {
+        for ci in skips.iter().chain(&fails) {
+            let out = run_without_driver(name, check, &[("CI", *ci)]);
+            let err = String::from_utf8_lossy(&out.stderr);
+            if skips.contains(ci) {
+                assert!(
+                    out.status.success(),
+                    "{check} CI={ci:?} should skip:\n{}",
+                    describe(&out)
+                );
+                assert!(
+                    finished(&out, check),
+                    "{check} CI={ci:?}: check did not run:\n{}",
+                    describe(&out)
+                );
+                assert!(
+                    err.contains("skipping"),
+                    "{check} CI={ci:?}: no skip note:\n{}",
+                    describe(&out)
+                );
+            } else {
+                assert!(
+                    !out.status.success(),
+                    "{check} CI={ci:?} should fail:\n{}",
+                    describe(&out)
+                );
+                assert!(
+                    !finished(&out, check),
+                    "{check} CI={ci:?}:\n{}",
+                    describe(&out)
+                );
+                assert!(
+                    err.contains("no GPU adapter under CI"),
+                    "{check} CI={ci:?}:\n{}",
+                    describe(&out)
+                );
+            }
+        }
+    }
 }
 
 #[test]
 fn cli_without_adapter_exits_1_and_reference_backend_still_runs() {
-    let exe = env!("CARGO_BIN_EXE_optcorner");
     let sample = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/data/blocks.png");
     let out_dir = std::env::temp_dir().join(format!("optcorner-no-adapter-{}", std::process::id()));
     let no_driver = |args: &[&str]| {
-        Command::new(exe)
+        optcorner_bin()
             .args(args)
             .env("VK_ICD_FILENAMES", "/nonexistent/no_driver.json")
             .env("VK_DRIVER_FILES", "/nonexistent/no_driver.json")
