@@ -1,7 +1,8 @@
 //! `optcorner detect` against hostile and odd inputs: EXIF orientation,
 //! broken and disguised files, degenerate sizes, non-finite float pixels,
-//! byte-for-byte determinism on the GPU, and a (simulated) lost GPU device
-//! mid-batch. The reference backend is used where the GPU is not the point.
+//! byte-for-byte determinism on the GPU, and test hooks that a release build
+//! ignores (`tests/gpu_recovery.rs` has the simulated lost device). The
+//! reference backend is used where the GPU is not the point.
 
 use std::io::Write;
 use std::path::Path;
@@ -534,147 +535,51 @@ fn gpu_outputs_are_identical_across_runs_jobs_and_tiling() {
     }
 }
 
-fn four_images(t: &TempDir) -> Vec<String> {
+/// Without the `test-hooks` feature (the release build, and `cargo test`)
+/// the binary ignores the hooks' variables: values that would fail an image,
+/// fail the rebuild, or (empty, malformed) be a usage error change nothing.
+/// `tests/gpu_recovery.rs` runs them with the feature.
+#[cfg(not(feature = "test-hooks"))]
+#[test]
+fn without_the_test_hooks_feature_the_hooks_are_ignored() {
+    let t = TempDir::new("nohooks");
     std::fs::create_dir_all(t.join("in")).unwrap();
-    let s = sample();
-    let images = [
-        s.clone(),
-        s.rotate180(),
-        s.crop_imm(0, 0, 250, 200),
-        s.flipv(),
-    ];
-    images
-        .iter()
-        .enumerate()
-        .map(|(i, img)| {
-            let name = format!("in/{i}.png");
-            img.save(t.join(&name)).unwrap();
-            name
-        })
-        .collect()
-}
-
-#[test]
-fn a_lost_gpu_device_fails_one_image_and_the_batch_goes_on() {
-    let t = TempDir::new("lost");
-    let names = four_images(&t);
-    let o = run_in(&t.0, &["detect", "in", "--out", "normal", "--jobs", "1"]);
-    if no_adapter_skip(&o, "simulated device loss") {
-        return;
+    for i in 0..3 {
+        sample().save(t.join(&format!("in/{i}.png"))).unwrap();
     }
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let o = run_with(
-        &t.0,
-        &["detect", "in", "--out", "out", "--jobs", "1"],
-        &[("OPTCORNER_TEST_FAIL_GPU_AT", "1")],
-        None,
-    );
-    assert_no_panic(&o);
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    let err = stderr(&o);
-    assert!(
-        err.contains(&format!(
-            "error: {}: detection failed: GPU error: test: simulated device loss",
-            names[1]
-        )),
-        "{err}"
-    );
-    assert!(err.contains("rebuilt the GPU device"), "{err}");
-    assert!(!err.contains("reference backend"), "{err}");
-    assert!(err.contains("1 of 4 inputs failed"), "{err}");
-    assert_eq!(files_under(&t.join("out")), ["0.json", "2.json", "3.json"]);
-    for f in ["0.json", "2.json", "3.json"] {
-        let got = std::fs::read(t.join("out").join(f)).unwrap();
-        let want = std::fs::read(t.join("normal").join(f)).unwrap();
-        assert!(got == want, "{f}: same bytes as without the failure");
-    }
-}
-
-#[test]
-fn when_the_gpu_cannot_be_rebuilt_the_rest_runs_on_the_reference() {
-    let t = TempDir::new("fallback");
-    four_images(&t);
     let o = run_in(
         &t.0,
-        &["detect", "in", "--out", "ref", "--backend", "reference"],
+        &["detect", "in", "--out", "plain", "--backend", "reference"],
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let o = run_with(
-        &t.0,
-        &["detect", "in", "--out", "out", "--jobs", "2"],
-        &[
-            ("OPTCORNER_TEST_FAIL_GPU_AT", "0"),
-            ("OPTCORNER_TEST_FAIL_GPU_REBUILD", "1"),
-        ],
-        None,
-    );
-    if no_adapter_skip(&o, "fallback to the reference backend") {
-        return;
+    for (k, at, rebuild) in [("fail", "0", "1"), ("empty", "", "1"), ("bad", "soon", "")] {
+        let out = format!("out-{k}");
+        let o = run_with(
+            &t.0,
+            &[
+                "detect",
+                "in",
+                "--out",
+                &out,
+                "--backend",
+                "reference",
+                "--jobs",
+                "1",
+            ],
+            &[
+                ("OPTCORNER_TEST_FAIL_GPU_AT", at),
+                ("OPTCORNER_TEST_FAIL_GPU_REBUILD", rebuild),
+            ],
+            None,
+        );
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(0), "AT={at:?}: {err}");
+        assert!(!err.contains("simulated"), "AT={at:?}: {err}");
+        assert_eq!(files_under(&t.join(&out)), ["0.json", "1.json", "2.json"]);
+        for f in ["0.json", "1.json", "2.json"] {
+            let got = std::fs::read(t.join(&out).join(f)).unwrap();
+            let want = std::fs::read(t.join("plain").join(f)).unwrap();
+            assert!(got == want, "AT={at:?} {f}: as without the variables");
+        }
     }
-    assert_no_panic(&o);
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    let err = stderr(&o);
-    assert_eq!(
-        err.matches("continuing on the reference backend").count(),
-        1,
-        "{err}"
-    );
-    assert!(err.contains("simulated device loss"), "{err}");
-    assert!(err.contains("1 of 4 inputs failed"), "{err}");
-    let files = files_under(&t.join("out"));
-    assert_eq!(files.len(), 3, "{files:?}");
-    // With two threads the failed call may be any image's; the images run
-    // after it ran on the reference backend and match it.
-    let mut on_reference = 0;
-    for f in &files {
-        let got = corners_of(&read_json(&t.join("out").join(f)));
-        let want = corners_of(&read_json(&t.join("ref").join(f)));
-        assert_eq!(got.len(), want.len(), "{f}");
-        assert!(unmatched(&got, &want, 1e-2).is_empty(), "{f}");
-        on_reference += usize::from(got == want);
-    }
-    assert!(
-        on_reference >= 1,
-        "some images ran on the reference backend"
-    );
-}
-
-#[test]
-fn the_test_hook_on_the_reference_backend_fails_just_that_image() {
-    let t = TempDir::new("hookref");
-    let names = four_images(&t);
-    let o = run_with(
-        &t.0,
-        &[
-            "detect",
-            "in",
-            "--out",
-            "out",
-            "--backend",
-            "reference",
-            "--jobs",
-            "1",
-        ],
-        &[("OPTCORNER_TEST_FAIL_GPU_AT", "2")],
-        None,
-    );
-    assert_no_panic(&o);
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    let err = stderr(&o);
-    assert!(
-        err.contains(&format!("{}: detection failed: GPU error", names[2])),
-        "{err}"
-    );
-    assert!(!err.contains("rebuilt"), "no GPU to rebuild: {err}");
-    assert_eq!(files_under(&t.join("out")), ["0.json", "1.json", "3.json"]);
-    // A malformed hook is a usage error, and the hook is not in --help.
-    let o = run_with(
-        &t.0,
-        &["detect", "in", "--out", "bad", "--backend", "reference"],
-        &[("OPTCORNER_TEST_FAIL_GPU_AT", "soon")],
-        None,
-    );
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    let help = run_in(&t.0, &["detect", "--help"]);
-    assert!(!String::from_utf8_lossy(&help.stdout).contains("OPTCORNER_TEST"));
 }

@@ -8,12 +8,14 @@
 //! image; the GPU detector is then rebuilt for the images that follow, or,
 //! when that fails, the rest of the batch runs on the reference backend.
 //!
-//! Test hooks (hidden from `--help`, for the tests of that recovery):
-//! `OPTCORNER_TEST_FAIL_GPU_AT=K` makes the K-th detect call of the run
-//! (0-based, in the order the calls are made, which is input order with
-//! `--jobs 1`) return `Error::Gpu("test: simulated device loss")` before
-//! touching the GPU; `OPTCORNER_TEST_FAIL_GPU_REBUILD=1` makes rebuilding
-//! the GPU detector fail, so the batch goes on on the reference backend.
+//! Test hooks, compiled in only with the `test-hooks` cargo feature (which
+//! only the tests enable; a release build ignores these variables), for the
+//! tests of that recovery: `OPTCORNER_TEST_FAIL_GPU_AT=K` makes the K-th
+//! detect call of the run (0-based, in the order the calls are made, which is
+//! input order with `--jobs 1`) return `Error::Gpu("test: simulated device
+//! loss")` before touching the GPU; `OPTCORNER_TEST_FAIL_GPU_REBUILD=1` makes
+//! rebuilding the GPU detector fail, so the batch goes on on the reference
+//! backend.
 
 use std::collections::BTreeMap;
 use std::io::{self, Write};
@@ -32,9 +34,65 @@ use super::output::{self, AtomicFile, CornerOut, ImageOut};
 use super::params::Parameters;
 use super::{overlay, report_error};
 
-/// See the module documentation.
-pub const FAIL_GPU_AT_VAR: &str = "OPTCORNER_TEST_FAIL_GPU_AT";
-pub const FAIL_GPU_REBUILD_VAR: &str = "OPTCORNER_TEST_FAIL_GPU_REBUILD";
+/// The test hooks (see the module documentation): read from the environment
+/// only with the `test-hooks` feature; otherwise they never fire.
+struct Hooks {
+    #[cfg(feature = "test-hooks")]
+    calls: AtomicUsize,
+    #[cfg(feature = "test-hooks")]
+    fail_at: Option<usize>,
+    #[cfg(feature = "test-hooks")]
+    fail_rebuild: bool,
+}
+
+#[cfg(feature = "test-hooks")]
+impl Hooks {
+    const FAIL_GPU_AT_VAR: &str = "OPTCORNER_TEST_FAIL_GPU_AT";
+    const FAIL_GPU_REBUILD_VAR: &str = "OPTCORNER_TEST_FAIL_GPU_REBUILD";
+
+    fn from_env() -> Result<Hooks, String> {
+        let fail_at = match std::env::var(Self::FAIL_GPU_AT_VAR) {
+            Ok(v) => Some(
+                v.trim()
+                    .parse()
+                    .map_err(|_| format!("{}={v}: not a call number", Self::FAIL_GPU_AT_VAR))?,
+            ),
+            Err(_) => None,
+        };
+        Ok(Hooks {
+            calls: AtomicUsize::new(0),
+            fail_at,
+            fail_rebuild: std::env::var_os(Self::FAIL_GPU_REBUILD_VAR).is_some_and(|v| v == "1"),
+        })
+    }
+
+    /// Counts a detect call; the simulated error if it is the one to fail.
+    fn detect_call(&self) -> Option<Error> {
+        let call = self.calls.fetch_add(1, Ordering::SeqCst);
+        (self.fail_at == Some(call)).then(|| Error::Gpu("test: simulated device loss".into()))
+    }
+
+    /// The simulated error if rebuilding the GPU detector is to fail.
+    fn rebuild(&self) -> Option<Error> {
+        self.fail_rebuild
+            .then(|| Error::Gpu("test: simulated rebuild failure".into()))
+    }
+}
+
+#[cfg(not(feature = "test-hooks"))]
+impl Hooks {
+    fn from_env() -> Result<Hooks, String> {
+        Ok(Hooks {})
+    }
+
+    fn detect_call(&self) -> Option<Error> {
+        None
+    }
+
+    fn rebuild(&self) -> Option<Error> {
+        None
+    }
+}
 
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
@@ -74,28 +132,16 @@ pub struct Engine {
     config: DetectorConfig,
     /// Serializes GPU runs (and rebuilds), so the time inside is the GPU's.
     gpu_lock: Mutex<()>,
-    calls: AtomicUsize,
-    fail_at: Option<usize>,
-    fail_rebuild: bool,
+    hooks: Hooks,
 }
 
 impl Engine {
     pub fn new(detector: Detector, config: DetectorConfig) -> Result<Engine, String> {
-        let fail_at = match std::env::var(FAIL_GPU_AT_VAR) {
-            Ok(v) => Some(
-                v.trim()
-                    .parse()
-                    .map_err(|_| format!("{FAIL_GPU_AT_VAR}={v}: not a call number"))?,
-            ),
-            Err(_) => None,
-        };
         Ok(Engine {
             current: RwLock::new(Arc::new(detector)),
             config,
             gpu_lock: Mutex::new(()),
-            calls: AtomicUsize::new(0),
-            fail_at,
-            fail_rebuild: std::env::var_os(FAIL_GPU_REBUILD_VAR).is_some_and(|v| v == "1"),
+            hooks: Hooks::from_env()?,
         })
     }
 
@@ -118,15 +164,13 @@ impl Engine {
         // is not used again.
         let detector = self.current();
         let t = Instant::now();
-        let call = self.calls.fetch_add(1, Ordering::SeqCst);
-        let result = if self.fail_at == Some(call) {
-            Err(Error::Gpu("test: simulated device loss".into()))
-        } else {
-            match gray {
+        let result = match self.hooks.detect_call() {
+            Some(simulated) => Err(simulated),
+            None => match gray {
                 Gray::U8(i) => detector.detect(i),
                 Gray::U16(i) => detector.detect(i),
                 Gray::F32(i) => detector.detect(i),
-            }
+            },
         };
         let elapsed = t.elapsed();
         let lost = matches!(result, Err(Error::Gpu(_) | Error::Device { .. }));
@@ -144,10 +188,9 @@ impl Engine {
         if !Arc::ptr_eq(&current, failed) {
             return None;
         }
-        let fresh = if self.fail_rebuild {
-            Err(Error::Gpu("test: simulated rebuild failure".into()))
-        } else {
-            Detector::new(self.config, Backend::Gpu)
+        let fresh = match self.hooks.rebuild() {
+            Some(simulated) => Err(simulated),
+            None => Detector::new(self.config, Backend::Gpu),
         };
         let (detector, notice) = match fresh {
             Ok(d) => (

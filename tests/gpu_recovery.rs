@@ -1,0 +1,210 @@
+//! The batch's recovery from GPU errors, driven by the binary's test hooks
+//! (`src/cli/batch.rs`): a lost device fails one image and is rebuilt; when
+//! it cannot be rebuilt the rest runs on the reference backend. Built only
+//! with `--features test-hooks` (`./test.sh` runs it); without the feature
+//! the binary ignores the hooks, which `tests/cli_hostile.rs` checks.
+
+use std::path::Path;
+use std::process::Output;
+
+use image::DynamicImage;
+use serde_json::Value;
+
+mod common;
+use common::cli::{files_under, no_adapter_skip, optcorner_bin, read_json, stderr};
+use common::temp_dir::TempDir;
+
+const SAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/data/blocks.png");
+
+/// Runs the binary in `dir` with extra environment variables (the hooks').
+fn run_with(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Output {
+    optcorner_bin()
+        .current_dir(dir)
+        .args(args)
+        .envs(env.iter().copied())
+        .output()
+        .expect("run optcorner")
+}
+
+fn run_in(dir: &Path, args: &[&str]) -> Output {
+    run_with(dir, args, &[])
+}
+
+fn assert_no_panic(o: &Output) {
+    let err = stderr(o);
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(
+        o.status.code().is_some_and(|c| c <= 2),
+        "exit {:?}: {err}",
+        o.status
+    );
+}
+
+/// Four variants of the sample, `in/0.png` … `in/3.png`.
+fn four_images(t: &TempDir) -> Vec<String> {
+    std::fs::create_dir_all(t.join("in")).unwrap();
+    let s = image::open(SAMPLE).unwrap();
+    let images: [DynamicImage; 4] = [
+        s.clone(),
+        s.rotate180(),
+        s.crop_imm(0, 0, 250, 200),
+        s.flipv(),
+    ];
+    images
+        .iter()
+        .enumerate()
+        .map(|(i, img)| {
+            let name = format!("in/{i}.png");
+            img.save(t.join(&name)).unwrap();
+            name
+        })
+        .collect()
+}
+
+/// (x, y, type) of each corner in a JSON output object.
+fn corners_of(v: &Value) -> Vec<(f64, f64, u64)> {
+    v["corners"]
+        .as_array()
+        .expect("corners")
+        .iter()
+        .map(|c| {
+            (
+                c["x"].as_f64().expect("finite x"),
+                c["y"].as_f64().expect("finite y"),
+                c["type"].as_u64().unwrap(),
+            )
+        })
+        .collect()
+}
+
+/// The points of `a` with no point of `b` of the same type within `tol`.
+fn unmatched(a: &[(f64, f64, u64)], b: &[(f64, f64, u64)], tol: f64) -> Vec<(f64, f64, u64)> {
+    a.iter()
+        .filter(|p| {
+            !b.iter()
+                .any(|q| q.2 == p.2 && (q.0 - p.0).hypot(q.1 - p.1) <= tol)
+        })
+        .copied()
+        .collect()
+}
+
+#[test]
+fn a_lost_gpu_device_fails_one_image_and_the_batch_goes_on() {
+    let t = TempDir::new("lost");
+    let names = four_images(&t);
+    let o = run_in(&t.0, &["detect", "in", "--out", "normal", "--jobs", "1"]);
+    if no_adapter_skip(&o, "simulated device loss") {
+        return;
+    }
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = run_with(
+        &t.0,
+        &["detect", "in", "--out", "out", "--jobs", "1"],
+        &[("OPTCORNER_TEST_FAIL_GPU_AT", "1")],
+    );
+    assert_no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains(&format!(
+            "error: {}: detection failed: GPU error: test: simulated device loss",
+            names[1]
+        )),
+        "{err}"
+    );
+    assert!(err.contains("rebuilt the GPU device"), "{err}");
+    assert!(!err.contains("reference backend"), "{err}");
+    assert!(err.contains("1 of 4 inputs failed"), "{err}");
+    assert_eq!(files_under(&t.join("out")), ["0.json", "2.json", "3.json"]);
+    for f in ["0.json", "2.json", "3.json"] {
+        let got = std::fs::read(t.join("out").join(f)).unwrap();
+        let want = std::fs::read(t.join("normal").join(f)).unwrap();
+        assert!(got == want, "{f}: same bytes as without the failure");
+    }
+}
+
+#[test]
+fn when_the_gpu_cannot_be_rebuilt_the_rest_runs_on_the_reference() {
+    let t = TempDir::new("fallback");
+    four_images(&t);
+    let o = run_in(
+        &t.0,
+        &["detect", "in", "--out", "ref", "--backend", "reference"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = run_with(
+        &t.0,
+        &["detect", "in", "--out", "out", "--jobs", "2"],
+        &[
+            ("OPTCORNER_TEST_FAIL_GPU_AT", "0"),
+            ("OPTCORNER_TEST_FAIL_GPU_REBUILD", "1"),
+        ],
+    );
+    if no_adapter_skip(&o, "fallback to the reference backend") {
+        return;
+    }
+    assert_no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert_eq!(
+        err.matches("continuing on the reference backend").count(),
+        1,
+        "{err}"
+    );
+    assert!(err.contains("simulated device loss"), "{err}");
+    assert!(err.contains("1 of 4 inputs failed"), "{err}");
+    let files = files_under(&t.join("out"));
+    assert_eq!(files.len(), 3, "{files:?}");
+    // With two threads the failed call may be any image's; the images run
+    // after it ran on the reference backend and match it.
+    let mut on_reference = 0;
+    for f in &files {
+        let got = corners_of(&read_json(&t.join("out").join(f)));
+        let want = corners_of(&read_json(&t.join("ref").join(f)));
+        assert_eq!(got.len(), want.len(), "{f}");
+        assert!(unmatched(&got, &want, 1e-2).is_empty(), "{f}");
+        on_reference += usize::from(got == want);
+    }
+    assert!(
+        on_reference >= 1,
+        "some images ran on the reference backend"
+    );
+}
+
+#[test]
+fn the_test_hook_on_the_reference_backend_fails_just_that_image() {
+    let t = TempDir::new("hookref");
+    let names = four_images(&t);
+    let o = run_with(
+        &t.0,
+        &[
+            "detect",
+            "in",
+            "--out",
+            "out",
+            "--backend",
+            "reference",
+            "--jobs",
+            "1",
+        ],
+        &[("OPTCORNER_TEST_FAIL_GPU_AT", "2")],
+    );
+    assert_no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains(&format!("{}: detection failed: GPU error", names[2])),
+        "{err}"
+    );
+    assert!(!err.contains("rebuilt"), "no GPU to rebuild: {err}");
+    assert_eq!(files_under(&t.join("out")), ["0.json", "1.json", "3.json"]);
+    // A malformed hook is a usage error, and the hook is not in --help.
+    let o = run_with(
+        &t.0,
+        &["detect", "in", "--out", "bad", "--backend", "reference"],
+        &[("OPTCORNER_TEST_FAIL_GPU_AT", "soon")],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let help = run_in(&t.0, &["detect", "--help"]);
+    assert!(!String::from_utf8_lossy(&help.stdout).contains("OPTCORNER_TEST"));
+}
