@@ -61,30 +61,25 @@ fn four_images(t: &TempDir) -> Vec<String> {
         .collect()
 }
 
-/// (x, y, type) of each corner in a JSON output object.
-fn corners_of(v: &Value) -> Vec<(f64, f64, u64)> {
-    v["corners"]
-        .as_array()
-        .expect("corners")
+/// The backend `-v` reports for each image that succeeded, by image name.
+fn backends_in_verbose(err: &str, names: &[String]) -> Vec<(String, Option<&'static str>)> {
+    names
         .iter()
-        .map(|c| {
-            (
-                c["x"].as_f64().expect("finite x"),
-                c["y"].as_f64().expect("finite y"),
-                c["type"].as_u64().unwrap(),
-            )
+        .map(|name| {
+            let line = err
+                .lines()
+                .find(|l| l.starts_with(&format!("{name}: ")) && l.contains(" corners"));
+            let backend = line.and_then(|l| {
+                if l.contains("; gpu; ") {
+                    Some("gpu")
+                } else if l.contains("; reference; ") {
+                    Some("reference")
+                } else {
+                    None
+                }
+            });
+            (name.clone(), backend)
         })
-        .collect()
-}
-
-/// The points of `a` with no point of `b` of the same type within `tol`.
-fn unmatched(a: &[(f64, f64, u64)], b: &[(f64, f64, u64)], tol: f64) -> Vec<(f64, f64, u64)> {
-    a.iter()
-        .filter(|p| {
-            !b.iter()
-                .any(|q| q.2 == p.2 && (q.0 - p.0).hypot(q.1 - p.1) <= tol)
-        })
-        .copied()
         .collect()
 }
 
@@ -99,7 +94,7 @@ fn a_lost_gpu_device_fails_one_image_and_the_batch_goes_on() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let o = run_with(
         &t.0,
-        &["detect", "in", "--out", "out", "--jobs", "1"],
+        &["detect", "in", "--out", "out", "--jobs", "1", "-v"],
         &[("OPTCORNER_TEST_FAIL_GPU_AT", "1")],
     );
     assert_no_panic(&o);
@@ -115,6 +110,12 @@ fn a_lost_gpu_device_fails_one_image_and_the_batch_goes_on() {
     assert!(err.contains("rebuilt the GPU device"), "{err}");
     assert!(!err.contains("reference backend"), "{err}");
     assert!(err.contains("1 of 4 inputs failed"), "{err}");
+    // Before and after the loss, on the (rebuilt) GPU.
+    let backends = backends_in_verbose(&err, &names);
+    for (i, (name, backend)) in backends.iter().enumerate() {
+        let want = (i != 1).then_some("gpu");
+        assert_eq!(*backend, want, "{name}: {err}");
+    }
     assert_eq!(files_under(&t.join("out")), ["0.json", "2.json", "3.json"]);
     for f in ["0.json", "2.json", "3.json"] {
         let got = std::fs::read(t.join("out").join(f)).unwrap();
@@ -126,7 +127,17 @@ fn a_lost_gpu_device_fails_one_image_and_the_batch_goes_on() {
 #[test]
 fn when_the_gpu_cannot_be_rebuilt_the_rest_runs_on_the_reference() {
     let t = TempDir::new("fallback");
-    four_images(&t);
+    let names = four_images(&t);
+    // The signal the fallback is judged by: `-v` names each image's backend,
+    // and says "gpu" for a GPU run of the same images.
+    let o = run_in(&t.0, &["detect", "in", "--out", "gpu", "--jobs", "1", "-v"]);
+    if no_adapter_skip(&o, "fallback to the reference backend") {
+        return;
+    }
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    for (name, backend) in backends_in_verbose(&stderr(&o), &names) {
+        assert_eq!(backend, Some("gpu"), "{name}: {}", stderr(&o));
+    }
     let o = run_in(
         &t.0,
         &["detect", "in", "--out", "ref", "--backend", "reference"],
@@ -134,15 +145,12 @@ fn when_the_gpu_cannot_be_rebuilt_the_rest_runs_on_the_reference() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let o = run_with(
         &t.0,
-        &["detect", "in", "--out", "out", "--jobs", "2"],
+        &["detect", "in", "--out", "out", "--jobs", "2", "-v"],
         &[
             ("OPTCORNER_TEST_FAIL_GPU_AT", "0"),
             ("OPTCORNER_TEST_FAIL_GPU_REBUILD", "1"),
         ],
     );
-    if no_adapter_skip(&o, "fallback to the reference backend") {
-        return;
-    }
     assert_no_panic(&o);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let err = stderr(&o);
@@ -155,20 +163,31 @@ fn when_the_gpu_cannot_be_rebuilt_the_rest_runs_on_the_reference() {
     assert!(err.contains("1 of 4 inputs failed"), "{err}");
     let files = files_under(&t.join("out"));
     assert_eq!(files.len(), 3, "{files:?}");
-    // With two threads the failed call may be any image's; the images run
-    // after it ran on the reference backend and match it.
-    let mut on_reference = 0;
-    for f in &files {
-        let got = corners_of(&read_json(&t.join("out").join(f)));
-        let want = corners_of(&read_json(&t.join("ref").join(f)));
-        assert_eq!(got.len(), want.len(), "{f}");
-        assert!(unmatched(&got, &want, 1e-2).is_empty(), "{f}");
-        on_reference += usize::from(got == want);
-    }
+    // With two threads the failed call (the first) may be either of the
+    // first two images; every call after it waited for the replacement, so
+    // each image that succeeded ran on the reference backend and gives its
+    // output exactly.
+    let backends = backends_in_verbose(&err, &names);
+    let failed: Vec<_> = backends.iter().filter(|(_, b)| b.is_none()).collect();
+    assert_eq!(failed.len(), 1, "{backends:?}\n{err}");
     assert!(
-        on_reference >= 1,
-        "some images ran on the reference backend"
+        [&names[0], &names[1]].contains(&&failed[0].0),
+        "the first call failed: {backends:?}"
     );
+    for (name, backend) in &backends {
+        if backend.is_some() {
+            assert_eq!(*backend, Some("reference"), "{name}: {err}");
+        }
+    }
+    for f in &files {
+        let got: Value = read_json(&t.join("out").join(f));
+        let want: Value = read_json(&t.join("ref").join(f));
+        assert!(
+            !want["corners"].as_array().unwrap().is_empty(),
+            "{f}: something to compare"
+        );
+        assert_eq!(got["corners"], want["corners"], "{f}");
+    }
 }
 
 #[test]

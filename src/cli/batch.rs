@@ -153,9 +153,17 @@ impl Engine {
         self.current().backend()
     }
 
-    /// Detects `gray`'s corners; after a GPU error, also a notice saying
-    /// what the following images run on.
-    fn detect(&self, gray: &Gray) -> (Result<Vec<Corner>, Error>, Duration, Option<String>) {
+    /// Detects `gray`'s corners, saying which backend ran; after a GPU
+    /// error, also a notice saying what the following images run on.
+    fn detect(
+        &self,
+        gray: &Gray,
+    ) -> (
+        Result<Vec<Corner>, Error>,
+        Duration,
+        Backend,
+        Option<String>,
+    ) {
         // For the GPU the clock runs inside the lock: time on the device,
         // not time waiting for it.
         let _guard = (self.backend() == Backend::Gpu)
@@ -177,7 +185,7 @@ impl Engine {
         let notice = (lost && detector.backend() == Backend::Gpu)
             .then(|| self.replace(&detector))
             .flatten();
-        (result, elapsed, notice)
+        (result, elapsed, detector.backend(), notice)
     }
 
     /// Replaces `failed` (unless another thread already did) with a fresh
@@ -236,6 +244,8 @@ pub struct Summary {
 struct Success {
     width: u32,
     height: u32,
+    /// The backend that detected this image's corners.
+    backend: Backend,
     corners: usize,
     line: Option<Vec<u8>>,
     decode: Duration,
@@ -388,7 +398,7 @@ fn process_inner(
         task.overlay.is_some(),
     )?;
     let decode_time = t0.elapsed();
-    let (corners, detect_time, after) = engine.detect(&image.gray);
+    let (corners, detect_time, backend, after) = engine.detect(&image.gray);
     *notice = after;
     let corners = corners.map_err(|e| format!("detection failed: {e}"))?;
     // JSON has no NaN or infinity; never write a record that would need one.
@@ -433,6 +443,7 @@ fn process_inner(
     Ok(Success {
         width: image.width,
         height: image.height,
+        backend,
         corners: corners.len(),
         line,
         decode: decode_time,
@@ -472,9 +483,13 @@ fn verbose_line(task: &Task, s: &Success) {
         _ => String::new(),
     };
     let ms = |d: Duration| d.as_secs_f64() * 1e3;
+    let backend = match s.backend {
+        Backend::Gpu => "gpu",
+        Backend::Reference => "reference",
+    };
     let _ = writeln!(
         io::stderr().lock(),
-        "{}: {} corners{to} ({}×{}; decode {:.1} ms, detect {:.1} ms, write {:.1} ms)",
+        "{}: {} corners{to} ({}×{}; {backend}; decode {:.1} ms, detect {:.1} ms, write {:.1} ms)",
         task.shown,
         s.corners,
         s.width,
