@@ -327,34 +327,42 @@ fn help_shows_defaults() {
             "detect --help lacks {needle}:\n{text}"
         );
     }
-    // Every knob's default, as the library has it.
-    let d = optcorner::DetectorConfig::default();
-    let p = optcorner::DetectorConfig::paper();
-    for (flag, value) in [
-        ("--half-size", d.half_size.to_string()),
-        ("--z", d.z.to_string()),
-        ("--threshold-rel", d.threshold_relative.to_string()),
-        ("--threshold-abs", d.threshold_absolute.to_string()),
-        ("--canny-sigma", d.canny.sigma.to_string()),
-        ("--canny-low", d.canny.low_threshold.to_string()),
-        ("--canny-high", d.canny.high_threshold.to_string()),
-        ("--angle-tolerance", d.angle_tolerance_degrees.to_string()),
-    ] {
+    // Every knob's default and the paper preset's, as README.md's
+    // configuration table documents them (spelled as the flags take them):
+    // literals, not the library's values, so a changed default fails here
+    // until the README and this table change with it.
+    let documented: [(&str, &str, &str); 15] = [
+        ("--half-size", "2", "4"),
+        ("--z", "0.2", "0.2"),
+        ("--cone-reference", "paper", "paper"),
+        ("--zero-mean", "true", "false"),
+        ("--threshold-rel", "0.5", "0.5"),
+        ("--threshold-abs", "0", "0"),
+        ("--canny-sigma", "1", "1"),
+        ("--canny-low", "4", "4"),
+        ("--canny-high", "10", "10"),
+        ("--edge-radius", "2", "0"),
+        ("--angle-tolerance", "10", "10"),
+        ("--nms-radius", "3", "0"),
+        ("--border-margin", "4", "0"),
+        ("--refine-radius", "5", "0"),
+        ("--max-corners", "all", "all"),
+    ];
+    for (flag, default, paper) in documented {
         let section = text.split(&format!("{flag} <")).nth(1).expect(flag);
         let section = &section[..section.find("\n\n").unwrap_or(section.len())];
+        let want = if default == paper {
+            format!("[default: {default}]")
+        } else {
+            format!("[default: {default}; with --preset paper: {paper}]")
+        };
         assert!(
-            section.contains(&format!("[default: {value}")),
-            "{flag} should show default {value}: {section}"
+            section.contains(&want),
+            "{flag} should show {want}: {section}"
         );
     }
-    let section = text.split("--nms-radius <").nth(1).unwrap();
-    assert!(
-        section.contains(&format!(
-            "[default: {}; with --preset paper: {}]",
-            d.nms_radius, p.nms_radius
-        )),
-        "{section}"
-    );
+    let section = text.split("--tile-size <").nth(1).expect("--tile-size");
+    assert!(section.contains("[default: auto]"), "{section}");
     let o = run(&["masks", "--help"]);
     assert_eq!(o.status.code(), Some(0));
     let text = stdout(&o);
