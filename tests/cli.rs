@@ -7,6 +7,8 @@ use std::process::Output;
 
 mod common;
 use common::cli::{no_adapter_skip, optcorner_bin, stderr};
+use optcorner::reference::{decode, submask::max_response, ReferenceDetector};
+use optcorner::{AsGrayInput, DetectorConfig};
 use common::temp_dir::TempDir;
 
 const SAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/data/blocks.png");
@@ -477,26 +479,107 @@ fn never_overwrites_an_input() {
     assert_eq!(std::fs::read(&input).unwrap(), before, "input unchanged");
 }
 
-#[test]
-fn max_corners_and_threshold_are_applied() {
-    let dir = TempDir::new("max");
-    let out = dir.path().join("out");
-    let o = run(&[
+/// The corners of `SAMPLE` with the paper preset, `--threshold-rel
+/// threshold` and `extra` flags, in the order written; `None` where the GPU
+/// is wanted and there is no adapter.
+fn paper_corners(
+    dir: &TempDir,
+    out: &str,
+    threshold: &str,
+    extra: &[&str],
+) -> Option<Vec<JsonCorner>> {
+    let out = dir.path().join(out);
+    let mut args = vec![
         "detect",
         SAMPLE,
         "--out",
         out.to_str().unwrap(),
-        "--backend",
-        "reference",
-        "--max-corners",
-        "3",
-        "--threshold-rel",
-        "0.3",
         "--preset",
         "paper",
-    ]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert_eq!(read_output(&out.join("blocks.json"), SAMPLE).len(), 3);
+        "--threshold-rel",
+        threshold,
+    ];
+    args.extend(extra);
+    let o = run(&args);
+    if no_adapter_skip(&o, "max corners and threshold on the GPU") {
+        return None;
+    }
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
+    Some(read_output(&out.join("blocks.json"), SAMPLE))
+}
+
+#[test]
+fn max_corners_and_threshold_are_applied() {
+    // The paper preset has no suppression and no refinement: the corners at
+    // a threshold are exactly the gated pixels whose cornerness C clears
+    // `threshold × max C`, with C as their response; a lower threshold only
+    // adds corners, all weaker.
+    let gray = image::open(SAMPLE).unwrap().to_luma8();
+    let reference = ReferenceDetector::new(DetectorConfig::paper()).unwrap();
+    let (cornerness, _) = reference.cornerness(&decode(&gray.as_gray_input()));
+    let max_c = max_response(&cornerness);
+    let (threshold, lower) = (0.7, 0.5);
+    // f32 responses (and the GPU's f32 maximum) against the f64 maximum.
+    let bound = threshold * max_c;
+    let slack = 1e-5 * bound;
+    let dir = TempDir::new("max");
+    let runs: [(&str, &[&str]); 3] = [
+        ("reference", &["--backend", "reference"]),
+        ("gpu", &["--backend", "gpu"]),
+        ("gpu tiled", &["--backend", "gpu", "--tile-size", "64"]),
+    ];
+    for (i, (name, backend)) in runs.into_iter().enumerate() {
+        let at = |what: &str, t: f64, more: &[&str]| {
+            let mut extra = backend.to_vec();
+            extra.extend(more);
+            paper_corners(&dir, &format!("{i}-{what}"), &t.to_string(), &extra)
+        };
+        let Some(top) = at("top", threshold, &["--max-corners", "3"]) else {
+            return;
+        };
+        let all = at("all", threshold, &[]).unwrap();
+        let wide = at("wide", lower, &[]).unwrap();
+        assert!(
+            all.len() > 3,
+            "{name}: {} corners: max-corners must cut",
+            all.len()
+        );
+        assert!(
+            wide.len() > all.len(),
+            "{name}: the threshold must cut: {} and {}",
+            wide.len(),
+            all.len()
+        );
+        // Order: strongest first, then top to bottom, left to right.
+        for list in [&all, &wide] {
+            for w in list.windows(2) {
+                let (a, b) = (&w[0], &w[1]);
+                assert!(
+                    a.response > b.response
+                        || (a.response == b.response && (a.y, a.x) < (b.y, b.x)),
+                    "{name}: out of order: {a:?} before {b:?}"
+                );
+            }
+        }
+        // The threshold: every corner clears it, every one the lower
+        // threshold adds does not.
+        for c in &all {
+            assert!(c.response >= bound - slack, "{name}: {c:?} under {bound}");
+        }
+        assert_eq!(
+            wide[..all.len()],
+            all[..],
+            "{name}: the lower threshold adds only weaker corners"
+        );
+        for c in &wide[all.len()..] {
+            assert!(
+                c.response < bound + slack,
+                "{name}: {c:?} clears {bound} yet was dropped"
+            );
+        }
+        // max-corners keeps the strongest, in order.
+        assert_eq!(top, all[..3], "{name}");
+    }
 }
 
 #[test]
