@@ -7,9 +7,9 @@ use std::process::Output;
 
 mod common;
 use common::cli::{no_adapter_skip, optcorner_bin, stderr};
+use common::temp_dir::TempDir;
 use optcorner::reference::{decode, submask::max_response, ReferenceDetector};
 use optcorner::{AsGrayInput, DetectorConfig};
-use common::temp_dir::TempDir;
 
 const SAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/data/blocks.png");
 
@@ -606,22 +606,81 @@ fn info_describes_the_adapter() {
 }
 
 #[test]
-fn colour_and_16_bit_inputs_give_the_same_corners() {
+fn colour_inputs_are_read_as_rec_709_luma() {
+    // Three colours whose channels differ widely and whose Rec. 709 luma
+    // (0.2126 R + 0.7152 G + 0.0722 B) is a whole grey level: the ground and
+    // square A are both 100 (A vanishes in grey, though Rec. 601 weights or
+    // a plain mean would show it at 121 or 164 against 84 or 54), square B
+    // is 190.
+    let (ground, a, b) = ([1u8, 137, 25], [216u8, 53, 224], [26u8, 244, 138]);
+    let luma = |c: [u8; 3]| (2126 * c[0] as u32 + 7152 * c[1] as u32 + 722 * c[2] as u32) / 10000;
+    assert_eq!([luma(ground), luma(a), luma(b)], [100, 100, 190]);
+    let in_a = |x: u32, y: u32| (20..60).contains(&x) && (30..90).contains(&y);
+    let in_b = |x: u32, y: u32| (90..140).contains(&x) && (30..90).contains(&y);
+    let colour_at = |x, y| {
+        if in_a(x, y) {
+            a
+        } else if in_b(x, y) {
+            b
+        } else {
+            ground
+        }
+    };
+    let dir = TempDir::new("colour");
+    let rgb = image::RgbImage::from_fn(160, 120, |x, y| image::Rgb(colour_at(x, y)));
+    let rgba = image::RgbaImage::from_fn(160, 120, |x, y| {
+        let [r, g, b] = colour_at(x, y);
+        image::Rgba([r, g, b, ((x * 7 + y * 3) % 256) as u8])
+    });
+    let grey =
+        image::GrayImage::from_fn(160, 120, |x, y| image::Luma([luma(colour_at(x, y)) as u8]));
+    let paths = ["grey.png", "rgb.png", "rgba.png"].map(|n| dir.path().join(n));
+    grey.save(&paths[0]).unwrap();
+    rgb.save(&paths[1]).unwrap();
+    rgba.save(&paths[2]).unwrap();
+    let out = dir.path().join("out");
+    let mut args = vec!["detect"];
+    args.extend(paths.iter().map(|p| p.to_str().unwrap()));
+    args.extend(["--out", out.to_str().unwrap(), "--backend", "reference"]);
+    let o = run(&args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let corners = |name: &str, path: &Path| {
+        let text = std::fs::read_to_string(out.join(name)).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(v["image"], path.to_str().unwrap());
+        v["corners"].clone()
+    };
+    let want = corners("grey.json", &paths[0]);
+    let found = want.as_array().unwrap();
+    assert_eq!(found.len(), 4, "the corners of B only: {want}");
+    for c in found {
+        let (x, y) = (c["x"].as_f64().unwrap(), c["y"].as_f64().unwrap());
+        let near = [(90.0, 30.0), (139.0, 30.0), (90.0, 89.0), (139.0, 89.0)]
+            .iter()
+            .any(|(bx, by)| (x - bx).abs() <= 1.5 && (y - by).abs() <= 1.5);
+        assert!(near, "a corner away from B's: {c}");
+    }
+    assert_eq!(corners("rgb.json", &paths[1]), want, "RGB input");
+    assert_eq!(
+        corners("rgba.json", &paths[2]),
+        want,
+        "RGBA input (alpha dropped)"
+    );
+}
+
+#[test]
+fn sixteen_bit_input_gives_the_same_corners() {
     let dir = TempDir::new("depth");
     let gray = image::open(SAMPLE).unwrap().to_luma8();
-    let rgba = image::DynamicImage::ImageLuma8(gray.clone()).to_rgba8();
     let wide = image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::from_fn(320, 240, |x, y| {
         image::Luma([gray.get_pixel(x, y)[0] as u16 * 257])
     });
-    let rgba_path = dir.path().join("rgba.png");
     let wide_path = dir.path().join("wide.png");
-    rgba.save(&rgba_path).unwrap();
     wide.save(&wide_path).unwrap();
     let out = dir.path().join("out");
     let o = run(&[
         "detect",
         SAMPLE,
-        rgba_path.to_str().unwrap(),
         wide_path.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
@@ -633,14 +692,10 @@ fn colour_and_16_bit_inputs_give_the_same_corners() {
         cs.into_iter().map(|c| (c.x, c.y, c.kind)).collect()
     };
     let base = strip(read_output(&out.join("blocks.json"), SAMPLE));
-    let rgba = strip(read_output(
-        &out.join("rgba.json"),
-        rgba_path.to_str().unwrap(),
-    ));
+    assert!(!base.is_empty());
     let wide = strip(read_output(
         &out.join("wide.json"),
         wide_path.to_str().unwrap(),
     ));
-    assert_eq!(rgba, base, "RGBA input");
     assert_eq!(wide, base, "16-bit input");
 }
