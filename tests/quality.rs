@@ -1,7 +1,9 @@
 //! A small version of the quality benchmark (`examples/bench.rs`): a few
 //! anti-aliased scenes with exact ground truth, generated here, detected by
 //! the reference backend and scored by the benchmark's own scorer. The bounds
-//! are loose; they catch a broken detector, not a small regression.
+//! sit a little under what these scenes measure (precision and recall 1.000,
+//! mean error 0.21 px; the benchmark's σ = 4 set gives about 0.97), so a
+//! real regression fails.
 
 #[allow(dead_code)]
 #[path = "../examples/bench/metrics.rs"]
@@ -86,8 +88,7 @@ fn detections(corners: &[optcorner::Corner]) -> Vec<Detection> {
 #[test]
 fn right_angles_at_noise_4_are_found_and_located() {
     let detector = Detector::new(DetectorConfig::default(), Backend::Reference).unwrap();
-    // 3 px: the default finds corners on the bisector about a pixel or two
-    // inside the apex; the error bound below still checks localisation.
+    // 3 px to count a match; the mean-error bound below checks localisation.
     let mut acc = Accumulator::with_tolerance(3.0);
     for (k, (polarity, turn)) in [
         (Polarity::BrightOnDark, 0.0),
@@ -122,14 +123,20 @@ fn right_angles_at_noise_4_are_found_and_located() {
         s.default_count,
         s.n_truth
     );
-    assert!(convex_90 >= 0.6, "recall on 90° corners {convex_90:.3}");
+    // Measured: 1.000 everywhere and 0.21 px over 66 true corners (51 at
+    // 90°, 15 at 270°); the bounds allow two misses, two false corners, one
+    // missed reflex corner and 0.1 px.
+    let reflex = s.default_bucket_recall[4];
+    assert!(convex_90 >= 0.95, "recall on 90° corners {convex_90:.3}");
+    assert!(reflex >= 0.9, "recall on 270° corners {reflex:.3}");
+    assert!(s.default_recall >= 0.97, "recall {:.3}", s.default_recall);
     assert!(
-        s.default_precision >= 0.6,
+        s.default_precision >= 0.97,
         "precision {:.3}",
         s.default_precision
     );
     assert!(
-        s.default_error <= 2.0,
+        s.default_error <= 0.3,
         "mean error {:.2} px",
         s.default_error
     );
