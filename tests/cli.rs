@@ -3,13 +3,14 @@
 //! exit codes.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 mod common;
-use common::cli::{no_adapter_skip, stderr};
+use common::cli::{no_adapter_skip, optcorner_bin, stderr};
 use common::temp_dir::TempDir;
+use optcorner::reference::{decode, submask::max_response, ReferenceDetector};
+use optcorner::{AsGrayInput, DetectorConfig};
 
-const BIN: &str = env!("CARGO_BIN_EXE_optcorner");
 const SAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/data/blocks.png");
 
 /// Fig. 5 of the paper (Type-1 mask × 20, truncated), top row first.
@@ -39,10 +40,7 @@ const FIG_2: &str = "\
 ";
 
 fn run(args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .output()
-        .expect("run optcorner")
+    optcorner_bin().args(args).output().expect("run optcorner")
 }
 
 fn stdout(o: &Output) -> String {
@@ -361,34 +359,42 @@ fn help_shows_defaults() {
             "detect --help lacks {needle}:\n{text}"
         );
     }
-    // Every knob's default, as the library has it.
-    let d = optcorner::DetectorConfig::default();
-    let p = optcorner::DetectorConfig::paper();
-    for (flag, value) in [
-        ("--half-size", d.half_size.to_string()),
-        ("--z", d.z.to_string()),
-        ("--threshold-rel", d.threshold_relative.to_string()),
-        ("--threshold-abs", d.threshold_absolute.to_string()),
-        ("--canny-sigma", d.canny.sigma.to_string()),
-        ("--canny-low", d.canny.low_threshold.to_string()),
-        ("--canny-high", d.canny.high_threshold.to_string()),
-        ("--angle-tolerance", d.angle_tolerance_degrees.to_string()),
-    ] {
+    // Every knob's default and the paper preset's, as README.md's
+    // configuration table documents them (spelled as the flags take them):
+    // literals, not the library's values, so a changed default fails here
+    // until the README and this table change with it.
+    let documented: [(&str, &str, &str); 15] = [
+        ("--half-size", "2", "4"),
+        ("--z", "0.2", "0.2"),
+        ("--cone-reference", "paper", "paper"),
+        ("--zero-mean", "true", "false"),
+        ("--threshold-rel", "0.5", "0.5"),
+        ("--threshold-abs", "0", "0"),
+        ("--canny-sigma", "1", "1"),
+        ("--canny-low", "4", "4"),
+        ("--canny-high", "10", "10"),
+        ("--edge-radius", "2", "0"),
+        ("--angle-tolerance", "10", "10"),
+        ("--nms-radius", "3", "0"),
+        ("--border-margin", "4", "0"),
+        ("--refine-radius", "5", "0"),
+        ("--max-corners", "all", "all"),
+    ];
+    for (flag, default, paper) in documented {
         let section = text.split(&format!("{flag} <")).nth(1).expect(flag);
         let section = &section[..section.find("\n\n").unwrap_or(section.len())];
+        let want = if default == paper {
+            format!("[default: {default}]")
+        } else {
+            format!("[default: {default}; with --preset paper: {paper}]")
+        };
         assert!(
-            section.contains(&format!("[default: {value}")),
-            "{flag} should show default {value}: {section}"
+            section.contains(&want),
+            "{flag} should show {want}: {section}"
         );
     }
-    let section = text.split("--nms-radius <").nth(1).unwrap();
-    assert!(
-        section.contains(&format!(
-            "[default: {}; with --preset paper: {}]",
-            d.nms_radius, p.nms_radius
-        )),
-        "{section}"
-    );
+    let section = text.split("--tile-size <").nth(1).expect("--tile-size");
+    assert!(section.contains("[default: auto]"), "{section}");
     let o = run(&["masks", "--help"]);
     assert_eq!(o.status.code(), Some(0));
     let text = stdout(&o);
@@ -503,26 +509,107 @@ fn never_overwrites_an_input() {
     assert_eq!(std::fs::read(&input).unwrap(), before, "input unchanged");
 }
 
-#[test]
-fn max_corners_and_threshold_are_applied() {
-    let dir = TempDir::new("max");
-    let out = dir.path().join("out");
-    let o = run(&[
+/// The corners of `SAMPLE` with the paper preset, `--threshold-rel
+/// threshold` and `extra` flags, in the order written; `None` where the GPU
+/// is wanted and there is no adapter.
+fn paper_corners(
+    dir: &TempDir,
+    out: &str,
+    threshold: &str,
+    extra: &[&str],
+) -> Option<Vec<JsonCorner>> {
+    let out = dir.path().join(out);
+    let mut args = vec![
         "detect",
         SAMPLE,
         "--out",
         out.to_str().unwrap(),
-        "--backend",
-        "reference",
-        "--max-corners",
-        "3",
-        "--threshold-rel",
-        "0.3",
         "--preset",
         "paper",
-    ]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert_eq!(read_output(&out.join("blocks.json"), SAMPLE).len(), 3);
+        "--threshold-rel",
+        threshold,
+    ];
+    args.extend(extra);
+    let o = run(&args);
+    if no_adapter_skip(&o, "max corners and threshold on the GPU") {
+        return None;
+    }
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
+    Some(read_output(&out.join("blocks.json"), SAMPLE))
+}
+
+#[test]
+fn max_corners_and_threshold_are_applied() {
+    // The paper preset has no suppression and no refinement: the corners at
+    // a threshold are exactly the gated pixels whose cornerness C clears
+    // `threshold × max C`, with C as their response; a lower threshold only
+    // adds corners, all weaker.
+    let gray = image::open(SAMPLE).unwrap().to_luma8();
+    let reference = ReferenceDetector::new(DetectorConfig::paper()).unwrap();
+    let (cornerness, _) = reference.cornerness(&decode(&gray.as_gray_input()));
+    let max_c = max_response(&cornerness);
+    let (threshold, lower) = (0.7, 0.5);
+    // f32 responses (and the GPU's f32 maximum) against the f64 maximum.
+    let bound = threshold * max_c;
+    let slack = 1e-5 * bound;
+    let dir = TempDir::new("max");
+    let runs: [(&str, &[&str]); 3] = [
+        ("reference", &["--backend", "reference"]),
+        ("gpu", &["--backend", "gpu"]),
+        ("gpu tiled", &["--backend", "gpu", "--tile-size", "64"]),
+    ];
+    for (i, (name, backend)) in runs.into_iter().enumerate() {
+        let at = |what: &str, t: f64, more: &[&str]| {
+            let mut extra = backend.to_vec();
+            extra.extend(more);
+            paper_corners(&dir, &format!("{i}-{what}"), &t.to_string(), &extra)
+        };
+        let Some(top) = at("top", threshold, &["--max-corners", "3"]) else {
+            return;
+        };
+        let all = at("all", threshold, &[]).unwrap();
+        let wide = at("wide", lower, &[]).unwrap();
+        assert!(
+            all.len() > 3,
+            "{name}: {} corners: max-corners must cut",
+            all.len()
+        );
+        assert!(
+            wide.len() > all.len(),
+            "{name}: the threshold must cut: {} and {}",
+            wide.len(),
+            all.len()
+        );
+        // Order: strongest first, then top to bottom, left to right.
+        for list in [&all, &wide] {
+            for w in list.windows(2) {
+                let (a, b) = (&w[0], &w[1]);
+                assert!(
+                    a.response > b.response
+                        || (a.response == b.response && (a.y, a.x) < (b.y, b.x)),
+                    "{name}: out of order: {a:?} before {b:?}"
+                );
+            }
+        }
+        // The threshold: every corner clears it, every one the lower
+        // threshold adds does not.
+        for c in &all {
+            assert!(c.response >= bound - slack, "{name}: {c:?} under {bound}");
+        }
+        assert_eq!(
+            wide[..all.len()],
+            all[..],
+            "{name}: the lower threshold adds only weaker corners"
+        );
+        for c in &wide[all.len()..] {
+            assert!(
+                c.response < bound + slack,
+                "{name}: {c:?} clears {bound} yet was dropped"
+            );
+        }
+        // max-corners keeps the strongest, in order.
+        assert_eq!(top, all[..3], "{name}");
+    }
 }
 
 #[test]
@@ -549,22 +636,81 @@ fn info_describes_the_adapter() {
 }
 
 #[test]
-fn colour_and_16_bit_inputs_give_the_same_corners() {
+fn colour_inputs_are_read_as_rec_709_luma() {
+    // Three colours whose channels differ widely and whose Rec. 709 luma
+    // (0.2126 R + 0.7152 G + 0.0722 B) is a whole grey level: the ground and
+    // square A are both 100 (A vanishes in grey, though Rec. 601 weights or
+    // a plain mean would show it at 121 or 164 against 84 or 54), square B
+    // is 190.
+    let (ground, a, b) = ([1u8, 137, 25], [216u8, 53, 224], [26u8, 244, 138]);
+    let luma = |c: [u8; 3]| (2126 * c[0] as u32 + 7152 * c[1] as u32 + 722 * c[2] as u32) / 10000;
+    assert_eq!([luma(ground), luma(a), luma(b)], [100, 100, 190]);
+    let in_a = |x: u32, y: u32| (20..60).contains(&x) && (30..90).contains(&y);
+    let in_b = |x: u32, y: u32| (90..140).contains(&x) && (30..90).contains(&y);
+    let colour_at = |x, y| {
+        if in_a(x, y) {
+            a
+        } else if in_b(x, y) {
+            b
+        } else {
+            ground
+        }
+    };
+    let dir = TempDir::new("colour");
+    let rgb = image::RgbImage::from_fn(160, 120, |x, y| image::Rgb(colour_at(x, y)));
+    let rgba = image::RgbaImage::from_fn(160, 120, |x, y| {
+        let [r, g, b] = colour_at(x, y);
+        image::Rgba([r, g, b, ((x * 7 + y * 3) % 256) as u8])
+    });
+    let grey =
+        image::GrayImage::from_fn(160, 120, |x, y| image::Luma([luma(colour_at(x, y)) as u8]));
+    let paths = ["grey.png", "rgb.png", "rgba.png"].map(|n| dir.path().join(n));
+    grey.save(&paths[0]).unwrap();
+    rgb.save(&paths[1]).unwrap();
+    rgba.save(&paths[2]).unwrap();
+    let out = dir.path().join("out");
+    let mut args = vec!["detect"];
+    args.extend(paths.iter().map(|p| p.to_str().unwrap()));
+    args.extend(["--out", out.to_str().unwrap(), "--backend", "reference"]);
+    let o = run(&args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let corners = |name: &str, path: &Path| {
+        let text = std::fs::read_to_string(out.join(name)).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(v["image"], path.to_str().unwrap());
+        v["corners"].clone()
+    };
+    let want = corners("grey.json", &paths[0]);
+    let found = want.as_array().unwrap();
+    assert_eq!(found.len(), 4, "the corners of B only: {want}");
+    for c in found {
+        let (x, y) = (c["x"].as_f64().unwrap(), c["y"].as_f64().unwrap());
+        let near = [(90.0, 30.0), (139.0, 30.0), (90.0, 89.0), (139.0, 89.0)]
+            .iter()
+            .any(|(bx, by)| (x - bx).abs() <= 1.5 && (y - by).abs() <= 1.5);
+        assert!(near, "a corner away from B's: {c}");
+    }
+    assert_eq!(corners("rgb.json", &paths[1]), want, "RGB input");
+    assert_eq!(
+        corners("rgba.json", &paths[2]),
+        want,
+        "RGBA input (alpha dropped)"
+    );
+}
+
+#[test]
+fn sixteen_bit_input_gives_the_same_corners() {
     let dir = TempDir::new("depth");
     let gray = image::open(SAMPLE).unwrap().to_luma8();
-    let rgba = image::DynamicImage::ImageLuma8(gray.clone()).to_rgba8();
     let wide = image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::from_fn(320, 240, |x, y| {
         image::Luma([gray.get_pixel(x, y)[0] as u16 * 257])
     });
-    let rgba_path = dir.path().join("rgba.png");
     let wide_path = dir.path().join("wide.png");
-    rgba.save(&rgba_path).unwrap();
     wide.save(&wide_path).unwrap();
     let out = dir.path().join("out");
     let o = run(&[
         "detect",
         SAMPLE,
-        rgba_path.to_str().unwrap(),
         wide_path.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
@@ -576,14 +722,10 @@ fn colour_and_16_bit_inputs_give_the_same_corners() {
         cs.into_iter().map(|c| (c.x, c.y, c.kind)).collect()
     };
     let base = strip(read_output(&out.join("blocks.json"), SAMPLE));
-    let rgba = strip(read_output(
-        &out.join("rgba.json"),
-        rgba_path.to_str().unwrap(),
-    ));
+    assert!(!base.is_empty());
     let wide = strip(read_output(
         &out.join("wide.json"),
         wide_path.to_str().unwrap(),
     ));
-    assert_eq!(rgba, base, "RGBA input");
     assert_eq!(wide, base, "16-bit input");
 }

@@ -1,22 +1,42 @@
 //! Helpers shared by the tests that run the `optcorner` binary.
 
 use std::path::Path;
-use std::process::Output;
+use std::process::{Command, Output};
 
 use serde_json::Value;
+
+/// The variables of the binary's test hooks (`src/cli/batch.rs`).
+pub const TEST_HOOK_VARS: [&str; 2] = [
+    "OPTCORNER_TEST_FAIL_GPU_AT",
+    "OPTCORNER_TEST_FAIL_GPU_REBUILD",
+];
+
+/// The `optcorner` binary, with the test hooks' variables cleared so that
+/// none set in the environment changes what a test sees.
+pub fn optcorner_bin() -> Command {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_optcorner"));
+    for var in TEST_HOOK_VARS {
+        cmd.env_remove(var);
+    }
+    cmd
+}
 
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// Whether a GPU run failed only because there is no adapter, in which case
-/// the caller skips — unless `CI=true`, where a missing adapter is a failure.
+/// the caller skips — unless under CI ([`super::under_ci`]), where a missing
+/// adapter is a failure.
 pub fn no_adapter_skip(o: &Output, what: &str) -> bool {
     if o.status.code() == Some(1) && stderr(o).contains("no GPU adapter") {
-        if std::env::var("CI").as_deref() == Ok("true") {
-            panic!("{what}: no GPU adapter under CI=true:\n{}", stderr(o));
+        if super::under_ci() {
+            panic!("{what}: no GPU adapter under CI:\n{}", stderr(o));
         }
-        eprintln!("skipping {what}: no GPU adapter ({})", stderr(o).trim());
+        super::skip_note(format_args!(
+            "{what}: no GPU adapter ({})",
+            stderr(o).trim()
+        ));
         return true;
     }
     false
