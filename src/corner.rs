@@ -28,13 +28,97 @@ pub struct CornerAngle {
     pub bisector_degrees: f32,
 }
 
-/// The order every backend returns: strongest first, then top to bottom,
-/// left to right, so equal inputs give equal lists.
-pub(crate) fn sort_corners(corners: &mut [Corner]) {
-    corners.sort_by(|a, b| {
+/// Corners of one type closer than this (pixels) are one corner, found by
+/// several pixels. Suppression keeps pixels whose responses tie (any rule
+/// that picked one would depend on the scan's direction), and the tied
+/// pixels of one corner refine to one point: at an X-junction four of them
+/// do, two of each type.
+pub(crate) const COINCIDENT_PX: f32 = 0.01;
+
+/// The list every backend returns: coincident corners of one type merged
+/// into one, then strongest first, top to bottom, left to right (and by
+/// type and angle where all of those are equal), so equal inputs give equal
+/// lists whatever order the corners were found in.
+pub(crate) fn merge_and_sort(corners: &mut Vec<Corner>) {
+    let by_type_and_column = |a: &Corner, b: &Corner| {
+        a.corner_type
+            .cmp(&b.corner_type)
+            .then(a.x.total_cmp(&b.x))
+            .then(a.y.total_cmp(&b.y))
+    };
+    corners.sort_by(by_type_and_column);
+    let mut merged: Vec<Corner> = Vec::with_capacity(corners.len());
+    let mut taken = vec![false; corners.len()];
+    for i in 0..corners.len() {
+        if taken[i] {
+            continue;
+        }
+        let first = corners[i];
+        let mut group = vec![first];
+        for (j, other) in corners.iter().enumerate().skip(i + 1) {
+            if other.corner_type != first.corner_type || other.x - first.x > COINCIDENT_PX {
+                break;
+            }
+            if !taken[j] && (other.y - first.y).abs() <= COINCIDENT_PX {
+                taken[j] = true;
+                group.push(*other);
+            }
+        }
+        // In one order whatever order the corners came in, so the sums
+        // below round alike.
+        group.sort_by(|a, b| {
+            (a.x, a.y, a.response, angle_key(a))
+                .partial_cmp(&(b.x, b.y, b.response, angle_key(b)))
+                .expect("finite corners")
+        });
+        merged.push(mean_of(&group));
+    }
+    merged.sort_by(|a, b| {
         b.response
             .total_cmp(&a.response)
             .then(a.y.total_cmp(&b.y))
             .then(a.x.total_cmp(&b.x))
+            .then(a.corner_type.cmp(&b.corner_type))
+            .then(
+                angle_key(a)
+                    .partial_cmp(&angle_key(b))
+                    .expect("finite angles"),
+            )
     });
+    *corners = merged;
+}
+
+fn angle_key(c: &Corner) -> (f32, f32) {
+    c.angle
+        .map_or((-1.0, -1.0), |a| (a.opening_degrees, a.bisector_degrees))
+}
+
+/// One corner for a group of coincident ones: the mean position, the
+/// largest response, the mean angle (a mean of the set, so no member's
+/// place in a scan decides).
+fn mean_of(group: &[Corner]) -> Corner {
+    if group.len() == 1 {
+        return group[0];
+    }
+    let n = group.len() as f64;
+    let mean = |f: &dyn Fn(&Corner) -> f64| group.iter().map(f).sum::<f64>() / n;
+    let angles: Vec<CornerAngle> = group.iter().filter_map(|c| c.angle).collect();
+    let angle = (angles.len() == group.len()).then(|| {
+        let (x, y) = angles.iter().fold((0.0, 0.0), |(x, y), a| {
+            let b = (a.bisector_degrees as f64).to_radians();
+            (x + b.cos(), y + b.sin())
+        });
+        let opening = angles.iter().map(|a| a.opening_degrees as f64).sum::<f64>() / n;
+        CornerAngle {
+            opening_degrees: opening as f32,
+            bisector_degrees: y.atan2(x).to_degrees().rem_euclid(360.0) as f32,
+        }
+    });
+    Corner {
+        x: mean(&|c| c.x as f64) as f32,
+        y: mean(&|c| c.y as f64) as f32,
+        response: group.iter().map(|c| c.response).fold(f32::MIN, f32::max),
+        corner_type: group[0].corner_type,
+        angle,
+    }
 }

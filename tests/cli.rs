@@ -366,7 +366,7 @@ fn help_shows_defaults() {
     let documented: [(&str, &str, &str); 15] = [
         ("--half-size", "2", "4"),
         ("--z", "0.2", "0.2"),
-        ("--cone-reference", "paper", "paper"),
+        ("--cone-reference", "symmetric", "paper"),
         ("--zero-mean", "true", "false"),
         ("--threshold-rel", "0.5", "0.5"),
         ("--threshold-abs", "0", "0"),

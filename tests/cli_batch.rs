@@ -634,7 +634,7 @@ fn parameter_flags_change_the_recorded_parameters() {
     let d = optcorner::DetectorConfig::default();
     let p = parameters_for(&[]);
     let expected = serde_json::json!({
-        "half_size": d.half_size, "z": d.z, "cone_reference": "paper",
+        "half_size": d.half_size, "z": d.z, "cone_reference": "symmetric",
         "zero_mean": d.zero_mean, "threshold_relative": d.threshold_relative,
         "threshold_absolute": d.threshold_absolute,
         "canny": {"sigma": d.canny.sigma, "low_threshold": d.canny.low_threshold,

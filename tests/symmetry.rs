@@ -60,6 +60,10 @@ fn distance(a: &Corner, x: f32, y: f32) -> f32 {
     ((a.x - x).powi(2) + (a.y - y).powi(2)).sqrt()
 }
 
+fn nearest<'a>(corners: impl Iterator<Item = &'a Corner>, x: f32, y: f32) -> Option<&'a Corner> {
+    corners.min_by(|a, b| distance(a, x, y).total_cmp(&distance(b, x, y)))
+}
+
 fn angle_difference(a: f32, b: f32) -> f32 {
     let d = (a - b).rem_euclid(360.0);
     d.min(360.0 - d)
@@ -84,23 +88,24 @@ fn commutes(detector: &Detector, image: &image::GrayImage, what: &str) -> Result
         for corner in &original {
             let (x, y) = symmetry.map_point(corner.x as f64, corner.y as f64, width, height);
             let (x, y) = (x as f32, y as f32);
-            let found = transformed
-                .iter()
-                .min_by(|a, b| distance(a, x, y).total_cmp(&distance(b, x, y)))
-                .unwrap();
             let at = format!("{context}: the corner at ({}, {})", corner.x, corner.y);
-            if distance(found, x, y) > POSITION_TOLERANCE {
+            // Coincident corners of different types (an X-junction) are
+            // told apart by type.
+            let mapped_type = corner.corner_type.transformed(symmetry);
+            let found = nearest(
+                transformed.iter().filter(|c| c.corner_type == mapped_type),
+                x,
+                y,
+            )
+            .filter(|c| distance(c, x, y) <= POSITION_TOLERANCE);
+            let Some(found) = found else {
+                let any = nearest(transformed.iter(), x, y).unwrap();
                 return Err(format!(
-                    "{at} should be at ({x}, {y}); the nearest is at ({}, {})",
-                    found.x, found.y
+                    "{at}, type {}, should be at ({x}, {y}) with type {mapped_type}; \
+                     the nearest is at ({}, {}), type {}",
+                    corner.corner_type, any.x, any.y, any.corner_type
                 ));
-            }
-            if found.corner_type != corner.corner_type.transformed(symmetry) {
-                return Err(format!(
-                    "{at}: type {} became {}",
-                    corner.corner_type, found.corner_type
-                ));
-            }
+            };
             let relative = (found.response - corner.response).abs() / corner.response;
             if relative >= 1e-4 {
                 return Err(format!(
@@ -259,5 +264,49 @@ fn edge_maps_commute_with_every_symmetry() {
                 );
             }
         }
+    }
+}
+
+/// At an X-junction of a noise-free checkerboard four pixels tie for the
+/// response, two of each diagonal type, and all four refine to the junction:
+/// the list holds it once per type, and that under every symmetry.
+#[test]
+fn an_x_junction_is_one_corner_of_each_diagonal_type() {
+    let (width, height, cell_x, cell_y) = (150u32, 97u32, 23u32, 19u32);
+    let board = image::GrayImage::from_fn(width, height, |x, y| {
+        image::Luma([if (x / cell_x + y / cell_y) % 2 == 0 {
+            40
+        } else {
+            210
+        }])
+    });
+    let margin = DetectorConfig::default().border_margin as f32;
+    let junctions: Vec<(f32, f32)> = (1..=width / cell_x)
+        .flat_map(|i| (1..=height / cell_y).map(move |j| (i, j)))
+        .map(|(i, j)| ((i * cell_x) as f32 - 0.5, (j * cell_y) as f32 - 0.5))
+        .filter(|&(x, y)| x < width as f32 - margin && y < height as f32 - margin)
+        .collect();
+    for detector in detectors(DetectorConfig::default()) {
+        let corners = detector.detect(&board).unwrap();
+        assert_eq!(
+            corners.len(),
+            2 * junctions.len(),
+            "{:?}",
+            detector.backend()
+        );
+        for &(x, y) in &junctions {
+            let mut types: Vec<u32> = corners
+                .iter()
+                .filter(|c| distance(c, x, y) <= POSITION_TOLERANCE)
+                .map(|c| c.corner_type.number())
+                .collect();
+            types.sort();
+            assert!(
+                types == [1, 3] || types == [2, 4],
+                "{:?}: types {types:?} at ({x}, {y})",
+                detector.backend()
+            );
+        }
+        assert_commutes(&detector, &board, "checkerboard");
     }
 }

@@ -14,7 +14,7 @@ use super::recorder::{Recorder, StageTiming};
 use super::resources::{groups, too_large, CornerRecord, DecodeParams, Placement, SizedResources};
 use super::stages::GpuStages;
 use crate::config::DetectorConfig;
-use crate::corner::{sort_corners, Corner, CornerAngle};
+use crate::corner::{merge_and_sort, Corner, CornerAngle};
 use crate::input::{GrayInput, Pixels};
 use crate::masks::CornerType;
 use crate::Error;
@@ -214,7 +214,7 @@ impl GpuDetector {
         self.hysteresis(&mut rec, s, &at)?;
         self.encode_gate_and_select(&mut rec, s, &at)?;
         let mut corners = self.read_corners(&mut rec, s)?;
-        sort_corners(&mut corners);
+        merge_and_sort(&mut corners);
         Ok((corners, rec.finish()?))
     }
 

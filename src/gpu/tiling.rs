@@ -19,7 +19,7 @@
 use super::detector::{GpuDetector, RunStats};
 use super::recorder::Recorder;
 use super::resources::{largest_buffer, too_large, DecodeParams, Placement};
-use crate::corner::{sort_corners, Corner};
+use crate::corner::{merge_and_sort, Corner};
 use crate::input::{GrayInput, Pixels};
 use crate::Error;
 
@@ -200,7 +200,7 @@ impl GpuDetector {
                 self.read_corners(&mut rec, s)
             })?);
         }
-        sort_corners(&mut corners);
+        merge_and_sort(&mut corners);
         let stats = RunStats {
             tiles: cores.len(),
             tile_core: Some(side),

@@ -9,7 +9,7 @@ pub mod refine;
 pub mod submask;
 
 use crate::config::DetectorConfig;
-use crate::corner::{sort_corners, Corner};
+use crate::corner::{merge_and_sort, Corner};
 use crate::input::GrayInput;
 use crate::plane::Plane;
 use crate::submask::{CombineTable, SubMaskProfiles};
@@ -68,7 +68,7 @@ impl ReferenceDetector {
         let survivors = gating::gate(&cornerness, max, &gradient, &edges, &params);
         let mut corners = gating::select(&survivors, &types, params.nms_radius);
         refine::refine(&mut corners, &gradient, self.config.refine_radius);
-        sort_corners(&mut corners);
+        merge_and_sort(&mut corners);
         if let Some(k) = self.config.max_corners {
             corners.truncate(k);
         }
