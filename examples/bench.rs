@@ -51,6 +51,10 @@ enum Command {
         /// Image side, pixels (one shape per 128×128 cell).
         #[arg(long, default_value_t = 256)]
         size: u32,
+        /// `standard`: contrast 100, noise σ 0/4/8/16. `dim`: contrast 20,
+        /// blurred by a Gaussian of σ 1.5 px, noise σ 0/2/4.
+        #[arg(long, default_value = "standard")]
+        family: String,
     },
     /// Run optcorner on every image, score it, print tables.
     Evaluate {
@@ -181,7 +185,8 @@ fn main() -> AnyResult<()> {
             dir,
             per_level,
             size,
-        } => generate(&dir, per_level, size),
+            family,
+        } => generate(&dir, per_level, size, &family),
         Command::Evaluate {
             dir,
             preset,
@@ -259,7 +264,12 @@ fn preset_config(s: &str) -> AnyResult<DetectorConfig> {
     }
 }
 
-fn generate(dir: &Path, per_level: usize, size: u32) -> AnyResult<()> {
+fn generate(dir: &Path, per_level: usize, size: u32, family: &str) -> AnyResult<()> {
+    let (levels, blur, sigmas): ((f64, f64), f64, &[f64]) = match family {
+        "standard" => ((scenes::DARK, scenes::BRIGHT), 0.0, &SIGMAS),
+        "dim" => ((118.0, 138.0), 1.5, &[0.0, 2.0, 4.0]),
+        _ => return Err(format!("--family must be standard or dim, got {family}").into()),
+    };
     std::fs::create_dir_all(dir)?;
     let mut images = Vec::new();
     for scene_index in 0..per_level {
@@ -269,7 +279,10 @@ fn generate(dir: &Path, per_level: usize, size: u32) -> AnyResult<()> {
             Polarity::DarkOnBright
         };
         let scene = scenes::random_scene(1000 + scene_index as u64, size, polarity);
-        let coverage = scene.coverage();
+        let mut coverage = scene.coverage();
+        if blur > 0.0 {
+            coverage = scenes::blur(&coverage, size as usize, blur);
+        }
         let corners: Vec<GtCorner> = scene
             .ground_truth()
             .iter()
@@ -279,11 +292,11 @@ fn generate(dir: &Path, per_level: usize, size: u32) -> AnyResult<()> {
                 angle: c.angle,
             })
             .collect();
-        for &sigma in &SIGMAS {
+        for &sigma in sigmas {
             let file = format!("s{:02}_{:03}.png", sigma as u32, scene_index);
             let noise_seed = 7_000_000 + scene_index as u64 * 100 + sigma as u64;
             scene
-                .render(&coverage, sigma, noise_seed)
+                .render_between(&coverage, levels, sigma, noise_seed)
                 .save(dir.join(&file))?;
             images.push(GtImage {
                 file,
@@ -670,8 +683,10 @@ fn set_knob(config: &mut DetectorConfig, knob: &str, value: &str) -> AnyResult<(
         "zero_mean" => config.zero_mean = value.parse()?,
         "threshold_relative" => config.threshold_relative = num()?,
         "canny_sigma" => config.canny.sigma = num()?,
-        "canny_low" => config.canny.low_threshold = num()?,
-        "canny_high" => config.canny.high_threshold = num()?,
+        _ if knob.starts_with("canny_") && knob != "canny_sigma" => config
+            .canny
+            .thresholds
+            .set(&knob["canny_".len()..], num()?)?,
         "edge_radius" => config.edge_radius = value.parse()?,
         "angle_tolerance" => config.angle_tolerance_degrees = num()?,
         "nms_radius" => config.nms_radius = value.parse()?,

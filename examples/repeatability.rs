@@ -124,8 +124,10 @@ fn set_knob(config: &mut DetectorConfig, assignment: &str) -> AnyResult<()> {
         "angle_tolerance" => config.angle_tolerance_degrees = value.parse()?,
         "half_size" => config.half_size = value.parse()?,
         "canny_sigma" => config.canny.sigma = value.parse()?,
-        "canny_low" => config.canny.low_threshold = value.parse()?,
-        "canny_high" => config.canny.high_threshold = value.parse()?,
+        _ if knob.starts_with("canny_") && knob != "canny_sigma" => config
+            .canny
+            .thresholds
+            .set(&knob["canny_".len()..], value.parse()?)?,
         "cone_reference" => {
             config.cone_reference = match value {
                 "paper" => optcorner::ConeReference::Paper,

@@ -7,8 +7,8 @@
 struct Params {
     width: u32,
     height: u32,
-    low_squared: f32,
-    high_squared: f32,
+    _pad0: u32,
+    _pad1: u32,
 }
 
 const TAN_22_5: f32 = 0.41421356237;
@@ -24,6 +24,8 @@ fn beats(a: f32, b: f32) -> bool {
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> gradient: array<vec2<f32>>;
 @group(0) @binding(2) var<storage, read_write> classes: array<u32>;
+// (low, high, …): edge_thresholds.wgsl's, or the absolute ones the host wrote.
+@group(0) @binding(3) var<storage, read> thresholds: vec4<f32>;
 
 fn magnitude_squared(column: i32, row: i32) -> f32 {
     if column < 0 || row < 0 || column >= i32(params.width) || row >= i32(params.height) {
@@ -59,9 +61,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     // A local maximum across the edge, above at least one side: two equal
     // pixels astride an edge both count, whichever way the image is mirrored.
     if !beats(before, m) && !beats(after, m) && (beats(m, before) || beats(m, after)) {
-        if m >= params.high_squared {
+        if m >= thresholds.y * thresholds.y {
             edge_class = 2u;
-        } else if m >= params.low_squared {
+        } else if m >= thresholds.x * thresholds.x {
             edge_class = 1u;
         }
     }

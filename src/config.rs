@@ -18,18 +18,110 @@ pub const MAX_SIGMA: f64 = 8.0;
 pub struct CannyConfig {
     /// Standard deviation of the Gaussian smoothing, in pixels. Default 1.0.
     pub sigma: f64,
-    /// Hysteresis low threshold, grey levels per pixel. Default 4.
-    pub low_threshold: f64,
-    /// Hysteresis high threshold, grey levels per pixel. Default 10.
-    pub high_threshold: f64,
+    /// The hysteresis thresholds. Default: [`EdgeThresholds::Adaptive`],
+    /// which follows each image's own gradients; the paper preset keeps
+    /// the absolute 4 and 10.
+    pub thresholds: EdgeThresholds,
+}
+
+/// How Canny's hysteresis thresholds are set.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum EdgeThresholds {
+    /// From the image's own gradient magnitudes |g| (after smoothing), so
+    /// that `a·I + b` gives the edges of `I`:
+    ///
+    /// - the noise level σ̂ is the median |g| over 1.1774 (the median of
+    ///   the magnitude of a 2-D Gaussian vector of per-component σ): most
+    ///   pixels of an image are not on an edge;
+    /// - `high = max(noise_multiple · σ̂, contrast_fraction · g₉₉)`, with
+    ///   g₉₉ the 99th percentile of |g| (the strong edges' scale);
+    /// - `low = low_ratio · high`.
+    ///
+    /// The first term keeps noise from becoming edges (on pure Gaussian
+    /// noise a pixel's |g| passes 5σ̂ with probability e^(−12.5), 4 in a
+    /// million); the second keeps a noise-free image's faint shading out.
+    Adaptive {
+        /// Default 5.
+        noise_multiple: f64,
+        /// Default 0.2.
+        contrast_fraction: f64,
+        /// Default 0.4.
+        low_ratio: f64,
+    },
+    /// Fixed thresholds, grey levels per pixel.
+    Absolute { low: f64, high: f64 },
+}
+
+impl EdgeThresholds {
+    /// The adaptive rule with the project's defaults.
+    pub const ADAPTIVE: EdgeThresholds = EdgeThresholds::Adaptive {
+        noise_multiple: 5.0,
+        contrast_fraction: 0.2,
+        low_ratio: 0.4,
+    };
+    /// The absolute thresholds of the first version, kept by the paper preset.
+    pub const PAPER: EdgeThresholds = EdgeThresholds::Absolute {
+        low: 4.0,
+        high: 10.0,
+    };
+
+    /// Sets one parameter by name, for tools that take knobs as text:
+    /// `low` or `high` (which make the thresholds absolute, the other one
+    /// kept or taken from [`EdgeThresholds::PAPER`]), or one of the
+    /// adaptive rule's (`noise_multiple`, `contrast_fraction`, `low_ratio`,
+    /// which make it adaptive, the others kept or the defaults).
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), String> {
+        let (mut low, mut high) = match *self {
+            EdgeThresholds::Absolute { low, high } => (low, high),
+            _ => (4.0, 10.0),
+        };
+        let (mut noise, mut contrast, mut ratio) = match *self {
+            EdgeThresholds::Adaptive {
+                noise_multiple,
+                contrast_fraction,
+                low_ratio,
+            } => (noise_multiple, contrast_fraction, low_ratio),
+            _ => (5.0, 0.2, 0.4),
+        };
+        *self = match name {
+            "low" | "high" => {
+                *(if name == "low" { &mut low } else { &mut high }) = value;
+                EdgeThresholds::Absolute { low, high }
+            }
+            "noise_multiple" | "contrast_fraction" | "low_ratio" => {
+                match name {
+                    "noise_multiple" => noise = value,
+                    "contrast_fraction" => contrast = value,
+                    _ => ratio = value,
+                }
+                EdgeThresholds::Adaptive {
+                    noise_multiple: noise,
+                    contrast_fraction: contrast,
+                    low_ratio: ratio,
+                }
+            }
+            _ => return Err(format!("no edge-threshold parameter {name}")),
+        };
+        Ok(())
+    }
+}
+
+/// The thresholds one image was run with (grey levels per pixel): with
+/// them as [`EdgeThresholds::Absolute`], the run repeats exactly.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EdgeThresholdsUsed {
+    pub low: f64,
+    pub high: f64,
+    /// The estimated noise level σ̂ of a gradient component, where the rule
+    /// is adaptive.
+    pub noise_level: Option<f64>,
 }
 
 impl Default for CannyConfig {
     fn default() -> Self {
         CannyConfig {
             sigma: 1.0,
-            low_threshold: 4.0,
-            high_threshold: 10.0,
+            thresholds: EdgeThresholds::ADAPTIVE,
         }
     }
 }
@@ -126,6 +218,10 @@ impl DetectorConfig {
             nms_radius: 0,
             border_margin: 0,
             refine_radius: 0,
+            canny: CannyConfig {
+                thresholds: EdgeThresholds::PAPER,
+                ..CannyConfig::default()
+            },
             ..DetectorConfig::default()
         }
     }
@@ -158,14 +254,35 @@ impl DetectorConfig {
                 c.sigma
             ));
         }
-        if !(c.low_threshold >= 0.0
-            && c.low_threshold <= c.high_threshold
-            && c.high_threshold.is_finite())
-        {
-            return bad(format!(
-                "canny thresholds need 0 ≤ low ≤ high, got low {} high {}",
-                c.low_threshold, c.high_threshold
-            ));
+        match c.thresholds {
+            EdgeThresholds::Absolute { low, high } => {
+                if !(low >= 0.0 && low <= high && high.is_finite()) {
+                    return bad(format!(
+                        "canny thresholds need 0 ≤ low ≤ high, got low {low} high {high}"
+                    ));
+                }
+            }
+            EdgeThresholds::Adaptive {
+                noise_multiple,
+                contrast_fraction,
+                low_ratio,
+            } => {
+                if !(noise_multiple.is_finite() && noise_multiple >= 0.0) {
+                    return bad(format!(
+                        "canny noise_multiple must be finite and ≥ 0, got {noise_multiple}"
+                    ));
+                }
+                if !(0.0..=1.0).contains(&contrast_fraction) {
+                    return bad(format!(
+                        "canny contrast_fraction must be in [0, 1], got {contrast_fraction}"
+                    ));
+                }
+                if !(0.0..=1.0).contains(&low_ratio) {
+                    return bad(format!(
+                        "canny low_ratio must be in [0, 1], got {low_ratio}"
+                    ));
+                }
+            }
         }
         for (name, value) in [
             ("edge_radius", self.edge_radius),

@@ -67,9 +67,11 @@ pub(crate) fn merge_and_sort(corners: &mut Vec<Corner>) {
         // In one order whatever order the corners came in, so the sums
         // below round alike.
         group.sort_by(|a, b| {
-            (a.x, a.y, a.response, angle_key(a))
-                .partial_cmp(&(b.x, b.y, b.response, angle_key(b)))
-                .expect("finite corners")
+            a.x.total_cmp(&b.x)
+                .then(a.y.total_cmp(&b.y))
+                .then(a.response.total_cmp(&b.response))
+                .then(angle_key(a).0.total_cmp(&angle_key(b).0))
+                .then(angle_key(a).1.total_cmp(&angle_key(b).1))
         });
         merged.push(mean_of(&group));
     }

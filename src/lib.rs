@@ -46,7 +46,7 @@ pub mod reference;
 pub mod submask;
 pub mod symmetry;
 
-pub use config::{CannyConfig, DetectorConfig};
+pub use config::{CannyConfig, DetectorConfig, EdgeThresholds, EdgeThresholdsUsed};
 pub use corner::{Corner, CornerAngle};
 pub use error::Error;
 pub use input::{AsGrayInput, GrayInput, Pixels};
@@ -104,10 +104,19 @@ impl Detector {
     /// The corners of a grayscale image (`u8`, `u16` or `f32`), strongest
     /// first, then top to bottom and left to right.
     pub fn detect(&self, image: &impl AsGrayInput) -> Result<Vec<Corner>, Error> {
+        Ok(self.detect_with_thresholds(image)?.0)
+    }
+
+    /// [`detect`](Self::detect), and the Canny thresholds the image ran
+    /// with: with them as [`EdgeThresholds::Absolute`] the run repeats.
+    pub fn detect_with_thresholds(
+        &self,
+        image: &impl AsGrayInput,
+    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
         let input = image.as_gray_input();
         match &self.engine {
-            Engine::Gpu(g) => g.detect(&input),
-            Engine::Reference(r) => r.detect(&input),
+            Engine::Gpu(g) => g.detect_with_thresholds(&input),
+            Engine::Reference(r) => r.detect_with_thresholds(&input),
         }
     }
 }

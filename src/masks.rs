@@ -219,10 +219,11 @@ impl fmt::Display for CornerType {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum ConeReference {
     /// The counter-clockwise-first half-axis (quadrant I → `+x`), which
-    /// reproduces Fig. 5.
-    #[default]
+    /// reproduces Fig. 5; the paper preset's.
     Paper,
-    /// The mean of both half-axes: a mask symmetric about the diagonal.
+    /// The mean of both half-axes: a mask symmetric about the diagonal, and
+    /// twelve masks closed under mirrors; the default detector's.
+    #[default]
     Symmetric,
 }
 

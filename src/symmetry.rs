@@ -22,7 +22,7 @@
 
 use crate::masks::{CornerType, Quadrant};
 
-/// Values this close, relative to the larger, are equal to every decision
+/// Values this close, relative to the smaller, are equal to every decision
 /// that compares two pixels (edge and corner non-maximum suppression, the
 /// angle gate's strongest edge). The image's symmetries only permute the
 /// terms of each sum, so a mirrored pixel's value can differ from the

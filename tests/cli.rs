@@ -363,7 +363,7 @@ fn help_shows_defaults() {
     // configuration table documents them (spelled as the flags take them):
     // literals, not the library's values, so a changed default fails here
     // until the README and this table change with it.
-    let documented: [(&str, &str, &str); 15] = [
+    let documented: [(&str, &str, &str); 18] = [
         ("--half-size", "2", "4"),
         ("--z", "0.2", "0.2"),
         ("--cone-reference", "symmetric", "paper"),
@@ -371,8 +371,11 @@ fn help_shows_defaults() {
         ("--threshold-rel", "0.5", "0.5"),
         ("--threshold-abs", "0", "0"),
         ("--canny-sigma", "1", "1"),
-        ("--canny-low", "4", "4"),
-        ("--canny-high", "10", "10"),
+        ("--canny-low", "adaptive", "4"),
+        ("--canny-high", "adaptive", "10"),
+        ("--canny-noise-multiple", "5", "none (absolute)"),
+        ("--canny-contrast-fraction", "0.2", "none (absolute)"),
+        ("--canny-low-ratio", "0.4", "none (absolute)"),
         ("--edge-radius", "2", "0"),
         ("--angle-tolerance", "10", "10"),
         ("--nms-radius", "3", "0"),

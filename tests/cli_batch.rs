@@ -632,18 +632,39 @@ fn parameters_for(extra: &[&str]) -> Value {
 #[test]
 fn parameter_flags_change_the_recorded_parameters() {
     let d = optcorner::DetectorConfig::default();
-    let p = parameters_for(&[]);
+    let mut p = parameters_for(&[]);
+    // Adaptive thresholds: the image's own, with the rule that gave them.
+    let canny = p.as_object_mut().unwrap().remove("canny").unwrap();
     let expected = serde_json::json!({
         "half_size": d.half_size, "z": d.z, "cone_reference": "symmetric",
         "zero_mean": d.zero_mean, "threshold_relative": d.threshold_relative,
         "threshold_absolute": d.threshold_absolute,
-        "canny": {"sigma": d.canny.sigma, "low_threshold": d.canny.low_threshold,
-                  "high_threshold": d.canny.high_threshold},
         "edge_radius": d.edge_radius, "angle_tolerance_degrees": d.angle_tolerance_degrees,
         "nms_radius": d.nms_radius, "border_margin": d.border_margin,
         "refine_radius": d.refine_radius, "max_corners": null, "tile_size": null,
     });
     assert_eq!(p, expected);
+    assert_eq!(canny["sigma"], 1.0);
+    assert_eq!(canny["thresholds"], "adaptive");
+    assert_eq!(
+        (
+            &canny["noise_multiple"],
+            &canny["contrast_fraction"],
+            &canny["low_ratio"]
+        ),
+        (
+            &serde_json::json!(5.0),
+            &serde_json::json!(0.2),
+            &serde_json::json!(0.4)
+        )
+    );
+    let (low, high, noise) = (
+        canny["low_threshold"].as_f64().expect("low used"),
+        canny["high_threshold"].as_f64().expect("high used"),
+        canny["noise_level"].as_f64().expect("noise level"),
+    );
+    assert!(noise > 0.0 && high >= 5.0 * noise * 0.999, "{canny}");
+    assert!((low - 0.4 * high).abs() <= 1e-5 * high, "{canny}");
 
     let p = parameters_for(&[
         "--half-size",
@@ -682,7 +703,9 @@ fn parameter_flags_change_the_recorded_parameters() {
     let expected = serde_json::json!({
         "half_size": 3, "z": 0.3, "cone_reference": "symmetric", "zero_mean": false,
         "threshold_relative": 0.4, "threshold_absolute": 5.0,
-        "canny": {"sigma": 1.5, "low_threshold": 3.0, "high_threshold": 9.0},
+        "canny": {"sigma": 1.5, "thresholds": "absolute", "low_threshold": 3.0,
+                  "high_threshold": 9.0, "noise_level": null, "noise_multiple": null,
+                  "contrast_fraction": null, "low_ratio": null},
         "edge_radius": 1, "angle_tolerance_degrees": 15.0, "nms_radius": 2,
         "border_margin": 5, "refine_radius": 3, "max_corners": 7, "tile_size": 64,
     });
@@ -830,8 +853,23 @@ fn parameters_name_every_detector_config_field() {
     );
     let mut canny: Vec<String> = p["canny"].as_object().unwrap().keys().cloned().collect();
     canny.sort();
-    let fields = debug_field_names(&format!("{:?}", optcorner::CannyConfig::default()));
-    assert_eq!(canny, fields);
+    // CannyConfig's fields, with the thresholds' rule spelled out: its
+    // kind, the adaptive rule's three knobs, the thresholds used and the
+    // noise level they came from.
+    for field in debug_field_names(&format!("{:?}", optcorner::CannyConfig::default())) {
+        assert!(canny.contains(&field), "{field} missing from {canny:?}");
+    }
+    let expected = [
+        "contrast_fraction",
+        "high_threshold",
+        "low_ratio",
+        "low_threshold",
+        "noise_level",
+        "noise_multiple",
+        "sigma",
+        "thresholds",
+    ];
+    assert_eq!(canny, expected);
 }
 
 /// The first command a person types: corners on stdout, the summary on

@@ -215,7 +215,11 @@ fn gpu_and_reference_agree_on_structured_random_scenes() {
         for a in &g {
             let b = r
                 .iter()
-                .find(|b| (a.x - b.x).abs() <= position && (a.y - b.y).abs() <= position)
+                .find(|b| {
+                    b.corner_type == a.corner_type
+                        && (a.x - b.x).abs() <= position
+                        && (a.y - b.y).abs() <= position
+                })
                 .unwrap_or_else(|| {
                     panic!("{w}×{h}: no reference corner within {position} px of {a:?}")
                 });

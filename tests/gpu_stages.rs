@@ -6,9 +6,9 @@ mod common;
 
 use optcorner::gpu::{GpuDetector, GpuStages};
 use optcorner::plane::Plane;
-use optcorner::reference::{self, canny, gating, refine, submask};
+use optcorner::reference::{self, canny, gating, refine, submask, thresholds};
 use optcorner::submask::{CombineTable, SubMaskProfiles};
-use optcorner::{AsGrayInput, DetectorConfig, GrayInput};
+use optcorner::{AsGrayInput, DetectorConfig, EdgeThresholds, GrayInput};
 
 /// f32 arithmetic against f64: errors relative to the plane's magnitude.
 const RELATIVE_TOLERANCE: f64 = 2e-6;
@@ -150,8 +150,26 @@ fn check_stages(detector: &GpuDetector, input: &GrayInput, size: (u32, u32)) -> 
     assert_close("sobel", &gpu.gradient, &gradient, size);
 
     let gpu_gradient = f64_plane(&gpu.gradient);
-    let c = &config.canny;
-    let classes = canny::non_maximum_suppression(&gpu_gradient, c.low_threshold, c.high_threshold);
+    // Adaptive thresholds: the histogram of the GPU's gradient, exactly,
+    // and the rule's thresholds from it within f32 rounding.
+    let used = if matches!(config.canny.thresholds, EdgeThresholds::Adaptive { .. }) {
+        assert_eq!(
+            gpu.histogram,
+            thresholds::histogram(&gpu_gradient),
+            "gradient histogram at {size:?}"
+        );
+        let used = thresholds::edge_thresholds(&gpu.histogram, &config.canny.thresholds);
+        let (g, r) = (gpu.edge_thresholds, used);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-5 * a.abs().max(b.abs()) + 1e-12;
+        assert!(
+            close(g.low, r.low) && close(g.high, r.high),
+            "edge thresholds at {size:?}: GPU {g:?}, f64 {r:?}"
+        );
+        gpu.edge_thresholds
+    } else {
+        thresholds::edge_thresholds(&[], &config.canny.thresholds)
+    };
+    let classes = canny::non_maximum_suppression(&gpu_gradient, used.low, used.high);
     assert_eq!(gpu.nms_classes, classes, "canny nms at {size:?}");
     assert_eq!(
         gpu.edges,

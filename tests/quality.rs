@@ -99,7 +99,12 @@ fn right_angles_at_noise_4_are_found_and_located() {
     .enumerate()
     {
         let scene = right_angle_scene(polarity, turn);
-        let image = scene.render(&scene.coverage(), 4.0, 99 + k as u64);
+        let image = scene.render_between(
+            &scene.coverage(),
+            (scenes::DARK, scenes::BRIGHT),
+            4.0,
+            99 + k as u64,
+        );
         let truth: Vec<(f64, f64, f64)> = scene
             .ground_truth()
             .iter()

@@ -334,12 +334,19 @@ impl Scene {
         cov
     }
 
-    /// The 8-bit image with Gaussian noise of standard deviation `sigma`.
-    pub fn render(&self, coverage: &[f64], sigma: f64, noise_seed: u64) -> image::GrayImage {
+    /// The 8-bit image with the dark and bright levels `levels`, and
+    /// Gaussian noise of standard deviation `sigma`.
+    pub fn render_between(
+        &self,
+        coverage: &[f64],
+        (dark, bright): (f64, f64),
+        sigma: f64,
+        noise_seed: u64,
+    ) -> image::GrayImage {
         let mut rng = ChaCha8Rng::seed_from_u64(noise_seed);
         let (ground, object) = match self.polarity {
-            Polarity::BrightOnDark => (DARK, BRIGHT),
-            Polarity::DarkOnBright => (BRIGHT, DARK),
+            Polarity::BrightOnDark => (dark, bright),
+            Polarity::DarkOnBright => (bright, dark),
         };
         let mut img = image::GrayImage::new(self.width, self.height);
         for (p, &c) in img.pixels_mut().zip(coverage) {
@@ -351,6 +358,38 @@ impl Scene {
         }
         img
     }
+}
+
+/// `values` (row-major, `width` wide) blurred by a Gaussian of `sigma`
+/// pixels, borders replicated.
+pub fn blur(values: &[f64], width: usize, sigma: f64) -> Vec<f64> {
+    let height = values.len() / width;
+    let radius = (3.0 * sigma).ceil() as i64;
+    let kernel: Vec<f64> = (-radius..=radius)
+        .map(|j| (-(j * j) as f64 / (2.0 * sigma * sigma)).exp())
+        .collect();
+    let total: f64 = kernel.iter().sum();
+    let (w, h) = (width as i64, height as i64);
+    let pass = |input: &[f64], along_rows: bool| -> Vec<f64> {
+        let mut out = vec![0.0; input.len()];
+        for r in 0..h {
+            for c in 0..w {
+                let mut sum = 0.0;
+                for (i, k) in kernel.iter().enumerate() {
+                    let j = i as i64 - radius;
+                    let (x, y) = if along_rows {
+                        ((c + j).clamp(0, w - 1), r)
+                    } else {
+                        (c, (r + j).clamp(0, h - 1))
+                    };
+                    sum += k * input[(y * w + x) as usize];
+                }
+                out[(r * w + c) as usize] = sum / total;
+            }
+        }
+        out
+    };
+    pass(&pass(values, true), false)
 }
 
 /// A standard normal deviate (Box–Muller).

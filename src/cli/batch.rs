@@ -25,7 +25,7 @@ use std::sync::{mpsc, Arc, Mutex, RwLock};
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use optcorner::{Backend, Corner, Detector, DetectorConfig, Error};
+use optcorner::{Backend, Corner, Detector, DetectorConfig, EdgeThresholdsUsed, Error};
 
 use super::decode::{decode, Gray};
 use super::detect::Format;
@@ -135,6 +135,9 @@ pub struct Engine {
     hooks: Hooks,
 }
 
+/// An image's corners and the Canny thresholds it ran with.
+type Detected = (Vec<Corner>, EdgeThresholdsUsed);
+
 impl Engine {
     pub fn new(detector: Detector, config: DetectorConfig) -> Result<Engine, String> {
         Ok(Engine {
@@ -155,15 +158,7 @@ impl Engine {
 
     /// Detects `gray`'s corners, saying which backend ran; after a GPU
     /// error, also a notice saying what the following images run on.
-    fn detect(
-        &self,
-        gray: &Gray,
-    ) -> (
-        Result<Vec<Corner>, Error>,
-        Duration,
-        Backend,
-        Option<String>,
-    ) {
+    fn detect(&self, gray: &Gray) -> (Result<Detected, Error>, Duration, Backend, Option<String>) {
         // For the GPU the clock runs inside the lock: time on the device,
         // not time waiting for it.
         let _guard = (self.backend() == Backend::Gpu)
@@ -175,9 +170,9 @@ impl Engine {
         let result = match self.hooks.detect_call() {
             Some(simulated) => Err(simulated),
             None => match gray {
-                Gray::U8(i) => detector.detect(i),
-                Gray::U16(i) => detector.detect(i),
-                Gray::F32(i) => detector.detect(i),
+                Gray::U8(i) => detector.detect_with_thresholds(i),
+                Gray::U16(i) => detector.detect_with_thresholds(i),
+                Gray::F32(i) => detector.detect_with_thresholds(i),
             },
         };
         let elapsed = t.elapsed();
@@ -413,7 +408,7 @@ fn process_inner(
     let decode_time = t0.elapsed();
     let (corners, detect_time, backend, after) = engine.detect(&image.gray);
     *notice = after;
-    let corners = corners.map_err(|e| format!("detection failed: {e}"))?;
+    let (corners, thresholds) = corners.map_err(|e| format!("detection failed: {e}"))?;
     // JSON has no NaN or infinity; never write a record that would need one.
     if corners
         .iter()
@@ -428,7 +423,7 @@ fn process_inner(
         height: image.height,
         orientation: image.orientation,
         corners: corners.iter().map(CornerOut::from).collect(),
-        parameters: &settings.parameters,
+        parameters: &settings.parameters.with_thresholds(&thresholds),
     };
     let mut line = None;
     let write = |(target, shown): &(PathBuf, PathBuf), bytes: &[u8]| {

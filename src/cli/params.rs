@@ -6,7 +6,7 @@
 //! ([`annotate_help`]), so they cannot drift from `DetectorConfig`.
 
 use clap::{ArgAction, Args, ValueEnum};
-use optcorner::{CannyConfig, ConeReference, DetectorConfig};
+use optcorner::{CannyConfig, ConeReference, DetectorConfig, EdgeThresholds, EdgeThresholdsUsed};
 use serde::Serialize;
 
 #[derive(Args, Debug, Clone)]
@@ -54,15 +54,33 @@ pub struct ParamArgs {
           help_heading = "Detector")]
     pub canny_sigma: Option<f64>,
 
-    /// Canny: hysteresis low threshold, grey levels per pixel.
+    /// Canny: absolute hysteresis low threshold, grey levels per pixel
+    /// (the high one, unless given, is then 10).
     #[arg(long = "canny-low", value_name = "G", value_parser = parse_finite,
           help_heading = "Detector")]
     pub canny_low: Option<f64>,
 
-    /// Canny: hysteresis high threshold, grey levels per pixel.
+    /// Canny: absolute hysteresis high threshold, grey levels per pixel
+    /// (the low one, unless given, is then 4).
     #[arg(long = "canny-high", value_name = "G", value_parser = parse_finite,
           help_heading = "Detector")]
     pub canny_high: Option<f64>,
+
+    /// Canny, adaptive thresholds: high ≥ K × the image's gradient noise
+    /// level (median |g| / 1.1774).
+    #[arg(long = "canny-noise-multiple", value_name = "K", value_parser = parse_finite,
+          conflicts_with_all = ["canny_low", "canny_high"], help_heading = "Detector")]
+    pub canny_noise_multiple: Option<f64>,
+
+    /// Canny, adaptive thresholds: high ≥ F × the image's 99th percentile of |g|.
+    #[arg(long = "canny-contrast-fraction", value_name = "F", value_parser = parse_fraction,
+          conflicts_with_all = ["canny_low", "canny_high"], help_heading = "Detector")]
+    pub canny_contrast_fraction: Option<f64>,
+
+    /// Canny, adaptive thresholds: low = R × high.
+    #[arg(long = "canny-low-ratio", value_name = "R", value_parser = parse_fraction,
+          conflicts_with_all = ["canny_low", "canny_high"], help_heading = "Detector")]
+    pub canny_low_ratio: Option<f64>,
 
     /// A candidate needs a Canny edge pixel within this Chebyshev radius (px).
     #[arg(long = "edge-radius", value_name = "PX", help_heading = "Detector")]
@@ -157,8 +175,23 @@ impl ParamArgs {
         set(&mut c.threshold_relative, self.threshold_rel);
         set(&mut c.threshold_absolute, self.threshold_abs);
         set(&mut c.canny.sigma, self.canny_sigma);
-        set(&mut c.canny.low_threshold, self.canny_low);
-        set(&mut c.canny.high_threshold, self.canny_high);
+        for (name, value) in [
+            ("low", self.canny_low),
+            ("high", self.canny_high),
+            ("noise_multiple", self.canny_noise_multiple),
+            ("contrast_fraction", self.canny_contrast_fraction),
+            ("low_ratio", self.canny_low_ratio),
+        ] {
+            if let Some(v) = value {
+                c.canny
+                    .thresholds
+                    .set(name, v)
+                    .map_err(|reason| ConfigError {
+                        flag: "--canny-low",
+                        reason,
+                    })?;
+            }
+        }
         set(&mut c.edge_radius, self.edge_radius);
         set(&mut c.angle_tolerance_degrees, self.angle_tolerance);
         set(&mut c.nms_radius, self.nms_radius);
@@ -191,6 +224,9 @@ impl ParamArgs {
             ("threshold_relative", &[("--threshold-rel", true)]),
             ("threshold_absolute", &[("--threshold-abs", true)]),
             ("sigma", &[("--canny-sigma", true)]),
+            ("noise_multiple", &[("--canny-noise-multiple", true)]),
+            ("contrast_fraction", &[("--canny-contrast-fraction", true)]),
+            ("low_ratio", &[("--canny-low-ratio", true)]),
             (
                 "thresholds",
                 &[
@@ -259,8 +295,23 @@ fn describe(c: &DetectorConfig) -> Vec<(&'static str, String)> {
         ("threshold_rel", params.threshold_relative.to_string()),
         ("threshold_abs", params.threshold_absolute.to_string()),
         ("canny_sigma", params.canny.sigma.to_string()),
-        ("canny_low", params.canny.low_threshold.to_string()),
-        ("canny_high", params.canny.high_threshold.to_string()),
+        ("canny_low", or_rule(params.canny.low_threshold, "adaptive")),
+        (
+            "canny_high",
+            or_rule(params.canny.high_threshold, "adaptive"),
+        ),
+        (
+            "canny_noise_multiple",
+            or_rule(params.canny.noise_multiple, "none (absolute)"),
+        ),
+        (
+            "canny_contrast_fraction",
+            or_rule(params.canny.contrast_fraction, "none (absolute)"),
+        ),
+        (
+            "canny_low_ratio",
+            or_rule(params.canny.low_ratio, "none (absolute)"),
+        ),
         ("edge_radius", params.edge_radius.to_string()),
         (
             "angle_tolerance",
@@ -284,6 +335,10 @@ fn describe(c: &DetectorConfig) -> Vec<(&'static str, String)> {
     ]
 }
 
+fn or_rule(value: Option<f64>, otherwise: &str) -> String {
+    value.map_or_else(|| otherwise.to_string(), |v| v.to_string())
+}
+
 /// Every [`DetectorConfig`] field, as written in each output's `"parameters"`.
 #[derive(Serialize, Debug, Clone)]
 pub struct Parameters {
@@ -303,11 +358,31 @@ pub struct Parameters {
     pub tile_size: Option<u32>,
 }
 
+/// Canny's settings. For adaptive thresholds each image's output fills in
+/// the thresholds it ran with (and the noise level they came from), so
+/// that `--canny-low L --canny-high H` repeats that image's run.
 #[derive(Serialize, Debug, Clone)]
 pub struct CannyParameters {
     pub sigma: f64,
-    pub low_threshold: f64,
-    pub high_threshold: f64,
+    /// `"adaptive"` or `"absolute"`.
+    pub thresholds: &'static str,
+    pub low_threshold: Option<f64>,
+    pub high_threshold: Option<f64>,
+    pub noise_level: Option<f64>,
+    pub noise_multiple: Option<f64>,
+    pub contrast_fraction: Option<f64>,
+    pub low_ratio: Option<f64>,
+}
+
+impl Parameters {
+    /// These parameters with the thresholds one image ran with.
+    pub fn with_thresholds(&self, used: &EdgeThresholdsUsed) -> Parameters {
+        let mut out = self.clone();
+        out.canny.low_threshold = Some(used.low);
+        out.canny.high_threshold = Some(used.high);
+        out.canny.noise_level = used.noise_level;
+        out
+    }
 }
 
 impl From<&DetectorConfig> for Parameters {
@@ -331,11 +406,19 @@ impl From<&DetectorConfig> for Parameters {
             max_corners,
             tile_size,
         } = *c;
-        let CannyConfig {
-            sigma,
-            low_threshold,
-            high_threshold,
-        } = canny;
+        let CannyConfig { sigma, thresholds } = canny;
+        let (low, high, rule) = match thresholds {
+            EdgeThresholds::Absolute { low, high } => (Some(low), Some(high), None),
+            EdgeThresholds::Adaptive {
+                noise_multiple,
+                contrast_fraction,
+                low_ratio,
+            } => (
+                None,
+                None,
+                Some((noise_multiple, contrast_fraction, low_ratio)),
+            ),
+        };
         Parameters {
             half_size,
             z,
@@ -348,8 +431,17 @@ impl From<&DetectorConfig> for Parameters {
             threshold_absolute,
             canny: CannyParameters {
                 sigma,
-                low_threshold,
-                high_threshold,
+                thresholds: if rule.is_some() {
+                    "adaptive"
+                } else {
+                    "absolute"
+                },
+                low_threshold: low,
+                high_threshold: high,
+                noise_level: None,
+                noise_multiple: rule.map(|r| r.0),
+                contrast_fraction: rule.map(|r| r.1),
+                low_ratio: rule.map(|r| r.2),
             },
             edge_radius,
             angle_tolerance_degrees,

@@ -11,9 +11,11 @@ use std::sync::Mutex;
 use super::context::GpuContext;
 use super::pipelines::Pipelines;
 use super::recorder::{Recorder, StageTiming};
-use super::resources::{groups, too_large, CornerRecord, DecodeParams, Placement, SizedResources};
+use super::resources::{
+    groups, too_large, CornerRecord, DecodeParams, EdgeStatistics, Placement, SizedResources,
+};
 use super::stages::GpuStages;
-use crate::config::DetectorConfig;
+use crate::config::{DetectorConfig, EdgeThresholds, EdgeThresholdsUsed};
 use crate::corner::{merge_and_sort, Corner, CornerAngle};
 use crate::input::{GrayInput, Pixels};
 use crate::masks::CornerType;
@@ -28,6 +30,7 @@ pub struct GpuDetector {
     pub(super) context: GpuContext,
     pub(super) config: DetectorConfig,
     pub(super) pipelines: Pipelines,
+    pub(super) statistics: EdgeStatistics,
     sized: Mutex<Option<SizedResources>>,
 }
 
@@ -56,11 +59,13 @@ impl GpuDetector {
     pub fn with_context(context: GpuContext, config: DetectorConfig) -> Result<GpuDetector, Error> {
         config.validate()?;
         let pipelines = Pipelines::new(&context, &config);
+        let statistics = EdgeStatistics::new(&context);
         context.take_error()?;
         Ok(GpuDetector {
             context,
             config,
             pipelines,
+            statistics,
             sized: Mutex::new(None),
         })
     }
@@ -89,23 +94,41 @@ impl GpuDetector {
 
     /// Like [`detect`](Self::detect), also saying how the image was laid out.
     pub fn detect_with_stats(&self, input: &GrayInput) -> Result<(Vec<Corner>, RunStats), Error> {
+        let (corners, stats, _) = self.detect_all(input)?;
+        Ok((corners, stats))
+    }
+
+    /// Like [`detect`](Self::detect), also giving the edge thresholds the
+    /// image was run with.
+    pub fn detect_with_thresholds(
+        &self,
+        input: &GrayInput,
+    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
+        let (corners, _, used) = self.detect_all(input)?;
+        Ok((corners, used))
+    }
+
+    fn detect_all(
+        &self,
+        input: &GrayInput,
+    ) -> Result<(Vec<Corner>, RunStats, EdgeThresholdsUsed), Error> {
         check_not_empty(input)?;
-        let (mut corners, stats) = if self.runs_in_tiles(input.width, input.height) {
+        let (mut corners, stats, used) = if self.runs_in_tiles(input.width, input.height) {
             self.detect_tiled(input)?
         } else {
-            let (corners, _) = self.with_resources(input.width, input.height, |s| {
+            let (corners, used, _) = self.with_resources(input.width, input.height, |s| {
                 self.run(s, input, RunMode::default())
             })?;
             let stats = RunStats {
                 tiles: 1,
                 tile_core: None,
             };
-            (corners, stats)
+            (corners, stats, used)
         };
         if let Some(k) = self.config.max_corners {
             corners.truncate(k);
         }
-        Ok((corners, stats))
+        Ok((corners, stats, used))
     }
 
     /// Like [`detect`](Self::detect) on an image that fits in one piece, with
@@ -119,7 +142,10 @@ impl GpuDetector {
             profile: true,
             ..RunMode::default()
         };
-        self.with_resources(input.width, input.height, |s| self.run(s, input, mode))
+        self.with_resources(input.width, input.height, |s| {
+            let (corners, _, timings) = self.run(s, input, mode)?;
+            Ok((corners, timings))
+        })
     }
 
     /// Runs every stage on an image that fits in one piece, with all
@@ -139,8 +165,16 @@ impl GpuDetector {
             ..RunMode::default()
         };
         self.with_resources(input.width, input.height, |s| {
-            let (corners, _) = self.run(s, input, mode)?;
+            let (corners, used, _) = self.run(s, input, mode)?;
             let size = (input.width as usize, input.height as usize);
+            let histogram = match self.config.canny.thresholds {
+                EdgeThresholds::Adaptive { .. } => self.context.read(
+                    &self.statistics.histogram,
+                    0,
+                    self.statistics.histogram.size(),
+                )?,
+                EdgeThresholds::Absolute { .. } => Vec::new(),
+            };
             GpuStages::read(
                 &self.context,
                 s,
@@ -148,6 +182,7 @@ impl GpuDetector {
                 self.config.half_size,
                 size,
                 corners,
+                (histogram, used),
             )
         })
     }
@@ -185,6 +220,7 @@ impl GpuDetector {
                 &self.context,
                 &self.pipelines,
                 &self.config,
+                &self.statistics,
                 w,
                 h,
             )?);
@@ -197,9 +233,10 @@ impl GpuDetector {
         s: &SizedResources,
         input: &GrayInput,
         mode: RunMode,
-    ) -> Result<(Vec<Corner>, Vec<StageTiming>), Error> {
+    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed, Vec<StageTiming>), Error> {
         if mode.poison {
-            for b in s.intermediates() {
+            let statistics = [&self.statistics.histogram, &self.statistics.thresholds];
+            for b in s.intermediates().into_iter().chain(statistics) {
                 self.context
                     .queue
                     .write_buffer(b, 0, &vec![0xFFu8; b.size() as usize]);
@@ -210,12 +247,13 @@ impl GpuDetector {
         let mut rec = Recorder::new(&self.context, mode.profile);
         self.encode_cornerness_and_gradient(&mut rec, s, &at)?;
         self.encode_maximum(&mut rec, s)?;
+        self.encode_edge_thresholds(&mut rec, s, &at)?;
         self.encode_edge_classes(&mut rec, s, &at, mode.snapshot)?;
         self.hysteresis(&mut rec, s, &at)?;
         self.encode_gate_and_select(&mut rec, s, &at)?;
-        let mut corners = self.read_corners(&mut rec, s)?;
+        let (mut corners, used) = self.read_corners(&mut rec, s)?;
         merge_and_sort(&mut corners);
-        Ok((corners, rec.finish()?))
+        Ok((corners, used, rec.finish()?))
     }
 
     /// Writes this run's uniforms and the plane's pixels as they are stored.
@@ -307,6 +345,70 @@ impl GpuDetector {
     }
 
     /// Canny's non-maximum suppression and double threshold.
+    /// Canny's thresholds for this image: absolute ones written by the
+    /// host, or the adaptive rule's from the histogram of the gradient.
+    pub(super) fn encode_edge_thresholds(
+        &self,
+        rec: &mut Recorder,
+        s: &SizedResources,
+        at: &Placement,
+    ) -> Result<(), Error> {
+        if self.write_absolute_thresholds() {
+            return Ok(());
+        }
+        rec.stage("edge thresholds", |e| {
+            e.encoder.clear_buffer(&self.statistics.histogram, 0, None);
+        })?;
+        self.encode_histogram(rec, s, at)?;
+        self.encode_threshold_rule(rec, s)
+    }
+
+    /// Writes absolute thresholds where the configuration has them; whether
+    /// it does.
+    pub(super) fn write_absolute_thresholds(&self) -> bool {
+        match self.config.canny.thresholds {
+            EdgeThresholds::Absolute { low, high } => {
+                let values = [low as f32, high as f32, 0.0, 0.0];
+                let bytes = bytemuck::cast_slice(&values);
+                self.context
+                    .queue
+                    .write_buffer(&self.statistics.thresholds, 0, bytes);
+                true
+            }
+            EdgeThresholds::Adaptive { .. } => false,
+        }
+    }
+
+    /// Adds the placement's core to the histogram of |g|².
+    pub(super) fn encode_histogram(
+        &self,
+        rec: &mut Recorder,
+        s: &SizedResources,
+        at: &Placement,
+    ) -> Result<(), Error> {
+        let (p, g) = (&self.pipelines, &s.groups);
+        rec.stage("edge thresholds", |e| {
+            e.dispatch(
+                &p.gradient_histogram,
+                &g.gradient_histogram,
+                groups(at.width),
+                groups(at.height),
+            )
+        })
+    }
+
+    /// The adaptive rule, from the histogram to the thresholds.
+    pub(super) fn encode_threshold_rule(
+        &self,
+        rec: &mut Recorder,
+        s: &SizedResources,
+    ) -> Result<(), Error> {
+        let (p, g) = (&self.pipelines, &s.groups);
+        rec.stage("edge thresholds", |e| {
+            e.dispatch(&p.edge_thresholds, &g.edge_thresholds, 1, 1)
+        })
+    }
+
     pub(super) fn encode_edge_classes(
         &self,
         rec: &mut Recorder,
@@ -406,22 +508,24 @@ impl GpuDetector {
         &self,
         rec: &mut Recorder,
         s: &SizedResources,
-    ) -> Result<Vec<Corner>, Error> {
+    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
         rec.flush()?;
         let with_angles = self.config.refine_radius > 0;
-        let (records, angles): (Vec<CornerRecord>, Vec<[f32; 2]>) =
-            rec.host("read back", || {
-                let count: Vec<u32> = self.context.read(&s.count, 0, 4)?;
-                let kept = count[0].min(s.corner_capacity) as u64;
-                let records = self.context.read(&s.corners, 0, kept * 16)?;
-                let angles: Vec<f32> = if with_angles {
-                    self.context.read(&s.angles, 0, kept * 8)?
-                } else {
-                    Vec::new()
-                };
-                Ok((records, angles.chunks(2).map(|a| [a[0], a[1]]).collect()))
-            })?;
-        records
+        let (records, angles, used) = rec.host("read back", || {
+            let count: Vec<u32> = self.context.read(&s.count, 0, 4)?;
+            let kept = count[0].min(s.corner_capacity) as u64;
+            let records = self.context.read(&s.corners, 0, kept * 16)?;
+            let angles: Vec<f32> = if with_angles {
+                self.context.read(&s.angles, 0, kept * 8)?
+            } else {
+                Vec::new()
+            };
+            let used = self.read_thresholds()?;
+            let angles: Vec<[f32; 2]> = angles.chunks(2).map(|a| [a[0], a[1]]).collect();
+            Ok((records, angles, used))
+        })?;
+        let records: Vec<CornerRecord> = records;
+        let corners = records
             .iter()
             .enumerate()
             .map(|(i, r)| {
@@ -440,7 +544,22 @@ impl GpuDetector {
                     angle,
                 })
             })
-            .collect()
+            .collect::<Result<Vec<Corner>, Error>>()?;
+        Ok((corners, used))
+    }
+
+    /// The thresholds this image ran with, as the GPU holds them.
+    pub(super) fn read_thresholds(&self) -> Result<EdgeThresholdsUsed, Error> {
+        let t: Vec<f32> = self.context.read(&self.statistics.thresholds, 0, 16)?;
+        let adaptive = matches!(
+            self.config.canny.thresholds,
+            EdgeThresholds::Adaptive { .. }
+        );
+        Ok(EdgeThresholdsUsed {
+            low: t[0] as f64,
+            high: t[1] as f64,
+            noise_level: adaptive.then_some(t[2] as f64),
+        })
     }
 }
 

@@ -3,7 +3,7 @@
 
 use super::context::GpuContext;
 use super::shaders;
-use crate::config::DetectorConfig;
+use crate::config::{DetectorConfig, EdgeThresholds};
 use crate::submask::{CombineTable, SubMaskProfiles};
 
 pub(super) struct Pipelines {
@@ -14,6 +14,8 @@ pub(super) struct Pipelines {
     pub reduce_max: wgpu::ComputePipeline,
     pub gaussian: wgpu::ComputePipeline,
     pub sobel: wgpu::ComputePipeline,
+    pub gradient_histogram: wgpu::ComputePipeline,
+    pub edge_thresholds: wgpu::ComputePipeline,
     pub canny_nms: wgpu::ComputePipeline,
     pub hysteresis_seed: wgpu::ComputePipeline,
     pub hysteresis: wgpu::ComputePipeline,
@@ -30,6 +32,20 @@ impl Pipelines {
         let tie = ("TIE_TOLERANCE", crate::symmetry::TIE_TOLERANCE);
         let edge_radius = [("EDGE_RADIUS", config.edge_radius as f64), tie];
         let nms_radius = [("NMS_RADIUS", config.nms_radius as f64), tie];
+        // Absolute thresholds never run the shader; any values build it.
+        let (noise_multiple, contrast_fraction, low_ratio) = match config.canny.thresholds {
+            EdgeThresholds::Adaptive {
+                noise_multiple,
+                contrast_fraction,
+                low_ratio,
+            } => (noise_multiple, contrast_fraction, low_ratio),
+            EdgeThresholds::Absolute { .. } => (0.0, 0.0, 0.0),
+        };
+        let rule = [
+            ("NOISE_MULTIPLE", noise_multiple),
+            ("CONTRAST_FRACTION", contrast_fraction),
+            ("LOW_RATIO", low_ratio),
+        ];
         let refine_radius = [("REFINE_RADIUS", config.refine_radius as f64), tie];
         Pipelines {
             decode: c.compute_pipeline("decode", shaders::DECODE, &[]),
@@ -39,6 +55,12 @@ impl Pipelines {
             reduce_max: c.compute_pipeline("reduce_max", shaders::REDUCE_MAX, &[]),
             gaussian: c.compute_pipeline("gaussian", &sources.gaussian, &radius),
             sobel: c.compute_pipeline("sobel", shaders::SOBEL, &[]),
+            gradient_histogram: c.compute_pipeline(
+                "gradient_histogram",
+                shaders::GRADIENT_HISTOGRAM,
+                &[],
+            ),
+            edge_thresholds: c.compute_pipeline("edge_thresholds", shaders::EDGE_THRESHOLDS, &rule),
             canny_nms: c.compute_pipeline("canny_nms", shaders::CANNY_NMS, &[tie]),
             hysteresis_seed: c.compute_pipeline("hysteresis_seed", shaders::HYSTERESIS_SEED, &[]),
             hysteresis: c.compute_pipeline("hysteresis", shaders::HYSTERESIS, &[]),

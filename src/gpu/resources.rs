@@ -8,6 +8,7 @@ use super::context::GpuContext;
 use super::pipelines::Pipelines;
 use crate::config::DetectorConfig;
 use crate::reference::gating::GateParams;
+use crate::reference::thresholds::BINS;
 use crate::Error;
 
 /// Invocations per workgroup side of the 2-D shaders.
@@ -26,13 +27,22 @@ pub(super) struct DecodeParams {
     pub scale: f32,
 }
 
-#[repr(C)]
-#[derive(Clone, Copy, Pod, Zeroable)]
-struct ThresholdParams {
-    width: u32,
-    height: u32,
-    low_squared: f32,
-    high_squared: f32,
+/// Canny's thresholds for one image, kept across the tiles of an image
+/// (resized resources would lose them): the histogram of `|g|²` that
+/// `gradient_histogram.wgsl` adds up and the `(low, high, noise, 0)` that
+/// `edge_thresholds.wgsl` (or the host, for absolute thresholds) writes.
+pub(super) struct EdgeStatistics {
+    pub histogram: wgpu::Buffer,
+    pub thresholds: wgpu::Buffer,
+}
+
+impl EdgeStatistics {
+    pub fn new(c: &GpuContext) -> EdgeStatistics {
+        EdgeStatistics {
+            histogram: c.storage("gradient histogram", BINS as u64 * 4),
+            thresholds: c.storage("edge thresholds", 16),
+        }
+    }
 }
 
 #[repr(C)]
@@ -121,7 +131,7 @@ struct Uniforms {
     reduce: wgpu::Buffer,
     gaussian_rows: wgpu::Buffer,
     gaussian_columns: wgpu::Buffer,
-    canny: wgpu::Buffer,
+    histogram: wgpu::Buffer,
     hysteresis_forward: wgpu::Buffer,
     hysteresis_backward: wgpu::Buffer,
     gate: wgpu::Buffer,
@@ -137,6 +147,8 @@ pub(super) struct BindGroups {
     pub gaussian_rows: wgpu::BindGroup,
     pub gaussian_columns: wgpu::BindGroup,
     pub sobel: wgpu::BindGroup,
+    pub gradient_histogram: wgpu::BindGroup,
+    pub edge_thresholds: wgpu::BindGroup,
     pub canny_nms: wgpu::BindGroup,
     pub hysteresis_seed: wgpu::BindGroup,
     /// Forward and backward through the list of weak pixels.
@@ -210,6 +222,7 @@ impl SizedResources {
         c: &GpuContext,
         p: &Pipelines,
         config: &DetectorConfig,
+        statistics: &EdgeStatistics,
         capacity_width: u32,
         capacity_height: u32,
     ) -> Result<SizedResources, Error> {
@@ -237,7 +250,7 @@ impl SizedResources {
             reduce: uniform("reduce params", 32),
             gaussian_rows: uniform("gaussian rows", 16),
             gaussian_columns: uniform("gaussian columns", 16),
-            canny: uniform("canny params", 16),
+            histogram: uniform("histogram params", 32),
             hysteresis_forward: uniform("hysteresis forward", 16),
             hysteresis_backward: uniform("hysteresis backward", 16),
             gate: uniform("gate params", std::mem::size_of::<GateUniform>()),
@@ -281,7 +294,18 @@ impl SizedResources {
                 &[&u.gaussian_columns, &smoothed_rows, &smoothed],
             ),
             sobel: c.bind_group(&p.sobel, &[&u.size, &smoothed, &gradient]),
-            canny_nms: c.bind_group(&p.canny_nms, &[&u.canny, &gradient, &edges]),
+            gradient_histogram: c.bind_group(
+                &p.gradient_histogram,
+                &[&u.histogram, &gradient, &statistics.histogram],
+            ),
+            edge_thresholds: c.bind_group(
+                &p.edge_thresholds,
+                &[&statistics.histogram, &statistics.thresholds],
+            ),
+            canny_nms: c.bind_group(
+                &p.canny_nms,
+                &[&u.size, &gradient, &edges, &statistics.thresholds],
+            ),
             hysteresis_seed: c.bind_group(
                 &p.hysteresis_seed,
                 &[&u.size, &edges, &weak_count, &weak_pixels],
@@ -364,17 +388,10 @@ impl SizedResources {
         );
         write(&u.gaussian_rows, bytemuck::cast_slice(&[w, h, 0, 0]));
         write(&u.gaussian_columns, bytemuck::cast_slice(&[w, h, 0, 1]));
-        let (low, high) = (
-            config.canny.low_threshold as f32,
-            config.canny.high_threshold as f32,
+        write(
+            &u.histogram,
+            bytemuck::cast_slice(&[w, h, x0, y0, x1, y1, 0, 0]),
         );
-        let canny = ThresholdParams {
-            width: w,
-            height: h,
-            low_squared: low * low,
-            high_squared: high * high,
-        };
-        write(&u.canny, bytemuck::bytes_of(&canny));
         write(&u.hysteresis_forward, bytemuck::cast_slice(&[w, h, 0, 0]));
         write(&u.hysteresis_backward, bytemuck::cast_slice(&[w, h, 1, 0]));
         let gate = GateParams::new(config);

@@ -7,6 +7,8 @@ pub const COMBINE: &str = include_str!("../../shaders/combine.wgsl");
 pub const REDUCE_MAX: &str = include_str!("../../shaders/reduce_max.wgsl");
 pub const GAUSSIAN: &str = include_str!("../../shaders/gaussian.wgsl");
 pub const SOBEL: &str = include_str!("../../shaders/sobel.wgsl");
+pub const GRADIENT_HISTOGRAM: &str = include_str!("../../shaders/gradient_histogram.wgsl");
+pub const EDGE_THRESHOLDS: &str = include_str!("../../shaders/edge_thresholds.wgsl");
 pub const CANNY_NMS: &str = include_str!("../../shaders/canny_nms.wgsl");
 pub const HYSTERESIS_SEED: &str = include_str!("../../shaders/hysteresis_seed.wgsl");
 pub const HYSTERESIS: &str = include_str!("../../shaders/hysteresis.wgsl");
@@ -55,7 +57,7 @@ pub fn vec4(v: [f32; 4]) -> String {
 }
 
 /// Every shader with its file name, for validation.
-pub const ALL: [(&str, &str); 13] = [
+pub const ALL: [(&str, &str); 15] = [
     ("decode.wgsl", DECODE),
     ("submask_horizontal.wgsl", SUBMASK_HORIZONTAL),
     ("submask_vertical.wgsl", SUBMASK_VERTICAL),
@@ -63,6 +65,8 @@ pub const ALL: [(&str, &str); 13] = [
     ("reduce_max.wgsl", REDUCE_MAX),
     ("gaussian.wgsl", GAUSSIAN),
     ("sobel.wgsl", SOBEL),
+    ("gradient_histogram.wgsl", GRADIENT_HISTOGRAM),
+    ("edge_thresholds.wgsl", EDGE_THRESHOLDS),
     ("canny_nms.wgsl", CANNY_NMS),
     ("hysteresis_seed.wgsl", HYSTERESIS_SEED),
     ("hysteresis.wgsl", HYSTERESIS),

@@ -2,6 +2,7 @@
 
 use super::context::GpuContext;
 use super::resources::SizedResources;
+use crate::config::EdgeThresholdsUsed;
 use crate::corner::Corner;
 use crate::plane::Plane;
 use crate::Error;
@@ -26,6 +27,10 @@ pub struct GpuStages {
     pub edges: Plane<u32>,
     /// The gate's output: the cornerness where a pixel survives, else 0.
     pub survivors: Plane<f32>,
+    /// The histogram of |g|² keys (adaptive thresholds only; else empty).
+    pub histogram: Vec<u32>,
+    /// The Canny thresholds the run used.
+    pub edge_thresholds: EdgeThresholdsUsed,
     /// The gated corners, sorted, before `max_corners`.
     pub corners: Vec<Corner>,
 }
@@ -47,6 +52,7 @@ impl GpuStages {
         half_size: usize,
         (width, height): (usize, usize),
         corners: Vec<Corner>,
+        (histogram, edge_thresholds): (Vec<u32>, EdgeThresholdsUsed),
     ) -> Result<GpuStages, Error> {
         let w = half_size as i64 + 1;
         let wu = w as usize;
@@ -98,6 +104,8 @@ impl GpuStages {
             nms_classes: Plane::new(width, height, read_u32(snapshot)?),
             edges: Plane::new(width, height, read_u32(&s.edges)?),
             survivors: Plane::new(width, height, read(&s.survivors, pixels, 4)?),
+            histogram,
+            edge_thresholds,
             corners,
         })
     }

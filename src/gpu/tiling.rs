@@ -19,6 +19,7 @@
 use super::detector::{GpuDetector, RunStats};
 use super::recorder::Recorder;
 use super::resources::{largest_buffer, too_large, DecodeParams, Placement};
+use crate::config::EdgeThresholdsUsed;
 use crate::corner::{merge_and_sort, Corner};
 use crate::input::{GrayInput, Pixels};
 use crate::Error;
@@ -170,7 +171,10 @@ impl GpuDetector {
         })
     }
 
-    pub(super) fn detect_tiled(&self, input: &GrayInput) -> Result<(Vec<Corner>, RunStats), Error> {
+    pub(super) fn detect_tiled(
+        &self,
+        input: &GrayInput,
+    ) -> Result<(Vec<Corner>, RunStats, EdgeThresholdsUsed), Error> {
         let (width, height) = (input.width, input.height);
         let apron = self.config.reach();
         let side = self.tile_core(apron)?;
@@ -181,6 +185,7 @@ impl GpuDetector {
                 cores.push(Rect { x0, y0, x1, y1 });
             }
         }
+        let used = self.edge_thresholds_over(input, &cores, apron)?;
         let (maximum, mut plane) = self.classes_and_maximum(input, &cores, apron)?;
         self.tiled_hysteresis(&mut plane, &cores, side)?;
         let mut corners = Vec::new();
@@ -197,7 +202,7 @@ impl GpuDetector {
                 let mut rec = Recorder::new(&self.context, false);
                 self.encode_cornerness_and_gradient(&mut rec, s, &at)?;
                 self.encode_gate_and_select(&mut rec, s, &at)?;
-                self.read_corners(&mut rec, s)
+                Ok(self.read_corners(&mut rec, s)?.0)
             })?);
         }
         merge_and_sort(&mut corners);
@@ -205,11 +210,49 @@ impl GpuDetector {
             tiles: cores.len(),
             tile_core: Some(side),
         };
-        Ok((corners, stats))
+        Ok((corners, stats, used))
     }
 
     /// Step 1: every core's edge classes (before hysteresis) into one plane,
     /// and the cornerness maximum over all cores, as `reduce_max` encodes it.
+    /// Step 0: Canny's thresholds for the whole image, before any tile's
+    /// edges: every core's gradient goes into one histogram, which the rule
+    /// then reads once (the detector keeps both across resized resources).
+    fn edge_thresholds_over(
+        &self,
+        input: &GrayInput,
+        cores: &[Rect],
+        apron: u32,
+    ) -> Result<EdgeThresholdsUsed, Error> {
+        if self.write_absolute_thresholds() {
+            return self.read_thresholds();
+        }
+        let (width, height) = (input.width, input.height);
+        let mut rec = Recorder::new(&self.context, false);
+        rec.stage("edge thresholds", |e| {
+            e.encoder.clear_buffer(&self.statistics.histogram, 0, None);
+        })?;
+        rec.flush()?;
+        for core in cores {
+            let region = core.grown(apron, width, height);
+            let at = region.placement(core, width, height);
+            let pixels = OwnedPixels::crop(input, &region);
+            self.with_resources(region.width(), region.height(), |s| {
+                self.upload(s, &at, pixels.pixels(), input.scale());
+                let mut rec = Recorder::new(&self.context, false);
+                self.encode_cornerness_and_gradient(&mut rec, s, &at)?;
+                self.encode_histogram(&mut rec, s, &at)?;
+                rec.flush()
+            })?;
+        }
+        self.with_resources(16, 16, |s| {
+            let mut rec = Recorder::new(&self.context, false);
+            self.encode_threshold_rule(&mut rec, s)?;
+            rec.flush()
+        })?;
+        self.read_thresholds()
+    }
+
     fn classes_and_maximum(
         &self,
         input: &GrayInput,

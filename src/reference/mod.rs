@@ -7,8 +7,9 @@ pub mod canny;
 pub mod gating;
 pub mod refine;
 pub mod submask;
+pub mod thresholds;
 
-use crate::config::DetectorConfig;
+use crate::config::{DetectorConfig, EdgeThresholdsUsed};
 use crate::corner::{merge_and_sort, Corner};
 use crate::input::GrayInput;
 use crate::plane::Plane;
@@ -54,6 +55,14 @@ impl ReferenceDetector {
 
     /// Corners of `input`, strongest first, at most `max_corners`.
     pub fn detect(&self, input: &GrayInput) -> Result<Vec<Corner>, Error> {
+        Ok(self.detect_with_thresholds(input)?.0)
+    }
+
+    /// [`detect`](Self::detect), and the edge thresholds the image was run with.
+    pub fn detect_with_thresholds(
+        &self,
+        input: &GrayInput,
+    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
         if input.width == 0 || input.height == 0 {
             return Err(Error::EmptyImage {
                 width: input.width,
@@ -63,7 +72,7 @@ impl ReferenceDetector {
         let image = decode(input);
         let (cornerness, types) = self.cornerness(&image);
         let max = submask::max_response(&cornerness);
-        let (gradient, edges) = self.edges(&image);
+        let (gradient, edges, used) = self.edges(&image);
         let params = gating::GateParams::new(&self.config);
         let survivors = gating::gate(&cornerness, max, &gradient, &edges, &params);
         let mut corners = gating::select(&survivors, &types, params.nms_radius);
@@ -72,7 +81,7 @@ impl ReferenceDetector {
         if let Some(k) = self.config.max_corners {
             corners.truncate(k);
         }
-        Ok(corners)
+        Ok((corners, used))
     }
 
     /// Paper §6: cornerness and type at every pixel, by the separable passes.
@@ -83,14 +92,18 @@ impl ReferenceDetector {
         submask::combine(&responses)
     }
 
-    /// Canny: the gradient and the edge classes after hysteresis.
-    pub fn edges(&self, image: &Plane<f64>) -> (Plane<[f64; 2]>, Plane<u32>) {
+    /// Canny: the gradient, the edge classes after hysteresis, and the
+    /// thresholds used.
+    pub fn edges(&self, image: &Plane<f64>) -> (Plane<[f64; 2]>, Plane<u32>, EdgeThresholdsUsed) {
         let kernel = self.config.gaussian_kernel();
         let rows = canny::gaussian_pass(image, &kernel, false);
         let smoothed = canny::gaussian_pass(&rows, &kernel, true);
         let gradient = canny::sobel(&smoothed);
-        let c = &self.config.canny;
-        let classes = canny::non_maximum_suppression(&gradient, c.low_threshold, c.high_threshold);
-        (gradient, canny::hysteresis(&classes))
+        let used = thresholds::edge_thresholds(
+            &thresholds::histogram(&gradient),
+            &self.config.canny.thresholds,
+        );
+        let classes = canny::non_maximum_suppression(&gradient, used.low, used.high);
+        (gradient, canny::hysteresis(&classes), used)
     }
 }

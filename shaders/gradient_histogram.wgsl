@@ -1,0 +1,32 @@
+// Canny's adaptive thresholds, first half: the histogram of |g|² over the
+// plane's core, keyed by the top bits of its f32 pattern (bins of equal
+// relative width, see `reference::thresholds`). Counts add up across calls
+// until the host clears them, so the tiles of one image build one histogram.
+
+struct Params {
+    width: u32,
+    height: u32,
+    // the part of the plane counted: [x0, x1) × [y0, y1)
+    core_x0: u32,
+    core_y0: u32,
+    core_x1: u32,
+    core_y1: u32,
+    _pad0: u32,
+    _pad1: u32,
+}
+
+const KEY_SHIFT: u32 = 16u;
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var<storage, read> gradient: array<vec2<f32>>;
+@group(0) @binding(2) var<storage, read_write> histogram: array<atomic<u32>>;
+
+@compute @workgroup_size(16, 16)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    if id.x < params.core_x0 || id.y < params.core_y0 || id.x >= params.core_x1 || id.y >= params.core_y1 {
+        return;
+    }
+    let g = gradient[id.y * params.width + id.x];
+    let key = bitcast<u32>(g.x * g.x + g.y * g.y) >> KEY_SHIFT;
+    atomicAdd(&histogram[key], 1u);
+}

@@ -1,0 +1,86 @@
+//! f64 twin of `shaders/gradient_histogram.wgsl` and
+//! `shaders/edge_thresholds.wgsl`: Canny's hysteresis thresholds from the
+//! image's own gradient magnitudes ([`EdgeThresholds::Adaptive`]).
+//!
+//! The quantiles come from a histogram of `|g|²` keyed by the top 16 bits
+//! of its f32 pattern (sign, exponent, 7 mantissa bits: bins 0.8% wide,
+//! relative, at every scale), interpolated linearly inside the bin. Bins of
+//! equal relative width make a scaled image's quantiles the scaled
+//! quantiles, and the histogram adds up across tiles.
+
+use crate::config::{EdgeThresholds, EdgeThresholdsUsed};
+use crate::plane::Plane;
+
+/// `|g|²`'s f32 bits shifted right by this give its bin.
+pub const KEY_SHIFT: u32 = 16;
+/// Bins of the histogram: every key of a non-negative f32.
+pub const BINS: usize = 1 << (31 - KEY_SHIFT);
+/// The median of the magnitude of a 2-D Gaussian vector, per unit of its
+/// components' σ: `sqrt(2 ln 2)`.
+pub const RAYLEIGH_MEDIAN: f64 = 1.177_410_022_515_474_7;
+
+/// The bin of a squared gradient magnitude (finite, ≥ 0), as the GPU
+/// computes it: in f32.
+pub fn key(gx: f32, gy: f32) -> usize {
+    ((gx * gx + gy * gy).to_bits() >> KEY_SHIFT) as usize
+}
+
+/// Twin of `gradient_histogram.wgsl`: the histogram of `|g|²` keys over
+/// the plane.
+pub fn histogram(gradient: &Plane<[f64; 2]>) -> Vec<u32> {
+    let mut bins = vec![0u32; BINS];
+    for g in &gradient.data {
+        bins[key(g[0] as f32, g[1] as f32)] += 1;
+    }
+    bins
+}
+
+/// The `|g|²` of rank `rank` (0-based, in increasing order) of the
+/// histogram, interpolated inside its bin.
+fn ranked(bins: &[u32], rank: u64) -> f64 {
+    let mut below = 0u64;
+    for (k, &count) in bins.iter().enumerate() {
+        let count = count as u64;
+        if below + count > rank {
+            let low = f32::from_bits((k as u32) << KEY_SHIFT) as f64;
+            let high = f32::from_bits((k as u32 + 1) << KEY_SHIFT) as f64;
+            let fraction = (rank - below) as f64 / count as f64;
+            return low + fraction * (high - low);
+        }
+        below += count;
+    }
+    0.0
+}
+
+/// The median's and the 99th percentile's ranks among `total` values.
+pub fn ranks(total: u64) -> [u64; 2] {
+    [total / 2, (total - total / 100).saturating_sub(1)]
+}
+
+/// Twin of `edge_thresholds.wgsl`: the thresholds `rule` gives for an image
+/// whose `|g|²` histogram is `bins`.
+pub fn edge_thresholds(bins: &[u32], rule: &EdgeThresholds) -> EdgeThresholdsUsed {
+    match *rule {
+        EdgeThresholds::Absolute { low, high } => EdgeThresholdsUsed {
+            low,
+            high,
+            noise_level: None,
+        },
+        EdgeThresholds::Adaptive {
+            noise_multiple,
+            contrast_fraction,
+            low_ratio,
+        } => {
+            let total: u64 = bins.iter().map(|&c| c as u64).sum();
+            let [median, upper] = ranks(total);
+            let noise = ranked(bins, median).sqrt() / RAYLEIGH_MEDIAN;
+            let strong = ranked(bins, upper).sqrt();
+            let high = f64::max(noise_multiple * noise, contrast_fraction * strong);
+            EdgeThresholdsUsed {
+                low: low_ratio * high,
+                high,
+                noise_level: Some(noise),
+            }
+        }
+    }
+}

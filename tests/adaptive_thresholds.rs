@@ -1,0 +1,219 @@
+//! Canny's thresholds follow the image (`EdgeThresholds::Adaptive`, the
+//! default): `a·I + b` gives the corners of `I`, noise alone gives almost
+//! none, and a dim, soft scene still gives its corners; on both backends.
+
+mod common;
+
+use common::scenes::{render, to_u8};
+use optcorner::{Backend, Corner, Detector, DetectorConfig};
+
+fn detectors() -> Vec<Detector> {
+    let config = DetectorConfig::default();
+    let mut out = vec![Detector::new(config, Backend::Reference).unwrap()];
+    if common::gpu_detector(config).is_some() {
+        out.push(Detector::new(config, Backend::Gpu).unwrap());
+    }
+    out
+}
+
+fn sample() -> image::GrayImage {
+    image::open(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/data/blocks.png"
+    ))
+    .unwrap()
+    .to_luma8()
+}
+
+/// Polygons of 100 grey levels on 80, both polarities, noise σ 4: 200×150.
+fn scene(contrast: f64, blur: f64, noise: f64, seed: u64) -> (image::GrayImage, Vec<(f64, f64)>) {
+    let (width, height) = (200, 150);
+    let triangle = [(25.0, 120.0), (70.0, 20.0), (95.0, 110.0)];
+    let quad = [(120.0, 30.0), (180.0, 45.0), (165.0, 125.0), (115.0, 95.0)];
+    let inside = |poly: &[(f64, f64)], x: f64, y: f64| {
+        let mut inside = false;
+        for i in 0..poly.len() {
+            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+            if (a.1 > y) != (b.1 > y) && x < a.0 + (y - a.1) * (b.0 - a.0) / (b.1 - a.1) {
+                inside = !inside;
+            }
+        }
+        inside
+    };
+    let ground = 100.0;
+    let bright = render(width, height, 0.0, contrast, |x, y| inside(&triangle, x, y));
+    let dark = render(width, height, 0.0, -contrast, |x, y| inside(&quad, x, y));
+    let mut values: Vec<f64> = bright
+        .iter()
+        .zip(&dark)
+        .map(|(a, b)| ground + a + b)
+        .collect();
+    if blur > 0.0 {
+        values = gaussian_blur(&values, width, height, blur);
+    }
+    let truth = triangle.iter().chain(&quad).copied().collect();
+    (to_u8(&values, width, height, noise, seed), truth)
+}
+
+fn gaussian_blur(values: &[f64], width: u32, height: u32, sigma: f64) -> Vec<f64> {
+    let radius = (3.0 * sigma).ceil() as i64;
+    let kernel: Vec<f64> = (-radius..=radius)
+        .map(|j| (-(j * j) as f64 / (2.0 * sigma * sigma)).exp())
+        .collect();
+    let total: f64 = kernel.iter().sum();
+    let (w, h) = (width as i64, height as i64);
+    let pass = |input: &[f64], horizontal: bool| -> Vec<f64> {
+        (0..h)
+            .flat_map(|r| (0..w).map(move |c| (c, r)))
+            .map(|(c, r)| {
+                (-radius..=radius)
+                    .map(|j| {
+                        let (x, y) = if horizontal {
+                            ((c + j).clamp(0, w - 1), r)
+                        } else {
+                            (c, (r + j).clamp(0, h - 1))
+                        };
+                        kernel[(j + radius) as usize] * input[(y * w + x) as usize]
+                    })
+                    .sum::<f64>()
+                    / total
+            })
+            .collect()
+    };
+    pass(&pass(values, true), false)
+}
+
+fn recall(corners: &[Corner], truth: &[(f64, f64)], tolerance: f64) -> f64 {
+    let found = truth
+        .iter()
+        .filter(|(x, y)| {
+            corners
+                .iter()
+                .any(|c| (c.x as f64 - x).hypot(c.y as f64 - y) <= tolerance)
+        })
+        .count();
+    found as f64 / truth.len() as f64
+}
+
+fn as_f32(
+    image: &image::GrayImage,
+    a: f32,
+    b: f32,
+) -> image::ImageBuffer<image::Luma<f32>, Vec<f32>> {
+    image::ImageBuffer::from_fn(image.width(), image.height(), |x, y| {
+        image::Luma([a * image.get_pixel(x, y)[0] as f32 / 255.0 + b])
+    })
+}
+
+fn assert_same_corners(a: &[Corner], b: &[Corner], what: &str) {
+    assert_eq!(a.len(), b.len(), "{what}: corner counts");
+    for c in a {
+        let twin = b
+            .iter()
+            .find(|d| d.corner_type == c.corner_type && (d.x - c.x).hypot(d.y - c.y) <= 0.05);
+        assert!(
+            twin.is_some(),
+            "{what}: no corner of type {} near ({}, {})",
+            c.corner_type,
+            c.x,
+            c.y
+        );
+    }
+}
+
+#[test]
+fn scaling_and_offsetting_a_float_image_changes_no_corner() {
+    for detector in detectors() {
+        for (name, image) in [
+            ("sample", sample()),
+            ("polygons", scene(100.0, 0.0, 4.0, 3).0),
+        ] {
+            let original = detector.detect(&as_f32(&image, 1.0, 0.0)).unwrap();
+            assert!(original.len() >= 6, "{name}: corners to compare");
+            for (a, b) in [
+                (0.05, 0.0),
+                (0.05, 0.7),
+                (0.25, -0.1),
+                (4.0, 0.0),
+                (4.0, -2.5),
+            ] {
+                let changed = detector.detect(&as_f32(&image, a, b)).unwrap();
+                let what = format!("{name}, {a}·I + {b}, {:?}", detector.backend());
+                assert_same_corners(&original, &changed, &what);
+            }
+        }
+    }
+}
+
+#[test]
+fn lowering_the_contrast_of_an_8_bit_image_keeps_its_corners() {
+    for detector in detectors() {
+        let image = sample();
+        let original = detector.detect(&image).unwrap();
+        for k in [0.15, 0.3] {
+            let dim = image::GrayImage::from_fn(image.width(), image.height(), |x, y| {
+                let v = image.get_pixel(x, y)[0] as f64;
+                image::Luma([(k * v + (1.0 - k) * 128.0).round() as u8])
+            });
+            let found = detector.detect(&dim).unwrap();
+            let kept = original
+                .iter()
+                .filter(|c| found.iter().any(|d| (d.x - c.x).hypot(d.y - c.y) <= 1.0))
+                .count() as f64
+                / original.len() as f64;
+            println!(
+                "{:?}: contrast ×{k}: {} of {} corners kept ({kept:.3})",
+                detector.backend(),
+                (kept * original.len() as f64).round(),
+                original.len()
+            );
+            assert!(
+                kept >= 0.9,
+                "{:?}: contrast ×{k} keeps {kept:.3}",
+                detector.backend()
+            );
+        }
+    }
+}
+
+#[test]
+fn noise_alone_gives_almost_no_corners() {
+    for detector in detectors() {
+        for sigma in [2.0, 8.0, 32.0] {
+            let image = to_u8(&vec![128.0; 512 * 512], 512, 512, sigma, sigma as u64);
+            let corners = detector.detect(&image).unwrap();
+            println!(
+                "{:?}: noise σ {sigma}: {} corners",
+                detector.backend(),
+                corners.len()
+            );
+            assert!(
+                corners.len() <= 5,
+                "{:?}: noise σ {sigma} gives {} corners",
+                detector.backend(),
+                corners.len()
+            );
+        }
+    }
+}
+
+#[test]
+fn a_dim_soft_scene_keeps_its_corners() {
+    for detector in detectors() {
+        for seed in [1, 2, 3] {
+            let (image, truth) = scene(20.0, 1.5, 2.0, seed);
+            let corners = detector.detect(&image).unwrap();
+            let r = recall(&corners, &truth, 2.0);
+            println!(
+                "{:?}: dim scene {seed}: recall {r:.3} with {} corners",
+                detector.backend(),
+                corners.len()
+            );
+            assert!(
+                r >= 0.9,
+                "{:?}: dim scene {seed}: recall {r:.3}",
+                detector.backend()
+            );
+        }
+    }
+}
