@@ -40,54 +40,80 @@ pub(crate) const COINCIDENT_PX: f32 = 0.01;
 /// type and angle where all of those are equal), so equal inputs give equal
 /// lists whatever order the corners were found in.
 pub(crate) fn merge_and_sort(corners: &mut Vec<Corner>) {
-    let by_type_and_column = |a: &Corner, b: &Corner| {
-        a.corner_type
-            .cmp(&b.corner_type)
-            .then(a.x.total_cmp(&b.x))
-            .then(a.y.total_cmp(&b.y))
-    };
-    corners.sort_by(by_type_and_column);
-    let mut merged: Vec<Corner> = Vec::with_capacity(corners.len());
-    let mut taken = vec![false; corners.len()];
-    for i in 0..corners.len() {
-        if taken[i] {
-            continue;
-        }
-        let first = corners[i];
-        let mut group = vec![first];
-        for (j, other) in corners.iter().enumerate().skip(i + 1) {
-            if other.corner_type != first.corner_type || other.x - first.x > COINCIDENT_PX {
-                break;
-            }
-            if !taken[j] && (other.y - first.y).abs() <= COINCIDENT_PX {
-                taken[j] = true;
-                group.push(*other);
-            }
-        }
-        // In one order whatever order the corners came in, so the sums
-        // below round alike.
-        group.sort_by(|a, b| {
-            a.x.total_cmp(&b.x)
-                .then(a.y.total_cmp(&b.y))
-                .then(a.response.total_cmp(&b.response))
-                .then(angle_key(a).0.total_cmp(&angle_key(b).0))
-                .then(angle_key(a).1.total_cmp(&angle_key(b).1))
-        });
-        merged.push(mean_of(&group));
-    }
+    let groups = coincident_groups(corners);
+    let mut merged: Vec<Corner> = groups
+        .into_iter()
+        .map(|mut group| {
+            // In one order whatever order the corners came in, so the sums
+            // in `mean_of` round alike.
+            group.sort_by(in_total_order);
+            mean_of(&group)
+        })
+        .collect();
     merged.sort_by(|a, b| {
         b.response
             .total_cmp(&a.response)
             .then(a.y.total_cmp(&b.y))
             .then(a.x.total_cmp(&b.x))
             .then(a.corner_type.cmp(&b.corner_type))
-            .then(
-                angle_key(a)
-                    .partial_cmp(&angle_key(b))
-                    .expect("finite angles"),
-            )
+            .then(angle_key(a).0.total_cmp(&angle_key(b).0))
+            .then(angle_key(a).1.total_cmp(&angle_key(b).1))
     });
     *corners = merged;
+}
+
+/// The corners in groups of one type whose members lie within
+/// `COINCIDENT_PX` of another member (connected components, so no member's
+/// place in the list decides a group), found through a grid of cells that
+/// wide.
+fn coincident_groups(corners: &[Corner]) -> Vec<Vec<Corner>> {
+    use std::collections::HashMap;
+    let cell = |c: &Corner| {
+        (
+            c.corner_type,
+            (c.x / COINCIDENT_PX).floor() as i64,
+            (c.y / COINCIDENT_PX).floor() as i64,
+        )
+    };
+    let mut cells: HashMap<_, Vec<usize>> = HashMap::new();
+    for (i, c) in corners.iter().enumerate() {
+        cells.entry(cell(c)).or_default().push(i);
+    }
+    let mut parent: Vec<usize> = (0..corners.len()).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    for (i, c) in corners.iter().enumerate() {
+        let (t, cx, cy) = cell(c);
+        for (dx, dy) in (-1..=1).flat_map(|dx| (-1..=1).map(move |dy| (dx, dy))) {
+            for &j in cells.get(&(t, cx + dx, cy + dy)).into_iter().flatten() {
+                let d = corners[j];
+                if j > i && (d.x - c.x).abs() <= COINCIDENT_PX && (d.y - c.y).abs() <= COINCIDENT_PX
+                {
+                    let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+                    parent[a.max(b)] = a.min(b);
+                }
+            }
+        }
+    }
+    let mut groups: HashMap<usize, Vec<Corner>> = HashMap::new();
+    for (i, c) in corners.iter().enumerate() {
+        groups.entry(root(&mut parent, i)).or_default().push(*c);
+    }
+    groups.into_values().collect()
+}
+
+fn in_total_order(a: &Corner, b: &Corner) -> std::cmp::Ordering {
+    a.x.total_cmp(&b.x)
+        .then(a.y.total_cmp(&b.y))
+        .then(a.response.total_cmp(&b.response))
+        .then(a.corner_type.cmp(&b.corner_type))
+        .then(angle_key(a).0.total_cmp(&angle_key(b).0))
+        .then(angle_key(a).1.total_cmp(&angle_key(b).1))
 }
 
 fn angle_key(c: &Corner) -> (f32, f32) {

@@ -886,7 +886,7 @@ fn without_out_the_corners_go_to_stdout() {
     assert_eq!(v["image"], "photo.png");
     assert_eq!(corners_of(&v).len(), 17);
     assert!(
-        stderr(&o).contains("1 images, 17 corners, 0 failed"),
+        stderr(&o).contains("1 image, 17 corners, 0 failed"),
         "summary on stderr: {}",
         stderr(&o)
     );

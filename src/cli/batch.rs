@@ -526,8 +526,9 @@ fn print_summary(s: &Summary, wall: Duration, detect: Duration, backend: Backend
     };
     let _ = writeln!(
         io::stderr().lock(),
-        "{} images, {} corners, {} failed in {:.2} s: {:.1} images/s, {:.2} megapixels/s; {share}",
+        "{} image{}, {} corners, {} failed in {:.2} s: {:.1} images/s, {:.2} megapixels/s; {share}",
         s.done,
+        if s.done == 1 { "" } else { "s" },
         s.corners,
         s.failed,
         secs,
