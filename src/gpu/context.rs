@@ -30,12 +30,83 @@ pub struct GpuContext {
     errors: Arc<Mutex<Vec<String>>>,
 }
 
+/// The window-system surface extensions that wgpu-hal enables on every
+/// Vulkan instance it creates on Linux and the BSDs.
+#[cfg(all(unix, not(target_os = "android"), not(target_vendor = "apple")))]
+const WSI_SURFACE_EXTENSIONS: [&std::ffi::CStr; 3] = [
+    c"VK_KHR_xlib_surface",
+    c"VK_KHR_xcb_surface",
+    c"VK_KHR_wayland_surface",
+];
+
+/// A wgpu instance for compute only: on Linux and the BSDs, a Vulkan
+/// instance without the window-system surface extensions.
+///
+/// wgpu-hal enables `VK_KHR_{xlib,xcb,wayland}_surface` whenever the loader
+/// offers them. Mesa's implicit `VK_LAYER_MESA_device_select` layer (Mesa
+/// 22.3 and others) takes an enabled `VK_KHR_wayland_surface` to mean "a
+/// Wayland client" and calls `wl_display_connect(NULL)` in each
+/// `vkEnumeratePhysicalDevices` to find the compositor's GPU (and
+/// `xcb_connect` for `VK_KHR_xcb_surface`). Without a session,
+/// libwayland-client then prints `error: XDG_RUNTIME_DIR is invalid or not
+/// set in the environment.` on stderr, once per enumeration (twice per
+/// run). A detector never presents to a window, so it asks for none of
+/// them; the layer then skips its window-system probes.
+///
+/// Elsewhere, where `desc` leaves out Vulkan, or where this instance cannot
+/// be made, it is `wgpu::Instance::new(desc)` as before (which then reports
+/// the same failure as no adapter).
+fn headless_instance(desc: wgpu::InstanceDescriptor) -> wgpu::Instance {
+    #[cfg(all(unix, not(target_os = "android"), not(target_vendor = "apple")))]
+    if desc.backends.contains(wgpu::Backends::VULKAN) {
+        use wgpu::hal::vulkan;
+        let hal_desc = wgpu::hal::InstanceDescriptor {
+            // What wgpu-core names its own instances.
+            name: "wgpu",
+            flags: desc.flags,
+            memory_budget_thresholds: desc.memory_budget_thresholds,
+            backend_options: desc.backend_options.clone(),
+            telemetry: None,
+            display: None,
+        };
+        let without_wsi: Box<vulkan::CreateInstanceCallback> = Box::new(|args| {
+            args.extensions
+                .retain(|name| !WSI_SURFACE_EXTENSIONS.contains(name));
+        });
+        // SAFETY: `init_with_callback` asks the callback not to remove
+        // extensions, since wgpu-hal may assume an available one enabled.
+        // These three are the exception: wgpu-hal 30 uses them only to
+        // create xlib/xcb/Wayland surfaces, and it checks the instance's
+        // list of enabled extensions (this list, after the callback) first,
+        // answering an error when one is missing. This context creates no
+        // surface. (Recheck on a wgpu upgrade: wgpu-hal's
+        // `vulkan::Instance::desired_extensions` and its users.)
+        let made = unsafe { vulkan::Instance::init_with_callback(&hal_desc, Some(without_wsi)) };
+        if let Ok(hal) = made {
+            // SAFETY: a Vulkan instance just made by wgpu-hal, handed over
+            // whole to a wgpu-core instance that owns it.
+            let mut global = unsafe {
+                wgpu::wgc::global::Global::from_hal_instance::<wgpu::hal::api::Vulkan>("wgpu", hal)
+            };
+            // wgpu-core gives an instance made from a hal one its default
+            // flags; give it `desc.flags` (with the `WGPU_VALIDATION`,
+            // `WGPU_ALLOW_UNDERLYING_NONCOMPLIANT_ADAPTER`… variables), as
+            // `wgpu::Instance::new` would. The emptied `global` holds nothing.
+            let mut core = std::mem::take(&mut global.instance);
+            core.flags = desc.flags;
+            // SAFETY: the instance is whole and no longer shared with `global`.
+            return unsafe { wgpu::Instance::from_core(core) };
+        }
+    }
+    wgpu::Instance::new(desc)
+}
+
 impl GpuContext {
     /// Opens the adapter chosen by wgpu's defaults (and the `WGPU_*`
     /// environment variables, e.g. `WGPU_ADAPTER_NAME=llvmpipe`).
     pub fn new() -> Result<GpuContext, Error> {
         let instance =
-            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+            headless_instance(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
         let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
             power_preference: wgpu::PowerPreference::HighPerformance,
             ..Default::default()
