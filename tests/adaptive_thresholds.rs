@@ -2,6 +2,9 @@
 //! default): `a·I + b` gives the corners of `I`, noise alone gives almost
 //! none, and a dim, soft scene still gives its corners; on both backends.
 
+#[path = "../examples/bench/scenes.rs"]
+#[allow(dead_code)]
+mod bench_scenes;
 mod common;
 
 use common::scenes::{render, to_u8};
@@ -49,38 +52,10 @@ fn scene(contrast: f64, blur: f64, noise: f64, seed: u64) -> (image::GrayImage, 
         .map(|(a, b)| ground + a + b)
         .collect();
     if blur > 0.0 {
-        values = gaussian_blur(&values, width, height, blur);
+        values = bench_scenes::blur(&values, width as usize, blur);
     }
     let truth = triangle.iter().chain(&quad).copied().collect();
     (to_u8(&values, width, height, noise, seed), truth)
-}
-
-fn gaussian_blur(values: &[f64], width: u32, height: u32, sigma: f64) -> Vec<f64> {
-    let radius = (3.0 * sigma).ceil() as i64;
-    let kernel: Vec<f64> = (-radius..=radius)
-        .map(|j| (-(j * j) as f64 / (2.0 * sigma * sigma)).exp())
-        .collect();
-    let total: f64 = kernel.iter().sum();
-    let (w, h) = (width as i64, height as i64);
-    let pass = |input: &[f64], horizontal: bool| -> Vec<f64> {
-        (0..h)
-            .flat_map(|r| (0..w).map(move |c| (c, r)))
-            .map(|(c, r)| {
-                (-radius..=radius)
-                    .map(|j| {
-                        let (x, y) = if horizontal {
-                            ((c + j).clamp(0, w - 1), r)
-                        } else {
-                            (c, (r + j).clamp(0, h - 1))
-                        };
-                        kernel[(j + radius) as usize] * input[(y * w + x) as usize]
-                    })
-                    .sum::<f64>()
-                    / total
-            })
-            .collect()
-    };
-    pass(&pass(values, true), false)
 }
 
 fn recall(corners: &[Corner], truth: &[(f64, f64)], tolerance: f64) -> f64 {

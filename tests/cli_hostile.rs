@@ -13,7 +13,8 @@ use serde_json::Value;
 
 mod common;
 use common::cli::{
-    files_under, no_adapter_skip, optcorner_bin, png_header_only, read_json, stderr,
+    assert_no_panic, files_under, no_adapter_skip, optcorner_bin, png_header_only, read_json,
+    stderr,
 };
 use common::temp_dir::TempDir;
 
@@ -47,16 +48,6 @@ fn run_with(dir: &Path, args: &[&str], env: &[(&str, &str)], stdin: Option<&str>
 
 fn run_in(dir: &Path, args: &[&str]) -> Output {
     run_with(dir, args, &[], None)
-}
-
-fn assert_no_panic(o: &Output) {
-    let err = stderr(o);
-    assert!(!err.contains("panicked"), "{err}");
-    assert!(
-        o.status.code().is_some_and(|c| c <= 2),
-        "exit {:?}: {err}",
-        o.status
-    );
 }
 
 /// (x, y, type) of each corner in a JSON output object.

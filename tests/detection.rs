@@ -9,11 +9,7 @@ use optcorner::{AsGrayInput, Backend, Corner, CornerType, Detector, DetectorConf
 const SIZE: u32 = 64;
 
 fn detectors() -> Vec<Detector> {
-    let mut out = vec![Detector::new(DetectorConfig::default(), Backend::Reference).unwrap()];
-    if common::gpu_detector(DetectorConfig::default()).is_some() {
-        out.push(Detector::new(DetectorConfig::default(), Backend::Gpu).unwrap());
-    }
-    out
+    common::both_backends(DetectorConfig::default())
 }
 
 fn scene(

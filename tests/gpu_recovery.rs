@@ -11,7 +11,9 @@ use image::DynamicImage;
 use serde_json::Value;
 
 mod common;
-use common::cli::{files_under, no_adapter_skip, optcorner_bin, read_json, stderr};
+use common::cli::{
+    assert_no_panic, files_under, no_adapter_skip, optcorner_bin, read_json, stderr,
+};
 use common::temp_dir::TempDir;
 
 const SAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/data/blocks.png");
@@ -28,16 +30,6 @@ fn run_with(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Output {
 
 fn run_in(dir: &Path, args: &[&str]) -> Output {
     run_with(dir, args, &[])
-}
-
-fn assert_no_panic(o: &Output) {
-    let err = stderr(o);
-    assert!(!err.contains("panicked"), "{err}");
-    assert!(
-        o.status.code().is_some_and(|c| c <= 2),
-        "exit {:?}: {err}",
-        o.status
-    );
 }
 
 /// Four variants of the sample, `in/0.png` … `in/3.png`.

@@ -96,3 +96,15 @@ pub fn png_header_only(w: u32, h: u32) -> Vec<u8> {
     }
     png
 }
+
+/// The run ended as the CLI's own exit codes say (0, 1 or 2), without a
+/// panic.
+pub fn assert_no_panic(o: &Output) {
+    let err = stderr(o);
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(
+        o.status.code().is_some_and(|c| c <= 2),
+        "exit {:?}: {err}",
+        o.status
+    );
+}

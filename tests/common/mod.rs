@@ -47,6 +47,27 @@ pub fn gpu_detector(config: DetectorConfig) -> Option<GpuDetector> {
     }
 }
 
+/// The reference detector, and the GPU one where an adapter exists (see
+/// [`gpu_detector`]), both with `config`.
+pub fn both_backends(config: DetectorConfig) -> Vec<optcorner::Detector> {
+    use optcorner::{Backend, Detector};
+    let mut out = vec![Detector::new(config, Backend::Reference).unwrap()];
+    if gpu_detector(config).is_some() {
+        out.push(Detector::new(config, Backend::Gpu).unwrap());
+    }
+    out
+}
+
+/// The bundled sample, `examples/data/blocks.png`, in grey.
+pub fn bundled_sample() -> image::GrayImage {
+    image::open(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/data/blocks.png"
+    ))
+    .unwrap()
+    .to_luma8()
+}
+
 pub fn rng(seed: u64) -> ChaCha8Rng {
     ChaCha8Rng::seed_from_u64(seed)
 }
