@@ -1,0 +1,256 @@
+"""optcorner: the Optimal Corner Detector (Rangarajan, Shah & Van Brackle,
+1989) on the GPU (wgpu compute shaders; software Vulkan such as lavapipe
+counts) or on the f64 CPU reference. numpy in, corners out.
+
+>>> import numpy as np, optcorner
+>>> image = np.full((64, 64), 50, np.uint8); image[20:45, 20:45] = 200
+>>> corners = optcorner.Detector(backend="reference").detect(image)
+>>> len(corners), corners.dtype.names
+(4, ('x', 'y', 'response', 'type', 'opening_angle', 'bisector'))
+
+Images: a 2-D array (H, W) of uint8 (0-255), uint16 (0-65535) or float32
+(0-1; float64 and float16 are converted to float32), or (H, W, 3) RGB /
+(H, W, 4) RGBA of those, made grey as the CLI does (Rec. 709 luma
+0.2126 R + 0.7152 G + 0.0722 B on the stored values, alpha ignored). Any
+strides are accepted (the pixels are copied). NaN and infinite pixels count
+as 0, as in the CLI.
+
+The knobs (keyword arguments of `Detector`, `Detector.paper` and `detect`)
+are the CLI's `detect` flags, with the library's field names:
+
+================================  ==========================================
+half_size                         mask half-size n: masks are (2n+1)^2
+                                  [default 2; paper 4]
+z                                 the cone's exponential constant (Eq. 6)
+                                  [0.2]
+cone_reference                    "symmetric" or "paper" (Fig. 5)
+                                  [default "symmetric"; paper "paper"]
+zero_mean                         subtract each mask's mean [True; paper False]
+threshold_relative                candidates need C >= F * max C, F in [0, 1]
+                                  [0.5]
+threshold_absolute                candidates need C >= T (response units) [0]
+canny_sigma                       Canny's Gaussian sigma, pixels [1.0]
+canny_low, canny_high             absolute hysteresis thresholds, grey levels
+                                  per pixel (giving one: the other is 4 / 10)
+                                  [default adaptive; paper 4 and 10]
+canny_noise_multiple              adaptive: high >= K * gradient noise [5]
+canny_contrast_fraction           adaptive: high >= F * 99th pct of |g| [0.2]
+canny_low_ratio                   adaptive: low = R * high [0.4]
+edge_radius                       an edge pixel within this Chebyshev radius
+                                  [default 2; paper 0]
+angle_tolerance_degrees           gradient-angle gating tolerance, [0, 90)
+                                  [10]
+nms_radius                        non-maximum suppression radius, 0: none
+                                  [default 3; paper 0]
+border_margin                     drop corners this close to the border
+                                  [default 4; paper 0]
+refine_radius                     sub-pixel refinement window, 0: none
+                                  [default 5; paper 0]
+max_corners                       keep at most N, strongest first; None: all
+                                  [None]
+tile_size                         GPU only: tiles of this side (same result);
+                                  None or "auto": only when too large [None]
+================================  ==========================================
+"""
+
+from __future__ import annotations
+
+import threading
+from typing import Any, Dict, Iterable, List, Optional, Tuple
+
+import numpy as np
+
+from . import _optcorner
+from ._optcorner import NoAdapterError
+
+__all__ = [
+    "CORNER_DTYPE",
+    "CORNER_TYPES",
+    "KNOBS",
+    "Detector",
+    "NoAdapterError",
+    "detect",
+    "to_cv",
+]
+
+__version__: str = _optcorner.__version__
+
+#: The keyword knobs, in the CLI's order.
+KNOBS: Tuple[str, ...] = tuple(_optcorner.KNOBS)
+
+#: Corner type number (the ``type`` field) -> its name, as the CLI's
+#: ``type_name`` (``"quadrant-I"``, ...).
+CORNER_TYPES: Dict[int, str] = dict(_optcorner.CORNER_TYPES)
+
+#: One corner: position (pixel centres, x the column, y the row, from 0 at
+#: the top-left pixel), cornerness, type number, and the opening angle and
+#: bisector in degrees (NaN where the window holds no two edges).
+CORNER_DTYPE = np.dtype(
+    [
+        ("x", "=f4"),
+        ("y", "=f4"),
+        ("response", "=f4"),
+        ("type", "=i4"),
+        ("opening_angle", "=f4"),
+        ("bisector", "=f4"),
+    ]
+)
+assert CORNER_DTYPE.itemsize == _optcorner.RECORD_BYTES
+
+_BACKENDS = ("gpu", "reference")
+
+
+def _as_image(image: Any, what: str = "image") -> np.ndarray:
+    """The array the Rust side reads, or a TypeError/ValueError that names
+    what is wrong."""
+    if isinstance(image, np.ndarray):
+        array = image
+    else:
+        try:
+            array = np.asarray(image)
+        except Exception as e:  # ragged lists and the like
+            raise TypeError(f"{what} must be a numpy array, got {type(image).__name__}: {e}") from None
+    dtype = array.dtype
+    if dtype.kind not in "uif" or dtype.fields is not None:
+        kind = {
+            "O": "object",
+            "c": "complex",
+            "b": "bool",
+            "U": "str",
+            "S": "bytes",
+            "V": "structured/void",
+            "M": "datetime",
+            "m": "timedelta",
+        }.get(dtype.kind, str(dtype))
+        raise TypeError(
+            f"{what} has dtype {dtype} ({kind}); it must be uint8, uint16 or float32 "
+            "(float64 and float16 are converted to float32)"
+        )
+    if array.ndim not in (2, 3) or (array.ndim == 3 and array.shape[2] not in (1, 3, 4)):
+        raise ValueError(
+            f"{what} must be 2-D (H, W) or 3-D (H, W, 1|3|4), got {array.ndim}-D "
+            f"shape {array.shape}"
+        )
+    if array.size == 0:
+        raise ValueError(f"{what} is empty (shape {array.shape}): it needs at least one pixel")
+    if dtype.kind == "f":
+        if dtype != np.float32 or not dtype.isnative:
+            array = array.astype(np.float32)
+    elif dtype.newbyteorder("=") in (np.dtype(np.uint8), np.dtype(np.uint16)):
+        if not dtype.isnative:
+            array = array.astype(dtype.newbyteorder("="))
+    else:
+        raise TypeError(
+            f"{what} has dtype {dtype}; it must be uint8 (0-255), uint16 (0-65535) or "
+            "float32 (0-1): convert it, e.g. with .astype(np.uint8)"
+        )
+    return array
+
+
+class Detector:
+    """A corner detector, built once (pipelines, buffers) and used for many
+    images; thread-safe, and the GIL is released while it runs.
+
+    ``backend``: ``"gpu"`` (any wgpu adapter; software Vulkan counts) or
+    ``"reference"`` (the f64 CPU code, no GPU). ``preset``: ``"default"``
+    (the project's tuned choice) or ``"paper"`` (the paper's literal
+    method); the knobs (see the module's docstring, or ``optcorner.KNOBS``)
+    override it, as the CLI's flags override ``--preset``.
+
+    Raises ``NoAdapterError`` when ``backend="gpu"`` finds no adapter,
+    ``TypeError`` for an unknown knob or one of the wrong type, and
+    ``ValueError`` for a value out of range.
+    """
+
+    __slots__ = ("_raw", "_preset", "_knobs")
+
+    def __init__(self, backend: str = "gpu", *, preset: str = "default", **knobs: Any) -> None:
+        if backend not in _BACKENDS:
+            raise ValueError(f'backend must be "gpu" or "reference", got {backend!r}')
+        self._preset = preset
+        self._knobs = dict(knobs)
+        self._raw = _optcorner.RawDetector(backend, preset, knobs)
+
+    @classmethod
+    def paper(cls, backend: str = "gpu", **knobs: Any) -> "Detector":
+        """The paper's literal method (raw masks, 9x9, candidates that are
+        themselves edge pixels, no NMS, no border margin, no refinement,
+        Canny thresholds 4 and 10), the knobs given overriding it."""
+        return cls(backend, preset="paper", **knobs)
+
+    @property
+    def backend(self) -> str:
+        """``"gpu"`` or ``"reference"``."""
+        return self._raw.backend
+
+    @property
+    def config(self) -> Dict[str, Any]:
+        """The knob values: the same object as the CLI's JSON
+        ``"parameters"`` (``canny`` nested; with adaptive thresholds the CLI
+        fills in each image's ``low_threshold``, ``high_threshold`` and
+        ``noise_level``, see `detect_with_thresholds`)."""
+        return self._raw.parameters()
+
+    def detect(self, image: Any) -> np.ndarray:
+        """The corners of ``image``, strongest first: a structured array of
+        `CORNER_DTYPE` (fields x, y, response, type, opening_angle,
+        bisector)."""
+        records, _ = self._raw.detect(_as_image(image))
+        return records.view(CORNER_DTYPE)
+
+    def detect_with_thresholds(self, image: Any) -> Tuple[np.ndarray, Dict[str, Optional[float]]]:
+        """`detect`, and the Canny thresholds the image ran with:
+        ``{"low", "high", "noise_level"}`` (``noise_level`` None for
+        absolute thresholds). With them as ``canny_low``/``canny_high`` the
+        run repeats."""
+        records, used = self._raw.detect(_as_image(image))
+        return records.view(CORNER_DTYPE), used
+
+    def detect_many(self, images: Iterable[Any]) -> List[np.ndarray]:
+        """`detect` for each image, with this one detector (no rebuild) and
+        the GIL released for the whole batch. The first bad image raises,
+        naming its index."""
+        arrays = [_as_image(a, f"image {i}") for i, a in enumerate(images)]
+        return [records.view(CORNER_DTYPE) for records, _ in self._raw.detect_many(arrays)]
+
+    def __repr__(self) -> str:
+        knobs = "".join(f", {k}={v!r}" for k, v in self._knobs.items())
+        preset = "" if self._preset == "default" else f", preset={self._preset!r}"
+        return f"optcorner.Detector({self.backend!r}{preset}{knobs})"
+
+
+_cache: Dict[Tuple[Any, ...], Detector] = {}
+_cache_lock = threading.Lock()
+_CACHE_SIZE = 8
+
+
+def detect(image: Any, backend: str = "gpu", *, preset: str = "default", **knobs: Any) -> np.ndarray:
+    """`Detector.detect` with a detector cached per (backend, preset, knobs):
+    the first call with a given set builds it, later ones reuse it."""
+    try:
+        key = (backend, preset, tuple(sorted(knobs.items())))
+        hash(key)
+    except TypeError:
+        return Detector(backend, preset=preset, **knobs).detect(image)
+    with _cache_lock:
+        detector = _cache.get(key)
+    if detector is None:
+        detector = Detector(backend, preset=preset, **knobs)
+        with _cache_lock:
+            if len(_cache) >= _CACHE_SIZE:
+                _cache.pop(next(iter(_cache)))
+            detector = _cache.setdefault(key, detector)
+    return detector.detect(image)
+
+
+def to_cv(corners: np.ndarray) -> np.ndarray:
+    """The corners' positions as OpenCV's ``goodFeaturesToTrack`` returns
+    them: an (N, 1, 2) float32 array of (x, y)."""
+    if not isinstance(corners, np.ndarray) or corners.dtype.names is None:
+        raise TypeError("to_cv takes the structured array detect returns")
+    if "x" not in corners.dtype.names or "y" not in corners.dtype.names:
+        raise ValueError("to_cv needs fields x and y")
+    out = np.empty((corners.shape[0], 1, 2), np.float32)
+    out[:, 0, 0] = corners["x"]
+    out[:, 0, 1] = corners["y"]
+    return out

@@ -1,0 +1,110 @@
+"""Type stubs of optcorner: numpy in, corners out (see the module docstring
+for the knob table)."""
+
+from typing import Any, Dict, Iterable, List, Literal, Optional, Tuple, TypedDict, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+#: The keyword knobs, in the CLI's order.
+KNOBS: Tuple[str, ...]
+#: Corner type number (the ``type`` field) -> name ("quadrant-I", ...).
+CORNER_TYPES: Dict[int, str]
+#: x, y, response (float32), type (int32), opening_angle, bisector (float32,
+#: NaN where absent).
+CORNER_DTYPE: np.dtype[np.void]
+
+Backend = Literal["gpu", "reference"]
+Preset = Literal["default", "paper"]
+ImageLike = npt.ArrayLike
+
+class NoAdapterError(RuntimeError):
+    """No GPU adapter was found; ``apt-get install mesa-vulkan-drivers``
+    gives a software one, and ``backend="reference"`` needs none."""
+
+class CannyParameters(TypedDict):
+    sigma: float
+    thresholds: Literal["adaptive", "absolute"]
+    low_threshold: Optional[float]
+    high_threshold: Optional[float]
+    noise_level: Optional[float]
+    noise_multiple: Optional[float]
+    contrast_fraction: Optional[float]
+    low_ratio: Optional[float]
+
+class Parameters(TypedDict):
+    """The CLI's JSON ``"parameters"`` object."""
+
+    half_size: int
+    z: float
+    cone_reference: Literal["paper", "symmetric"]
+    zero_mean: bool
+    threshold_relative: float
+    threshold_absolute: float
+    canny: CannyParameters
+    edge_radius: int
+    angle_tolerance_degrees: float
+    nms_radius: int
+    border_margin: int
+    refine_radius: int
+    max_corners: Optional[int]
+    tile_size: Optional[int]
+
+class Thresholds(TypedDict):
+    low: float
+    high: float
+    noise_level: Optional[float]
+
+class Detector:
+    """A corner detector built once and used for many images; thread-safe,
+    the GIL released while it runs."""
+
+    def __init__(
+        self,
+        backend: Backend = "gpu",
+        *,
+        preset: Preset = "default",
+        half_size: int = ...,
+        z: float = ...,
+        cone_reference: Literal["paper", "symmetric"] = ...,
+        zero_mean: bool = ...,
+        threshold_relative: float = ...,
+        threshold_absolute: float = ...,
+        canny_sigma: float = ...,
+        canny_low: float = ...,
+        canny_high: float = ...,
+        canny_noise_multiple: float = ...,
+        canny_contrast_fraction: float = ...,
+        canny_low_ratio: float = ...,
+        edge_radius: int = ...,
+        angle_tolerance_degrees: float = ...,
+        nms_radius: int = ...,
+        border_margin: int = ...,
+        refine_radius: int = ...,
+        max_corners: Optional[int] = ...,
+        tile_size: Union[int, None, Literal["auto"]] = ...,
+    ) -> None: ...
+    @classmethod
+    def paper(cls, backend: Backend = "gpu", **knobs: Any) -> "Detector":
+        """The paper's literal method, the knobs given overriding it."""
+    @property
+    def backend(self) -> Backend: ...
+    @property
+    def config(self) -> Parameters:
+        """The knob values, as the CLI's JSON ``"parameters"``."""
+    def detect(self, image: ImageLike) -> npt.NDArray[np.void]:
+        """The corners, strongest first (a structured array of CORNER_DTYPE)."""
+    def detect_with_thresholds(self, image: ImageLike) -> Tuple[npt.NDArray[np.void], Thresholds]:
+        """`detect`, and the Canny thresholds the image ran with."""
+    def detect_many(self, images: Iterable[ImageLike]) -> List[npt.NDArray[np.void]]:
+        """`detect` of each image, one detector, the GIL released throughout."""
+
+def detect(
+    image: ImageLike, backend: Backend = "gpu", *, preset: Preset = "default", **knobs: Any
+) -> npt.NDArray[np.void]:
+    """`Detector.detect` with a detector cached per (backend, preset, knobs)."""
+
+def to_cv(corners: npt.NDArray[np.void]) -> npt.NDArray[np.float32]:
+    """(N, 1, 2) float32 positions, as cv2.goodFeaturesToTrack returns."""

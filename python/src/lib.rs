@@ -1,0 +1,620 @@
+//! `optcorner._optcorner`: the Rust half of the Python package.
+//!
+//! The Python half (`python/optcorner/__init__.py`) checks and normalises
+//! the arguments (dtype, shape) and builds the structured arrays; this half
+//! turns keyword knobs into a [`DetectorConfig`] with the CLI's semantics,
+//! copies the pixels (any strides) into an owned grey image, converts colour
+//! with the CLI's own conversion, and runs the detector with the GIL
+//! released. Panics are caught here, so none reaches Python.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use image::{DynamicImage, ImageBuffer};
+use numpy::ndarray::ArrayViewD;
+use numpy::{PyArray1, PyArrayDyn, PyArrayMethods};
+use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyString};
+
+use optcorner::{
+    Backend, ConeReference, Corner, CornerType, Detector, DetectorConfig, EdgeThresholds,
+    EdgeThresholdsUsed, GrayInput, Pixels,
+};
+
+pyo3::create_exception!(
+    optcorner,
+    NoAdapterError,
+    PyRuntimeError,
+    "No GPU adapter (hardware or software Vulkan) was found. On Debian/Ubuntu \
+     `apt-get install mesa-vulkan-drivers` gives a software one (lavapipe); \
+     backend=\"reference\" needs none."
+);
+
+/// Every keyword knob, in the order the CLI lists its flags.
+const KNOBS: [&str; 19] = [
+    "half_size",
+    "z",
+    "cone_reference",
+    "zero_mean",
+    "threshold_relative",
+    "threshold_absolute",
+    "canny_sigma",
+    "canny_low",
+    "canny_high",
+    "canny_noise_multiple",
+    "canny_contrast_fraction",
+    "canny_low_ratio",
+    "edge_radius",
+    "angle_tolerance_degrees",
+    "nms_radius",
+    "border_margin",
+    "refine_radius",
+    "max_corners",
+    "tile_size",
+];
+
+/// Bytes per corner record: x, y, response (f32), type (i32), opening
+/// angle, bisector (f32, NaN where absent), native byte order.
+const RECORD_BYTES: usize = 24;
+
+fn value_error(message: String) -> PyErr {
+    PyValueError::new_err(message)
+}
+
+fn type_error(message: String) -> PyErr {
+    PyTypeError::new_err(message)
+}
+
+fn type_name(value: &Bound<'_, PyAny>) -> String {
+    value
+        .get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into())
+}
+
+/// A knob's value as a whole number (what `operator.index` takes: `int`,
+/// numpy integers; not `bool` or `float`).
+fn knob_int(name: &str, value: &Bound<'_, PyAny>, min: i64, max: i64) -> PyResult<i64> {
+    let index = if value.is_instance_of::<PyBool>() {
+        None
+    } else {
+        value.call_method0("__index__").ok()
+    };
+    let Some(index) = index else {
+        return Err(type_error(format!(
+            "{name} must be an int, got {}",
+            type_name(value)
+        )));
+    };
+    match index.extract::<i64>() {
+        Ok(n) if (min..=max).contains(&n) => Ok(n),
+        _ => Err(value_error(format!(
+            "{name} must be in {min}..={max}, got {index}"
+        ))),
+    }
+}
+
+/// A knob's value as a finite number (`int` or `float`, not `bool`).
+fn knob_float(name: &str, value: &Bound<'_, PyAny>) -> PyResult<f64> {
+    if value.is_instance_of::<PyBool>() || value.is_instance_of::<PyString>() {
+        return Err(type_error(format!(
+            "{name} must be a number, got {}",
+            type_name(value)
+        )));
+    }
+    let v: f64 = value
+        .extract()
+        .map_err(|_| type_error(format!("{name} must be a number, got {}", type_name(value))))?;
+    if !v.is_finite() {
+        return Err(value_error(format!(
+            "{name} must be a finite number, got {v}"
+        )));
+    }
+    Ok(v)
+}
+
+/// A knob that takes a fraction in [0, 1] (as the CLI's flags do).
+fn knob_fraction(name: &str, value: &Bound<'_, PyAny>) -> PyResult<f64> {
+    let v = knob_float(name, value)?;
+    if !(0.0..=1.0).contains(&v) {
+        return Err(value_error(format!(
+            "{name} must be a fraction in [0, 1], got {v}"
+        )));
+    }
+    Ok(v)
+}
+
+/// The preset with every given knob applied, as `optcorner detect
+/// --preset P --flag value ...` builds it, validated.
+fn build_config(preset: &str, knobs: Option<&Bound<'_, PyDict>>) -> PyResult<DetectorConfig> {
+    let mut c = match preset {
+        "default" => DetectorConfig::default(),
+        "paper" => DetectorConfig::paper(),
+        other => {
+            return Err(value_error(format!(
+                "preset must be \"default\" or \"paper\", got {other:?}"
+            )))
+        }
+    };
+    let Some(knobs) = knobs else {
+        c.validate().map_err(|e| value_error(e.to_string()))?;
+        return Ok(c);
+    };
+    let mut given = std::collections::HashMap::new();
+    for (key, value) in knobs.iter() {
+        let name: String = key
+            .extract()
+            .map_err(|_| type_error("knob names must be strings".into()))?;
+        if !KNOBS.contains(&name.as_str()) {
+            return Err(type_error(format!(
+                "unknown knob {name:?}; the knobs are: {}",
+                KNOBS.join(", ")
+            )));
+        }
+        given.insert(name, value);
+    }
+    let get = |name: &str| given.get(name);
+    const U32: i64 = u32::MAX as i64;
+    if let Some(v) = get("half_size") {
+        c.half_size = knob_int("half_size", v, 0, i64::MAX)? as usize;
+    }
+    if let Some(v) = get("z") {
+        c.z = knob_float("z", v)?;
+    }
+    if let Some(v) = get("cone_reference") {
+        let s: String = v.extract().map_err(|_| {
+            type_error(format!(
+                "cone_reference must be \"paper\" or \"symmetric\", got {}",
+                type_name(v)
+            ))
+        })?;
+        c.cone_reference = match s.as_str() {
+            "paper" => ConeReference::Paper,
+            "symmetric" => ConeReference::Symmetric,
+            _ => {
+                return Err(value_error(format!(
+                    "cone_reference must be \"paper\" or \"symmetric\", got {s:?}"
+                )))
+            }
+        };
+    }
+    if let Some(v) = get("zero_mean") {
+        c.zero_mean = v
+            .extract::<bool>()
+            .map_err(|_| type_error(format!("zero_mean must be a bool, got {}", type_name(v))))?;
+    }
+    if let Some(v) = get("threshold_relative") {
+        c.threshold_relative = knob_fraction("threshold_relative", v)?;
+    }
+    if let Some(v) = get("threshold_absolute") {
+        c.threshold_absolute = knob_float("threshold_absolute", v)?;
+    }
+    if let Some(v) = get("canny_sigma") {
+        c.canny.sigma = knob_float("canny_sigma", v)?;
+    }
+    let absolute = get("canny_low").is_some() || get("canny_high").is_some();
+    for (knob, name, fraction) in [
+        ("canny_low", "low", false),
+        ("canny_high", "high", false),
+        ("canny_noise_multiple", "noise_multiple", false),
+        ("canny_contrast_fraction", "contrast_fraction", true),
+        ("canny_low_ratio", "low_ratio", true),
+    ] {
+        let Some(v) = get(knob) else { continue };
+        if absolute && !knob.ends_with("low") && !knob.ends_with("high") {
+            return Err(value_error(format!(
+                "{knob} (adaptive thresholds) cannot be used with canny_low or \
+                 canny_high (absolute thresholds)"
+            )));
+        }
+        let value = if fraction {
+            knob_fraction(knob, v)?
+        } else {
+            knob_float(knob, v)?
+        };
+        c.canny
+            .thresholds
+            .set(name, value)
+            .map_err(|reason| value_error(format!("{knob}: {reason}")))?;
+    }
+    if let Some(v) = get("edge_radius") {
+        c.edge_radius = knob_int("edge_radius", v, 0, U32)? as u32;
+    }
+    if let Some(v) = get("angle_tolerance_degrees") {
+        c.angle_tolerance_degrees = knob_float("angle_tolerance_degrees", v)?;
+    }
+    if let Some(v) = get("nms_radius") {
+        c.nms_radius = knob_int("nms_radius", v, 0, U32)? as u32;
+    }
+    if let Some(v) = get("border_margin") {
+        c.border_margin = knob_int("border_margin", v, 0, U32)? as u32;
+    }
+    if let Some(v) = get("refine_radius") {
+        c.refine_radius = knob_int("refine_radius", v, 0, U32)? as u32;
+    }
+    if let Some(v) = get("max_corners") {
+        c.max_corners = if v.is_none() {
+            None
+        } else {
+            Some(knob_int("max_corners", v, 1, i64::MAX)? as usize)
+        };
+    }
+    if let Some(v) = get("tile_size") {
+        let auto = v.is_none() || v.extract::<String>().is_ok_and(|s| s == "auto");
+        c.tile_size = if auto {
+            None
+        } else {
+            Some(knob_int("tile_size", v, 0, U32)? as u32)
+        };
+    }
+    c.validate().map_err(|e| value_error(e.to_string()))?;
+    Ok(c)
+}
+
+/// The knob values as the CLI's JSON `"parameters"` object writes them
+/// (`src/cli/params.rs`, `Parameters`), key for key.
+fn parameters<'py>(
+    py: Python<'py>,
+    c: &DetectorConfig,
+    used: Option<&EdgeThresholdsUsed>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("half_size", c.half_size)?;
+    d.set_item("z", c.z)?;
+    d.set_item(
+        "cone_reference",
+        match c.cone_reference {
+            ConeReference::Paper => "paper",
+            ConeReference::Symmetric => "symmetric",
+        },
+    )?;
+    d.set_item("zero_mean", c.zero_mean)?;
+    d.set_item("threshold_relative", c.threshold_relative)?;
+    d.set_item("threshold_absolute", c.threshold_absolute)?;
+    let canny = PyDict::new(py);
+    canny.set_item("sigma", c.canny.sigma)?;
+    let (low, high, rule) = match c.canny.thresholds {
+        EdgeThresholds::Absolute { low, high } => (Some(low), Some(high), None),
+        EdgeThresholds::Adaptive {
+            noise_multiple,
+            contrast_fraction,
+            low_ratio,
+        } => (
+            None,
+            None,
+            Some((noise_multiple, contrast_fraction, low_ratio)),
+        ),
+    };
+    let (low, high, noise) = match used {
+        Some(u) => (Some(u.low), Some(u.high), u.noise_level),
+        None => (low, high, None),
+    };
+    canny.set_item(
+        "thresholds",
+        if rule.is_some() {
+            "adaptive"
+        } else {
+            "absolute"
+        },
+    )?;
+    canny.set_item("low_threshold", low)?;
+    canny.set_item("high_threshold", high)?;
+    canny.set_item("noise_level", noise)?;
+    canny.set_item("noise_multiple", rule.map(|r| r.0))?;
+    canny.set_item("contrast_fraction", rule.map(|r| r.1))?;
+    canny.set_item("low_ratio", rule.map(|r| r.2))?;
+    d.set_item("canny", canny)?;
+    d.set_item("edge_radius", c.edge_radius)?;
+    d.set_item("angle_tolerance_degrees", c.angle_tolerance_degrees)?;
+    d.set_item("nms_radius", c.nms_radius)?;
+    d.set_item("border_margin", c.border_margin)?;
+    d.set_item("refine_radius", c.refine_radius)?;
+    d.set_item("max_corners", c.max_corners)?;
+    d.set_item("tile_size", c.tile_size)?;
+    Ok(d)
+}
+
+/// A grey image owned by Rust (so the GIL can be released while it is read).
+enum Owned {
+    U8(Vec<u8>),
+    U16(Vec<u16>),
+    F32(Vec<f32>),
+}
+
+struct Image {
+    width: u32,
+    height: u32,
+    pixels: Owned,
+}
+
+impl Image {
+    fn input(&self) -> GrayInput<'_> {
+        GrayInput {
+            width: self.width,
+            height: self.height,
+            pixels: match &self.pixels {
+                Owned::U8(p) => Pixels::U8(p),
+                Owned::U16(p) => Pixels::U16(p),
+                Owned::F32(p) => Pixels::F32(p),
+            },
+        }
+    }
+}
+
+/// Row-major pixels of a view of any strides.
+fn to_vec<T: Copy>(view: &ArrayViewD<'_, T>) -> Vec<T> {
+    match view.as_slice() {
+        Some(s) => s.to_vec(),
+        None => view.iter().copied().collect(),
+    }
+}
+
+/// The pixel types, and their colour-to-grey conversion: the CLI's own
+/// (`DynamicImage::to_luma8` / `to_luma16` / `to_luma32f` of the decoded
+/// RGB or RGBA image: the `image` crate's Rec. 709 luma on the stored
+/// values, alpha ignored).
+trait Channel: numpy::Element + Copy {
+    fn grey(v: Vec<Self>) -> Owned;
+    /// Grey of interleaved RGB (`channels` 3) or RGBA (4) pixels.
+    fn luma(v: Vec<Self>, width: u32, height: u32, channels: usize) -> Option<Vec<Self>>;
+}
+
+macro_rules! channel {
+    ($t:ty, $variant:ident, $rgb:ident, $rgba:ident, $to_luma:ident) => {
+        impl Channel for $t {
+            fn grey(v: Vec<$t>) -> Owned {
+                Owned::$variant(v)
+            }
+            fn luma(v: Vec<$t>, width: u32, height: u32, channels: usize) -> Option<Vec<$t>> {
+                let image = if channels == 3 {
+                    DynamicImage::$rgb(ImageBuffer::from_raw(width, height, v)?)
+                } else {
+                    DynamicImage::$rgba(ImageBuffer::from_raw(width, height, v)?)
+                };
+                Some(image.$to_luma().into_raw())
+            }
+        }
+    };
+}
+
+channel!(u8, U8, ImageRgb8, ImageRgba8, to_luma8);
+channel!(u16, U16, ImageRgb16, ImageRgba16, to_luma16);
+channel!(f32, F32, ImageRgb32F, ImageRgba32F, to_luma32f);
+
+/// One image from an array of 2 dimensions, or 3 with 1, 3 or 4 channels
+/// last, copied in row-major order whatever its strides.
+fn image_of<T: Channel>(array: &Bound<'_, PyArrayDyn<T>>) -> PyResult<Image> {
+    let readonly = array.try_readonly().map_err(|e| {
+        value_error(format!(
+            "the image array is being written elsewhere and cannot be read: {e}"
+        ))
+    })?;
+    let view = readonly.as_array();
+    let shape = view.shape().to_vec();
+    let (height, width, channels) = match shape.as_slice() {
+        [h, w] => (*h, *w, 1),
+        [h, w, c] if [1, 3, 4].contains(c) => (*h, *w, *c),
+        _ => {
+            return Err(value_error(format!(
+                "image must be 2-D (H, W) or 3-D (H, W, 1|3|4), got shape {shape:?}"
+            )))
+        }
+    };
+    if width == 0 || height == 0 {
+        return Err(value_error(format!(
+            "image is empty (shape {shape:?}): it needs at least one pixel"
+        )));
+    }
+    let (Ok(w), Ok(h)) = (u32::try_from(width), u32::try_from(height)) else {
+        return Err(value_error(format!(
+            "image of shape {shape:?} is too large (at most {} a side)",
+            u32::MAX
+        )));
+    };
+    let data = to_vec(&view);
+    let pixels = if channels == 1 {
+        T::grey(data)
+    } else {
+        T::grey(
+            T::luma(data, w, h, channels)
+                .ok_or_else(|| value_error(format!("image of shape {shape:?} is too large")))?,
+        )
+    };
+    Ok(Image {
+        width: w,
+        height: h,
+        pixels,
+    })
+}
+
+fn image_from_any(value: &Bound<'_, PyAny>) -> PyResult<Image> {
+    if let Ok(a) = value.cast::<PyArrayDyn<u8>>() {
+        image_of(a)
+    } else if let Ok(a) = value.cast::<PyArrayDyn<u16>>() {
+        image_of(a)
+    } else if let Ok(a) = value.cast::<PyArrayDyn<f32>>() {
+        image_of(a)
+    } else {
+        Err(type_error(format!(
+            "image must be a numpy array of uint8, uint16 or float32 (native byte \
+             order), got {}",
+            type_name(value)
+        )))
+    }
+}
+
+fn detect_error(e: optcorner::Error) -> PyErr {
+    match e {
+        optcorner::Error::NoAdapter(_) => NoAdapterError::new_err(e.to_string()),
+        optcorner::Error::Config(_)
+        | optcorner::Error::EmptyImage { .. }
+        | optcorner::Error::ImageTooLarge { .. } => value_error(e.to_string()),
+        _ => PyRuntimeError::new_err(e.to_string()),
+    }
+}
+
+/// Runs `f`, turning a panic into an error (so none crosses into Python).
+fn guarded<T>(f: impl FnOnce() -> Result<T, optcorner::Error>) -> Result<T, PyErr> {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(result) => result.map_err(detect_error),
+        Err(payload) => {
+            let what = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".into());
+            Err(PyRuntimeError::new_err(format!(
+                "optcorner internal error (a bug, please report it): {what}"
+            )))
+        }
+    }
+}
+
+/// The corners as packed records (see [`RECORD_BYTES`]).
+fn records<'py>(py: Python<'py>, corners: &[Corner]) -> Bound<'py, PyArray1<u8>> {
+    let mut bytes = Vec::with_capacity(corners.len() * RECORD_BYTES);
+    for c in corners {
+        let (opening, bisector) = c.angle.map_or((f32::NAN, f32::NAN), |a| {
+            (a.opening_degrees, a.bisector_degrees)
+        });
+        bytes.extend_from_slice(&c.x.to_ne_bytes());
+        bytes.extend_from_slice(&c.y.to_ne_bytes());
+        bytes.extend_from_slice(&c.response.to_ne_bytes());
+        bytes.extend_from_slice(&(c.corner_type.number() as i32).to_ne_bytes());
+        bytes.extend_from_slice(&opening.to_ne_bytes());
+        bytes.extend_from_slice(&bisector.to_ne_bytes());
+    }
+    PyArray1::from_vec(py, bytes)
+}
+
+fn thresholds_dict<'py>(
+    py: Python<'py>,
+    used: &EdgeThresholdsUsed,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("low", used.low)?;
+    d.set_item("high", used.high)?;
+    d.set_item("noise_level", used.noise_level)?;
+    Ok(d)
+}
+
+/// One image's corners (packed records) and the thresholds it ran with.
+type Detected<'py> = (Bound<'py, PyArray1<u8>>, Bound<'py, PyDict>);
+
+/// The detector, built once. Use `optcorner.Detector`, which wraps it.
+#[pyclass(frozen, module = "optcorner._optcorner")]
+struct RawDetector {
+    detector: Detector,
+}
+
+#[pymethods]
+impl RawDetector {
+    #[new]
+    #[pyo3(signature = (backend, preset, knobs=None))]
+    fn new(
+        py: Python<'_>,
+        backend: &str,
+        preset: &str,
+        knobs: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let backend = match backend {
+            "gpu" => Backend::Gpu,
+            "reference" => Backend::Reference,
+            other => {
+                return Err(value_error(format!(
+                    "backend must be \"gpu\" or \"reference\", got {other:?}"
+                )))
+            }
+        };
+        let config = build_config(preset, knobs)?;
+        let detector = py.detach(|| guarded(|| Detector::new(config, backend)))?;
+        Ok(RawDetector { detector })
+    }
+
+    #[getter]
+    fn backend(&self) -> &'static str {
+        match self.detector.backend() {
+            Backend::Gpu => "gpu",
+            Backend::Reference => "reference",
+        }
+    }
+
+    /// The knob values, as the CLI's JSON "parameters" object.
+    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        parameters(py, self.detector.config(), None)
+    }
+
+    /// The corners of one image (packed records) and the Canny thresholds
+    /// it ran with.
+    fn detect<'py>(&self, py: Python<'py>, image: &Bound<'py, PyAny>) -> PyResult<Detected<'py>> {
+        let image = image_from_any(image)?;
+        let detector = &self.detector;
+        let (corners, used) =
+            py.detach(|| guarded(|| detector.detect_with_thresholds(&image.input())))?;
+        Ok((records(py, &corners), thresholds_dict(py, &used)?))
+    }
+
+    /// The corners of each image, one detector, the GIL released for the
+    /// whole batch. The first failing image raises, naming its index.
+    fn detect_many<'py>(
+        &self,
+        py: Python<'py>,
+        images: Vec<Bound<'py, PyAny>>,
+    ) -> PyResult<Vec<Detected<'py>>> {
+        let owned: Vec<Image> = images
+            .iter()
+            .enumerate()
+            .map(|(i, a)| {
+                image_from_any(a).map_err(|e| {
+                    let err = e.value(py).to_string();
+                    if e.is_instance_of::<PyTypeError>(py) {
+                        type_error(format!("image {i}: {err}"))
+                    } else {
+                        value_error(format!("image {i}: {err}"))
+                    }
+                })
+            })
+            .collect::<PyResult<_>>()?;
+        let detector = &self.detector;
+        let results = py.detach(|| {
+            owned
+                .iter()
+                .enumerate()
+                .map(|(i, image)| {
+                    guarded(|| detector.detect_with_thresholds(&image.input())).map_err(|e| (i, e))
+                })
+                .collect::<Result<Vec<_>, _>>()
+        });
+        let results = results.map_err(|(i, e)| {
+            let message = format!("image {i}: {}", e.value(py));
+            match e.get_type(py).call1((message,)) {
+                Ok(instance) => PyErr::from_value(instance),
+                Err(_) => e,
+            }
+        })?;
+        results
+            .iter()
+            .map(|(corners, used)| Ok((records(py, corners), thresholds_dict(py, used)?)))
+            .collect()
+    }
+}
+
+/// Number and name of each corner type, in number order.
+fn corner_types() -> Vec<(u32, &'static str)> {
+    CornerType::ALL
+        .iter()
+        .map(|t| (t.number(), t.name()))
+        .collect()
+}
+
+#[pymodule]
+fn _optcorner(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<RawDetector>()?;
+    m.add("NoAdapterError", m.py().get_type::<NoAdapterError>())?;
+    m.add("KNOBS", KNOBS.to_vec())?;
+    m.add("CORNER_TYPES", corner_types())?;
+    m.add("RECORD_BYTES", RECORD_BYTES)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

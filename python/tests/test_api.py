@@ -1,0 +1,246 @@
+"""The package's API: detectors, corners as structured arrays, the config."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import optcorner
+from conftest import scene
+
+FIELDS = ("x", "y", "response", "type", "opening_angle", "bisector")
+
+
+def square(size: int = 64, lo: int = 50, hi: int = 200) -> np.ndarray:
+    image = np.full((size, size), lo, np.uint8)
+    image[20:45, 20:45] = hi
+    return image
+
+
+def test_square_gives_four_corners_of_distinct_types(backend):
+    corners = optcorner.Detector(backend).detect(square())
+    assert corners.dtype.names == FIELDS
+    assert corners.dtype == optcorner.CORNER_DTYPE
+    assert len(corners) == 4
+    assert len(set(corners["type"].tolist())) == 4
+    assert all(1 <= t <= 12 for t in corners["type"])
+    for x, y in [(20, 20), (44, 20), (20, 44), (44, 44)]:
+        d = np.hypot(corners["x"] - x, corners["y"] - y)
+        assert d.min() < 1.5, (x, y, corners)
+    # A square's corners are right angles, bisectors diagonal.
+    assert np.all(np.abs(corners["opening_angle"] - 90) < 10)
+
+
+def test_strongest_first(backend, image):
+    corners = optcorner.Detector(backend).detect(image)
+    assert len(corners) > 4
+    assert np.all(np.diff(corners["response"]) <= 0)
+
+
+def test_backends_agree_on_a_scene(gpu, reference, image):
+    a, b = gpu.detect(image), reference.detect(image)
+    assert len(a) == len(b)
+    for ca in a:
+        d = np.hypot(b["x"] - ca["x"], b["y"] - ca["y"])
+        j = int(d.argmin())
+        assert d[j] < 0.05 and b["type"][j] == ca["type"]
+
+
+def test_absent_angles_are_nan(reference):
+    # Without refinement no angle is measured.
+    corners = optcorner.Detector("reference", refine_radius=0).detect(square())
+    assert len(corners) == 4
+    assert np.all(np.isnan(corners["opening_angle"])) and np.all(np.isnan(corners["bisector"]))
+    with_angles = reference.detect(square())
+    assert not np.any(np.isnan(with_angles["opening_angle"]))
+
+
+def test_corner_types_table():
+    assert sorted(optcorner.CORNER_TYPES) == list(range(1, 13))
+    assert optcorner.CORNER_TYPES[1] == "quadrant-I"
+
+
+def test_detect_many_equals_detect(backend):
+    det = optcorner.Detector(backend)
+    images = [scene(seed=s) for s in range(3)] + [scene(50, 70, seed=9)]
+    many = det.detect_many(images)
+    assert len(many) == len(images)
+    for got, image in zip(many, images):
+        np.testing.assert_array_equal(got, det.detect(image))
+    assert det.detect_many([]) == []
+
+
+def test_detect_many_names_the_bad_image(reference):
+    with pytest.raises(ValueError, match="image 1"):
+        reference.detect_many([square(), np.zeros((0, 3), np.uint8)])
+    with pytest.raises(TypeError, match="image 0"):
+        reference.detect_many([np.zeros((4, 4), complex)])
+
+
+def test_module_detect_caches_one_detector_per_knob_set():
+    a = optcorner.detect(square(), backend="reference", max_corners=2)
+    assert len(a) == 2
+    np.testing.assert_array_equal(a, optcorner.Detector("reference", max_corners=2).detect(square()))
+    key = ("reference", "default", (("max_corners", 2),))
+    first = optcorner._cache[key]
+    optcorner.detect(square(), backend="reference", max_corners=2)
+    assert optcorner._cache[key] is first
+
+
+def test_to_cv():
+    corners = optcorner.Detector("reference").detect(square())
+    cv = optcorner.to_cv(corners)
+    assert cv.shape == (4, 1, 2) and cv.dtype == np.float32
+    np.testing.assert_array_equal(cv[:, 0, 0], corners["x"])
+    np.testing.assert_array_equal(cv[:, 0, 1], corners["y"])
+    assert optcorner.to_cv(corners[:0]).shape == (0, 1, 2)
+    with pytest.raises(TypeError):
+        optcorner.to_cv(np.zeros((3, 2)))
+
+
+def test_max_corners_keeps_the_strongest(backend, image):
+    det = optcorner.Detector(backend)
+    all_corners = det.detect(image)
+    top = optcorner.Detector(backend, max_corners=3).detect(image)
+    np.testing.assert_array_equal(top, all_corners[:3])
+
+
+def test_config_is_the_cli_parameters_object():
+    config = optcorner.Detector("reference").config
+    assert list(config) == [
+        "half_size", "z", "cone_reference", "zero_mean", "threshold_relative",
+        "threshold_absolute", "canny", "edge_radius", "angle_tolerance_degrees",
+        "nms_radius", "border_margin", "refine_radius", "max_corners", "tile_size",
+    ]  # fmt: skip
+    assert config["half_size"] == 2 and config["cone_reference"] == "symmetric"
+    assert config["canny"] == {
+        "sigma": 1.0,
+        "thresholds": "adaptive",
+        "low_threshold": None,
+        "high_threshold": None,
+        "noise_level": None,
+        "noise_multiple": 5.0,
+        "contrast_fraction": 0.2,
+        "low_ratio": 0.4,
+    }
+    assert config["max_corners"] is None and config["tile_size"] is None
+
+
+def test_paper_preset():
+    paper = optcorner.Detector.paper("reference").config
+    assert paper["half_size"] == 4 and paper["cone_reference"] == "paper"
+    assert paper["zero_mean"] is False and paper["nms_radius"] == 0
+    assert paper["canny"]["thresholds"] == "absolute"
+    assert (paper["canny"]["low_threshold"], paper["canny"]["high_threshold"]) == (4.0, 10.0)
+    tweaked = optcorner.Detector.paper("reference", nms_radius=2).config
+    assert tweaked["nms_radius"] == 2 and tweaked["half_size"] == 4
+    assert optcorner.Detector("reference", preset="paper").config == paper
+
+
+def test_every_knob_sets_its_field():
+    det = optcorner.Detector(
+        "reference",
+        half_size=3,
+        z=0.3,
+        cone_reference="paper",
+        zero_mean=False,
+        threshold_relative=0.25,
+        threshold_absolute=1.5,
+        canny_sigma=1.5,
+        canny_low=2,
+        canny_high=8.5,
+        edge_radius=1,
+        angle_tolerance_degrees=12.5,
+        nms_radius=2,
+        border_margin=6,
+        refine_radius=4,
+        max_corners=10,
+        tile_size=64,
+    )
+    c = det.config
+    assert (c["half_size"], c["z"], c["cone_reference"], c["zero_mean"]) == (3, 0.3, "paper", False)
+    assert (c["threshold_relative"], c["threshold_absolute"]) == (0.25, 1.5)
+    assert c["canny"]["sigma"] == 1.5 and c["canny"]["thresholds"] == "absolute"
+    assert (c["canny"]["low_threshold"], c["canny"]["high_threshold"]) == (2.0, 8.5)
+    assert (c["edge_radius"], c["angle_tolerance_degrees"], c["nms_radius"]) == (1, 12.5, 2)
+    assert (c["border_margin"], c["refine_radius"], c["max_corners"], c["tile_size"]) == (6, 4, 10, 64)
+    adaptive = optcorner.Detector(
+        "reference", canny_noise_multiple=3, canny_contrast_fraction=0.1, canny_low_ratio=0.5
+    ).config["canny"]
+    assert (adaptive["noise_multiple"], adaptive["contrast_fraction"], adaptive["low_ratio"]) == (3.0, 0.1, 0.5)
+    # One absolute threshold takes the other from the paper's pair, as the CLI's flags do.
+    assert optcorner.Detector("reference", canny_high=20).config["canny"]["low_threshold"] == 4.0
+    assert optcorner.Detector("reference", tile_size="auto").config["tile_size"] is None
+    assert optcorner.Detector("reference", half_size=np.int64(3)).config["half_size"] == 3
+
+
+def test_knobs_list_matches_the_signature():
+    assert optcorner.KNOBS == (
+        "half_size", "z", "cone_reference", "zero_mean", "threshold_relative",
+        "threshold_absolute", "canny_sigma", "canny_low", "canny_high",
+        "canny_noise_multiple", "canny_contrast_fraction", "canny_low_ratio",
+        "edge_radius", "angle_tolerance_degrees", "nms_radius", "border_margin",
+        "refine_radius", "max_corners", "tile_size",
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "knobs, error, words",
+    [
+        ({"half_sise": 2}, TypeError, "unknown knob 'half_sise'|unknown knob \"half_sise\""),
+        ({"half_size": 0}, ValueError, "half_size"),
+        ({"half_size": 40}, ValueError, "half_size"),
+        ({"half_size": 2.0}, TypeError, "half_size must be an int"),
+        ({"half_size": True}, TypeError, "half_size must be an int"),
+        ({"half_size": -1}, ValueError, "half_size"),
+        ({"z": float("nan")}, ValueError, "z must be a finite number"),
+        ({"z": "big"}, TypeError, "z must be a number"),
+        ({"cone_reference": "round"}, ValueError, "cone_reference"),
+        ({"zero_mean": "yes"}, TypeError, "zero_mean must be a bool"),
+        ({"threshold_relative": 1.5}, ValueError, "threshold_relative must be a fraction"),
+        ({"threshold_absolute": float("inf")}, ValueError, "threshold_absolute"),
+        ({"canny_sigma": 0}, ValueError, "sigma"),
+        ({"canny_low": 12}, ValueError, "canny thresholds"),
+        ({"canny_low": 2, "canny_noise_multiple": 3}, ValueError, "canny_noise_multiple"),
+        ({"canny_low_ratio": 2}, ValueError, "canny_low_ratio"),
+        ({"edge_radius": 17}, ValueError, "edge_radius"),
+        ({"angle_tolerance_degrees": 90}, ValueError, "angle_tolerance_degrees"),
+        ({"nms_radius": 99}, ValueError, "nms_radius"),
+        ({"refine_radius": 99}, ValueError, "refine_radius"),
+        ({"max_corners": 0}, ValueError, "max_corners"),
+        ({"tile_size": 8}, ValueError, "tile_size"),
+        ({"tile_size": "big"}, TypeError, "tile_size"),
+    ],
+)
+def test_bad_knobs_name_the_knob(knobs, error, words):
+    with pytest.raises(error, match=words):
+        optcorner.Detector("reference", **knobs)
+
+
+def test_bad_backend_and_preset():
+    with pytest.raises(ValueError, match="backend"):
+        optcorner.Detector("cuda")
+    with pytest.raises(ValueError, match="preset"):
+        optcorner.Detector("reference", preset="fast")
+
+
+def test_gpu_tiles_give_the_same_corners(gpu, image):
+    tiled = optcorner.Detector("gpu", tile_size=48).detect(image)
+    np.testing.assert_array_equal(tiled, gpu.detect(image))
+
+
+def test_repr_and_backend(reference):
+    assert reference.backend == "reference"
+    assert "reference" in repr(reference)
+    assert "max_corners=3" in repr(optcorner.Detector("reference", max_corners=3))
+
+
+def test_adaptive_thresholds_repeat_as_absolute(reference, image):
+    corners, used = reference.detect_with_thresholds(image)
+    assert set(used) == {"low", "high", "noise_level"}
+    assert used["noise_level"] is not None and used["low"] <= used["high"]
+    again = optcorner.Detector("reference", canny_low=used["low"], canny_high=used["high"])
+    np.testing.assert_array_equal(again.detect(image), corners)
+    assert not math.isnan(used["high"])
