@@ -555,6 +555,24 @@ impl RawDetector {
         Ok((records(py, &corners), thresholds_dict(py, &used)?))
     }
 
+    /// [`detect`](Self::detect), and the seconds spent in the library's
+    /// `detect_with_thresholds` alone (for the overhead benchmark,
+    /// bench/speed_python.py).
+    fn detect_timed<'py>(
+        &self,
+        py: Python<'py>,
+        image: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyArray1<u8>>, Bound<'py, PyDict>, f64)> {
+        let image = image_from_any(image)?;
+        let detector = &self.detector;
+        let (corners, used, seconds) = py.detach(|| {
+            let start = std::time::Instant::now();
+            let result = guarded(|| detector.detect_with_thresholds(&image.input()));
+            result.map(|(c, u)| (c, u, start.elapsed().as_secs_f64()))
+        })?;
+        Ok((records(py, &corners), thresholds_dict(py, &used)?, seconds))
+    }
+
     /// The corners of each image, one detector, the GIL released for the
     /// whole batch. The first failing image raises, naming its index.
     fn detect_many<'py>(
