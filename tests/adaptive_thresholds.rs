@@ -7,26 +7,14 @@
 mod bench_scenes;
 mod common;
 
-use common::scenes::{render, to_u8};
-use optcorner::{Backend, Corner, Detector, DetectorConfig};
+use common::bundled_sample as sample;
 
 fn detectors() -> Vec<Detector> {
-    let config = DetectorConfig::default();
-    let mut out = vec![Detector::new(config, Backend::Reference).unwrap()];
-    if common::gpu_detector(config).is_some() {
-        out.push(Detector::new(config, Backend::Gpu).unwrap());
-    }
-    out
+    common::both_backends(DetectorConfig::default())
 }
 
-fn sample() -> image::GrayImage {
-    image::open(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/examples/data/blocks.png"
-    ))
-    .unwrap()
-    .to_luma8()
-}
+use common::scenes::{render, to_u8};
+use optcorner::{Corner, Detector, DetectorConfig};
 
 /// Polygons of 100 grey levels on 80, both polarities, noise σ 4: 200×150.
 fn scene(contrast: f64, blur: f64, noise: f64, seed: u64) -> (image::GrayImage, Vec<(f64, f64)>) {

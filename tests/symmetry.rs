@@ -6,6 +6,8 @@
 
 mod common;
 
+use common::{both_backends as detectors, bundled_sample};
+
 use common::scenes::{render, to_u8};
 use optcorner::plane::Plane;
 use optcorner::reference::{self, ReferenceDetector};
@@ -13,23 +15,6 @@ use optcorner::{AsGrayInput, Backend, Corner, Detector, DetectorConfig, Symmetry
 
 const POSITION_TOLERANCE: f32 = 1e-3;
 const DEGREES_TOLERANCE: f32 = 1e-2;
-
-fn detectors(config: DetectorConfig) -> Vec<Detector> {
-    let mut out = vec![Detector::new(config, Backend::Reference).unwrap()];
-    if common::gpu_detector(config).is_some() {
-        out.push(Detector::new(config, Backend::Gpu).unwrap());
-    }
-    out
-}
-
-fn bundled_sample() -> image::GrayImage {
-    image::open(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/examples/data/blocks.png"
-    ))
-    .unwrap()
-    .to_luma8()
-}
 
 /// Polygons at angles off the axes, both polarities, with noise: 151×103.
 fn synthetic_scene() -> image::GrayImage {
