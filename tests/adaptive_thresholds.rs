@@ -21,16 +21,7 @@ fn scene(contrast: f64, blur: f64, noise: f64, seed: u64) -> (image::GrayImage, 
     let (width, height) = (200, 150);
     let triangle = [(25.0, 120.0), (70.0, 20.0), (95.0, 110.0)];
     let quad = [(120.0, 30.0), (180.0, 45.0), (165.0, 125.0), (115.0, 95.0)];
-    let inside = |poly: &[(f64, f64)], x: f64, y: f64| {
-        let mut inside = false;
-        for i in 0..poly.len() {
-            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-            if (a.1 > y) != (b.1 > y) && x < a.0 + (y - a.1) * (b.0 - a.0) / (b.1 - a.1) {
-                inside = !inside;
-            }
-        }
-        inside
-    };
+    let inside = common::scenes::inside_polygon;
     let ground = 100.0;
     let bright = render(width, height, 0.0, contrast, |x, y| inside(&triangle, x, y));
     let dark = render(width, height, 0.0, -contrast, |x, y| inside(&quad, x, y));

@@ -21,16 +21,7 @@ fn synthetic_scene() -> image::GrayImage {
     let (width, height) = (151, 103);
     let triangle = [(20.0, 80.0), (60.0, 14.0), (75.0, 70.0)];
     let quadrilateral = [(95.0, 20.0), (140.0, 30.0), (128.0, 88.0), (88.0, 60.0)];
-    let inside_polygon = |poly: &[(f64, f64)], x: f64, y: f64| {
-        let mut inside = false;
-        for i in 0..poly.len() {
-            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-            if (a.1 > y) != (b.1 > y) && x < a.0 + (y - a.1) * (b.0 - a.0) / (b.1 - a.1) {
-                inside = !inside;
-            }
-        }
-        inside
-    };
+    let inside_polygon = common::scenes::inside_polygon;
     let bright = render(width, height, 110.0, 210.0, |x, y| {
         inside_polygon(&triangle, x, y)
     });

@@ -63,3 +63,15 @@ pub fn wedge(ax: f64, ay: f64, bisector: f64, angle: f64) -> impl Fn(f64, f64) -
         d.abs() <= half
     }
 }
+
+/// Whether (x, y) lies inside the polygon `poly` (even-odd rule).
+pub fn inside_polygon(poly: &[(f64, f64)], x: f64, y: f64) -> bool {
+    let mut inside = false;
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        if (a.1 > y) != (b.1 > y) && x < a.0 + (y - a.1) * (b.0 - a.0) / (b.1 - a.1) {
+            inside = !inside;
+        }
+    }
+    inside
+}
