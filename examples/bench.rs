@@ -24,7 +24,7 @@ use std::time::Instant;
 
 use clap::{Parser, Subcommand};
 use metrics::{Accumulator, Detection, Scores, BUCKETS};
-use optcorner::{Backend, ConeReference, Detector, DetectorConfig};
+use optcorner::{Backend, Detector, DetectorConfig};
 use scenes::Polarity;
 use serde::{Deserialize, Serialize};
 
@@ -87,9 +87,8 @@ enum Command {
     /// Vary one DetectorConfig knob, print AP / best F1 / F1 at default.
     Sweep {
         dir: PathBuf,
-        /// half_size, z, cone_reference, zero_mean, threshold_relative,
-        /// canny_sigma, canny_low, canny_high, edge_radius,
-        /// angle_tolerance, nms_radius
+        /// Any knob of the library's table (`optcorner::knobs::KNOBS`, the
+        /// CLI's flags with underscores)
         #[arg(long)]
         knob: String,
         /// Comma-separated values.
@@ -669,31 +668,7 @@ fn print_tables(detectors: &[DetectorResult], tolerance: f64) {
 }
 
 fn set_knob(config: &mut DetectorConfig, knob: &str, value: &str) -> AnyResult<()> {
-    let num = || -> AnyResult<f64> { Ok(value.parse::<f64>()?) };
-    match knob {
-        "half_size" => config.half_size = value.parse()?,
-        "z" => config.z = num()?,
-        "cone_reference" => {
-            config.cone_reference = match value {
-                "paper" => ConeReference::Paper,
-                "symmetric" => ConeReference::Symmetric,
-                _ => return Err("cone_reference is paper or symmetric".into()),
-            }
-        }
-        "zero_mean" => config.zero_mean = value.parse()?,
-        "threshold_relative" => config.threshold_relative = num()?,
-        "canny_sigma" => config.canny.sigma = num()?,
-        _ if knob.starts_with("canny_") && knob != "canny_sigma" => config
-            .canny
-            .thresholds
-            .set(&knob["canny_".len()..], num()?)?,
-        "edge_radius" => config.edge_radius = value.parse()?,
-        "angle_tolerance" => config.angle_tolerance_degrees = num()?,
-        "nms_radius" => config.nms_radius = value.parse()?,
-        "border_margin" => config.border_margin = value.parse()?,
-        _ => return Err(format!("unknown knob {knob}").into()),
-    }
-    Ok(())
+    Ok(config.set_knob(knob, value)?)
 }
 
 fn sweep(

@@ -47,9 +47,8 @@ enum Command {
         #[arg(long, default_value_t = 8.0)]
         border: f64,
         /// Override knobs for diagnostics, e.g. `--set refine_radius=0
-        /// --set angle_tolerance=0` (refine_radius, nms_radius, edge_radius,
-        /// angle_tolerance, half_size, canny_sigma, canny_low, canny_high,
-        /// cone_reference).
+        /// --set angle_tolerance=0` (any knob of the library's table,
+        /// `optcorner::knobs::KNOBS`).
         #[arg(long)]
         set: Vec<String>,
         /// Detection file name (default optcorner-<preset>).
@@ -117,29 +116,7 @@ fn set_knob(config: &mut DetectorConfig, assignment: &str) -> AnyResult<()> {
     let (knob, value) = assignment
         .split_once('=')
         .ok_or_else(|| format!("--set wants KNOB=VALUE, got {assignment}"))?;
-    match knob {
-        "refine_radius" => config.refine_radius = value.parse()?,
-        "nms_radius" => config.nms_radius = value.parse()?,
-        "edge_radius" => config.edge_radius = value.parse()?,
-        "angle_tolerance" => config.angle_tolerance_degrees = value.parse()?,
-        "half_size" => config.half_size = value.parse()?,
-        "canny_sigma" => config.canny.sigma = value.parse()?,
-        _ if knob.starts_with("canny_") && knob != "canny_sigma" => config
-            .canny
-            .thresholds
-            .set(&knob["canny_".len()..], value.parse()?)?,
-        "cone_reference" => {
-            config.cone_reference = match value {
-                "paper" => optcorner::ConeReference::Paper,
-                "symmetric" => optcorner::ConeReference::Symmetric,
-                _ => {
-                    return Err(format!("cone_reference is paper or symmetric, got {value}").into())
-                }
-            }
-        }
-        _ => return Err(format!("unknown knob {knob}").into()),
-    }
-    Ok(())
+    Ok(config.set_knob(knob, value)?)
 }
 
 fn detect(

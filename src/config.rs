@@ -108,7 +108,7 @@ impl EdgeThresholds {
 
 /// The thresholds one image was run with (grey levels per pixel): with
 /// them as [`EdgeThresholds::Absolute`], the run repeats exactly.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct EdgeThresholdsUsed {
     pub low: f64,
     pub high: f64,
@@ -175,7 +175,15 @@ pub struct DetectorConfig {
     /// paper. Default 5: wider than the paper's mask half-size, since acute
     /// corners peak up to that far inside their apex.
     pub refine_radius: u32,
-    /// Keep at most this many corners, strongest first. Default: all.
+    /// Spread: divide the image into square cells of this many pixels a
+    /// side (from the top-left corner) and keep at most
+    /// [`max_per_cell`](Self::max_per_cell) corners in each, strongest
+    /// first, as trackers do before optical flow. Default `None`: no grid.
+    pub cell_size: Option<u32>,
+    /// Spread: at most this many corners per cell. Default 1.
+    pub max_per_cell: u32,
+    /// Keep at most this many corners, strongest first (after the spread).
+    /// Default: all.
     pub max_corners: Option<usize>,
     /// GPU backend only: process the image in tiles of this many pixels a
     /// side (plus an apron wide enough for every filter), with the same
@@ -200,6 +208,8 @@ impl Default for DetectorConfig {
             nms_radius: 3,
             border_margin: 4,
             refine_radius: 5,
+            cell_size: None,
+            max_per_cell: 1,
             max_corners: None,
             tile_size: None,
         }
@@ -224,94 +234,6 @@ impl DetectorConfig {
             },
             ..DetectorConfig::default()
         }
-    }
-
-    /// Checks every field, naming the first one out of range.
-    pub fn validate(&self) -> Result<(), crate::Error> {
-        let bad = |what: String| Err(crate::Error::Config(what));
-        if !(1..=MAX_HALF_SIZE).contains(&self.half_size) {
-            return bad(format!(
-                "half_size must be 1..={MAX_HALF_SIZE}, got {}",
-                self.half_size
-            ));
-        }
-        if !(self.z.is_finite() && self.z > 0.0 && self.z <= 10.0) {
-            return bad(format!("z must be in (0, 10], got {}", self.z));
-        }
-        if !(0.0..=1.0).contains(&self.threshold_relative) {
-            return bad(format!(
-                "threshold_relative must be in [0, 1], got {}",
-                self.threshold_relative
-            ));
-        }
-        if !self.threshold_absolute.is_finite() {
-            return bad("threshold_absolute must be finite".into());
-        }
-        let c = &self.canny;
-        if !(c.sigma > 0.0 && c.sigma <= MAX_SIGMA) {
-            return bad(format!(
-                "canny sigma must be in (0, {MAX_SIGMA}], got {}",
-                c.sigma
-            ));
-        }
-        match c.thresholds {
-            EdgeThresholds::Absolute { low, high } => {
-                if !(low >= 0.0 && low <= high && high.is_finite()) {
-                    return bad(format!(
-                        "canny thresholds need 0 ≤ low ≤ high, got low {low} high {high}"
-                    ));
-                }
-            }
-            EdgeThresholds::Adaptive {
-                noise_multiple,
-                contrast_fraction,
-                low_ratio,
-            } => {
-                if !(noise_multiple.is_finite() && noise_multiple >= 0.0) {
-                    return bad(format!(
-                        "canny noise_multiple must be finite and ≥ 0, got {noise_multiple}"
-                    ));
-                }
-                if !(0.0..=1.0).contains(&contrast_fraction) {
-                    return bad(format!(
-                        "canny contrast_fraction must be in [0, 1], got {contrast_fraction}"
-                    ));
-                }
-                if !(0.0..=1.0).contains(&low_ratio) {
-                    return bad(format!(
-                        "canny low_ratio must be in [0, 1], got {low_ratio}"
-                    ));
-                }
-            }
-        }
-        for (name, value) in [
-            ("edge_radius", self.edge_radius),
-            ("nms_radius", self.nms_radius),
-            ("refine_radius", self.refine_radius),
-        ] {
-            if value > MAX_RADIUS {
-                return bad(format!("{name} must be ≤ {MAX_RADIUS}, got {value}"));
-            }
-        }
-        if self.border_margin > 1 << 20 {
-            return bad(format!(
-                "border_margin must be ≤ {}, got {}",
-                1 << 20,
-                self.border_margin
-            ));
-        }
-        if let Some(t) = self.tile_size {
-            if !(16..=1 << 15).contains(&t) {
-                return bad(format!("tile_size must be in 16..=32768, got {t}"));
-            }
-        }
-        if !(0.0..90.0).contains(&self.angle_tolerance_degrees) {
-            return bad(format!(
-                "angle_tolerance_degrees must be in [0, 90), got {}",
-                self.angle_tolerance_degrees
-            ));
-        }
-        Ok(())
     }
 
     /// How far any corner decision reaches, in pixels: a tile needs an apron

@@ -1,5 +1,6 @@
 //! What the detector returns.
 
+use crate::config::DetectorConfig;
 use crate::masks::CornerType;
 
 /// A detected corner. Coordinates are pixel centres: `x` is the column, `y`
@@ -60,6 +61,25 @@ pub(crate) fn merge_and_sort(corners: &mut Vec<Corner>) {
             .then(angle_key(a).1.total_cmp(&angle_key(b).1))
     });
     *corners = merged;
+}
+
+/// The last cut of every backend, on a list sorted strongest first: the
+/// spread over the grid of [`DetectorConfig::cell_size`], then
+/// [`DetectorConfig::max_corners`]. A corner's cell is the one holding its
+/// pixel (pixel `i` spans `[i − ½, i + ½)`).
+pub(crate) fn keep_strongest(corners: &mut Vec<Corner>, config: &DetectorConfig) {
+    if let Some(size) = config.cell_size {
+        let cell = |v: f32| ((f64::from(v) + 0.5) / f64::from(size)).floor() as i64;
+        let mut kept = std::collections::HashMap::<(i64, i64), u32>::new();
+        corners.retain(|c| {
+            let n = kept.entry((cell(c.x), cell(c.y))).or_default();
+            *n += 1;
+            *n <= config.max_per_cell
+        });
+    }
+    if let Some(k) = config.max_corners {
+        corners.truncate(k);
+    }
 }
 
 /// The corners in groups of one type whose members lie within

@@ -13,9 +13,10 @@ pub enum Error {
     /// The adapter was found but a device could not be opened on it.
     #[error("could not open a GPU device on {adapter}: {reason}")]
     Device { adapter: String, reason: String },
-    /// A configuration field is out of range.
-    #[error("invalid configuration: {0}")]
-    Config(String),
+    /// A knob is unknown, out of range, or at odds with another; `field`
+    /// is its name in [`crate::knobs::KNOBS`].
+    #[error("invalid {field}: {reason}")]
+    Config { field: String, reason: String },
     /// An image with no pixels.
     #[error("image has no pixels ({width}×{height})")]
     EmptyImage { width: u32, height: u32 },

@@ -40,6 +40,7 @@ pub mod corner;
 pub mod error;
 pub mod gpu;
 pub mod input;
+pub mod knobs;
 pub mod masks;
 pub mod plane;
 pub mod reference;
@@ -50,6 +51,7 @@ pub use config::{CannyConfig, DetectorConfig, EdgeThresholds, EdgeThresholdsUsed
 pub use corner::{Corner, CornerAngle};
 pub use error::Error;
 pub use input::{AsGrayInput, GrayInput, Pixels};
+pub use knobs::{Knob, KnobValue};
 pub use masks::{ConeReference, CornerType};
 pub use symmetry::Symmetry;
 

@@ -3,9 +3,10 @@
 //! ```text
 //! optcorner detect INPUT... --out DIR|- [--format json|csv|jsonl] [--backend gpu|reference]
 //!                  [--recursive] [--overlay] [--jobs N] [--max-pixels N] [-q|-v]
-//!                  [--preset default|paper] [--half-size N] [--threshold-rel F] ...
+//!                  [--preset default|paper] [--config FILE.json] [--half-size N] ...
 //! optcorner masks [--size 9] (--type K | --symmetric DEG | --all) [--z 0.2] [--scale S]
 //! optcorner info
+//! optcorner knobs
 //! ```
 //!
 //! Exit status: 0 when everything succeeded, 1 when some input failed or a
@@ -42,6 +43,9 @@ enum Command {
     Masks(cli::masks::MasksArgs),
     /// Describe the GPU adapter the detector would use (exit 1 if there is none).
     Info,
+    /// Print the detector's knobs (name, flag, range, defaults, meaning) as
+    /// a Markdown table: the library's knob table, which README.md quotes.
+    Knobs,
 }
 
 fn main() -> ExitCode {
@@ -54,5 +58,9 @@ fn main() -> ExitCode {
         Command::Detect(a) => cli::detect::run(&a),
         Command::Masks(a) => cli::masks::run(&a),
         Command::Info => cli::info::run(),
+        Command::Knobs => {
+            print!("{}", cli::params::markdown_table());
+            ExitCode::SUCCESS
+        }
     }
 }

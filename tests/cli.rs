@@ -335,6 +335,25 @@ fn invalid_detector_settings_exit_2_naming_the_flag() {
     assert!(!Path::new(out).exists(), "usage errors write nothing");
 }
 
+/// README.md's configuration table is `optcorner knobs`, verbatim.
+#[test]
+fn readme_quotes_the_knob_table() {
+    let o = run(&["knobs"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let table = stdout(&o);
+    assert_eq!(
+        table.lines().count(),
+        optcorner::knobs::KNOBS.len() + 2,
+        "{table}"
+    );
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    assert!(
+        readme.contains(&table),
+        "README.md's knob table differs from `optcorner knobs`:\n{table}"
+    );
+}
+
 #[test]
 fn help_shows_defaults() {
     let o = run(&["detect", "--help"]);
@@ -363,24 +382,27 @@ fn help_shows_defaults() {
     // configuration table documents them (spelled as the flags take them):
     // literals, not the library's values, so a changed default fails here
     // until the README and this table change with it.
-    let documented: [(&str, &str, &str); 18] = [
+    let documented: [(&str, &str, &str); 21] = [
         ("--half-size", "2", "4"),
         ("--z", "0.2", "0.2"),
         ("--cone-reference", "symmetric", "paper"),
         ("--zero-mean", "true", "false"),
-        ("--threshold-rel", "0.5", "0.5"),
-        ("--threshold-abs", "0", "0"),
+        ("--threshold-relative", "0.5", "0.5"),
+        ("--threshold-absolute", "0", "0"),
         ("--canny-sigma", "1", "1"),
+        ("--canny-thresholds", "adaptive", "absolute"),
         ("--canny-low", "adaptive", "4"),
         ("--canny-high", "adaptive", "10"),
         ("--canny-noise-multiple", "5", "none (absolute)"),
         ("--canny-contrast-fraction", "0.2", "none (absolute)"),
         ("--canny-low-ratio", "0.4", "none (absolute)"),
         ("--edge-radius", "2", "0"),
-        ("--angle-tolerance", "10", "10"),
+        ("--angle-tolerance-degrees", "10", "10"),
         ("--nms-radius", "3", "0"),
         ("--border-margin", "4", "0"),
         ("--refine-radius", "5", "0"),
+        ("--cell-size", "none", "none"),
+        ("--max-per-cell", "1", "1"),
         ("--max-corners", "all", "all"),
     ];
     for (flag, default, paper) in documented {

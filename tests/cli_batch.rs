@@ -633,40 +633,33 @@ fn parameters_for(extra: &[&str]) -> Value {
 fn parameter_flags_change_the_recorded_parameters() {
     let d = optcorner::DetectorConfig::default();
     let mut p = parameters_for(&[]);
-    // Adaptive thresholds: the image's own, with the rule that gave them.
-    let canny = p.as_object_mut().unwrap().remove("canny").unwrap();
+    // Adaptive thresholds: the image's own, beside the rule that gave them.
+    let used = p
+        .as_object_mut()
+        .unwrap()
+        .remove("canny_thresholds_used")
+        .unwrap();
     let expected = serde_json::json!({
         "half_size": d.half_size, "z": d.z, "cone_reference": "symmetric",
         "zero_mean": d.zero_mean, "threshold_relative": d.threshold_relative,
-        "threshold_absolute": d.threshold_absolute,
+        "threshold_absolute": d.threshold_absolute, "canny_sigma": 1.0,
+        "canny_thresholds": "adaptive", "canny_low": null, "canny_high": null,
+        "canny_noise_multiple": 5.0, "canny_contrast_fraction": 0.2, "canny_low_ratio": 0.4,
         "edge_radius": d.edge_radius, "angle_tolerance_degrees": d.angle_tolerance_degrees,
         "nms_radius": d.nms_radius, "border_margin": d.border_margin,
-        "refine_radius": d.refine_radius, "max_corners": null, "tile_size": null,
+        "refine_radius": d.refine_radius, "cell_size": null, "max_per_cell": 1,
+        "max_corners": null, "tile_size": null,
     });
     assert_eq!(p, expected);
-    assert_eq!(canny["sigma"], 1.0);
-    assert_eq!(canny["thresholds"], "adaptive");
-    assert_eq!(
-        (
-            &canny["noise_multiple"],
-            &canny["contrast_fraction"],
-            &canny["low_ratio"]
-        ),
-        (
-            &serde_json::json!(5.0),
-            &serde_json::json!(0.2),
-            &serde_json::json!(0.4)
-        )
-    );
     let (low, high, noise) = (
-        canny["low_threshold"].as_f64().expect("low used"),
-        canny["high_threshold"].as_f64().expect("high used"),
-        canny["noise_level"].as_f64().expect("noise level"),
+        used["low"].as_f64().expect("low used"),
+        used["high"].as_f64().expect("high used"),
+        used["noise_level"].as_f64().expect("noise level"),
     );
-    assert!(noise > 0.0 && high >= 5.0 * noise * 0.999, "{canny}");
-    assert!((low - 0.4 * high).abs() <= 1e-5 * high, "{canny}");
+    assert!(noise > 0.0 && high >= 5.0 * noise * 0.999, "{used}");
+    assert!((low - 0.4 * high).abs() <= 1e-5 * high, "{used}");
 
-    let p = parameters_for(&[
+    let mut p = parameters_for(&[
         "--half-size",
         "3",
         "--z",
@@ -677,7 +670,7 @@ fn parameter_flags_change_the_recorded_parameters() {
         "false",
         "--threshold-rel",
         "0.4",
-        "--threshold-abs",
+        "--threshold-absolute",
         "5",
         "--canny-sigma",
         "1.5",
@@ -695,19 +688,32 @@ fn parameter_flags_change_the_recorded_parameters() {
         "5",
         "--refine-radius",
         "3",
+        "--cell-size",
+        "40",
+        "--max-per-cell",
+        "2",
         "--max-corners",
         "7",
         "--tile-size",
         "64",
     ]);
+    let used = p
+        .as_object_mut()
+        .unwrap()
+        .remove("canny_thresholds_used")
+        .unwrap();
+    assert_eq!(
+        used,
+        serde_json::json!({"low": 3.0, "high": 9.0, "noise_level": null})
+    );
     let expected = serde_json::json!({
         "half_size": 3, "z": 0.3, "cone_reference": "symmetric", "zero_mean": false,
-        "threshold_relative": 0.4, "threshold_absolute": 5.0,
-        "canny": {"sigma": 1.5, "thresholds": "absolute", "low_threshold": 3.0,
-                  "high_threshold": 9.0, "noise_level": null, "noise_multiple": null,
-                  "contrast_fraction": null, "low_ratio": null},
+        "threshold_relative": 0.4, "threshold_absolute": 5.0, "canny_sigma": 1.5,
+        "canny_thresholds": "absolute", "canny_low": 3.0, "canny_high": 9.0,
+        "canny_noise_multiple": null, "canny_contrast_fraction": null, "canny_low_ratio": null,
         "edge_radius": 1, "angle_tolerance_degrees": 15.0, "nms_radius": 2,
-        "border_margin": 5, "refine_radius": 3, "max_corners": 7, "tile_size": 64,
+        "border_margin": 5, "refine_radius": 3, "cell_size": 40, "max_per_cell": 2,
+        "max_corners": 7, "tile_size": 64,
     });
     assert_eq!(p, expected);
 
@@ -718,6 +724,85 @@ fn parameter_flags_change_the_recorded_parameters() {
     assert_eq!(p["edge_radius"], paper.edge_radius);
     assert_eq!(p["border_margin"], paper.border_margin);
     assert_eq!(p["nms_radius"], 1);
+}
+
+/// An output's "parameters", given back with `--config`, repeats the run:
+/// the same corners and the same parameters.
+#[test]
+fn config_file_reads_back_an_outputs_parameters() {
+    let t = TempDir::new("config-file");
+    let first = run_in(
+        &t.0,
+        &[
+            "detect",
+            SAMPLE,
+            "--backend",
+            "reference",
+            "--half-size",
+            "3",
+            "--cell-size",
+            "32",
+        ],
+    );
+    assert_eq!(first.status.code(), Some(0), "{}", stderr(&first));
+    let first: Value = serde_json::from_slice(&first.stdout).unwrap();
+    let config = t.0.join("config.json");
+    std::fs::write(&config, first["parameters"].to_string()).unwrap();
+    let again = run_in(
+        &t.0,
+        &[
+            "detect",
+            SAMPLE,
+            "--backend",
+            "reference",
+            "--config",
+            config.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(again.status.code(), Some(0), "{}", stderr(&again));
+    let again: Value = serde_json::from_slice(&again.stdout).unwrap();
+    assert_eq!(again["parameters"], first["parameters"]);
+    assert_eq!(again["corners"], first["corners"]);
+    assert_eq!(again["parameters"]["half_size"], 3);
+
+    // A partial file keeps the preset's other knobs; flags override it.
+    std::fs::write(&config, r#"{"nms_radius": 1, "half_size": 4}"#).unwrap();
+    let p = parameters_for(&["--config", config.to_str().unwrap(), "--half-size", "5"]);
+    assert_eq!(
+        (&p["nms_radius"], &p["half_size"]),
+        (&serde_json::json!(1), &serde_json::json!(5))
+    );
+    assert_eq!(
+        p["edge_radius"],
+        optcorner::DetectorConfig::default().edge_radius
+    );
+
+    // Bad files are usage errors naming the file and the knob.
+    for (text, words) in [
+        (r#"{"half_sise": 2}"#, "half_sise"),
+        (r#"{"half_size": 40}"#, "half_size"),
+        (r#"{"half_size": 2.5}"#, "half_size"),
+        (
+            r#"{"canny_low": 3, "canny_noise_multiple": 2}"#,
+            "canny_noise_multiple",
+        ),
+        ("[1, 2]", "must be a JSON object keyed by knob name"),
+        ("{", "not a JSON object of knobs"),
+    ] {
+        std::fs::write(&config, text).unwrap();
+        let o = run_in(
+            &t.0,
+            &["detect", SAMPLE, "--config", config.to_str().unwrap()],
+        );
+        assert_eq!(o.status.code(), Some(2), "{text}: {}", stderr(&o));
+        for needle in ["--config", "config.json", words] {
+            assert!(stderr(&o).contains(needle), "{text}: {}", stderr(&o));
+        }
+        assert!(o.stdout.is_empty(), "{text}");
+    }
+    let o = run_in(&t.0, &["detect", SAMPLE, "--config", "missing.json"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("missing.json"), "{}", stderr(&o));
 }
 
 #[test]
@@ -818,58 +903,15 @@ fn interrupt_stops_cleanly_between_images() {
     }
 }
 
-/// The top-level field names in a `{:?}` of a struct (`Name { a: .., b: .. }`).
-fn debug_field_names(debug: &str) -> Vec<String> {
-    let inner = &debug[debug.find('{').unwrap() + 1..debug.rfind('}').unwrap()];
-    let (mut depth, mut names, mut current) = (0i32, Vec::new(), String::new());
-    let mut in_name = true;
-    for ch in inner.chars() {
-        match ch {
-            '{' | '(' | '[' => depth += 1,
-            '}' | ')' | ']' => depth -= 1,
-            ':' if depth == 0 && in_name => {
-                names.push(current.trim().to_string());
-                current.clear();
-                in_name = false;
-            }
-            ',' if depth == 0 => in_name = true,
-            c if depth == 0 && in_name => current.push(c),
-            _ => {}
-        }
-    }
-    names.sort();
-    names
-}
-
 #[test]
-fn parameters_name_every_detector_config_field() {
+fn parameters_name_every_knob() {
     let p = parameters_for(&[]);
-    let mut keys: Vec<String> = p.as_object().unwrap().keys().cloned().collect();
+    let mut keys: Vec<&str> = p.as_object().unwrap().keys().map(String::as_str).collect();
+    let mut want: Vec<&str> = optcorner::knobs::KNOBS.iter().map(|k| k.name).collect();
+    want.push("canny_thresholds_used");
     keys.sort();
-    let fields = debug_field_names(&format!("{:?}", optcorner::DetectorConfig::default()));
-    assert_eq!(
-        keys, fields,
-        "\"parameters\" must list every DetectorConfig field"
-    );
-    let mut canny: Vec<String> = p["canny"].as_object().unwrap().keys().cloned().collect();
-    canny.sort();
-    // CannyConfig's fields, with the thresholds' rule spelled out: its
-    // kind, the adaptive rule's three knobs, the thresholds used and the
-    // noise level they came from.
-    for field in debug_field_names(&format!("{:?}", optcorner::CannyConfig::default())) {
-        assert!(canny.contains(&field), "{field} missing from {canny:?}");
-    }
-    let expected = [
-        "contrast_fraction",
-        "high_threshold",
-        "low_ratio",
-        "low_threshold",
-        "noise_level",
-        "noise_multiple",
-        "sigma",
-        "thresholds",
-    ];
-    assert_eq!(canny, expected);
+    want.sort();
+    assert_eq!(keys, want, "\"parameters\" must list every knob");
 }
 
 /// The first command a person types: corners on stdout, the summary on

@@ -16,45 +16,14 @@ strides are accepted (the pixels are copied). NaN and infinite pixels count
 as 0, as in the CLI.
 
 The knobs (keyword arguments of `Detector`, `Detector.paper` and `detect`)
-are the CLI's `detect` flags, with the library's field names:
-
-================================  ==========================================
-half_size                         mask half-size n: masks are (2n+1)^2
-                                  [default 2; paper 4]
-z                                 the cone's exponential constant (Eq. 6)
-                                  [0.2]
-cone_reference                    "symmetric" or "paper" (Fig. 5)
-                                  [default "symmetric"; paper "paper"]
-zero_mean                         subtract each mask's mean [True; paper False]
-threshold_relative                candidates need C >= F * max C, F in [0, 1]
-                                  [0.5]
-threshold_absolute                candidates need C >= T (response units) [0]
-canny_sigma                       Canny's Gaussian sigma, pixels [1.0]
-canny_low, canny_high             absolute hysteresis thresholds, grey levels
-                                  per pixel (giving one: the other is 4 / 10)
-                                  [default adaptive; paper 4 and 10]
-canny_noise_multiple              adaptive: high >= K * gradient noise [5]
-canny_contrast_fraction           adaptive: high >= F * 99th pct of |g| [0.2]
-canny_low_ratio                   adaptive: low = R * high [0.4]
-edge_radius                       an edge pixel within this Chebyshev radius
-                                  [default 2; paper 0]
-angle_tolerance_degrees           gradient-angle gating tolerance, [0, 90)
-                                  [10]
-nms_radius                        non-maximum suppression radius, 0: none
-                                  [default 3; paper 0]
-border_margin                     drop corners this close to the border
-                                  [default 4; paper 0]
-refine_radius                     sub-pixel refinement window, 0: none
-                                  [default 5; paper 0]
-max_corners                       keep at most N, strongest first; None: all
-                                  [None]
-tile_size                         GPU only: tiles of this side (same result);
-                                  None or "auto": only when too large [None]
-================================  ==========================================
+are the library's knob table, the same names as the CLI's `detect` flags
+(with underscores) and the keys of its JSON "parameters"; the table below
+is made from it at import.
 """
 
 from __future__ import annotations
 
+import json
 import threading
 from typing import Any, Dict, Iterable, List, Optional, Tuple
 
@@ -77,6 +46,18 @@ __version__: str = _optcorner.__version__
 
 #: The keyword knobs, in the CLI's order.
 KNOBS: Tuple[str, ...] = tuple(_optcorner.KNOBS)
+
+
+def _knob_table() -> str:
+    rows = []
+    for name, doc, valid, unit, default, paper in _optcorner.KNOB_TABLE:
+        value = default if default == paper else f"{default}; paper preset {paper}"
+        unit = f", {unit}" if unit else ""
+        rows.append(f"{name}\n    {doc} ({valid}{unit}) [default {value}]")
+    return "\n".join(rows)
+
+
+__doc__ = (__doc__ or "") + "\n" + _knob_table() + "\n"
 
 #: Corner type number (the ``type`` field) -> its name, as the CLI's
 #: ``type_name`` (``"quadrant-I"``, ...).
@@ -185,11 +166,11 @@ class Detector:
 
     @property
     def config(self) -> Dict[str, Any]:
-        """The knob values: the same object as the CLI's JSON
-        ``"parameters"`` (``canny`` nested; with adaptive thresholds the CLI
-        fills in each image's ``low_threshold``, ``high_threshold`` and
-        ``noise_level``, see `detect_with_thresholds`)."""
-        return self._raw.parameters()
+        """The knob values, keyed by knob name: the same object as the
+        CLI's JSON ``"parameters"`` (where each image's output adds
+        ``canny_thresholds_used``, the thresholds `detect_with_thresholds`
+        returns), and what ``optcorner detect --config FILE.json`` reads."""
+        return json.loads(self._raw.config_json())
 
     def detect(self, image: Any) -> np.ndarray:
         """The corners of ``image``, strongest first: a structured array of

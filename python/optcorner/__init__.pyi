@@ -24,18 +24,9 @@ class NoAdapterError(RuntimeError):
     """No GPU adapter was found; ``apt-get install mesa-vulkan-drivers``
     gives a software one, and ``backend="reference"`` needs none."""
 
-class CannyParameters(TypedDict):
-    sigma: float
-    thresholds: Literal["adaptive", "absolute"]
-    low_threshold: Optional[float]
-    high_threshold: Optional[float]
-    noise_level: Optional[float]
-    noise_multiple: Optional[float]
-    contrast_fraction: Optional[float]
-    low_ratio: Optional[float]
-
 class Parameters(TypedDict):
-    """The CLI's JSON ``"parameters"`` object."""
+    """The knob values: the CLI's JSON ``"parameters"`` object (every key a
+    knob of ``KNOBS``, in its order; a test checks the two agree)."""
 
     half_size: int
     z: float
@@ -43,12 +34,20 @@ class Parameters(TypedDict):
     zero_mean: bool
     threshold_relative: float
     threshold_absolute: float
-    canny: CannyParameters
+    canny_sigma: float
+    canny_thresholds: Literal["adaptive", "absolute"]
+    canny_low: Optional[float]
+    canny_high: Optional[float]
+    canny_noise_multiple: Optional[float]
+    canny_contrast_fraction: Optional[float]
+    canny_low_ratio: Optional[float]
     edge_radius: int
     angle_tolerance_degrees: float
     nms_radius: int
     border_margin: int
     refine_radius: int
+    cell_size: Optional[int]
+    max_per_cell: int
     max_corners: Optional[int]
     tile_size: Optional[int]
 
@@ -73,6 +72,7 @@ class Detector:
         threshold_relative: float = ...,
         threshold_absolute: float = ...,
         canny_sigma: float = ...,
+        canny_thresholds: Literal["adaptive", "absolute"] = ...,
         canny_low: float = ...,
         canny_high: float = ...,
         canny_noise_multiple: float = ...,
@@ -83,6 +83,8 @@ class Detector:
         nms_radius: int = ...,
         border_margin: int = ...,
         refine_radius: int = ...,
+        cell_size: Optional[int] = ...,
+        max_per_cell: int = ...,
         max_corners: Optional[int] = ...,
         tile_size: Union[int, None, Literal["auto"]] = ...,
     ) -> None: ...

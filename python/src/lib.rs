@@ -16,9 +16,10 @@ use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyString};
 
+use optcorner::knobs::{KnobKind, KNOBS};
 use optcorner::{
-    Backend, ConeReference, Corner, CornerType, Detector, DetectorConfig, EdgeThresholds,
-    EdgeThresholdsUsed, GrayInput, Pixels,
+    Backend, Corner, CornerType, Detector, DetectorConfig, EdgeThresholdsUsed, GrayInput, Knob,
+    KnobValue, Pixels,
 };
 
 pyo3::create_exception!(
@@ -29,29 +30,6 @@ pyo3::create_exception!(
      `apt-get install mesa-vulkan-drivers` gives a software one (lavapipe); \
      backend=\"reference\" needs none."
 );
-
-/// Every keyword knob, in the order the CLI lists its flags.
-const KNOBS: [&str; 19] = [
-    "half_size",
-    "z",
-    "cone_reference",
-    "zero_mean",
-    "threshold_relative",
-    "threshold_absolute",
-    "canny_sigma",
-    "canny_low",
-    "canny_high",
-    "canny_noise_multiple",
-    "canny_contrast_fraction",
-    "canny_low_ratio",
-    "edge_radius",
-    "angle_tolerance_degrees",
-    "nms_radius",
-    "border_margin",
-    "refine_radius",
-    "max_corners",
-    "tile_size",
-];
 
 /// Bytes per corner record: x, y, response (f32), type (i32), opening
 /// angle, bisector (f32, NaN where absent), native byte order.
@@ -73,62 +51,46 @@ fn type_name(value: &Bound<'_, PyAny>) -> String {
         .unwrap_or_else(|_| "?".into())
 }
 
-/// A knob's value as a whole number (what `operator.index` takes: `int`,
-/// numpy integers; not `bool` or `float`).
-fn knob_int(name: &str, value: &Bound<'_, PyAny>, min: i64, max: i64) -> PyResult<i64> {
-    let index = if value.is_instance_of::<PyBool>() {
-        None
-    } else {
-        value.call_method0("__index__").ok()
-    };
-    let Some(index) = index else {
-        return Err(type_error(format!(
-            "{name} must be an int, got {}",
-            type_name(value)
-        )));
-    };
-    match index.extract::<i64>() {
-        Ok(n) if (min..=max).contains(&n) => Ok(n),
-        _ => Err(value_error(format!(
-            "{name} must be in {min}..={max}, got {index}"
-        ))),
+/// A Python value as `knob` takes it: `TypeError` for the wrong type (a
+/// `bool` is not a number, a `float` not a whole number); the library
+/// checks the range. `None`, or the word for it, unsets a knob that can be.
+fn knob_value(knob: &Knob, value: &Bound<'_, PyAny>) -> PyResult<KnobValue> {
+    let name = knob.name;
+    if value.is_none() || knob.unset.is_some_and(|u| value.extract::<String>().is_ok_and(|s| s == u)) {
+        return Ok(KnobValue::Unset);
     }
-}
-
-/// A knob's value as a finite number (`int` or `float`, not `bool`).
-fn knob_float(name: &str, value: &Bound<'_, PyAny>) -> PyResult<f64> {
-    if value.is_instance_of::<PyBool>() || value.is_instance_of::<PyString>() {
-        return Err(type_error(format!(
-            "{name} must be a number, got {}",
-            type_name(value)
-        )));
+    let is_bool = value.is_instance_of::<PyBool>();
+    match knob.kind {
+        KnobKind::Whole { .. } => {
+            let index = (!is_bool)
+                .then(|| value.call_method0("__index__").ok())
+                .flatten()
+                .ok_or_else(|| type_error(format!("{name} must be an int, got {}", type_name(value))))?;
+            match index.extract::<u64>() {
+                Ok(n) => Ok(KnobValue::Whole(n)),
+                Err(_) => Err(value_error(format!("invalid {name}: must be {}, got {index}", knob.kind))),
+            }
+        }
+        KnobKind::Number { .. } => {
+            let number = (!is_bool && !value.is_instance_of::<PyString>())
+                .then(|| value.extract::<f64>().ok())
+                .flatten()
+                .ok_or_else(|| type_error(format!("{name} must be a number, got {}", type_name(value))))?;
+            Ok(KnobValue::Number(number))
+        }
+        KnobKind::Bool if is_bool => Ok(KnobValue::Bool(value.extract()?)),
+        KnobKind::Bool => Err(type_error(format!("{name} must be a bool, got {}", type_name(value)))),
+        KnobKind::Choice(_) => value
+            .extract::<String>()
+            .map(KnobValue::Text)
+            .map_err(|_| type_error(format!("{name} must be {}, got {}", knob.kind, type_name(value)))),
     }
-    let v: f64 = value
-        .extract()
-        .map_err(|_| type_error(format!("{name} must be a number, got {}", type_name(value))))?;
-    if !v.is_finite() {
-        return Err(value_error(format!(
-            "{name} must be a finite number, got {v}"
-        )));
-    }
-    Ok(v)
-}
-
-/// A knob that takes a fraction in [0, 1] (as the CLI's flags do).
-fn knob_fraction(name: &str, value: &Bound<'_, PyAny>) -> PyResult<f64> {
-    let v = knob_float(name, value)?;
-    if !(0.0..=1.0).contains(&v) {
-        return Err(value_error(format!(
-            "{name} must be a fraction in [0, 1], got {v}"
-        )));
-    }
-    Ok(v)
 }
 
 /// The preset with every given knob applied, as `optcorner detect
 /// --preset P --flag value ...` builds it, validated.
 fn build_config(preset: &str, knobs: Option<&Bound<'_, PyDict>>) -> PyResult<DetectorConfig> {
-    let mut c = match preset {
+    let mut config = match preset {
         "default" => DetectorConfig::default(),
         "paper" => DetectorConfig::paper(),
         other => {
@@ -137,182 +99,44 @@ fn build_config(preset: &str, knobs: Option<&Bound<'_, PyDict>>) -> PyResult<Det
             )))
         }
     };
-    let Some(knobs) = knobs else {
-        c.validate().map_err(|e| value_error(e.to_string()))?;
-        return Ok(c);
-    };
-    let mut given = std::collections::HashMap::new();
-    for (key, value) in knobs.iter() {
+    let mut settings = Vec::new();
+    for (key, value) in knobs.iter().flat_map(|d| d.iter()) {
         let name: String = key
             .extract()
             .map_err(|_| type_error("knob names must be strings".into()))?;
-        if !KNOBS.contains(&name.as_str()) {
+        let Some(knob) = KNOBS.iter().find(|k| k.name == name) else {
+            let names: Vec<&str> = KNOBS.iter().map(|k| k.name).collect();
             return Err(type_error(format!(
                 "unknown knob {name:?}; the knobs are: {}",
-                KNOBS.join(", ")
+                names.join(", ")
             )));
-        }
-        given.insert(name, value);
-    }
-    let get = |name: &str| given.get(name);
-    const U32: i64 = u32::MAX as i64;
-    if let Some(v) = get("half_size") {
-        c.half_size = knob_int("half_size", v, 0, i64::MAX)? as usize;
-    }
-    if let Some(v) = get("z") {
-        c.z = knob_float("z", v)?;
-    }
-    if let Some(v) = get("cone_reference") {
-        let s: String = v.extract().map_err(|_| {
-            type_error(format!(
-                "cone_reference must be \"paper\" or \"symmetric\", got {}",
-                type_name(v)
-            ))
-        })?;
-        c.cone_reference = match s.as_str() {
-            "paper" => ConeReference::Paper,
-            "symmetric" => ConeReference::Symmetric,
-            _ => {
-                return Err(value_error(format!(
-                    "cone_reference must be \"paper\" or \"symmetric\", got {s:?}"
-                )))
-            }
         };
+        settings.push((knob.name, knob_value(knob, &value)?));
     }
-    if let Some(v) = get("zero_mean") {
-        c.zero_mean = v
-            .extract::<bool>()
-            .map_err(|_| type_error(format!("zero_mean must be a bool, got {}", type_name(v))))?;
-    }
-    if let Some(v) = get("threshold_relative") {
-        c.threshold_relative = knob_fraction("threshold_relative", v)?;
-    }
-    if let Some(v) = get("threshold_absolute") {
-        c.threshold_absolute = knob_float("threshold_absolute", v)?;
-    }
-    if let Some(v) = get("canny_sigma") {
-        c.canny.sigma = knob_float("canny_sigma", v)?;
-    }
-    let absolute = get("canny_low").is_some() || get("canny_high").is_some();
-    for (knob, name, fraction) in [
-        ("canny_low", "low", false),
-        ("canny_high", "high", false),
-        ("canny_noise_multiple", "noise_multiple", false),
-        ("canny_contrast_fraction", "contrast_fraction", true),
-        ("canny_low_ratio", "low_ratio", true),
-    ] {
-        let Some(v) = get(knob) else { continue };
-        if absolute && !knob.ends_with("low") && !knob.ends_with("high") {
-            return Err(value_error(format!(
-                "{knob} (adaptive thresholds) cannot be used with canny_low or \
-                 canny_high (absolute thresholds)"
-            )));
-        }
-        let value = if fraction {
-            knob_fraction(knob, v)?
-        } else {
-            knob_float(knob, v)?
-        };
-        c.canny
-            .thresholds
-            .set(name, value)
-            .map_err(|reason| value_error(format!("{knob}: {reason}")))?;
-    }
-    if let Some(v) = get("edge_radius") {
-        c.edge_radius = knob_int("edge_radius", v, 0, U32)? as u32;
-    }
-    if let Some(v) = get("angle_tolerance_degrees") {
-        c.angle_tolerance_degrees = knob_float("angle_tolerance_degrees", v)?;
-    }
-    if let Some(v) = get("nms_radius") {
-        c.nms_radius = knob_int("nms_radius", v, 0, U32)? as u32;
-    }
-    if let Some(v) = get("border_margin") {
-        c.border_margin = knob_int("border_margin", v, 0, U32)? as u32;
-    }
-    if let Some(v) = get("refine_radius") {
-        c.refine_radius = knob_int("refine_radius", v, 0, U32)? as u32;
-    }
-    if let Some(v) = get("max_corners") {
-        c.max_corners = if v.is_none() {
-            None
-        } else {
-            Some(knob_int("max_corners", v, 1, i64::MAX)? as usize)
-        };
-    }
-    if let Some(v) = get("tile_size") {
-        let auto = v.is_none() || v.extract::<String>().is_ok_and(|s| s == "auto");
-        c.tile_size = if auto {
-            None
-        } else {
-            Some(knob_int("tile_size", v, 0, U32)? as u32)
-        };
-    }
-    c.validate().map_err(|e| value_error(e.to_string()))?;
-    Ok(c)
+    config.apply(settings).map_err(|e| value_error(e.to_string()))?;
+    Ok(config)
 }
 
-/// The knob values as the CLI's JSON `"parameters"` object writes them
-/// (`src/cli/params.rs`, `Parameters`), key for key.
-fn parameters<'py>(
-    py: Python<'py>,
-    c: &DetectorConfig,
-    used: Option<&EdgeThresholdsUsed>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("half_size", c.half_size)?;
-    d.set_item("z", c.z)?;
-    d.set_item(
-        "cone_reference",
-        match c.cone_reference {
-            ConeReference::Paper => "paper",
-            ConeReference::Symmetric => "symmetric",
-        },
-    )?;
-    d.set_item("zero_mean", c.zero_mean)?;
-    d.set_item("threshold_relative", c.threshold_relative)?;
-    d.set_item("threshold_absolute", c.threshold_absolute)?;
-    let canny = PyDict::new(py);
-    canny.set_item("sigma", c.canny.sigma)?;
-    let (low, high, rule) = match c.canny.thresholds {
-        EdgeThresholds::Absolute { low, high } => (Some(low), Some(high), None),
-        EdgeThresholds::Adaptive {
-            noise_multiple,
-            contrast_fraction,
-            low_ratio,
-        } => (
-            None,
-            None,
-            Some((noise_multiple, contrast_fraction, low_ratio)),
-        ),
-    };
-    let (low, high, noise) = match used {
-        Some(u) => (Some(u.low), Some(u.high), u.noise_level),
-        None => (low, high, None),
-    };
-    canny.set_item(
-        "thresholds",
-        if rule.is_some() {
-            "adaptive"
-        } else {
-            "absolute"
-        },
-    )?;
-    canny.set_item("low_threshold", low)?;
-    canny.set_item("high_threshold", high)?;
-    canny.set_item("noise_level", noise)?;
-    canny.set_item("noise_multiple", rule.map(|r| r.0))?;
-    canny.set_item("contrast_fraction", rule.map(|r| r.1))?;
-    canny.set_item("low_ratio", rule.map(|r| r.2))?;
-    d.set_item("canny", canny)?;
-    d.set_item("edge_radius", c.edge_radius)?;
-    d.set_item("angle_tolerance_degrees", c.angle_tolerance_degrees)?;
-    d.set_item("nms_radius", c.nms_radius)?;
-    d.set_item("border_margin", c.border_margin)?;
-    d.set_item("refine_radius", c.refine_radius)?;
-    d.set_item("max_corners", c.max_corners)?;
-    d.set_item("tile_size", c.tile_size)?;
-    Ok(d)
+/// Each knob's row of the library's table, for the module's docstring:
+/// (name, doc, range, unit, default, paper preset's value).
+fn knob_table() -> Vec<(&'static str, &'static str, String, &'static str, String, String)> {
+    KNOBS
+        .iter()
+        .map(|k| {
+            let range = match k.unset {
+                Some(u) => format!("{}, or None ({u})", k.kind),
+                None => k.kind.to_string(),
+            };
+            (
+                k.name,
+                k.doc,
+                range,
+                k.unit,
+                k.show(&DetectorConfig::default()),
+                k.show(&DetectorConfig::paper()),
+            )
+        })
+        .collect()
 }
 
 /// A grey image owned by Rust (so the GIL can be released while it is read).
@@ -447,7 +271,7 @@ fn image_from_any(value: &Bound<'_, PyAny>) -> PyResult<Image> {
 fn detect_error(e: optcorner::Error) -> PyErr {
     match e {
         optcorner::Error::NoAdapter(_) => NoAdapterError::new_err(e.to_string()),
-        optcorner::Error::Config(_)
+        optcorner::Error::Config { .. }
         | optcorner::Error::EmptyImage { .. }
         | optcorner::Error::ImageTooLarge { .. } => value_error(e.to_string()),
         _ => PyRuntimeError::new_err(e.to_string()),
@@ -540,9 +364,11 @@ impl RawDetector {
         }
     }
 
-    /// The knob values, as the CLI's JSON "parameters" object.
-    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        parameters(py, self.detector.config(), None)
+    /// The knob values as JSON: the CLI's `"parameters"` object, from
+    /// the same serializer.
+    fn config_json(&self) -> PyResult<String> {
+        serde_json::to_string(self.detector.config())
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))
     }
 
     /// The corners of one image (packed records) and the Canny thresholds
@@ -630,7 +456,8 @@ fn corner_types() -> Vec<(u32, &'static str)> {
 fn _optcorner(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<RawDetector>()?;
     m.add("NoAdapterError", m.py().get_type::<NoAdapterError>())?;
-    m.add("KNOBS", KNOBS.to_vec())?;
+    m.add("KNOBS", KNOBS.iter().map(|k| k.name).collect::<Vec<_>>())?;
+    m.add("KNOB_TABLE", knob_table())?;
     m.add("CORNER_TYPES", corner_types())?;
     m.add("RECORD_BYTES", RECORD_BYTES)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -109,39 +109,37 @@ def test_max_corners_keeps_the_strongest(backend, image):
 
 def test_config_is_the_cli_parameters_object():
     config = optcorner.Detector("reference").config
-    assert list(config) == [
-        "half_size", "z", "cone_reference", "zero_mean", "threshold_relative",
-        "threshold_absolute", "canny", "edge_radius", "angle_tolerance_degrees",
-        "nms_radius", "border_margin", "refine_radius", "max_corners", "tile_size",
-    ]  # fmt: skip
-    assert config["half_size"] == 2 and config["cone_reference"] == "symmetric"
-    assert config["canny"] == {
-        "sigma": 1.0,
-        "thresholds": "adaptive",
-        "low_threshold": None,
-        "high_threshold": None,
-        "noise_level": None,
-        "noise_multiple": 5.0,
-        "contrast_fraction": 0.2,
-        "low_ratio": 0.4,
-    }
-    assert config["max_corners"] is None and config["tile_size"] is None
+    assert list(config) == list(optcorner.KNOBS)
+    assert config == {
+        "half_size": 2, "z": 0.2, "cone_reference": "symmetric", "zero_mean": True,
+        "threshold_relative": 0.5, "threshold_absolute": 0.0, "canny_sigma": 1.0,
+        "canny_thresholds": "adaptive", "canny_low": None, "canny_high": None,
+        "canny_noise_multiple": 5.0, "canny_contrast_fraction": 0.2, "canny_low_ratio": 0.4,
+        "edge_radius": 2, "angle_tolerance_degrees": 10.0, "nms_radius": 3,
+        "border_margin": 4, "refine_radius": 5, "cell_size": None, "max_per_cell": 1,
+        "max_corners": None, "tile_size": None,
+    }  # fmt: skip
+
+
+def test_config_round_trips_as_knobs():
+    det = optcorner.Detector("reference", half_size=3, canny_low=2, cell_size=16)
+    again = optcorner.Detector("reference", **det.config)
+    assert again.config == det.config
 
 
 def test_paper_preset():
     paper = optcorner.Detector.paper("reference").config
     assert paper["half_size"] == 4 and paper["cone_reference"] == "paper"
     assert paper["zero_mean"] is False and paper["nms_radius"] == 0
-    assert paper["canny"]["thresholds"] == "absolute"
-    assert (paper["canny"]["low_threshold"], paper["canny"]["high_threshold"]) == (4.0, 10.0)
+    assert paper["canny_thresholds"] == "absolute"
+    assert (paper["canny_low"], paper["canny_high"]) == (4.0, 10.0)
     tweaked = optcorner.Detector.paper("reference", nms_radius=2).config
     assert tweaked["nms_radius"] == 2 and tweaked["half_size"] == 4
     assert optcorner.Detector("reference", preset="paper").config == paper
 
 
 def test_every_knob_sets_its_field():
-    det = optcorner.Detector(
-        "reference",
+    knobs = dict(
         half_size=3,
         z=0.3,
         cone_reference="paper",
@@ -149,41 +147,54 @@ def test_every_knob_sets_its_field():
         threshold_relative=0.25,
         threshold_absolute=1.5,
         canny_sigma=1.5,
-        canny_low=2,
+        canny_thresholds="absolute",
+        canny_low=2.0,
         canny_high=8.5,
         edge_radius=1,
         angle_tolerance_degrees=12.5,
         nms_radius=2,
         border_margin=6,
         refine_radius=4,
+        cell_size=20,
+        max_per_cell=3,
         max_corners=10,
         tile_size=64,
     )
-    c = det.config
-    assert (c["half_size"], c["z"], c["cone_reference"], c["zero_mean"]) == (3, 0.3, "paper", False)
-    assert (c["threshold_relative"], c["threshold_absolute"]) == (0.25, 1.5)
-    assert c["canny"]["sigma"] == 1.5 and c["canny"]["thresholds"] == "absolute"
-    assert (c["canny"]["low_threshold"], c["canny"]["high_threshold"]) == (2.0, 8.5)
-    assert (c["edge_radius"], c["angle_tolerance_degrees"], c["nms_radius"]) == (1, 12.5, 2)
-    assert (c["border_margin"], c["refine_radius"], c["max_corners"], c["tile_size"]) == (6, 4, 10, 64)
+    c = optcorner.Detector("reference", **knobs).config
+    assert {k: c[k] for k in knobs} == knobs
     adaptive = optcorner.Detector(
         "reference", canny_noise_multiple=3, canny_contrast_fraction=0.1, canny_low_ratio=0.5
-    ).config["canny"]
-    assert (adaptive["noise_multiple"], adaptive["contrast_fraction"], adaptive["low_ratio"]) == (3.0, 0.1, 0.5)
+    ).config
+    assert (
+        adaptive["canny_noise_multiple"],
+        adaptive["canny_contrast_fraction"],
+        adaptive["canny_low_ratio"],
+    ) == (3.0, 0.1, 0.5)
     # One absolute threshold takes the other from the paper's pair, as the CLI's flags do.
-    assert optcorner.Detector("reference", canny_high=20).config["canny"]["low_threshold"] == 4.0
+    assert optcorner.Detector("reference", canny_high=20).config["canny_low"] == 4.0
     assert optcorner.Detector("reference", tile_size="auto").config["tile_size"] is None
     assert optcorner.Detector("reference", half_size=np.int64(3)).config["half_size"] == 3
 
 
-def test_knobs_list_matches_the_signature():
-    assert optcorner.KNOBS == (
-        "half_size", "z", "cone_reference", "zero_mean", "threshold_relative",
-        "threshold_absolute", "canny_sigma", "canny_low", "canny_high",
-        "canny_noise_multiple", "canny_contrast_fraction", "canny_low_ratio",
-        "edge_radius", "angle_tolerance_degrees", "nms_radius", "border_margin",
-        "refine_radius", "max_corners", "tile_size",
-    )  # fmt: skip
+def test_knobs_are_the_librarys_table_and_the_stubs():
+    """KNOBS comes from the library's table; the .pyi stub types each knob
+    (Detector's keywords and the Parameters TypedDict), and must not drift."""
+    import ast
+    import pathlib
+
+    assert optcorner.KNOBS[:3] == ("half_size", "z", "cone_reference")
+    assert len(optcorner.KNOBS) == len(set(optcorner.KNOBS)) == 22
+    stub = ast.parse((pathlib.Path(optcorner.__file__).parent / "__init__.pyi").read_text())
+    classes = {n.name: n for n in stub.body if isinstance(n, ast.ClassDef)}
+    typed = [n.target.id for n in classes["Parameters"].body if isinstance(n, ast.AnnAssign)]
+    assert tuple(typed) == optcorner.KNOBS
+    init = next(
+        n for n in classes["Detector"].body if isinstance(n, ast.FunctionDef) and n.name == "__init__"
+    )
+    keywords = [a.arg for a in init.args.kwonlyargs if a.arg != "preset"]
+    assert tuple(keywords) == optcorner.KNOBS
+    for name in optcorner.KNOBS:
+        assert name in optcorner.__doc__, name
 
 
 @pytest.mark.parametrize(
@@ -195,14 +206,17 @@ def test_knobs_list_matches_the_signature():
         ({"half_size": 2.0}, TypeError, "half_size must be an int"),
         ({"half_size": True}, TypeError, "half_size must be an int"),
         ({"half_size": -1}, ValueError, "half_size"),
-        ({"z": float("nan")}, ValueError, "z must be a finite number"),
+        ({"z": float("nan")}, ValueError, "invalid z: must be a number in"),
         ({"z": "big"}, TypeError, "z must be a number"),
         ({"cone_reference": "round"}, ValueError, "cone_reference"),
         ({"zero_mean": "yes"}, TypeError, "zero_mean must be a bool"),
-        ({"threshold_relative": 1.5}, ValueError, "threshold_relative must be a fraction"),
+        ({"threshold_relative": 1.5}, ValueError, r"invalid threshold_relative: must be a number in \[0, 1\]"),
         ({"threshold_absolute": float("inf")}, ValueError, "threshold_absolute"),
         ({"canny_sigma": 0}, ValueError, "sigma"),
-        ({"canny_low": 12}, ValueError, "canny thresholds"),
+        ({"canny_low": 12}, ValueError, "canny_low 12 must be ≤ canny_high 10"),
+        ({"canny_thresholds": "absolute", "canny_low_ratio": 0.3}, ValueError, "canny_low_ratio"),
+        ({"cell_size": 0}, ValueError, "cell_size"),
+        ({"max_per_cell": 0}, ValueError, "max_per_cell"),
         ({"canny_low": 2, "canny_noise_multiple": 3}, ValueError, "canny_noise_multiple"),
         ({"canny_low_ratio": 2}, ValueError, "canny_low_ratio"),
         ({"edge_radius": 17}, ValueError, "edge_radius"),

@@ -35,9 +35,7 @@ def assert_same_corners(py: np.ndarray, cli: list) -> None:
 
 def expected_parameters(det: optcorner.Detector, used: dict) -> dict:
     params = det.config
-    params["canny"]["low_threshold"] = used["low"]
-    params["canny"]["high_threshold"] = used["high"]
-    params["canny"]["noise_level"] = used["noise_level"]
+    params["canny_thresholds_used"] = used
     return params
 
 
@@ -86,6 +84,10 @@ def test_python_equals_cli(tmp_path, backend, kind):
             {"angle_tolerance_degrees": 20, "refine_radius": 0, "border_margin": 8, "edge_radius": 1},
             ["--angle-tolerance", "20", "--refine-radius", "0", "--border-margin", "8",
              "--edge-radius", "1"],
+        ),
+        (
+            {"cell_size": 24, "max_per_cell": 2, "max_corners": 9},
+            ["--cell-size", "24", "--max-per-cell", "2", "--max-corners", "9"],
         ),
     ],  # fmt: skip
 )

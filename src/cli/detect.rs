@@ -147,7 +147,6 @@ pub enum BackendArg {
 /// The overlay legend, appended to `--help` at start-up.
 pub fn annotate_help(cmd: clap::Command) -> clap::Command {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let cmd = super::params::annotate_help(cmd);
     let legend = format!(
         "{AFTER_HELP}\n\nOverlay colours by corner type: {}.",
         super::overlay::legend()

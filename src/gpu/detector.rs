@@ -125,9 +125,7 @@ impl GpuDetector {
             };
             (corners, stats, used)
         };
-        if let Some(k) = self.config.max_corners {
-            corners.truncate(k);
-        }
+        crate::corner::keep_strongest(&mut corners, &self.config);
         Ok((corners, stats, used))
     }
 

@@ -78,9 +78,7 @@ impl ReferenceDetector {
         let mut corners = gating::select(&survivors, &types, params.nms_radius);
         refine::refine(&mut corners, &gradient, self.config.refine_radius);
         merge_and_sort(&mut corners);
-        if let Some(k) = self.config.max_corners {
-            corners.truncate(k);
-        }
+        crate::corner::keep_strongest(&mut corners, &self.config);
         Ok((corners, used))
     }
 
