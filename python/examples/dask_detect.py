@@ -1,0 +1,578 @@
+#!/usr/bin/env python3
+"""Corners of many images on a Dask cluster: one ``optcorner.Detector`` per
+worker, one task per image, one JSON line per image.
+
+    python dask_detect.py photos/ --out corners.jsonl                 # a LocalCluster here
+    python dask_detect.py photos/ --scheduler tcp://HOST:8786 --out corners.jsonl
+    python dask_detect.py paths.txt --backend reference --max-corners 100
+
+INPUT is a folder (its image files in name order, as ``optcorner detect``
+picks them: png jpg jpeg tif tiff bmp pgm ppm pnm pbm webp, and here also
+npy; subfolders only with ``-r``) or a text file with one path or URI per
+line (a folder listed there is expanded the same way; ``s3://``,
+``https://`` and other URIs are read with fsspec, which Dask depends on, so
+the matching fsspec backend must be installed on the workers). Paths are
+read by the workers: on a real cluster they must name the same files on
+every machine (a shared file system, or URIs).
+
+Each worker holds one detector, built once by a ``distributed.WorkerPlugin``
+in its ``setup`` and shared by the worker's threads (a ``Detector`` is
+thread-safe and releases the GIL while it runs); a task decodes one image
+on the worker and runs that detector on it. Dask does the scheduling,
+retries and load balancing.
+
+Each output line is the CLI's JSON line for that image (``image``,
+``width``, ``height``, ``orientation``, ``corners`` with x, y, response,
+type, type_name, opening_angle, bisector, and ``parameters`` with the image's
+Canny thresholds), in input order. An image that fails (missing, not an
+image, truncated, too large, ...) gets ``{"image": PATH, "error": REASON}``
+instead, is reported on stderr, and the run goes on; the exit status is then
+1 (0 when all succeeded, 2 for a usage error, as the CLI).
+
+Decoding needs Pillow on the workers (``pip install "dask[distributed]"
+pillow``; ``.npy`` files need only numpy). Grey or 8-bit colour PNG, PNM,
+TIFF and BMP give exactly the CLI's rows: colour is passed to optcorner as
+RGB(A), which makes it grey with the CLI's Rec. 709 luma, and 16-bit grey
+stays 16-bit. JPEG and WebP are decoded by a different decoder than the
+CLI's (libjpeg/libwebp rather than the Rust ``image`` crate), so their pixels
+and corners can differ slightly, and Pillow reads 16-bit colour as 8-bit.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import math
+import os
+import sys
+import tempfile
+import threading
+import time
+from typing import Any, Dict, Iterator, List, Optional, Tuple
+
+#: Extensions picked from folders, as the CLI's (compared case-insensitively),
+#: plus numpy's own format.
+IMAGE_EXTENSIONS = (
+    "png", "jpg", "jpeg", "tif", "tiff", "bmp", "pgm", "ppm", "pnm", "pbm", "webp", "npy",
+)  # fmt: skip
+OVERLAY_SUFFIX = ".overlay.png"
+#: The CLI's --max-pixels default.
+DEFAULT_MAX_PIXELS = 500_000_000
+PLUGIN_NAME = "optcorner-detector"
+
+
+# --------------------------------------------------------------------------
+# Inputs (on the client)
+
+
+def is_image_name(name: str) -> bool:
+    lower = name.lower()
+    if lower.endswith(OVERLAY_SUFFIX):
+        return False
+    return os.path.splitext(lower)[1].lstrip(".") in IMAGE_EXTENSIONS
+
+
+def walk(folder: str, recursive: bool) -> Iterator[str]:
+    """The folder's image files as the CLI lists them: entries sorted by
+    name, depth first; symlinked files followed, symlinked folders not."""
+    with os.scandir(folder) as it:
+        entries = sorted(it, key=lambda e: e.name)
+    for entry in entries:
+        path = os.path.join(folder, entry.name)
+        if entry.is_dir(follow_symlinks=False):
+            if recursive:
+                yield from walk(path, recursive)
+        elif entry.is_file() and is_image_name(entry.name):
+            yield path
+
+
+def is_uri(path: str) -> bool:
+    return "://" in path
+
+
+def expand(item: str, recursive: bool) -> List[str]:
+    """A path (a folder: its image files) or URI, as the images to read."""
+    if is_uri(item):
+        import fsspec
+
+        fs, root = fsspec.core.url_to_fs(item)
+        if not fs.isdir(root):
+            return [item]
+        found = fs.find(root) if recursive else fs.ls(root, detail=False)
+        protocol = item.split("://", 1)[0]
+        names = sorted(p for p in found if is_image_name(p.rsplit("/", 1)[-1]))
+        return [p if is_uri(p) else f"{protocol}://{p}" for p in names]
+    if os.path.isdir(item):
+        return list(walk(item, recursive))
+    return [item]
+
+
+def list_inputs(source: str, recursive: bool) -> List[str]:
+    """INPUT as the list of images: a folder's image files, or the lines of
+    a list file (blank lines skipped, folders expanded)."""
+    if is_uri(source) or os.path.isdir(source):
+        return expand(source, recursive)
+    with open(source, encoding="utf-8") as f:
+        lines = [line.rstrip("\r\n") for line in f]
+    images: List[str] = []
+    for line in lines:
+        if line.strip():
+            images.extend(expand(line, recursive))
+    return images
+
+
+# --------------------------------------------------------------------------
+# On the workers
+
+
+def _worker_plugin_base() -> type:
+    try:
+        from distributed import WorkerPlugin
+    except ImportError:  # the module stays importable without dask
+        return object
+    return WorkerPlugin
+
+
+class DetectorPlugin(_worker_plugin_base()):  # type: ignore[misc]
+    """Builds the worker's one ``optcorner.Detector`` when the worker starts
+    (or when the plugin is registered), for every task on that worker.
+
+    A detector that cannot be built (no GPU adapter, say) is kept as the
+    error: each image then fails with it, and the client is told at once.
+    A detector that fails while detecting (a lost GPU device) is dropped and
+    rebuilt for the worker's next image."""
+
+    name = PLUGIN_NAME
+
+    def __init__(self, backend: str, preset: str, knobs: Dict[str, Any]) -> None:
+        self.backend = backend
+        self.preset = preset
+        self.knobs = knobs
+        self.detector: Any = None
+        self.error: Optional[str] = None
+        self.builds = 0
+        self.images = 0
+        self._lock = threading.Lock()
+
+    def setup(self, worker: Any = None) -> None:
+        self.build()
+
+    def teardown(self, worker: Any = None) -> None:
+        self.detector = None
+
+    def build(self) -> None:
+        import optcorner
+
+        with self._lock:
+            if self.detector is not None:
+                return
+            self.builds += 1
+            try:
+                self.detector = optcorner.Detector(self.backend, preset=self.preset, **self.knobs)
+                self.error = None
+            except Exception as e:
+                self.error = f"cannot build the {self.backend} detector: {type(e).__name__}: {e}"
+
+    def get(self) -> Tuple[Any, Optional[str]]:
+        """The detector, or None and why not."""
+        if self.detector is None:
+            self.build()
+        detector = self.detector
+        return (detector, None) if detector is not None else (None, self.error)
+
+    def count_image(self) -> None:
+        with self._lock:
+            self.images += 1
+
+    def lost(self, detector: Any) -> None:
+        if self.detector is detector:
+            self.detector = None
+
+    def status(self) -> Dict[str, Any]:
+        return {
+            "backend": None if self.detector is None else self.detector.backend,
+            "error": self.error,
+            "builds": self.builds,
+            "images": self.images,
+        }
+
+    # Pickled to the workers without its lock or detector.
+    def __getstate__(self) -> Dict[str, Any]:
+        return {"backend": self.backend, "preset": self.preset, "knobs": self.knobs}
+
+    def __setstate__(self, state: Dict[str, Any]) -> None:
+        self.__init__(state["backend"], state["preset"], state["knobs"])
+
+
+class ImageError(Exception):
+    """An image that cannot be read or decoded; the message is the reason."""
+
+
+def read_bytes(path: str) -> bytes:
+    try:
+        if is_uri(path):
+            import fsspec
+
+            with fsspec.open(path, "rb") as f:
+                data = f.read()
+        else:
+            with open(path, "rb") as f:
+                data = f.read()
+    except IsADirectoryError:
+        raise ImageError("cannot read: is a directory") from None
+    except OSError as e:
+        raise ImageError(f"cannot read: {e.strerror or e}") from None
+    except Exception as e:  # fsspec backends raise their own kinds
+        raise ImageError(f"cannot read: {type(e).__name__}: {e}") from None
+    if not data:
+        raise ImageError("cannot decode: the file is empty")
+    return data
+
+
+def decode(path: str, data: bytes, max_pixels: int) -> Tuple[Any, int]:
+    """The pixels as optcorner takes them (2-D grey, or RGB/RGBA which it
+    makes grey with Rec. 709 luma, as the CLI), in the displayed orientation,
+    and the EXIF orientation applied (1: none)."""
+    import numpy as np
+
+    if path.lower().endswith(".npy"):
+        try:
+            array = np.load(io.BytesIO(data), allow_pickle=False)
+        except Exception as e:
+            raise ImageError(f"cannot decode: not a readable .npy file ({e})") from None
+        if array.ndim >= 2 and math.prod(array.shape[:2]) > max_pixels:
+            h, w = array.shape[:2]
+            raise ImageError(f"too large: {w}×{h} exceeds --max-pixels {max_pixels}")
+        return array, 1
+
+    try:
+        from PIL import Image, ImageOps
+    except ImportError:
+        raise ImageError("cannot decode: Pillow is not installed on this worker (pip install pillow)") from None
+    Image.MAX_IMAGE_PIXELS = None  # --max-pixels decides, from the header, as in the CLI
+    try:
+        image = Image.open(io.BytesIO(data))
+    except Exception as e:
+        raise ImageError(f"cannot decode: not a recognised image format ({e})") from None
+    width, height = image.size
+    if width * height > max_pixels:
+        raise ImageError(f"too large: {width}×{height} exceeds --max-pixels {max_pixels}")
+    try:
+        image.load()
+        try:
+            orientation = int(image.getexif().get(0x0112, 1))
+        except Exception:  # unreadable EXIF is ignored, as viewers (and the CLI) do
+            orientation = 1
+        if orientation not in range(1, 9):
+            orientation = 1
+        if orientation != 1:
+            image = ImageOps.exif_transpose(image)
+        mode = image.mode
+        if mode in ("L", "RGB", "RGBA"):
+            pixels = np.asarray(image)
+        elif mode.startswith("I;16"):
+            pixels = np.asarray(image).astype(np.uint16)
+        elif mode == "I":  # 16-bit PNM and the like: 32-bit ints here
+            pixels = np.asarray(image)
+            if pixels.size and (pixels.min() < 0 or pixels.max() > 65535):
+                raise ImageError("cannot decode: 32-bit integer pixels are not supported")
+            pixels = pixels.astype(np.uint16)
+        elif mode == "F":
+            pixels = np.asarray(image, dtype=np.float32)
+        elif mode == "LA":
+            pixels = np.asarray(image)[:, :, 0]
+        elif mode in ("P", "PA"):
+            has_alpha = mode == "PA" or "transparency" in image.info
+            pixels = np.asarray(image.convert("RGBA" if has_alpha else "RGB"))
+        elif mode == "1":
+            pixels = np.asarray(image.convert("L"))
+        else:  # CMYK, YCbCr, LAB, ...
+            pixels = np.asarray(image.convert("RGB"))
+    except ImageError:
+        raise
+    except Exception as e:
+        reason = str(e) or type(e).__name__
+        if "truncated" in reason:
+            raise ImageError(f"cannot decode: the file is truncated ({reason})") from None
+        raise ImageError(f"cannot decode: {reason}") from None
+    return np.ascontiguousarray(pixels), orientation
+
+
+def _f32(value: Any) -> Optional[float]:
+    """An f32 as the CLI writes it: the shortest decimal that reads back to
+    the same f32 (None where not finite)."""
+    import numpy as np
+
+    v = np.float32(value)
+    if not np.isfinite(v):
+        return None
+    return float(str(v))
+
+
+def detect_one(path: str, shown: str, max_pixels: int) -> Dict[str, Any]:
+    """One image's row (or its error row). Runs on a worker."""
+    from distributed import get_worker
+
+    import optcorner
+
+    plugin = get_worker().plugins[PLUGIN_NAME]
+    try:
+        pixels, orientation = decode(path, read_bytes(path), max_pixels)
+        detector, why_not = plugin.get()
+        if detector is None:
+            raise ImageError(str(why_not))
+        try:
+            corners, used = detector.detect_with_thresholds(pixels)
+        except (TypeError, ValueError) as e:  # the image itself (a 4-D .npy, say)
+            raise ImageError(f"cannot detect: {e}") from None
+        except Exception as e:  # the detector failed (a lost GPU): rebuild it next time
+            plugin.lost(detector)
+            raise ImageError(f"detect failed: {type(e).__name__}: {e}") from None
+    except ImageError as e:
+        return {"image": shown, "error": str(e)}
+    plugin.count_image()
+
+    parameters = detector.config
+    parameters["canny"]["low_threshold"] = used["low"]
+    parameters["canny"]["high_threshold"] = used["high"]
+    parameters["canny"]["noise_level"] = used["noise_level"]
+    return {
+        "image": shown,
+        "width": int(pixels.shape[1]),
+        "height": int(pixels.shape[0]),
+        "orientation": orientation,
+        "corners": [
+            {
+                "x": _f32(c["x"]),
+                "y": _f32(c["y"]),
+                "response": _f32(c["response"]),
+                "type": int(c["type"]),
+                "type_name": optcorner.CORNER_TYPES[int(c["type"])],
+                "opening_angle": _f32(c["opening_angle"]),
+                "bisector": _f32(c["bisector"]),
+            }
+            for c in corners
+        ],
+        "parameters": parameters,
+    }
+
+
+def worker_status(dask_worker: Any) -> Dict[str, Any]:
+    """The worker's detector: backend, build error, builds and images done."""
+    plugin = dask_worker.plugins.get(PLUGIN_NAME)
+    return {"error": "no optcorner plugin"} if plugin is None else plugin.status()
+
+
+# --------------------------------------------------------------------------
+# The client
+
+
+class Output:
+    """Standard output, or a file written under a temporary name next to it
+    and renamed into place when the run ends (as the CLI's outputs)."""
+
+    def __init__(self, target: str) -> None:
+        self.target = target
+        if target == "-":
+            self.file = sys.stdout
+            self.tmp = None
+        else:
+            folder = os.path.dirname(os.path.abspath(target))
+            os.makedirs(folder, exist_ok=True)
+            fd, self.tmp = tempfile.mkstemp(
+                prefix=f".{os.path.basename(target)}.", suffix=".tmp", dir=folder
+            )
+            self.file = os.fdopen(fd, "w", encoding="utf-8")
+
+    def write(self, row: Dict[str, Any]) -> None:
+        self.file.write(json.dumps(row, ensure_ascii=False, separators=(",", ":"), allow_nan=False))
+        self.file.write("\n")
+
+    def commit(self) -> None:
+        self.file.flush()
+        if self.tmp is not None:
+            self.file.close()
+            os.replace(self.tmp, self.target)
+
+    def discard(self) -> None:
+        if self.tmp is not None:
+            self.file.close()
+            os.unlink(self.tmp)
+
+
+KNOB_FLAGS = {
+    # flag: (knob, type) -- the CLI's flag names.
+    "--half-size": ("half_size", int),
+    "--threshold-rel": ("threshold_relative", float),
+    "--nms-radius": ("nms_radius", int),
+    "--border-margin": ("border_margin", int),
+    "--refine-radius": ("refine_radius", int),
+    "--max-corners": ("max_corners", int),
+}
+
+
+def parse_args(argv: Optional[List[str]]) -> argparse.Namespace:
+    p = argparse.ArgumentParser(
+        description="Detect corners over a folder of images (or a list of paths/URIs) on a "
+        "Dask cluster, one optcorner.Detector per worker; one JSON line per image, "
+        "as `optcorner detect --format jsonl` writes.",
+        epilog="Any other knob: --knob NAME=VALUE (VALUE as JSON, e.g. --knob canny_low=3 "
+        "--knob zero_mean=false), NAME among optcorner.KNOBS.",
+    )
+    p.add_argument("input", help="a folder of images, or a text file of paths/URIs, one a line")
+    p.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="a running scheduler (tcp://HOST:8786); default: a LocalCluster in this process",
+    )
+    p.add_argument("--workers", type=int, default=1, help="LocalCluster only: worker processes [1]")
+    p.add_argument(
+        "--threads",
+        type=int,
+        default=None,
+        help="LocalCluster only: threads per worker, decoding while the detector runs [all cores]",
+    )
+    p.add_argument("--out", default="-", metavar="FILE.jsonl", help="output file; - is stdout [-]")
+    p.add_argument("-r", "--recursive", action="store_true", help="descend into subfolders")
+    p.add_argument("--backend", choices=("gpu", "reference"), default="gpu")
+    p.add_argument("--preset", choices=("default", "paper"), default="default")
+    for flag, (knob, kind) in KNOB_FLAGS.items():
+        p.add_argument(flag, dest=knob, type=kind, metavar="N", help=f"the knob {knob}")
+    p.add_argument("--knob", action="append", default=[], metavar="NAME=VALUE")
+    p.add_argument(
+        "--max-pixels",
+        type=int,
+        default=DEFAULT_MAX_PIXELS,
+        metavar="N",
+        help=f"refuse images with more pixels, from the header [{DEFAULT_MAX_PIXELS}]",
+    )
+    p.add_argument("-q", "--quiet", action="store_true", help="print only errors on stderr")
+    args = p.parse_args(argv)
+
+    import optcorner
+
+    knobs: Dict[str, Any] = {}
+    for knob, _ in KNOB_FLAGS.values():
+        if getattr(args, knob) is not None:
+            knobs[knob] = getattr(args, knob)
+    for item in args.knob:
+        name, sep, value = item.partition("=")
+        if not sep or name not in optcorner.KNOBS:
+            p.error(f"--knob {item}: expected NAME=VALUE with NAME one of {', '.join(optcorner.KNOBS)}")
+        try:
+            knobs[name] = json.loads(value)
+        except json.JSONDecodeError:
+            knobs[name] = value  # a bare word: cone_reference=paper, tile_size=auto
+    args.knobs = knobs
+    if args.max_pixels < 1 or args.workers < 1 or (args.threads is not None and args.threads < 1):
+        p.error("--max-pixels, --workers and --threads must be at least 1")
+    return args
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    args = parse_args(argv)
+    try:
+        import distributed
+    except ImportError:
+        print('dask_detect: needs dask\'s distributed scheduler: pip install "dask[distributed]" pillow',
+              file=sys.stderr)  # fmt: skip
+        return 2
+    import optcorner
+
+    if __name__ != "__main__":
+        # Imported (not run as a script): the workers get this module's
+        # functions and plugin by value, as they would from a script, since
+        # they may not be able to import it.
+        import cloudpickle
+
+        cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    # The knobs are checked here first, so a bad value is a usage error and
+    # not one error row per image.
+    try:
+        optcorner.Detector("reference", preset=args.preset, **args.knobs)
+    except (TypeError, ValueError) as e:
+        print(f"dask_detect: {e}", file=sys.stderr)
+        return 2
+    try:
+        shown = list_inputs(args.input, args.recursive)
+    except OSError as e:
+        print(f"dask_detect: cannot read {args.input}: {e}", file=sys.stderr)
+        return 2
+    if not shown:
+        print(f"dask_detect: no image files found in {args.input}", file=sys.stderr)
+        return 2
+    # Workers do not share the client's working directory.
+    paths = [p if is_uri(p) else os.path.abspath(p) for p in shown]
+
+    cluster = None
+    start = time.perf_counter()
+    if args.scheduler is None:
+        cluster = distributed.LocalCluster(
+            n_workers=args.workers,
+            threads_per_worker=args.threads or os.cpu_count() or 1,
+            dashboard_address=None,
+        )
+    client = distributed.Client(args.scheduler or cluster)
+    out: Optional[Output] = None
+    try:
+        plugin = DetectorPlugin(args.backend, args.preset, args.knobs)
+        if hasattr(client, "register_plugin"):
+            client.register_plugin(plugin)
+        else:  # distributed < 2023.9
+            client.register_worker_plugin(plugin, name=PLUGIN_NAME)
+        statuses = client.run(worker_status)
+        if not statuses:
+            print("dask_detect: the cluster has no workers", file=sys.stderr)
+            return 1
+        errors = {w: s["error"] for w, s in statuses.items() if s["error"]}
+        for worker, error in errors.items():
+            print(f"dask_detect: worker {worker}: {error}", file=sys.stderr)
+        if len(errors) == len(statuses):
+            print("dask_detect: no worker has a detector; nothing detected", file=sys.stderr)
+            return 1
+
+        out = Output(args.out)
+        futures = client.map(
+            detect_one, paths, shown, max_pixels=args.max_pixels, pure=False
+        )
+        index = {f.key: i for i, f in enumerate(futures)}
+        done: Dict[int, Dict[str, Any]] = {}
+        next_row = failed = corners = 0
+        for future in distributed.as_completed(futures):
+            i = index[future.key]
+            try:
+                row = future.result()
+            except Exception as e:  # the task itself died (a worker lost, say)
+                row = {"image": shown[i], "error": f"task failed: {type(e).__name__}: {e}"}
+            future.release()
+            if "error" in row:
+                failed += 1
+                print(f"{row['image']}: {row['error']}", file=sys.stderr)
+            else:
+                corners += len(row["corners"])
+            done[i] = row
+            while next_row in done:  # rows in input order, as the CLI
+                out.write(done.pop(next_row))
+                next_row += 1
+        out.commit()
+        out = None
+        if not args.quiet:
+            wall = time.perf_counter() - start
+            n = len(shown)
+            print(
+                f"{n} image{'s' * (n != 1)}, {corners} corners, {failed} failed in {wall:.2f} s "
+                f"on {len(statuses)} worker{'s' * (len(statuses) != 1)} ({args.backend})",
+                file=sys.stderr,
+            )
+        return 1 if failed else 0
+    finally:
+        if out is not None:
+            out.discard()
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
