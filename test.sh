@@ -30,8 +30,11 @@ rm -rf "$venv"
 # profile into the root target directory, so that it reuses the
 # dependencies `cargo test` just built (a release build of wgpu and naga
 # from nothing takes minutes more); the tests check results, not speed.
+# The `test` extra (python/pyproject.toml) is the one list of what the tests
+# need beyond the package: pytest, and dask[distributed] and pillow for the
+# Dask example's test.
 CARGO_TARGET_DIR="$PWD/target" MATURIN_PEP517_ARGS="--profile dev" \
-  "$venv/bin/python" -m pip install --quiet --disable-pip-version-check ./python pytest
+  "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "./python[test]"
 # Run from the tests' folder, so `import optcorner` is the installed wheel,
 # not the source tree. Exit code 5 (no tests collected) fails too.
 (cd python/tests && "$venv/bin/python" -m pytest -q -p no:cacheprovider .)
