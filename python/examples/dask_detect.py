@@ -99,7 +99,10 @@ def expand(item: str, recursive: bool) -> List[str]:
         fs, root = fsspec.core.url_to_fs(item)
         if not fs.isdir(root):
             return [item]
-        found = fs.find(root) if recursive else fs.ls(root, detail=False)
+        if recursive:
+            found = fs.find(root)
+        else:
+            found = [e["name"] for e in fs.ls(root, detail=True) if e.get("type") == "file"]
         protocol = item.split("://", 1)[0]
         names = sorted(p for p in found if is_image_name(p.rsplit("/", 1)[-1]))
         return [p if is_uri(p) else f"{protocol}://{p}" for p in names]
@@ -247,14 +250,17 @@ def decode(path: str, data: bytes, max_pixels: int) -> Tuple[Any, int]:
         return array, 1
 
     try:
-        from PIL import Image, ImageOps
+        from PIL import Image, ImageOps, UnidentifiedImageError
     except ImportError:
-        raise ImageError("cannot decode: Pillow is not installed on this worker (pip install pillow)") from None
+        raise ImageError(
+            "cannot decode: Pillow is not installed on this worker (pip install pillow)"
+        ) from None
     Image.MAX_IMAGE_PIXELS = None  # --max-pixels decides, from the header, as in the CLI
     try:
         image = Image.open(io.BytesIO(data))
-    except Exception as e:
-        raise ImageError(f"cannot decode: not a recognised image format ({e})") from None
+    except Exception as e:  # UnidentifiedImageError names only the BytesIO
+        detail = "" if isinstance(e, UnidentifiedImageError) else f" ({e})"
+        raise ImageError(f"cannot decode: not a recognised image format{detail}") from None
     width, height = image.size
     if width * height > max_pixels:
         raise ImageError(f"too large: {width}×{height} exceeds --max-pixels {max_pixels}")
@@ -383,6 +389,9 @@ class Output:
             fd, self.tmp = tempfile.mkstemp(
                 prefix=f".{os.path.basename(target)}.", suffix=".tmp", dir=folder
             )
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(self.tmp, 0o666 & ~umask)  # mkstemp's 0600 otherwise
             self.file = os.fdopen(fd, "w", encoding="utf-8")
 
     def write(self, row: Dict[str, Any]) -> None:
@@ -438,7 +447,8 @@ def parse_args(argv: Optional[List[str]]) -> argparse.Namespace:
     p.add_argument("--backend", choices=("gpu", "reference"), default="gpu")
     p.add_argument("--preset", choices=("default", "paper"), default="default")
     for flag, (knob, kind) in KNOB_FLAGS.items():
-        p.add_argument(flag, dest=knob, type=kind, metavar="N", help=f"the knob {knob}")
+        metavar = "N" if kind is int else "F"
+        p.add_argument(flag, dest=knob, type=kind, metavar=metavar, help=f"the knob {knob}")
     p.add_argument("--knob", action="append", default=[], metavar="NAME=VALUE")
     p.add_argument(
         "--max-pixels",
@@ -459,7 +469,8 @@ def parse_args(argv: Optional[List[str]]) -> argparse.Namespace:
     for item in args.knob:
         name, sep, value = item.partition("=")
         if not sep or name not in optcorner.KNOBS:
-            p.error(f"--knob {item}: expected NAME=VALUE with NAME one of {', '.join(optcorner.KNOBS)}")
+            known = ", ".join(optcorner.KNOBS)
+            p.error(f"--knob {item}: expected NAME=VALUE with NAME one of {known}")
         try:
             knobs[name] = json.loads(value)
         except json.JSONDecodeError:
@@ -475,8 +486,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         import distributed
     except ImportError:
-        print('dask_detect: needs dask\'s distributed scheduler: pip install "dask[distributed]" pillow',
-              file=sys.stderr)  # fmt: skip
+        print(
+            'dask_detect: needs dask[distributed] and pillow: pip install "dask[distributed]" pillow',
+            file=sys.stderr,
+        )
         return 2
     import optcorner
 

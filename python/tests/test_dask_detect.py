@@ -28,7 +28,7 @@ def cluster():
     try:
         import distributed
     except ImportError as e:
-        _missing(f'dask\'s distributed scheduler is not installed ({e}): pip install "dask[distributed]"')
+        _missing(f'dask\'s distributed scheduler is missing ({e}): pip install "dask[distributed]"')
     try:
         import PIL  # noqa: F401  (the example decodes with it, on the workers)
     except ImportError as e:
@@ -49,7 +49,8 @@ def images(tmp_path_factory) -> Path:
     colour PPM), a truncated PNG, and a file that is not an image by name."""
     folder = tmp_path_factory.mktemp("images")
     shutil.copy(REPO / "examples" / "data" / "blocks.png", folder / "a_blocks.png")
-    write_pnm(folder / "b_grey16.pgm", (scene(seed=3).astype(np.uint16) * 251 + 17).astype(np.uint16))
+    grey16 = (scene(seed=3).astype(np.uint16) * 251 + 17).astype(np.uint16)
+    write_pnm(folder / "b_grey16.pgm", grey16)
     write_pnm(folder / "c_colour.ppm", colour_scene())
     data = (REPO / "examples" / "data" / "blocks.png").read_bytes()
     (folder / "d_broken.png").write_bytes(data[: len(data) // 2])
@@ -112,12 +113,17 @@ def test_folder_rows_equal_cli(cluster, images, backend, tmp_path):
     # One detector per worker, built once, whatever number of images it ran.
     statuses = worker_statuses(cluster)
     assert len(statuses) == 2
-    assert all(s["builds"] == 1 and s["error"] is None and s["backend"] == backend for s in statuses)
+    for s in statuses:
+        assert (s["builds"], s["error"], s["backend"]) == (1, None, backend), s
     assert sum(s["images"] for s in statuses) == 3
 
 
 def test_list_file_knobs_and_missing_file(cluster, images, tmp_path):
-    listed = [str(images / "c_colour.ppm"), str(tmp_path / "missing.png"), str(images / "a_blocks.png")]
+    listed = [
+        str(images / "c_colour.ppm"),
+        str(tmp_path / "missing.png"),
+        str(images / "a_blocks.png"),
+    ]
     list_file = tmp_path / "paths.txt"
     list_file.write_text("\n".join(listed[:2]) + "\n\n" + listed[2] + "\n")
     out = tmp_path / "rows.jsonl"
@@ -134,7 +140,7 @@ def test_list_file_knobs_and_missing_file(cluster, images, tmp_path):
 
     cli, _ = cli_rows(listed[0], listed[2], "--backend", "reference", *flags, "--canny-low", "3")
     assert [len(r["corners"]) for r in cli] == [3, 3]
-    assert [r == c for r, c in zip([rows[0], rows[2]], cli)] == [True, True]
+    assert [rows[0], rows[2]] == cli  # every field exactly
     assert cli[0]["parameters"]["canny"]["thresholds"] == "absolute"
 
 
