@@ -340,9 +340,7 @@ def detect_one(path: str, shown: str, max_pixels: int) -> Dict[str, Any]:
     plugin.count_image()
 
     parameters = detector.config
-    parameters["canny"]["low_threshold"] = used["low"]
-    parameters["canny"]["high_threshold"] = used["high"]
-    parameters["canny"]["noise_level"] = used["noise_level"]
+    parameters["canny_thresholds_used"] = used
     return {
         "image": shown,
         "width": int(pixels.shape[1]),
@@ -410,24 +408,12 @@ class Output:
             os.unlink(self.tmp)
 
 
-KNOB_FLAGS = {
-    # flag: (knob, type) -- the CLI's flag names.
-    "--half-size": ("half_size", int),
-    "--threshold-rel": ("threshold_relative", float),
-    "--nms-radius": ("nms_radius", int),
-    "--border-margin": ("border_margin", int),
-    "--refine-radius": ("refine_radius", int),
-    "--max-corners": ("max_corners", int),
-}
-
-
 def parse_args(argv: Optional[List[str]]) -> argparse.Namespace:
     p = argparse.ArgumentParser(
         description="Detect corners over a folder of images (or a list of paths/URIs) on a "
         "Dask cluster, one optcorner.Detector per worker; one JSON line per image, "
         "as `optcorner detect --format jsonl` writes.",
-        epilog="Any other knob: --knob NAME=VALUE (VALUE as JSON, e.g. --knob canny_low=3 "
-        "--knob zero_mean=false), NAME among optcorner.KNOBS.",
+        epilog="Every knob of `optcorner knobs` is a flag, as in `optcorner detect`.",
     )
     p.add_argument("input", help="a folder of images, or a text file of paths/URIs, one a line")
     p.add_argument(
@@ -446,10 +432,11 @@ def parse_args(argv: Optional[List[str]]) -> argparse.Namespace:
     p.add_argument("-r", "--recursive", action="store_true", help="descend into subfolders")
     p.add_argument("--backend", choices=("gpu", "reference"), default="gpu")
     p.add_argument("--preset", choices=("default", "paper"), default="default")
-    for flag, (knob, kind) in KNOB_FLAGS.items():
-        metavar = "N" if kind is int else "F"
-        p.add_argument(flag, dest=knob, type=kind, metavar=metavar, help=f"the knob {knob}")
-    p.add_argument("--knob", action="append", default=[], metavar="NAME=VALUE")
+    import optcorner
+
+    # The library's knob table gives the flags, as it gives the CLI's.
+    for name in optcorner.KNOBS:
+        p.add_argument("--" + name.replace("_", "-"), dest=name, metavar="VALUE")
     p.add_argument(
         "--max-pixels",
         type=int,
@@ -460,21 +447,14 @@ def parse_args(argv: Optional[List[str]]) -> argparse.Namespace:
     p.add_argument("-q", "--quiet", action="store_true", help="print only errors on stderr")
     args = p.parse_args(argv)
 
-    import optcorner
-
     knobs: Dict[str, Any] = {}
-    for knob, _ in KNOB_FLAGS.values():
-        if getattr(args, knob) is not None:
-            knobs[knob] = getattr(args, knob)
-    for item in args.knob:
-        name, sep, value = item.partition("=")
-        if not sep or name not in optcorner.KNOBS:
-            known = ", ".join(optcorner.KNOBS)
-            p.error(f"--knob {item}: expected NAME=VALUE with NAME one of {known}")
-        try:
-            knobs[name] = json.loads(value)
-        except json.JSONDecodeError:
-            knobs[name] = value  # a bare word: cone_reference=paper, tile_size=auto
+    for name in optcorner.KNOBS:
+        text = getattr(args, name)
+        if text is not None:
+            try:
+                knobs[name] = optcorner.parse_knob(name, text)
+            except ValueError as e:
+                p.error(f"--{name.replace('_', '-')}: {e}")
     args.knobs = knobs
     if args.max_pixels < 1 or args.workers < 1 or (args.threads is not None and args.threads < 1):
         p.error("--max-pixels, --workers and --threads must be at least 1")

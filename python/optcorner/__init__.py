@@ -39,6 +39,7 @@ __all__ = [
     "Detector",
     "NoAdapterError",
     "detect",
+    "parse_knob",
     "to_cv",
 ]
 
@@ -46,6 +47,14 @@ __version__: str = _optcorner.__version__
 
 #: The keyword knobs, in the CLI's order.
 KNOBS: Tuple[str, ...] = tuple(_optcorner.KNOBS)
+
+
+def parse_knob(name: str, text: str) -> Any:
+    """A knob's value written as the CLI's flag takes it (``"3"``,
+    ``"auto"``, ``"false"``), as its keyword takes it (``3``, ``None``,
+    ``False``); ``name`` with underscores or dashes. Raises ``ValueError``
+    naming the knob for an unknown knob or a bad value."""
+    return _optcorner.parse_knob(name, text)
 
 
 def _knob_table() -> str:

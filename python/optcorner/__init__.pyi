@@ -108,5 +108,8 @@ def detect(
 ) -> npt.NDArray[np.void]:
     """`Detector.detect` with a detector cached per (backend, preset, knobs)."""
 
+def parse_knob(name: str, text: str) -> Any:
+    """A knob's value written as the CLI's flag takes it, as its keyword takes it."""
+
 def to_cv(corners: npt.NDArray[np.void]) -> npt.NDArray[np.float32]:
     """(N, 1, 2) float32 positions, as cv2.goodFeaturesToTrack returns."""

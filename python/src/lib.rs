@@ -117,6 +117,22 @@ fn build_config(preset: &str, knobs: Option<&Bound<'_, PyDict>>) -> PyResult<Det
     Ok(config)
 }
 
+/// A knob's value written as text, as the CLI's flag takes it (`"3"`,
+/// `"auto"`, `"false"`), in the Python type its keyword takes.
+#[pyfunction]
+fn parse_knob<'py>(py: Python<'py>, name: &str, text: &str) -> PyResult<Bound<'py, PyAny>> {
+    let knob = optcorner::knobs::find(name)
+        .ok_or_else(|| value_error(format!("unknown knob {name:?}")))?;
+    let value = knob.parse(text).map_err(|e| value_error(e.to_string()))?;
+    Ok(match value {
+        KnobValue::Unset => py.None().into_bound(py),
+        KnobValue::Bool(b) => PyBool::new(py, b).to_owned().into_any(),
+        KnobValue::Whole(n) => n.into_pyobject(py)?.into_any(),
+        KnobValue::Number(v) => v.into_pyobject(py)?.into_any(),
+        KnobValue::Text(s) => PyString::new(py, &s).into_any(),
+    })
+}
+
 /// Each knob's row of the library's table, for the module's docstring:
 /// (name, doc, range, unit, default, paper preset's value).
 fn knob_table() -> Vec<(&'static str, &'static str, String, &'static str, String, String)> {
@@ -455,6 +471,7 @@ fn corner_types() -> Vec<(u32, &'static str)> {
 #[pymodule]
 fn _optcorner(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<RawDetector>()?;
+    m.add_function(wrap_pyfunction!(parse_knob, m)?)?;
     m.add("NoAdapterError", m.py().get_type::<NoAdapterError>())?;
     m.add("KNOBS", KNOBS.iter().map(|k| k.name).collect::<Vec<_>>())?;
     m.add("KNOB_TABLE", knob_table())?;

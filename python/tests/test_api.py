@@ -258,3 +258,27 @@ def test_adaptive_thresholds_repeat_as_absolute(reference, image):
     again = optcorner.Detector("reference", canny_low=used["low"], canny_high=used["high"])
     np.testing.assert_array_equal(again.detect(image), corners)
     assert not math.isnan(used["high"])
+
+
+@pytest.mark.parametrize(
+    "name, text, value",
+    [
+        ("half_size", "3", 3),
+        ("half-size", "3", 3),
+        ("z", "0.25", 0.25),
+        ("zero_mean", "false", False),
+        ("cone_reference", "paper", "paper"),
+        ("tile_size", "auto", None),
+        ("max_corners", "all", None),
+        ("angle_tolerance", "12", 12.0),
+    ],
+)
+def test_parse_knob_reads_flag_text(name, text, value):
+    got = optcorner.parse_knob(name, text)
+    assert got == value and type(got) is type(value)
+
+
+@pytest.mark.parametrize("name, text", [("half_size", "x"), ("half_size", "0"), ("nope", "1")])
+def test_parse_knob_refuses_bad_text(name, text):
+    with pytest.raises(ValueError, match=name.replace("-", "_")):
+        optcorner.parse_knob(name, text)

@@ -108,7 +108,7 @@ def test_folder_rows_equal_cli(cluster, images, backend, tmp_path):
     assert cli_run.returncode == 1, cli_run.stderr
     assert "d_broken.png" in cli_run.stderr
     assert_rows_equal_cli(rows, cli)
-    assert all(r["parameters"]["canny"]["thresholds"] == "adaptive" for r in cli)
+    assert all(r["parameters"]["canny_thresholds"] == "adaptive" for r in cli)
 
     # One detector per worker, built once, whatever number of images it ran.
     statuses = worker_statuses(cluster)
@@ -129,7 +129,7 @@ def test_list_file_knobs_and_missing_file(cluster, images, tmp_path):
     out = tmp_path / "rows.jsonl"
     flags = ["--max-corners", "3", "--half-size", "3"]
     run = run_script(
-        cluster, str(list_file), "--backend", "reference", *flags, "--knob", "canny_low=3",
+        cluster, str(list_file), "--backend", "reference", *flags, "--canny-low", "3",
         "--out", str(out), "-q",
     )  # fmt: skip
     assert run.returncode == 1, run.stderr
@@ -141,11 +141,11 @@ def test_list_file_knobs_and_missing_file(cluster, images, tmp_path):
     cli, _ = cli_rows(listed[0], listed[2], "--backend", "reference", *flags, "--canny-low", "3")
     assert [len(r["corners"]) for r in cli] == [3, 3]
     assert [rows[0], rows[2]] == cli  # every field exactly
-    assert cli[0]["parameters"]["canny"]["thresholds"] == "absolute"
+    assert cli[0]["parameters"]["canny_thresholds"] == "absolute"
 
 
 def test_usage_errors(cluster, images, tmp_path):
-    run = run_script(cluster, str(images), "--knob", "half_size=-1")
+    run = run_script(cluster, str(images), "--half-size=-1")
     assert run.returncode == 2 and "half_size" in run.stderr, run.stderr
     empty = tmp_path / "empty"
     empty.mkdir()
