@@ -114,11 +114,20 @@ fn adaptive_field(c: &DetectorConfig, index: usize) -> KnobValue {
     }
 }
 
+/// Unsetting a knob of one rule picks the other rule (with its defaults,
+/// unless it is already the rule).
 fn set_adaptive_field(c: &mut DetectorConfig, index: usize, v: &KnobValue) {
-    if let Some(value) = v.number() {
-        let names = ["noise_multiple", "contrast_fraction", "low_ratio"];
-        // `set` knows every name in `names`.
-        let _ = c.canny.thresholds.set(names[index], value);
+    match v.number() {
+        Some(value) => {
+            let names = ["noise_multiple", "contrast_fraction", "low_ratio"];
+            // `set` knows every name in `names`.
+            let _ = c.canny.thresholds.set(names[index], value);
+        }
+        None => {
+            if matches!(c.canny.thresholds, EdgeThresholds::Adaptive { .. }) {
+                c.canny.thresholds = EdgeThresholds::PAPER;
+            }
+        }
     }
 }
 
@@ -130,11 +139,18 @@ fn absolute_field(c: &DetectorConfig, high: bool) -> KnobValue {
 }
 
 fn set_absolute_field(c: &mut DetectorConfig, high: bool, v: &KnobValue) {
-    if let Some(value) = v.number() {
-        let _ = c
-            .canny
-            .thresholds
-            .set(if high { "high" } else { "low" }, value);
+    match v.number() {
+        Some(value) => {
+            let _ = c
+                .canny
+                .thresholds
+                .set(if high { "high" } else { "low" }, value);
+        }
+        None => {
+            if matches!(c.canny.thresholds, EdgeThresholds::Absolute { .. }) {
+                c.canny.thresholds = EdgeThresholds::ADAPTIVE;
+            }
+        }
     }
 }
 
@@ -446,7 +462,7 @@ pub static KNOBS: &[Knob] = &[
         doc: "Keep at most N corners per image, strongest first.",
         kind: KnobKind::Whole {
             min: 1,
-            max: u64::MAX,
+            max: usize::MAX as u64,
         },
         unset: Some("all"),
         get: |c| {
@@ -536,7 +552,9 @@ impl fmt::Display for KnobKind {
     /// The valid range, as `--help` and the errors write it.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            KnobKind::Whole { min, max } if max == u64::MAX => write!(f, "a whole number ≥ {min}"),
+            KnobKind::Whole { min, max } if max >= u32::MAX as u64 => {
+                write!(f, "a whole number ≥ {min}")
+            }
             KnobKind::Whole { min, max } => write!(f, "a whole number in {min}..={max}"),
             KnobKind::Number {
                 min,
@@ -637,8 +655,7 @@ impl Knob {
     }
 }
 
-/// The knobs that set the thresholds' adaptive rule, and those that make
-/// them absolute: one run cannot ask for both.
+/// The knobs of the thresholds' adaptive rule, and those of absolute ones.
 const ADAPTIVE_KNOBS: [&str; 3] = [
     "canny_noise_multiple",
     "canny_contrast_fraction",
@@ -646,24 +663,56 @@ const ADAPTIVE_KNOBS: [&str; 3] = [
 ];
 const ABSOLUTE_KNOBS: [&str; 2] = ["canny_low", "canny_high"];
 
+/// One [`DetectorConfig::apply`] asks for one rule of the thresholds, or
+/// leaves it: the error names a knob that asked for the other.
+fn check_one_rule(given: &BTreeMap<&'static str, KnobValue>) -> Result<(), Error> {
+    let mut adaptive = Vec::new();
+    let mut absolute = Vec::new();
+    for (&name, value) in given {
+        let side = match (name, value) {
+            ("canny_thresholds", KnobValue::Text(rule)) if rule == "adaptive" => &mut adaptive,
+            ("canny_thresholds", _) => &mut absolute,
+            (n, KnobValue::Unset) if ABSOLUTE_KNOBS.contains(&n) => &mut adaptive,
+            (n, _) if ABSOLUTE_KNOBS.contains(&n) => &mut absolute,
+            (n, KnobValue::Unset) if ADAPTIVE_KNOBS.contains(&n) => &mut absolute,
+            (n, _) if ADAPTIVE_KNOBS.contains(&n) => &mut adaptive,
+            _ => continue,
+        };
+        side.push(name);
+    }
+    if adaptive.is_empty() || absolute.is_empty() {
+        return Ok(());
+    }
+    // Blame a knob rather than the rule's own name where one was given.
+    let not_rule =
+        |names: &[&'static str]| names.iter().copied().find(|n| *n != "canny_thresholds");
+    let (blamed, other, rule) = match (not_rule(&adaptive), not_rule(&absolute)) {
+        (Some(a), _) => (a, absolute[0], "adaptive"),
+        (None, Some(b)) => (b, adaptive[0], "absolute"),
+        (None, None) => (adaptive[0], absolute[0], "adaptive"),
+    };
+    Err(config_error(
+        blamed,
+        format!("asks for {rule} thresholds, and {other} for the other rule"),
+    ))
+}
+
 impl DetectorConfig {
     /// Sets knobs by name (as [`KNOBS`] names them), then validates the
     /// whole configuration. The knobs are applied in the table's order,
-    /// whatever order they come in; an error names the knob.
+    /// whatever order they come in; an error names the knob and leaves
+    /// the configuration as it was.
     ///
-    /// An unset adaptive-rule knob is accepted where the thresholds are
-    /// absolute, and an unset `canny_low`/`canny_high` where they are
-    /// adaptive (that is how [`DetectorConfig`]'s JSON writes them), so
-    /// a configuration written out reads back the same.
+    /// The thresholds' rule is asked for by `canny_thresholds`, by a
+    /// number for a knob of one rule, or by unsetting a knob of the other
+    /// (so an adaptive configuration's JSON, with `canny_low: null`, reads
+    /// back adaptive); one call cannot ask for both rules.
     pub fn apply<'a>(
         &mut self,
         settings: impl IntoIterator<Item = (&'a str, KnobValue)>,
     ) -> Result<(), Error> {
         let mut given: BTreeMap<&'static str, KnobValue> = BTreeMap::new();
         for (name, value) in settings {
-            if REPORTED.contains(&name) {
-                continue;
-            }
             let knob = KNOBS.iter().find(|k| k.name == name).ok_or_else(|| {
                 let names: Vec<&str> = KNOBS.iter().map(|k| k.name).collect();
                 config_error(
@@ -674,66 +723,35 @@ impl DetectorConfig {
             knob.check(&value)?;
             given.insert(knob.name, value);
         }
-        let set = |names: &[&'static str]| -> Option<&'static str> {
-            names
-                .iter()
-                .find(|n| given.get(**n).is_some_and(KnobValue::is_set))
-                .copied()
-        };
-        if let (Some(adaptive), Some(absolute)) = (set(&ADAPTIVE_KNOBS), set(&ABSOLUTE_KNOBS)) {
-            return Err(config_error(
-                adaptive,
-                format!("sets adaptive thresholds, and cannot be used with {absolute} (absolute thresholds)"),
-            ));
-        }
-        if let Some(KnobValue::Text(rule)) = given.get("canny_thresholds") {
-            let others = if rule == "adaptive" {
-                set(&ABSOLUTE_KNOBS)
-            } else {
-                set(&ADAPTIVE_KNOBS)
-            };
-            if let Some(other) = others {
-                return Err(config_error(
-                    other,
-                    format!("cannot be used with canny_thresholds {rule}"),
-                ));
-            }
-        }
+        check_one_rule(&given)?;
+        let mut next = *self;
         for knob in KNOBS {
             if let Some(value) = given.get(knob.name) {
-                (knob.set)(self, value);
-            }
-        }
-        // Unset rule knobs (JSON's null) are fine only under the other rule.
-        for knob in KNOBS {
-            if given.get(knob.name) == Some(&KnobValue::Unset)
-                && knob.get(self) != KnobValue::Unset
-                && (ADAPTIVE_KNOBS.contains(&knob.name) || ABSOLUTE_KNOBS.contains(&knob.name))
-            {
-                return Err(config_error(
-                    knob.name,
-                    format!(
-                        "can be none only with canny_thresholds {}",
-                        if ABSOLUTE_KNOBS.contains(&knob.name) {
-                            "adaptive"
-                        } else {
-                            "absolute"
-                        }
-                    ),
-                ));
+                (knob.set)(&mut next, value);
             }
         }
         // A clash of the two thresholds is blamed on the one given.
-        self.validate().map_err(|e| match e {
+        next.validate().map_err(|e| match e {
             Error::Config { field, reason }
                 if field == "canny_low"
                     && !given.contains_key("canny_low")
                     && given.contains_key("canny_high") =>
             {
-                config_error("canny_high", reason)
+                config_error(
+                    "canny_high",
+                    format!(
+                        "{reason} (canny_low, not given, is {})",
+                        match next.canny.thresholds {
+                            EdgeThresholds::Absolute { low, .. } => low,
+                            _ => f64::NAN,
+                        }
+                    ),
+                )
             }
             e => e,
-        })
+        })?;
+        *self = next;
+        Ok(())
     }
 
     /// Sets one knob from text, as tools that take `NAME=VALUE` do
@@ -915,6 +933,19 @@ mod tests {
                     .unwrap_or_else(|| panic!("no other value for {}", knob.name));
                 assert_eq!(knob.get(&config), value, "{}", knob.name);
                 assert_ne!(config, base, "{} changed nothing", knob.name);
+                // Only the thresholds' knobs move together.
+                let family = |name: &str| name.starts_with("canny_") && name != "canny_sigma";
+                for other in KNOBS.iter().filter(|o| o.name != knob.name) {
+                    if !(family(knob.name) && family(other.name)) {
+                        assert_eq!(
+                            other.get(&config),
+                            other.get(&base),
+                            "{} moved {}",
+                            knob.name,
+                            other.name
+                        );
+                    }
+                }
                 let json = serde_json::to_string(&config).unwrap();
                 let back: DetectorConfig = serde_json::from_str(&json).unwrap();
                 assert_eq!(back, config, "{json}");
@@ -958,7 +989,13 @@ mod tests {
                 ],
                 "canny_high",
             ),
-            (&[("canny_low", KnobValue::Unset)], "canny_low"),
+            (
+                &[
+                    ("canny_low", KnobValue::Unset),
+                    ("canny_high", KnobValue::Number(9.0)),
+                ],
+                "canny_low",
+            ),
             (&[("nonsense", KnobValue::Whole(1))], "nonsense"),
         ];
         for (settings, field) in cases {
@@ -968,21 +1005,31 @@ mod tests {
                 Error::Config { field: f, .. } => assert_eq!(f, *field, "{settings:?}"),
                 e => panic!("{e}"),
             }
+            assert_eq!(config, DetectorConfig::paper(), "a failed apply changed it");
         }
+    }
+
+    #[test]
+    fn unsetting_one_rules_knob_picks_the_other_rule() {
+        let mut config = DetectorConfig::paper();
+        config.apply([("canny_low", KnobValue::Unset)]).unwrap();
+        assert_eq!(config.canny.thresholds, EdgeThresholds::ADAPTIVE);
+        config
+            .apply([("canny_noise_multiple", KnobValue::Unset)])
+            .unwrap();
+        assert_eq!(config.canny.thresholds, EdgeThresholds::PAPER);
     }
 
     #[test]
     fn names_are_unique_as_names_flags_and_aliases() {
         let mut seen = std::collections::HashSet::new();
         for k in KNOBS {
-            for spelling in [k.name.to_string(), k.flag()]
-                .into_iter()
-                .chain(k.aliases.iter().map(|a| a.to_string()))
-            {
-                assert!(
-                    seen.insert(spelling.clone()) || spelling == k.name,
-                    "{spelling}"
-                );
+            let mut spellings: Vec<String> = vec![k.name.to_string(), k.flag()];
+            spellings.extend(k.aliases.iter().map(|a| a.to_string()));
+            spellings.sort();
+            spellings.dedup();
+            for spelling in spellings {
+                assert!(seen.insert(spelling.clone()), "{spelling} is two knobs'");
             }
         }
     }

@@ -777,6 +777,41 @@ fn config_file_reads_back_an_outputs_parameters() {
         optcorner::DetectorConfig::default().edge_radius
     );
 
+    // A flag can unset what the file set, or switch the thresholds' rule.
+    std::fs::write(
+        &config,
+        r#"{"max_corners": 5, "tile_size": 64, "canny_low": 3, "canny_high": 9}"#,
+    )
+    .unwrap();
+    let file = config.to_str().unwrap();
+    let p = parameters_for(&[
+        "--config",
+        file,
+        "--max-corners",
+        "all",
+        "--tile-size",
+        "auto",
+    ]);
+    assert_eq!(
+        (&p["max_corners"], &p["tile_size"]),
+        (&Value::Null, &Value::Null)
+    );
+    assert_eq!(p["canny_low"], 3.0);
+    let p = parameters_for(&[
+        "--config",
+        file,
+        "--canny-noise-multiple",
+        "3",
+        "--threshold-abs",
+        "2",
+    ]);
+    assert_eq!(p["canny_thresholds"], "adaptive");
+    assert_eq!(
+        (&p["canny_low"], &p["canny_noise_multiple"]),
+        (&Value::Null, &serde_json::json!(3.0))
+    );
+    assert_eq!(p["threshold_absolute"], 2.0);
+
     // Bad files are usage errors naming the file and the knob.
     for (text, words) in [
         (r#"{"half_sise": 2}"#, "half_sise"),

@@ -414,6 +414,7 @@ def parse_args(argv: Optional[List[str]]) -> argparse.Namespace:
         "Dask cluster, one optcorner.Detector per worker; one JSON line per image, "
         "as `optcorner detect --format jsonl` writes.",
         epilog="Every knob of `optcorner knobs` is a flag, as in `optcorner detect`.",
+        allow_abbrev=False,
     )
     p.add_argument("input", help="a folder of images, or a text file of paths/URIs, one a line")
     p.add_argument(
@@ -434,9 +435,19 @@ def parse_args(argv: Optional[List[str]]) -> argparse.Namespace:
     p.add_argument("--preset", choices=("default", "paper"), default="default")
     import optcorner
 
+    p.add_argument(
+        "--config",
+        metavar="FILE.json",
+        help="knobs from a JSON object keyed by knob name, as an output's \"parameters\"; "
+        "the flags override it",
+    )
     # The library's knob table gives the flags, as it gives the CLI's.
-    for name in optcorner.KNOBS:
-        p.add_argument("--" + name.replace("_", "-"), dest=name, metavar="VALUE")
+    for name, doc, valid, unit, default, paper, aliases in optcorner._optcorner.KNOB_TABLE:
+        flags = ["--" + name.replace("_", "-")] + ["--" + a for a in aliases]
+        unit = f" ({unit})" if unit else ""
+        p.add_argument(
+            *flags, dest=name, metavar="VALUE", help=f"{doc} Takes {valid}{unit}. [{default}]"
+        )
     p.add_argument(
         "--max-pixels",
         type=int,
@@ -448,6 +459,16 @@ def parse_args(argv: Optional[List[str]]) -> argparse.Namespace:
     args = p.parse_args(argv)
 
     knobs: Dict[str, Any] = {}
+    if args.config is not None:
+        try:
+            with open(args.config, encoding="utf-8") as f:
+                knobs = json.load(f)
+        except (OSError, ValueError) as e:
+            p.error(f"--config {args.config}: {e}")
+        if not isinstance(knobs, dict):
+            p.error(f"--config {args.config}: not a JSON object of knobs")
+        # What an output reports beside the knobs is not one.
+        knobs.pop("canny_thresholds_used", None)
     for name in optcorner.KNOBS:
         text = getattr(args, name)
         if text is not None:

@@ -59,7 +59,7 @@ def parse_knob(name: str, text: str) -> Any:
 
 def _knob_table() -> str:
     rows = []
-    for name, doc, valid, unit, default, paper in _optcorner.KNOB_TABLE:
+    for name, doc, valid, unit, default, paper, _aliases in _optcorner.KNOB_TABLE:
         value = default if default == paper else f"{default}; paper preset {paper}"
         unit = f", {unit}" if unit else ""
         rows.append(f"{name}\n    {doc} ({valid}{unit}) [default {value}]")

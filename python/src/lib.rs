@@ -56,34 +56,50 @@ fn type_name(value: &Bound<'_, PyAny>) -> String {
 /// checks the range. `None`, or the word for it, unsets a knob that can be.
 fn knob_value(knob: &Knob, value: &Bound<'_, PyAny>) -> PyResult<KnobValue> {
     let name = knob.name;
-    if value.is_none() || knob.unset.is_some_and(|u| value.extract::<String>().is_ok_and(|s| s == u)) {
+    let unset_word = |s: &str| knob.unset.is_some_and(|u| s == u || s == "none");
+    if value.is_none() || value.extract::<String>().is_ok_and(|s| unset_word(&s)) {
         return Ok(KnobValue::Unset);
     }
-    let is_bool = value.is_instance_of::<PyBool>();
+    // `bool` and `numpy.bool_` are truth values, not numbers.
+    let is_bool = value.extract::<bool>().is_ok();
+    let wrong_type =
+        |what: &str| type_error(format!("{name} must be {what}, got {}", type_name(value)));
+    let out_of_range = |shown: String| {
+        value_error(format!(
+            "invalid {name}: must be {}, got {shown}",
+            knob.kind
+        ))
+    };
     match knob.kind {
         KnobKind::Whole { .. } => {
             let index = (!is_bool)
                 .then(|| value.call_method0("__index__").ok())
                 .flatten()
-                .ok_or_else(|| type_error(format!("{name} must be an int, got {}", type_name(value))))?;
-            match index.extract::<u64>() {
-                Ok(n) => Ok(KnobValue::Whole(n)),
-                Err(_) => Err(value_error(format!("invalid {name}: must be {}, got {index}", knob.kind))),
-            }
+                .ok_or_else(|| wrong_type("an int"))?;
+            index
+                .extract::<u64>()
+                .map(KnobValue::Whole)
+                .map_err(|_| out_of_range(index.to_string()))
         }
         KnobKind::Number { .. } => {
-            let number = (!is_bool && !value.is_instance_of::<PyString>())
-                .then(|| value.extract::<f64>().ok())
-                .flatten()
-                .ok_or_else(|| type_error(format!("{name} must be a number, got {}", type_name(value))))?;
-            Ok(KnobValue::Number(number))
+            if is_bool || value.is_instance_of::<PyString>() {
+                return Err(wrong_type("a number"));
+            }
+            match value.extract::<f64>() {
+                Ok(number) => Ok(KnobValue::Number(number)),
+                // An int too large for a float.
+                Err(_) if value.call_method0("__index__").is_ok() => {
+                    Err(out_of_range(value.to_string()))
+                }
+                Err(_) => Err(wrong_type("a number")),
+            }
         }
         KnobKind::Bool if is_bool => Ok(KnobValue::Bool(value.extract()?)),
-        KnobKind::Bool => Err(type_error(format!("{name} must be a bool, got {}", type_name(value)))),
+        KnobKind::Bool => Err(wrong_type("a bool")),
         KnobKind::Choice(_) => value
             .extract::<String>()
             .map(KnobValue::Text)
-            .map_err(|_| type_error(format!("{name} must be {}, got {}", knob.kind, type_name(value)))),
+            .map_err(|_| wrong_type(&knob.kind.to_string())),
     }
 }
 
@@ -113,7 +129,9 @@ fn build_config(preset: &str, knobs: Option<&Bound<'_, PyDict>>) -> PyResult<Det
         };
         settings.push((knob.name, knob_value(knob, &value)?));
     }
-    config.apply(settings).map_err(|e| value_error(e.to_string()))?;
+    config
+        .apply(settings)
+        .map_err(|e| value_error(e.to_string()))?;
     Ok(config)
 }
 
@@ -133,9 +151,20 @@ fn parse_knob<'py>(py: Python<'py>, name: &str, text: &str) -> PyResult<Bound<'p
     })
 }
 
-/// Each knob's row of the library's table, for the module's docstring:
-/// (name, doc, range, unit, default, paper preset's value).
-fn knob_table() -> Vec<(&'static str, &'static str, String, &'static str, String, String)> {
+/// A knob's row of the library's table, for the docstring and the Dask
+/// example's flags: (name, doc, range, unit, default, paper preset's
+/// value, older flag spellings).
+type KnobRow = (
+    &'static str,
+    &'static str,
+    String,
+    &'static str,
+    String,
+    String,
+    Vec<&'static str>,
+);
+
+fn knob_table() -> Vec<KnobRow> {
     KNOBS
         .iter()
         .map(|k| {
@@ -150,6 +179,7 @@ fn knob_table() -> Vec<(&'static str, &'static str, String, &'static str, String
                 k.unit,
                 k.show(&DetectorConfig::default()),
                 k.show(&DetectorConfig::paper()),
+                k.aliases.to_vec(),
             )
         })
         .collect()

@@ -174,6 +174,11 @@ def test_every_knob_sets_its_field():
     assert optcorner.Detector("reference", canny_high=20).config["canny_low"] == 4.0
     assert optcorner.Detector("reference", tile_size="auto").config["tile_size"] is None
     assert optcorner.Detector("reference", half_size=np.int64(3)).config["half_size"] == 3
+    assert optcorner.Detector("reference", zero_mean=np.False_).config["zero_mean"] is False
+    assert optcorner.Detector("reference", max_corners="none").config["max_corners"] is None
+    assert optcorner.Detector("reference", max_corners="all").config["max_corners"] is None
+    # Unsetting one rule's knob picks the other rule, as in the CLI.
+    assert optcorner.Detector.paper("reference", canny_low=None).config["canny_thresholds"] == "adaptive"
 
 
 def test_knobs_are_the_librarys_table_and_the_stubs():
@@ -210,6 +215,9 @@ def test_knobs_are_the_librarys_table_and_the_stubs():
         ({"z": "big"}, TypeError, "z must be a number"),
         ({"cone_reference": "round"}, ValueError, "cone_reference"),
         ({"zero_mean": "yes"}, TypeError, "zero_mean must be a bool"),
+        ({"z": np.True_}, TypeError, "z must be a number"),
+        ({"half_size": 10**30}, ValueError, "half_size"),
+        ({"z": 10**400}, ValueError, "invalid z"),
         ({"threshold_relative": 1.5}, ValueError, r"invalid threshold_relative: must be a number in \[0, 1\]"),
         ({"threshold_absolute": float("inf")}, ValueError, "threshold_absolute"),
         ({"canny_sigma": 0}, ValueError, "sigma"),

@@ -187,7 +187,10 @@ impl ParamArgs {
         }
         let mut given = Vec::new();
         for (name, text) in &self.knobs {
-            let knob = knobs::find(name).expect("flags are made from the table");
+            let knob = knobs::find(name).ok_or_else(|| ConfigError {
+                flag: format!("--{name}"),
+                reason: "no such knob".into(),
+            })?;
             given.push((knob.name, knob.parse(text).map_err(blame)?));
         }
         config.apply(given).map_err(blame)?;
