@@ -4,6 +4,9 @@
 // `reference::gating` for why the gate judges the window's edge pixels, not
 // the candidate's own gradient). Writes the cornerness where a pixel survives and 0
 // elsewhere; select.wgsl then suppresses non-maxima among the survivors.
+// With a region of interest a masked pixel never survives, so select neither
+// lists it nor lets it suppress an allowed neighbour (OpenCV's mask
+// semantics), and the costly edge and angle gates skip it.
 
 struct Params {
     // this run's plane (the whole image, or a tile with its apron)
@@ -15,7 +18,8 @@ struct Params {
     image_width: u32,
     image_height: u32,
     border_margin: u32,
-    _pad: u32,
+    // 1: only pixels that `roi` allows can survive
+    masked: u32,
     threshold_relative: f32,
     threshold_absolute: f32,
     // cos² of the angle tolerance
@@ -43,6 +47,12 @@ override EDGE_RADIUS: u32;
 @group(0) @binding(3) var<storage, read> gradient: array<vec2<f32>>;
 @group(0) @binding(4) var<storage, read> edges: array<u32>;
 @group(0) @binding(5) var<storage, read_write> survivors: array<f32>;
+// The region of interest over the plane, a byte a pixel, four to a word.
+@group(0) @binding(6) var<storage, read> roi: array<u32>;
+
+fn allowed(i: u32) -> bool {
+    return ((roi[i / 4u] >> ((i % 4u) * 8u)) & 0xffu) != 0u;
+}
 
 fn decode_ordered(encoded: u32) -> f32 {
     if (encoded & 0x80000000u) != 0u {
@@ -126,6 +136,9 @@ fn passes_edge_and_angle_gates(p: vec2<i32>) -> bool {
 }
 
 fn passes(p: vec2<i32>) -> bool {
+    if params.masked != 0u && !allowed(index(p)) {
+        return false;
+    }
     let encoded = maximum[0];
     if encoded == 0u {
         return false;

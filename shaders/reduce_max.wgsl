@@ -1,7 +1,10 @@
 // The global maximum of the cornerness, for the relative threshold (paper §7
 // step 2), over a rectangle of the plane (all of it, or a tile's core): a tree
 // reduction per workgroup, then one atomicMax per workgroup on an
-// order-preserving u32 encoding of f32 (0 means "no value yet").
+// order-preserving u32 encoding of f32 (0 means "no value yet"). With a
+// region of interest, over its allowed pixels only (OpenCV's mask semantics:
+// the relative threshold follows the strongest response where corners may
+// be); a workgroup that sees none writes −∞.
 
 struct Params {
     // row stride of the plane
@@ -10,7 +13,8 @@ struct Params {
     y0: u32,
     rect_width: u32,
     rect_height: u32,
-    _pad0: u32,
+    // 1: only pixels that `roi` allows count
+    masked: u32,
     _pad1: u32,
     _pad2: u32,
 }
@@ -20,8 +24,14 @@ const WORKGROUP: u32 = 256u;
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> cornerness: array<f32>;
 @group(0) @binding(2) var<storage, read_write> maximum: atomic<u32>;
+// The region of interest over the plane, a byte a pixel, four to a word.
+@group(0) @binding(3) var<storage, read> roi: array<u32>;
 
 var<workgroup> partial: array<f32, WORKGROUP>;
+
+fn allowed(i: u32) -> bool {
+    return ((roi[i / 4u] >> ((i % 4u) * 8u)) & 0xffu) != 0u;
+}
 
 // Larger floats map to larger unsigned integers; every float maps above 0.
 fn ordered(value: f32) -> u32 {
@@ -44,7 +54,10 @@ fn main(
     for (var i = global_id.x; i < count; i += stride) {
         let x = params.x0 + i % params.rect_width;
         let y = params.y0 + i / params.rect_width;
-        best = max(best, cornerness[y * params.width + x]);
+        let pixel = y * params.width + x;
+        if params.masked == 0u || allowed(pixel) {
+            best = max(best, cornerness[pixel]);
+        }
     }
     partial[local] = best;
     workgroupBarrier();

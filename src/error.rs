@@ -26,6 +26,20 @@ pub enum Error {
         height: u32,
         reason: String,
     },
+    /// A region of interest whose size is not the image's.
+    #[error(
+        "the region of interest is {roi_width}×{roi_height} but the image is \
+         {image_width}×{image_height}; they must be the same size"
+    )]
+    RoiSize {
+        roi_width: u32,
+        roi_height: u32,
+        image_width: u32,
+        image_height: u32,
+    },
+    /// A region of interest whose bytes do not fill its size.
+    #[error("a {width}×{height} region of interest needs {} bytes, got {len}", *width as u64 * *height as u64)]
+    RoiData { width: u32, height: u32, len: usize },
     /// The GPU reported an error while running the detector.
     #[error("GPU error: {0}")]
     Gpu(String),

@@ -43,6 +43,7 @@ pub mod input;
 pub mod masks;
 pub mod plane;
 pub mod reference;
+pub mod roi;
 pub mod submask;
 pub mod symmetry;
 
@@ -51,6 +52,7 @@ pub use corner::{Corner, CornerAngle};
 pub use error::Error;
 pub use input::{AsGrayInput, GrayInput, Pixels};
 pub use masks::{ConeReference, CornerType};
+pub use roi::Roi;
 pub use symmetry::Symmetry;
 
 use gpu::GpuDetector;
@@ -117,6 +119,35 @@ impl Detector {
         match &self.engine {
             Engine::Gpu(g) => g.detect_with_thresholds(&input),
             Engine::Reference(r) => r.detect_with_thresholds(&input),
+        }
+    }
+
+    /// [`detect`](Self::detect) within a region of interest of the image's
+    /// size (a [`Roi`], or a `&GrayImage`; nonzero allows): no corner is
+    /// reported where it is 0, the relative threshold's maximum is taken
+    /// over allowed pixels, and masked pixels do not suppress allowed ones
+    /// (as OpenCV's `goodFeaturesToTrack` treats its mask). A region of
+    /// another size is [`Error::RoiSize`].
+    pub fn detect_masked<'m>(
+        &self,
+        image: &impl AsGrayInput,
+        roi: impl Into<Roi<'m>>,
+    ) -> Result<Vec<Corner>, Error> {
+        Ok(self.detect_masked_with_thresholds(image, roi)?.0)
+    }
+
+    /// [`detect_masked`](Self::detect_masked), and the Canny thresholds
+    /// the image ran with (over the whole image: the region chooses where
+    /// corners are reported, not which pixels make edges).
+    pub fn detect_masked_with_thresholds<'m>(
+        &self,
+        image: &impl AsGrayInput,
+        roi: impl Into<Roi<'m>>,
+    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
+        let (input, roi) = (image.as_gray_input(), roi.into());
+        match &self.engine {
+            Engine::Gpu(g) => g.detect_masked_with_thresholds(&input, &roi),
+            Engine::Reference(r) => r.detect_masked_with_thresholds(&input, &roi),
         }
     }
 }

@@ -8,7 +8,7 @@ use optcorner::gpu::{GpuDetector, GpuStages};
 use optcorner::plane::Plane;
 use optcorner::reference::{self, canny, gating, refine, submask, thresholds};
 use optcorner::submask::{CombineTable, SubMaskProfiles};
-use optcorner::{AsGrayInput, DetectorConfig, EdgeThresholds, GrayInput};
+use optcorner::{AsGrayInput, DetectorConfig, EdgeThresholds, GrayInput, Roi};
 
 /// f32 arithmetic against f64: errors relative to the plane's magnitude.
 const RELATIVE_TOLERANCE: f64 = 2e-6;
@@ -59,8 +59,24 @@ fn scalar<T: Copy>(p: &Plane<T>) -> Plane<[T; 1]> {
 }
 
 fn check_stages(detector: &GpuDetector, input: &GrayInput, size: (u32, u32)) -> GpuStages {
+    check_stages_within(detector, input, None, size)
+}
+
+/// `check_stages` within a region of interest, when given: the maximum over
+/// its allowed pixels, no survivor where it is 0, no corner refined onto a
+/// pixel where it is 0.
+fn check_stages_within(
+    detector: &GpuDetector,
+    input: &GrayInput,
+    roi: Option<&Roi>,
+    size: (u32, u32),
+) -> GpuStages {
     let config = *detector.config();
-    let gpu = detector.run_stages(input).expect("GPU run");
+    let gpu = match roi {
+        Some(r) => detector.run_stages_masked(input, r),
+        None => detector.run_stages(input),
+    }
+    .expect("GPU run");
 
     // Decode: exact for u8 (integers), within rounding for the scaled types.
     let decoded = reference::decode(input);
@@ -123,7 +139,7 @@ fn check_stages(detector: &GpuDetector, input: &GrayInput, size: (u32, u32)) -> 
     }
 
     // Maximum: exact (max is exact in any precision).
-    let max = submask::max_response(&gpu.cornerness.map(|v| v as f64));
+    let max = submask::max_response_within(&gpu.cornerness.map(|v| v as f64), roi);
     assert_eq!(
         gpu.maximum.map(|m| m as f64),
         Some(max),
@@ -179,12 +195,13 @@ fn check_stages(detector: &GpuDetector, input: &GrayInput, size: (u32, u32)) -> 
 
     // Gating and compaction (§7).
     let params = gating::GateParams::new(&config);
-    let survivors = gating::gate(
+    let survivors = gating::gate_within(
         &gpu.cornerness.map(|v| v as f64),
         gpu.maximum.unwrap() as f64,
         &gpu_gradient,
         &gpu.edges,
         &params,
+        roi,
     );
     assert_eq!(
         gpu.survivors.map(|v| v as f64),
@@ -199,6 +216,9 @@ fn check_stages(detector: &GpuDetector, input: &GrayInput, size: (u32, u32)) -> 
         params.nms_radius,
     );
     refine::refine(&mut corners, &gpu_gradient, config.refine_radius);
+    if let Some(r) = roi {
+        corners.retain(|c| r.allows_position(c.x, c.y));
+    }
     corners.sort_by(|p, q| {
         q.response
             .total_cmp(&p.response)
@@ -258,6 +278,51 @@ fn every_stage_matches_its_f64_twin_on_awkward_sizes() {
         edges_seen > 1000,
         "only {edges_seen} edge pixels in all sizes"
     );
+}
+
+/// The masked reduce and gate against their twins: random blob regions on
+/// awkward sizes (1×1, primes, wider than tall, not multiples of 16), and a
+/// region with nothing allowed (the maximum is then −∞ and nothing passes).
+#[test]
+fn masked_stages_match_their_f64_twins_on_awkward_sizes() {
+    let Some(detector) = common::gpu_detector(DetectorConfig::default()) else {
+        return;
+    };
+    let sizes = common::AWKWARD_SIZES.iter().chain(&[(97, 61), (61, 97)]);
+    let (mut kept, mut dropped) = (0, 0);
+    for (i, &(w, h)) in sizes.enumerate() {
+        // The images of the unmasked test: low-contrast ones put Sobel's
+        // f32 rounding near its tolerance, which judges by the output's size.
+        let image = if i % 2 == 0 {
+            common::random_blocks(w, h, 7 + i as u64)
+        } else {
+            common::random_u8(w, h, 7 + i as u64)
+        };
+        let input = image.as_gray_input();
+        let mask = common::random_blob_mask(w, h, 40 + i as u64);
+        let roi = Roi::from(&mask);
+        let masked = check_stages_within(&detector, &input, Some(&roi), (w, h));
+        let unmasked = detector.run_stages(&input).unwrap();
+        kept += masked.corners.len();
+        dropped += unmasked
+            .corners
+            .iter()
+            .filter(|c| !roi.allows_position(c.x, c.y))
+            .count();
+        for (j, &s) in masked.survivors.data.iter().enumerate() {
+            assert!(
+                s == 0.0 || mask.as_raw()[j] != 0,
+                "a masked pixel survived at {j}, {w}×{h}"
+            );
+        }
+        let none = image::GrayImage::new(w, h);
+        let nothing = check_stages_within(&detector, &input, Some(&Roi::from(&none)), (w, h));
+        assert_eq!(nothing.maximum, Some(f32::NEG_INFINITY), "{w}×{h}");
+        assert!(nothing.corners.is_empty(), "{w}×{h}");
+    }
+    eprintln!("masked: {kept} corners kept, {dropped} unmasked ones on masked pixels");
+    // Only meaningful if the regions both kept and removed corners.
+    assert!(kept > 5 && dropped > 5, "kept {kept}, dropped {dropped}");
 }
 
 #[test]

@@ -19,6 +19,7 @@ use crate::config::{DetectorConfig, EdgeThresholds, EdgeThresholdsUsed};
 use crate::corner::{merge_and_sort, Corner, CornerAngle};
 use crate::input::{GrayInput, Pixels};
 use crate::masks::CornerType;
+use crate::roi::Roi;
 use crate::Error;
 
 /// Hysteresis passes per check of the `changed` flag.
@@ -94,7 +95,7 @@ impl GpuDetector {
 
     /// Like [`detect`](Self::detect), also saying how the image was laid out.
     pub fn detect_with_stats(&self, input: &GrayInput) -> Result<(Vec<Corner>, RunStats), Error> {
-        let (corners, stats, _) = self.detect_all(input)?;
+        let (corners, stats, _) = self.detect_all(input, None)?;
         Ok((corners, stats))
     }
 
@@ -104,20 +105,46 @@ impl GpuDetector {
         &self,
         input: &GrayInput,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
-        let (corners, _, used) = self.detect_all(input)?;
+        let (corners, _, used) = self.detect_all(input, None)?;
         Ok((corners, used))
+    }
+
+    /// [`detect_with_thresholds`](Self::detect_with_thresholds) within a
+    /// region of interest (see [`crate::roi`]), in tiles too.
+    pub fn detect_masked_with_thresholds(
+        &self,
+        input: &GrayInput,
+        roi: &Roi,
+    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
+        let (corners, _, used) = self.detect_all(input, Some(roi))?;
+        Ok((corners, used))
+    }
+
+    /// [`detect_with_stats`](Self::detect_with_stats) within a region of
+    /// interest.
+    pub fn detect_masked_with_stats(
+        &self,
+        input: &GrayInput,
+        roi: &Roi,
+    ) -> Result<(Vec<Corner>, RunStats), Error> {
+        let (corners, stats, _) = self.detect_all(input, Some(roi))?;
+        Ok((corners, stats))
     }
 
     fn detect_all(
         &self,
         input: &GrayInput,
+        roi: Option<&Roi>,
     ) -> Result<(Vec<Corner>, RunStats, EdgeThresholdsUsed), Error> {
         check_not_empty(input)?;
+        if let Some(roi) = roi {
+            roi.check_size(input.width, input.height)?;
+        }
         let (mut corners, stats, used) = if self.runs_in_tiles(input.width, input.height) {
-            self.detect_tiled(input)?
+            self.detect_tiled(input, roi)?
         } else {
             let (corners, used, _) = self.with_resources(input.width, input.height, |s| {
-                self.run(s, input, RunMode::default())
+                self.run(s, input, roi, RunMode::default())
             })?;
             let stats = RunStats {
                 tiles: 1,
@@ -143,7 +170,7 @@ impl GpuDetector {
             ..RunMode::default()
         };
         self.with_resources(input.width, input.height, |s| {
-            let (corners, _, timings) = self.run(s, input, mode)?;
+            let (corners, _, timings) = self.run(s, input, None, mode)?;
             Ok((corners, timings))
         })
     }
@@ -152,7 +179,20 @@ impl GpuDetector {
     /// intermediate buffers first filled with `0xFFFFFFFF` (NaN as f32), then
     /// reads every one back.
     pub fn run_stages(&self, input: &GrayInput) -> Result<GpuStages, Error> {
+        self.run_stages_within(input, None)
+    }
+
+    /// [`run_stages`](Self::run_stages) within a region of interest; the
+    /// corners are those the region keeps.
+    pub fn run_stages_masked(&self, input: &GrayInput, roi: &Roi) -> Result<GpuStages, Error> {
+        self.run_stages_within(input, Some(roi))
+    }
+
+    fn run_stages_within(&self, input: &GrayInput, roi: Option<&Roi>) -> Result<GpuStages, Error> {
         check_not_empty(input)?;
+        if let Some(roi) = roi {
+            roi.check_size(input.width, input.height)?;
+        }
         let pixels = input.width as u64 * input.height as u64;
         let snapshot = self
             .context
@@ -165,7 +205,7 @@ impl GpuDetector {
             ..RunMode::default()
         };
         self.with_resources(input.width, input.height, |s| {
-            let (corners, used, _) = self.run(s, input, mode)?;
+            let (corners, used, _) = self.run(s, input, roi, mode)?;
             let size = (input.width as usize, input.height as usize);
             let histogram = match self.config.canny.thresholds {
                 EdgeThresholds::Adaptive { .. } => self.context.read(
@@ -232,6 +272,7 @@ impl GpuDetector {
         &self,
         s: &SizedResources,
         input: &GrayInput,
+        roi: Option<&Roi>,
         mode: RunMode,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed, Vec<StageTiming>), Error> {
         if mode.poison {
@@ -243,7 +284,7 @@ impl GpuDetector {
             }
         }
         let at = Placement::whole(input.width, input.height);
-        self.upload(s, &at, input.pixels, input.scale());
+        self.upload(s, &at, input.pixels, input.scale(), roi.map(|r| r.data()));
         let mut rec = Recorder::new(&self.context, mode.profile);
         self.encode_cornerness_and_gradient(&mut rec, s, &at)?;
         self.encode_maximum(&mut rec, s)?;
@@ -253,11 +294,22 @@ impl GpuDetector {
         self.encode_gate_and_select(&mut rec, s, &at)?;
         let (mut corners, used) = self.read_corners(&mut rec, s)?;
         merge_and_sort(&mut corners);
+        if let Some(roi) = roi {
+            roi.retain_allowed(&mut corners);
+        }
         Ok((corners, used, rec.finish()?))
     }
 
-    /// Writes this run's uniforms and the plane's pixels as they are stored.
-    pub(super) fn upload(&self, s: &SizedResources, at: &Placement, pixels: Pixels, scale: f64) {
+    /// Writes this run's uniforms, the plane's pixels as they are stored,
+    /// and its region of interest, if any (a byte a pixel, over the plane).
+    pub(super) fn upload(
+        &self,
+        s: &SizedResources,
+        at: &Placement,
+        pixels: Pixels,
+        scale: f64,
+        roi: Option<&[u8]>,
+    ) {
         let (format, bytes): (u32, &[u8]) = match pixels {
             Pixels::U8(p) => (0, p),
             Pixels::U16(p) => (1, bytemuck::cast_slice(p)),
@@ -269,17 +321,11 @@ impl GpuDetector {
             format,
             scale: scale as f32,
         };
-        s.write_params(&self.context.queue, &self.config, at, decode);
-        // Buffer writes must be a multiple of 4 bytes.
         let queue = &self.context.queue;
-        let whole = bytes.len() / 4 * 4;
-        if whole > 0 {
-            queue.write_buffer(&s.words, 0, &bytes[..whole]);
-        }
-        if whole < bytes.len() {
-            let mut tail = [0u8; 4];
-            tail[..bytes.len() - whole].copy_from_slice(&bytes[whole..]);
-            queue.write_buffer(&s.words, whole as u64, &tail);
+        s.write_params(queue, &self.config, at, decode, roi.is_some());
+        write_padded(queue, &s.words, bytes);
+        if let Some(roi) = roi {
+            write_padded(queue, &s.roi, roi);
         }
     }
 
@@ -560,6 +606,20 @@ impl GpuDetector {
             high: t[1] as f64,
             noise_level: adaptive.then_some(t[2] as f64),
         })
+    }
+}
+
+/// Writes `bytes` at the start of `buffer`, the last word padded with 0:
+/// buffer writes must be a multiple of 4 bytes.
+fn write_padded(queue: &wgpu::Queue, buffer: &wgpu::Buffer, bytes: &[u8]) {
+    let whole = bytes.len() / 4 * 4;
+    if whole > 0 {
+        queue.write_buffer(buffer, 0, &bytes[..whole]);
+    }
+    if whole < bytes.len() {
+        let mut tail = [0u8; 4];
+        tail[..bytes.len() - whole].copy_from_slice(&bytes[whole..]);
+        queue.write_buffer(buffer, whole as u64, &tail);
     }
 }
 

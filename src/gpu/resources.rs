@@ -55,7 +55,7 @@ struct GateUniform {
     image_width: u32,
     image_height: u32,
     border_margin: u32,
-    _pad: u32,
+    masked: u32,
     threshold_relative: f32,
     threshold_absolute: f32,
     angle_cos2: f32,
@@ -176,6 +176,9 @@ pub(super) struct SizedResources {
     pub gradient: wgpu::Buffer,
     pub edges: wgpu::Buffer,
     pub survivors: wgpu::Buffer,
+    /// The region of interest over the plane, a byte a pixel (read only
+    /// when the uniforms say the run is masked).
+    pub roi: wgpu::Buffer,
     pub changed: wgpu::Buffer,
     pub weak_count: wgpu::Buffer,
     pub count: wgpu::Buffer,
@@ -269,6 +272,7 @@ impl SizedResources {
         let gradient = c.storage("gradient", pixels * 8);
         let edges = c.storage("edges", pixels * 4);
         let survivors = c.storage("survivors", pixels * 4);
+        let roi = c.storage("region of interest", pixels.div_ceil(4) * 4);
         let changed = c.storage("changed", 4);
         let weak_count = c.storage("weak count", 4);
         let weak_pixels = c.storage("weak pixels", pixels * 4);
@@ -287,7 +291,7 @@ impl SizedResources {
                 &p.combine,
                 &[&u.size, &plane_a, &plane_b, &cornerness, &types],
             ),
-            reduce_max: c.bind_group(&p.reduce_max, &[&u.reduce, &cornerness, &maximum]),
+            reduce_max: c.bind_group(&p.reduce_max, &[&u.reduce, &cornerness, &maximum, &roi]),
             gaussian_rows: c.bind_group(&p.gaussian, &[&u.gaussian_rows, &image, &smoothed_rows]),
             gaussian_columns: c.bind_group(
                 &p.gaussian,
@@ -325,6 +329,7 @@ impl SizedResources {
                     &gradient,
                     &edges,
                     &survivors,
+                    &roi,
                 ],
             ),
             select: c.bind_group(
@@ -354,6 +359,7 @@ impl SizedResources {
             gradient,
             edges,
             survivors,
+            roi,
             changed,
             weak_count,
             count,
@@ -368,13 +374,15 @@ impl SizedResources {
         width <= self.capacity_width && height <= self.capacity_height
     }
 
-    /// Writes every uniform for a run over the plane `at` describes.
+    /// Writes every uniform for a run over the plane `at` describes;
+    /// `masked`: whether `roi` holds a region of interest for it.
     pub fn write_params(
         &self,
         queue: &wgpu::Queue,
         config: &DetectorConfig,
         at: &Placement,
         decode: DecodeParams,
+        masked: bool,
     ) {
         let u = &self.uniforms;
         let (w, h) = (at.width, at.height);
@@ -384,7 +392,7 @@ impl SizedResources {
         let [x0, y0, x1, y1] = at.core;
         write(
             &u.reduce,
-            bytemuck::cast_slice(&[w, x0, y0, x1 - x0, y1 - y0, 0, 0, 0]),
+            bytemuck::cast_slice(&[w, x0, y0, x1 - x0, y1 - y0, masked as u32, 0, 0]),
         );
         write(&u.gaussian_rows, bytemuck::cast_slice(&[w, h, 0, 0]));
         write(&u.gaussian_columns, bytemuck::cast_slice(&[w, h, 0, 1]));
@@ -403,7 +411,7 @@ impl SizedResources {
             image_width: at.image_width,
             image_height: at.image_height,
             border_margin: gate.border_margin,
-            _pad: 0,
+            masked: masked as u32,
             threshold_relative: gate.threshold_relative as f32,
             threshold_absolute: gate.threshold_absolute as f32,
             angle_cos2: gate.angle_cos2 as f32,

@@ -14,6 +14,10 @@
 //!    the plane and the global maximum, and gates and selects its core, with
 //!    ties broken by position in the whole image.
 //!
+//! A region of interest is cropped with the pixels: the maximum of step 1
+//! is over each core's allowed pixels, step 3 gates with it, and the
+//! refined corners it forbids are dropped from the merged list.
+//!
 //! [`DetectorConfig::reach`]: crate::DetectorConfig::reach
 
 use super::detector::{GpuDetector, RunStats};
@@ -22,6 +26,7 @@ use super::resources::{largest_buffer, too_large, DecodeParams, Placement};
 use crate::config::EdgeThresholdsUsed;
 use crate::corner::{merge_and_sort, Corner};
 use crate::input::{GrayInput, Pixels};
+use crate::roi::Roi;
 use crate::Error;
 
 /// The largest tile core chosen automatically: on CPU drivers device memory
@@ -82,16 +87,23 @@ enum OwnedPixels {
     F32(Vec<f32>),
 }
 
+/// The rectangle `r` of a row-major `width`-wide plane, row by row.
+fn rows<T: Copy>(p: &[T], width: u32, r: &Rect) -> Vec<T> {
+    let mut out = Vec::with_capacity((r.width() * r.height()) as usize);
+    for y in r.y0..r.y1 {
+        let start = (y as usize) * (width as usize) + r.x0 as usize;
+        out.extend_from_slice(&p[start..start + r.width() as usize]);
+    }
+    out
+}
+
+/// The part of a region of interest over the rectangle `r`.
+fn crop_roi(roi: Option<&Roi>, r: &Rect) -> Option<Vec<u8>> {
+    roi.map(|m| rows(m.data(), m.width(), r))
+}
+
 impl OwnedPixels {
     fn crop(input: &GrayInput, r: &Rect) -> OwnedPixels {
-        fn rows<T: Copy>(p: &[T], width: u32, r: &Rect) -> Vec<T> {
-            let mut out = Vec::with_capacity((r.width() * r.height()) as usize);
-            for y in r.y0..r.y1 {
-                let start = (y * width + r.x0) as usize;
-                out.extend_from_slice(&p[start..start + r.width() as usize]);
-            }
-            out
-        }
         match input.pixels {
             Pixels::U8(p) => OwnedPixels::U8(rows(p, input.width, r)),
             Pixels::U16(p) => OwnedPixels::U16(rows(p, input.width, r)),
@@ -174,6 +186,7 @@ impl GpuDetector {
     pub(super) fn detect_tiled(
         &self,
         input: &GrayInput,
+        roi: Option<&Roi>,
     ) -> Result<(Vec<Corner>, RunStats, EdgeThresholdsUsed), Error> {
         let (width, height) = (input.width, input.height);
         let apron = self.config.reach();
@@ -186,7 +199,7 @@ impl GpuDetector {
             }
         }
         let used = self.edge_thresholds_over(input, &cores, apron)?;
-        let (maximum, mut plane) = self.classes_and_maximum(input, &cores, apron)?;
+        let (maximum, mut plane) = self.classes_and_maximum(input, roi, &cores, apron)?;
         self.tiled_hysteresis(&mut plane, &cores, side)?;
         let mut corners = Vec::new();
         for core in &cores {
@@ -194,8 +207,15 @@ impl GpuDetector {
             let at = region.placement(core, width, height);
             let pixels = OwnedPixels::crop(input, &region);
             let edges = plane.read(&region);
+            let region_roi = crop_roi(roi, &region);
             corners.extend(self.with_resources(region.width(), region.height(), |s| {
-                self.upload(s, &at, pixels.pixels(), input.scale());
+                self.upload(
+                    s,
+                    &at,
+                    pixels.pixels(),
+                    input.scale(),
+                    region_roi.as_deref(),
+                );
                 let queue = &self.context.queue;
                 queue.write_buffer(&s.edges, 0, bytemuck::cast_slice(&edges));
                 queue.write_buffer(&s.maximum, 0, bytemuck::bytes_of(&maximum));
@@ -206,6 +226,9 @@ impl GpuDetector {
             })?);
         }
         merge_and_sort(&mut corners);
+        if let Some(roi) = roi {
+            roi.retain_allowed(&mut corners);
+        }
         let stats = RunStats {
             tiles: cores.len(),
             tile_core: Some(side),
@@ -238,7 +261,7 @@ impl GpuDetector {
             let at = region.placement(core, width, height);
             let pixels = OwnedPixels::crop(input, &region);
             self.with_resources(region.width(), region.height(), |s| {
-                self.upload(s, &at, pixels.pixels(), input.scale());
+                self.upload(s, &at, pixels.pixels(), input.scale(), None);
                 let mut rec = Recorder::new(&self.context, false);
                 self.encode_cornerness_and_gradient(&mut rec, s, &at)?;
                 self.encode_histogram(&mut rec, s, &at)?;
@@ -256,6 +279,7 @@ impl GpuDetector {
     fn classes_and_maximum(
         &self,
         input: &GrayInput,
+        roi: Option<&Roi>,
         cores: &[Rect],
         apron: u32,
     ) -> Result<(u32, ClassPlane), Error> {
@@ -269,9 +293,16 @@ impl GpuDetector {
             let region = core.grown(apron, width, height);
             let at = region.placement(core, width, height);
             let pixels = OwnedPixels::crop(input, &region);
+            let region_roi = crop_roi(roi, &region);
             let (tile_maximum, classes) =
                 self.with_resources(region.width(), region.height(), |s| {
-                    self.upload(s, &at, pixels.pixels(), input.scale());
+                    self.upload(
+                        s,
+                        &at,
+                        pixels.pixels(),
+                        input.scale(),
+                        region_roi.as_deref(),
+                    );
                     let mut rec = Recorder::new(&self.context, false);
                     self.encode_cornerness_and_gradient(&mut rec, s, &at)?;
                     self.encode_maximum(&mut rec, s)?;
@@ -317,7 +348,7 @@ impl GpuDetector {
                         format: 0,
                         scale: 1.0,
                     };
-                    s.write_params(&self.context.queue, &self.config, &at, unused);
+                    s.write_params(&self.context.queue, &self.config, &at, unused, false);
                     self.context
                         .queue
                         .write_buffer(&s.edges, 0, bytemuck::cast_slice(&classes));

@@ -11,6 +11,7 @@ use crate::corner::Corner;
 use crate::masks::CornerType;
 use crate::plane::Plane;
 use crate::reference::canny::STRONG_EDGE;
+use crate::roi::Roi;
 use crate::symmetry::beats;
 
 /// The gates' parameters, as the shaders receive them.
@@ -57,6 +58,20 @@ pub fn gate(
     edges: &Plane<u32>,
     params: &GateParams,
 ) -> Plane<f64> {
+    gate_within(cornerness, max_response, gradient, edges, params, None)
+}
+
+/// [`gate`] within a region of interest of the plane's size: a masked
+/// pixel never survives, so [`select`] neither lists it nor lets it
+/// suppress an allowed neighbour.
+pub fn gate_within(
+    cornerness: &Plane<f64>,
+    max_response: f64,
+    gradient: &Plane<[f64; 2]>,
+    edges: &Plane<u32>,
+    params: &GateParams,
+    roi: Option<&Roi>,
+) -> Plane<f64> {
     let threshold = f64::max(
         params.threshold_relative * max_response,
         params.threshold_absolute,
@@ -65,6 +80,9 @@ pub fn gate(
     let (width, height) = (cornerness.width as i64, cornerness.height as i64);
     let margin = params.border_margin as i64;
     for (c, r) in cornerness.coordinates() {
+        if roi.is_some_and(|m| !m.allows(c as u32, r as u32)) {
+            continue;
+        }
         let response = cornerness.get(c, r);
         if !(max_response > 0.0 && response > 0.0 && response >= threshold) {
             continue;

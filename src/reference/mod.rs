@@ -13,6 +13,7 @@ use crate::config::{DetectorConfig, EdgeThresholdsUsed};
 use crate::corner::{merge_and_sort, Corner};
 use crate::input::GrayInput;
 use crate::plane::Plane;
+use crate::roi::Roi;
 use crate::submask::{CombineTable, SubMaskProfiles};
 use crate::Error;
 
@@ -63,21 +64,45 @@ impl ReferenceDetector {
         &self,
         input: &GrayInput,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
+        self.detect_within(input, None)
+    }
+
+    /// [`detect_with_thresholds`](Self::detect_with_thresholds) within a
+    /// region of interest (see [`crate::roi`]).
+    pub fn detect_masked_with_thresholds(
+        &self,
+        input: &GrayInput,
+        roi: &Roi,
+    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
+        self.detect_within(input, Some(roi))
+    }
+
+    fn detect_within(
+        &self,
+        input: &GrayInput,
+        roi: Option<&Roi>,
+    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
         if input.width == 0 || input.height == 0 {
             return Err(Error::EmptyImage {
                 width: input.width,
                 height: input.height,
             });
         }
+        if let Some(roi) = roi {
+            roi.check_size(input.width, input.height)?;
+        }
         let image = decode(input);
         let (cornerness, types) = self.cornerness(&image);
-        let max = submask::max_response(&cornerness);
+        let max = submask::max_response_within(&cornerness, roi);
         let (gradient, edges, used) = self.edges(&image);
         let params = gating::GateParams::new(&self.config);
-        let survivors = gating::gate(&cornerness, max, &gradient, &edges, &params);
+        let survivors = gating::gate_within(&cornerness, max, &gradient, &edges, &params, roi);
         let mut corners = gating::select(&survivors, &types, params.nms_radius);
         refine::refine(&mut corners, &gradient, self.config.refine_radius);
         merge_and_sort(&mut corners);
+        if let Some(roi) = roi {
+            roi.retain_allowed(&mut corners);
+        }
         if let Some(k) = self.config.max_corners {
             corners.truncate(k);
         }

@@ -3,6 +3,7 @@
 
 use crate::masks::Mask;
 use crate::plane::Plane;
+use crate::roi::Roi;
 use crate::submask::{feature_reads, CombineTable, SubMaskProfiles, FEATURES, VALUES_PER_PIXEL};
 
 /// Twin of `shaders/submask_horizontal.wgsl`: over columns `−W..width` and
@@ -115,10 +116,18 @@ pub fn combine(responses: &Plane<[f64; 12]>) -> (Plane<f64>, Plane<u32>) {
 
 /// Twin of `shaders/reduce_max.wgsl`.
 pub fn max_response(cornerness: &Plane<f64>) -> f64 {
+    max_response_within(cornerness, None)
+}
+
+/// Twin of `shaders/reduce_max.wgsl` with a region of interest of the
+/// plane's size: the maximum over its allowed pixels (−∞ when none is).
+pub fn max_response_within(cornerness: &Plane<f64>, roi: Option<&Roi>) -> f64 {
     cornerness
         .data
         .iter()
-        .copied()
+        .enumerate()
+        .filter(|&(i, _)| roi.is_none_or(|m| m.data()[i] != 0))
+        .map(|(_, &v)| v)
         .fold(f64::NEG_INFINITY, f64::max)
 }
 

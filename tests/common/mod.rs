@@ -101,6 +101,30 @@ pub fn random_blocks(width: u32, height: u32, seed: u64) -> image::GrayImage {
     img
 }
 
+/// A region of interest of random blobs (discs of random nonzero values,
+/// not only 255, on 0) covering roughly half of the image: its border
+/// crosses corners, edges and tiles at random.
+pub fn random_blob_mask(width: u32, height: u32, seed: u64) -> image::GrayImage {
+    let mut r = rng(seed ^ 0x6d61736b);
+    let mut mask = image::GrayImage::new(width, height);
+    let side = width.max(height) as f64;
+    for _ in 0..(width * height / 4000).clamp(2, 12) {
+        let (cx, cy) = (
+            r.random_range(0.0..width as f64),
+            r.random_range(0.0..height as f64),
+        );
+        let radius = r.random_range(0.04..0.15) * side + 1.0;
+        let value: u8 = r.random_range(1..=255);
+        for (x, y, p) in mask.enumerate_pixels_mut() {
+            let (dx, dy) = (x as f64 - cx, y as f64 - cy);
+            if dx * dx + dy * dy <= radius * radius {
+                p.0[0] = value;
+            }
+        }
+    }
+    mask
+}
+
 /// The largest |a − b| relative to `scale`, with NaN (an unwritten poisoned
 /// element) counted as infinitely wrong.
 pub fn max_error(a: impl Iterator<Item = f64>, b: impl Iterator<Item = f64>) -> f64 {
