@@ -25,9 +25,9 @@ use std::sync::{mpsc, Arc, Mutex, RwLock};
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use optcorner::{Backend, Corner, Detector, DetectorConfig, EdgeThresholdsUsed, Error};
+use optcorner::{Backend, Corner, Detector, DetectorConfig, EdgeThresholdsUsed, Error, Roi};
 
-use super::decode::{decode, Gray};
+use super::decode::{decode, decode_mask, Gray, MaskImage};
 use super::detect::Format;
 use super::inputs::Input;
 use super::output::{self, AtomicFile, CornerOut, ImageOut};
@@ -107,6 +107,8 @@ pub struct Task {
     pub shown: String,
     pub record: Option<(PathBuf, PathBuf)>,
     pub overlay: Option<(PathBuf, PathBuf)>,
+    /// This image's own region of interest (`--mask-dir`).
+    pub mask: Option<PathBuf>,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -124,6 +126,8 @@ pub struct Settings {
     pub progress: bool,
     pub parameters: Parameters,
     pub protected: std::collections::HashSet<PathBuf>,
+    /// The region of interest of every image (`--mask`), as shown, and read.
+    pub mask: Option<(String, MaskImage)>,
 }
 
 /// The detector the batch runs, replaced when the GPU fails.
@@ -158,7 +162,11 @@ impl Engine {
 
     /// Detects `gray`'s corners, saying which backend ran; after a GPU
     /// error, also a notice saying what the following images run on.
-    fn detect(&self, gray: &Gray) -> (Result<Detected, Error>, Duration, Backend, Option<String>) {
+    fn detect(
+        &self,
+        gray: &Gray,
+        roi: Option<Roi>,
+    ) -> (Result<Detected, Error>, Duration, Backend, Option<String>) {
         // For the GPU the clock runs inside the lock: time on the device,
         // not time waiting for it.
         let _guard = (self.backend() == Backend::Gpu)
@@ -169,10 +177,13 @@ impl Engine {
         let t = Instant::now();
         let result = match self.hooks.detect_call() {
             Some(simulated) => Err(simulated),
-            None => match gray {
-                Gray::U8(i) => detector.detect_with_thresholds(i),
-                Gray::U16(i) => detector.detect_with_thresholds(i),
-                Gray::F32(i) => detector.detect_with_thresholds(i),
+            None => match (gray, roi) {
+                (Gray::U8(i), None) => detector.detect_with_thresholds(i),
+                (Gray::U16(i), None) => detector.detect_with_thresholds(i),
+                (Gray::F32(i), None) => detector.detect_with_thresholds(i),
+                (Gray::U8(i), Some(r)) => detector.detect_masked_with_thresholds(i, r),
+                (Gray::U16(i), Some(r)) => detector.detect_masked_with_thresholds(i, r),
+                (Gray::F32(i), Some(r)) => detector.detect_masked_with_thresholds(i, r),
             },
         };
         let elapsed = t.elapsed();
@@ -405,8 +416,30 @@ fn process_inner(
         settings.max_pixels,
         task.overlay.is_some(),
     )?;
+    let own_mask = match &task.mask {
+        Some(path) => Some(
+            decode_mask(path, settings.max_pixels)
+                .map(|m| (path.display().to_string(), m))
+                .map_err(|e| format!("mask {}: {e}", path.display()))?,
+        ),
+        None => None,
+    };
+    let mask = own_mask.as_ref().or(settings.mask.as_ref());
+    let roi = match mask {
+        None => None,
+        Some((shown, m)) => {
+            if (m.width, m.height) != (image.width, image.height) {
+                return Err(format!(
+                    "mask {shown} is {}×{} but the image is {}×{} (as displayed); \
+                     they must be the same size",
+                    m.width, m.height, image.width, image.height
+                ));
+            }
+            Some(Roi::new(m.width, m.height, &m.data).map_err(|e| format!("mask {shown}: {e}"))?)
+        }
+    };
     let decode_time = t0.elapsed();
-    let (corners, detect_time, backend, after) = engine.detect(&image.gray);
+    let (corners, detect_time, backend, after) = engine.detect(&image.gray, roi);
     *notice = after;
     let (corners, thresholds) = corners.map_err(|e| format!("detection failed: {e}"))?;
     // JSON has no NaN or infinity; never write a record that would need one.

@@ -148,3 +148,32 @@ fn check_jpeg_complete(path: &Path) -> Result<(), String> {
         )
     }
 }
+
+/// A region of interest read from an image file: a byte a pixel, nonzero
+/// allowed (`--mask`, `--mask-dir`).
+pub struct MaskImage {
+    pub width: u32,
+    pub height: u32,
+    pub data: Vec<u8>,
+}
+
+/// Reads a mask as [`decode`] reads an image (so its EXIF orientation is
+/// applied too, and colour is made grey): any nonzero grey level allows
+/// corners; NaN and infinite float pixels forbid them, as they count as 0.
+pub fn decode_mask(path: &Path, max_pixels: u64) -> Result<MaskImage, String> {
+    let decoded = decode(path, max_pixels, false)?;
+    let data = match decoded.gray {
+        Gray::U8(i) => i.into_raw(),
+        Gray::U16(i) => i.into_raw().into_iter().map(|v| u8::from(v != 0)).collect(),
+        Gray::F32(i) => i
+            .into_raw()
+            .into_iter()
+            .map(|v| u8::from(v.is_finite() && v != 0.0))
+            .collect(),
+    };
+    Ok(MaskImage {
+        width: decoded.width,
+        height: decoded.height,
+        data,
+    })
+}

@@ -17,6 +17,7 @@ use clap::{Args, ValueEnum};
 use optcorner::{Backend, Detector};
 
 use super::batch::{self, Settings, Sink, Task, Verbosity};
+use super::decode::decode_mask;
 use super::inputs::{self, with_suffix};
 use super::output::AtomicFile;
 use super::params::{ParamArgs, Parameters};
@@ -78,6 +79,22 @@ pub struct DetectArgs {
           value_parser = clap::value_parser!(u64).range(1..))]
     pub max_pixels: u64,
 
+    /// Region of interest for every input image: a grey image of the
+    /// image's size (as displayed, after EXIF orientation), nonzero where
+    /// corners may be reported. The maximum for --threshold-rel is taken
+    /// over allowed pixels, and masked pixels suppress none; edges still
+    /// come from the whole image.
+    #[arg(long, value_name = "FILE", conflicts_with = "mask_dir")]
+    pub mask: Option<PathBuf>,
+
+    /// A region of interest per input image (as --mask): DIR/<the input's
+    /// path relative to the directory it was found in, extension .png>,
+    /// e.g. in/a/x.jpg -> DIR/a/x.png when `in` was given, DIR/x.png for a
+    /// file given by name. An image without its mask fails (reported; the
+    /// batch goes on).
+    #[arg(long = "mask-dir", value_name = "DIR")]
+    pub mask_dir: Option<PathBuf>,
+
     /// Print only errors (no progress bar, no summary).
     #[arg(short, long, conflicts_with = "verbose")]
     pub quiet: bool,
@@ -117,7 +134,10 @@ truncated, not an image, unsupported, over --max-pixels) is reported with \
 its reason and skipped. A GPU error fails that image; the GPU device is then \
 rebuilt for the rest, or, if it cannot be, the rest run on the reference \
 backend (said once on stderr). Ctrl-C stops between images, keeping finished \
-outputs.
+outputs. With --mask FILE (every image) or --mask-dir DIR (DIR/<relative \
+path>.png for each) corners are reported only where the mask is nonzero; a \
+mask of another size than its image, or missing from DIR, fails that image \
+(an unreadable --mask FILE stops the run before any).
 
 Exit status: 0 all done, 1 some inputs failed or interrupted, 2 usage error.
 
@@ -206,6 +226,17 @@ pub fn run(args: &DetectArgs) -> ExitCode {
             ));
         }
     }
+    // Read once, before the GPU starts: every image uses it.
+    let mask = match &args.mask {
+        None => None,
+        Some(path) => match decode_mask(path, args.max_pixels) {
+            Ok(m) => Some((path.display().to_string(), m)),
+            Err(e) => {
+                report_error(format_args!("mask {}: {e}", path.display()));
+                return ExitCode::FAILURE;
+            }
+        },
+    };
     let backend = match args.backend {
         BackendArg::Gpu => Backend::Gpu,
         BackendArg::Reference => Backend::Reference,
@@ -261,7 +292,14 @@ pub fn run(args: &DetectArgs) -> ExitCode {
         }
         return ExitCode::FAILURE;
     }
-    let protected = inputs::protected_names(&inputs);
+    let mut protected = inputs::protected_names(&inputs);
+    // Masks are inputs too: no output may replace one.
+    let masks = args.mask.iter().cloned().chain(
+        args.mask_dir
+            .iter()
+            .flat_map(|d| inputs.iter().map(move |i| inputs::mask_path(d, i))),
+    );
+    protected.extend(masks.filter_map(|m| std::fs::canonicalize(m).ok()));
     let sink = match (&out_dir, format) {
         (None, _) => Sink::Stdout,
         (Some(dir), Format::Jsonl) => {
@@ -305,6 +343,7 @@ pub fn run(args: &DetectArgs) -> ExitCode {
             };
             Task {
                 shown: input.path.to_string_lossy().into_owned(),
+                mask: args.mask_dir.as_ref().map(|d| inputs::mask_path(d, &input)),
                 input,
                 record,
                 overlay,
@@ -330,6 +369,7 @@ pub fn run(args: &DetectArgs) -> ExitCode {
         progress: !args.quiet && std::io::stderr().is_terminal(),
         parameters: Parameters::from(&config),
         protected,
+        mask,
     };
     batch::install_interrupt_handler();
     let summary = batch::run(&tasks, &engine, &settings, sink);

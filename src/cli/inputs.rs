@@ -7,6 +7,12 @@
 //! path relative to the directory it was found under, without extension
 //! (`in/a/x.png` → `a/x` when `in` was given), or just its stem for a file
 //! given by name. Keys that collide get `-2`, `-3`, … in input order.
+//!
+//! `--mask-dir DIR` finds each image's region of interest at
+//! `DIR/<relative path>` with the extension `.png` (`in/a/x.jpg` →
+//! `DIR/a/x.png` when `in` was given, `DIR/x.png` for a file given by
+//! name), before any collision suffix: the mask belongs to the image, not
+//! to its output name.
 
 use std::collections::HashSet;
 use std::ffi::OsString;
@@ -29,6 +35,9 @@ pub struct Input {
     pub path: PathBuf,
     /// The output path relative to the output directory, without extension.
     pub key: PathBuf,
+    /// The path relative to the directory it was found under (the file
+    /// name for a file given by name), for `--mask-dir`.
+    pub relative: PathBuf,
     /// Set when the input already failed (e.g. an unreadable directory).
     pub problem: Option<String>,
 }
@@ -76,9 +85,13 @@ fn add(path: &Path, recursive: bool, skip_dir: Option<&Path>, expanded: &mut Exp
         let key = path
             .file_stem()
             .map_or_else(|| PathBuf::from("image"), PathBuf::from);
+        let relative = path
+            .file_name()
+            .map_or_else(|| PathBuf::from("image"), PathBuf::from);
         inputs.push(Input {
             path: path.to_path_buf(),
             key,
+            relative,
             problem: None,
         });
     }
@@ -102,6 +115,7 @@ fn walk(
             inputs.push(Input {
                 path: dir.to_path_buf(),
                 key: PathBuf::new(),
+                relative: PathBuf::new(),
                 problem: Some(format!("cannot list directory: {e}")),
             });
             return 0;
@@ -137,9 +151,11 @@ fn walk(
             Some(p) => p.join(stem),
             None => stem,
         };
+        let relative = rel.to_path_buf();
         inputs.push(Input {
             path,
             key,
+            relative,
             problem: None,
         });
     }
@@ -188,6 +204,11 @@ pub fn with_suffix(key: &Path, suffix: &str) -> PathBuf {
     PathBuf::from(s)
 }
 
+/// Where `--mask-dir` looks for the region of interest of `input`.
+pub fn mask_path(mask_dir: &Path, input: &Input) -> PathBuf {
+    mask_dir.join(input.relative.with_extension("png"))
+}
+
 /// Every name an input goes by (its canonical path, and its directory's
 /// canonical path joined with its own name, for symlinks), so that no
 /// output replaces one.
@@ -219,6 +240,7 @@ mod tests {
         Input {
             path: PathBuf::from(key),
             key: PathBuf::from(key),
+            relative: PathBuf::from(key),
             problem: None,
         }
     }
@@ -238,6 +260,13 @@ mod tests {
             .map(|i| i.key.to_string_lossy().into_owned())
             .collect();
         assert_eq!(keys, ["x", "a/x", "x-3", "x-2", "x-4"]);
+    }
+
+    #[test]
+    fn masks_are_found_by_relative_path_with_png() {
+        let mut i = input("a/x");
+        i.relative = PathBuf::from("a/x.v2.jpg");
+        assert_eq!(mask_path(Path::new("m"), &i), PathBuf::from("m/a/x.v2.png"));
     }
 
     #[test]
