@@ -14,6 +14,7 @@
 //! | §7 gating, selection | [`reference::gating`] | `gate.wgsl`, `select.wgsl` |
 //! | beyond: sub-pixel position, angle | [`reference::refine`], [`reference::angle`] | `refine.wgsl` |
 //! | beyond: mirrors and rotations | [`symmetry`] | — |
+//! | beyond: a region of interest | [`roi`] | `reduce_max.wgsl`, `gate.wgsl` |
 //!
 //! The GPU side: [`gpu::GpuDetector`] runs the stages in order; images beyond
 //! one GPU buffer run in tiles with the same result.
