@@ -52,9 +52,11 @@ impl<'a> Roi<'a> {
         self.data
     }
 
-    /// Whether corners are allowed at pixel `(x, y)`, which must lie inside.
+    /// Whether corners are allowed at pixel `(x, y)` (never outside).
     pub fn allows(&self, x: u32, y: u32) -> bool {
-        self.data[(y as u64 * self.width as u64 + x as u64) as usize] != 0
+        x < self.width
+            && y < self.height
+            && self.data[(y as u64 * self.width as u64 + x as u64) as usize] != 0
     }
 
     /// Whether a corner at sub-pixel `(x, y)` (pixel centres at integers)
@@ -62,6 +64,9 @@ impl<'a> Roi<'a> {
     /// refined corner may sit just beyond the border and an all-allowed
     /// region must keep every corner.
     pub fn allows_position(&self, x: f32, y: f32) -> bool {
+        if self.width == 0 || self.height == 0 {
+            return false;
+        }
         let pixel = |v: f32, size: u32| {
             let v = v.round();
             // NaN and negatives go to 0 (`as` saturates).
@@ -121,6 +126,8 @@ mod tests {
         assert!(roi.allows_position(-0.7, 1.2));
         assert!(roi.allows_position(5.0, -3.0));
         assert!(!roi.allows_position(5.0, 9.0));
+        assert!(!roi.allows(3, 0) && !roi.allows(0, 2));
+        assert!(!Roi::new(0, 0, &[]).unwrap().allows_position(0.0, 0.0));
     }
 
     #[test]

@@ -15,6 +15,12 @@ Images: a 2-D array (H, W) of uint8 (0-255), uint16 (0-65535) or float32
 strides are accepted (the pixels are copied). NaN and infinite pixels count
 as 0, as in the CLI.
 
+A region of interest (``mask=``, as OpenCV's goodFeaturesToTrack takes
+one): a 2-D bool or uint8 array of the image's (H, W), nonzero allowed. No
+corner is reported where it is 0; the relative threshold's maximum is taken
+over allowed pixels, and masked pixels do not suppress allowed ones. Edges
+and Canny's thresholds still come from the whole image.
+
 The knobs (keyword arguments of `Detector`, `Detector.paper` and `detect`)
 are the CLI's `detect` flags, with the library's field names:
 
@@ -147,6 +153,33 @@ def _as_image(image: Any, what: str = "image") -> np.ndarray:
     return array
 
 
+def _as_mask(mask: Any, image: np.ndarray) -> np.ndarray:
+    """The region of interest as the Rust side reads it (2-D uint8 of the
+    image's height and width), or a TypeError/ValueError that names what is
+    wrong."""
+    array = mask if isinstance(mask, np.ndarray) else np.asarray(mask)
+    if array.dtype != np.bool_ and array.dtype != np.uint8:
+        raise TypeError(
+            f"mask has dtype {array.dtype}; it must be bool or uint8 (nonzero allowed): "
+            "convert it, e.g. with mask != 0"
+        )
+    shape = tuple(image.shape[:2])
+    if array.shape != shape:
+        raise ValueError(
+            f"mask has shape {tuple(array.shape)} but the image has shape {tuple(image.shape)}: "
+            f"the mask must be 2-D {shape} (the image's height and width)"
+        )
+    # bool is one byte of 0 or 1, so the view is the uint8 mask.
+    return np.ascontiguousarray(array).view(np.uint8)
+
+
+def _detect_raw(raw: Any, image: Any, mask: Any) -> Tuple[np.ndarray, Dict[str, Optional[float]]]:
+    array = _as_image(image)
+    if mask is None:
+        return raw.detect(array)
+    return raw.detect(array, _as_mask(mask, array))
+
+
 class Detector:
     """A corner detector, built once (pipelines, buffers) and used for many
     images; thread-safe, and the GIL is released while it runs.
@@ -191,19 +224,23 @@ class Detector:
         ``noise_level``, see `detect_with_thresholds`)."""
         return self._raw.parameters()
 
-    def detect(self, image: Any) -> np.ndarray:
+    def detect(self, image: Any, mask: Any = None) -> np.ndarray:
         """The corners of ``image``, strongest first: a structured array of
         `CORNER_DTYPE` (fields x, y, response, type, opening_angle,
-        bisector)."""
-        records, _ = self._raw.detect(_as_image(image))
+        bisector). ``mask``: a region of interest, 2-D bool or uint8 of the
+        image's (H, W), nonzero allowed (see the module's docstring); a
+        wrong shape raises ValueError naming both."""
+        records, _ = _detect_raw(self._raw, image, mask)
         return records.view(CORNER_DTYPE)
 
-    def detect_with_thresholds(self, image: Any) -> Tuple[np.ndarray, Dict[str, Optional[float]]]:
+    def detect_with_thresholds(
+        self, image: Any, mask: Any = None
+    ) -> Tuple[np.ndarray, Dict[str, Optional[float]]]:
         """`detect`, and the Canny thresholds the image ran with:
         ``{"low", "high", "noise_level"}`` (``noise_level`` None for
         absolute thresholds). With them as ``canny_low``/``canny_high`` the
         run repeats."""
-        records, used = self._raw.detect(_as_image(image))
+        records, used = _detect_raw(self._raw, image, mask)
         return records.view(CORNER_DTYPE), used
 
     def detect_many(self, images: Iterable[Any]) -> List[np.ndarray]:
@@ -224,14 +261,23 @@ _cache_lock = threading.Lock()
 _CACHE_SIZE = 8
 
 
-def detect(image: Any, backend: str = "gpu", *, preset: str = "default", **knobs: Any) -> np.ndarray:
+def detect(
+    image: Any,
+    backend: str = "gpu",
+    *,
+    preset: str = "default",
+    mask: Any = None,
+    **knobs: Any,
+) -> np.ndarray:
     """`Detector.detect` with a detector cached per (backend, preset, knobs):
-    the first call with a given set builds it, later ones reuse it."""
+    the first call with a given set builds it, later ones reuse it. ``mask``
+    is `Detector.detect`'s region of interest (an input, not part of the
+    cache key)."""
     try:
         key = (backend, preset, tuple(sorted(knobs.items())))
         hash(key)
     except TypeError:
-        return Detector(backend, preset=preset, **knobs).detect(image)
+        return Detector(backend, preset=preset, **knobs).detect(image, mask)
     with _cache_lock:
         detector = _cache.get(key)
     if detector is None:
@@ -240,7 +286,7 @@ def detect(image: Any, backend: str = "gpu", *, preset: str = "default", **knobs
             if len(_cache) >= _CACHE_SIZE:
                 _cache.pop(next(iter(_cache)))
             detector = _cache.setdefault(key, detector)
-    return detector.detect(image)
+    return detector.detect(image, mask)
 
 
 def to_cv(corners: np.ndarray) -> np.ndarray:

@@ -19,6 +19,9 @@ CORNER_DTYPE: np.dtype[np.void]
 Backend = Literal["gpu", "reference"]
 Preset = Literal["default", "paper"]
 ImageLike = npt.ArrayLike
+#: A region of interest: 2-D bool or uint8 of the image's (H, W), nonzero
+#: allowed.
+MaskLike = npt.ArrayLike
 
 class NoAdapterError(RuntimeError):
     """No GPU adapter was found; ``apt-get install mesa-vulkan-drivers``
@@ -94,15 +97,23 @@ class Detector:
     @property
     def config(self) -> Parameters:
         """The knob values, as the CLI's JSON ``"parameters"``."""
-    def detect(self, image: ImageLike) -> npt.NDArray[np.void]:
-        """The corners, strongest first (a structured array of CORNER_DTYPE)."""
-    def detect_with_thresholds(self, image: ImageLike) -> Tuple[npt.NDArray[np.void], Thresholds]:
+    def detect(self, image: ImageLike, mask: Optional[MaskLike] = None) -> npt.NDArray[np.void]:
+        """The corners, strongest first (a structured array of CORNER_DTYPE);
+        none where ``mask`` is 0."""
+    def detect_with_thresholds(
+        self, image: ImageLike, mask: Optional[MaskLike] = None
+    ) -> Tuple[npt.NDArray[np.void], Thresholds]:
         """`detect`, and the Canny thresholds the image ran with."""
     def detect_many(self, images: Iterable[ImageLike]) -> List[npt.NDArray[np.void]]:
         """`detect` of each image, one detector, the GIL released throughout."""
 
 def detect(
-    image: ImageLike, backend: Backend = "gpu", *, preset: Preset = "default", **knobs: Any
+    image: ImageLike,
+    backend: Backend = "gpu",
+    *,
+    preset: Preset = "default",
+    mask: Optional[MaskLike] = None,
+    **knobs: Any,
 ) -> npt.NDArray[np.void]:
     """`Detector.detect` with a detector cached per (backend, preset, knobs)."""
 

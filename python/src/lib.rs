@@ -11,14 +11,14 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use image::{DynamicImage, ImageBuffer};
 use numpy::ndarray::ArrayViewD;
-use numpy::{PyArray1, PyArrayDyn, PyArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyString};
 
 use optcorner::{
     Backend, ConeReference, Corner, CornerType, Detector, DetectorConfig, EdgeThresholds,
-    EdgeThresholdsUsed, GrayInput, Pixels,
+    EdgeThresholdsUsed, GrayInput, Pixels, Roi,
 };
 
 pyo3::create_exception!(
@@ -449,8 +449,68 @@ fn detect_error(e: optcorner::Error) -> PyErr {
         optcorner::Error::NoAdapter(_) => NoAdapterError::new_err(e.to_string()),
         optcorner::Error::Config(_)
         | optcorner::Error::EmptyImage { .. }
-        | optcorner::Error::ImageTooLarge { .. } => value_error(e.to_string()),
+        | optcorner::Error::ImageTooLarge { .. }
+        | optcorner::Error::RoiSize { .. }
+        | optcorner::Error::RoiData { .. } => value_error(e.to_string()),
         _ => PyRuntimeError::new_err(e.to_string()),
+    }
+}
+
+/// A region of interest owned by Rust (so the GIL can be released), from a
+/// 2-D uint8 array (the Python half has checked its shape and turned bool
+/// into uint8); nonzero allows corners.
+struct OwnedRoi {
+    width: u32,
+    height: u32,
+    data: Vec<u8>,
+}
+
+impl OwnedRoi {
+    fn from_any(value: &Bound<'_, PyAny>) -> PyResult<OwnedRoi> {
+        let array = value.cast::<PyArray2<u8>>().map_err(|_| {
+            type_error(format!(
+                "mask must be a 2-D numpy array of bool or uint8, got {}",
+                type_name(value)
+            ))
+        })?;
+        let readonly = array.try_readonly().map_err(|e| {
+            value_error(format!(
+                "the mask array is being written elsewhere and cannot be read: {e}"
+            ))
+        })?;
+        let view = readonly.as_array();
+        let (height, width) = view.dim();
+        let (Ok(width), Ok(height)) = (u32::try_from(width), u32::try_from(height)) else {
+            return Err(value_error(format!(
+                "mask of shape {:?} is too large",
+                view.shape()
+            )));
+        };
+        let data = match view.as_slice() {
+            Some(s) => s.to_vec(),
+            None => view.iter().copied().collect(),
+        };
+        Ok(OwnedRoi {
+            width,
+            height,
+            data,
+        })
+    }
+
+    fn roi(&self) -> Result<Roi<'_>, optcorner::Error> {
+        Roi::new(self.width, self.height, &self.data)
+    }
+}
+
+/// The detector's corners and thresholds for `image`, within `roi` if given.
+fn detect_within(
+    detector: &Detector,
+    image: &Image,
+    roi: Option<&OwnedRoi>,
+) -> Result<(Vec<Corner>, EdgeThresholdsUsed), optcorner::Error> {
+    match roi {
+        None => detector.detect_with_thresholds(&image.input()),
+        Some(r) => detector.detect_masked_with_thresholds(&image.input(), r.roi()?),
     }
 }
 
@@ -546,12 +606,19 @@ impl RawDetector {
     }
 
     /// The corners of one image (packed records) and the Canny thresholds
-    /// it ran with.
-    fn detect<'py>(&self, py: Python<'py>, image: &Bound<'py, PyAny>) -> PyResult<Detected<'py>> {
+    /// it ran with; within `mask` (nonzero allowed) if given.
+    #[pyo3(signature = (image, mask=None))]
+    fn detect<'py>(
+        &self,
+        py: Python<'py>,
+        image: &Bound<'py, PyAny>,
+        mask: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Detected<'py>> {
         let image = image_from_any(image)?;
+        let roi = mask.map(OwnedRoi::from_any).transpose()?;
         let detector = &self.detector;
         let (corners, used) =
-            py.detach(|| guarded(|| detector.detect_with_thresholds(&image.input())))?;
+            py.detach(|| guarded(|| detect_within(detector, &image, roi.as_ref())))?;
         Ok((records(py, &corners), thresholds_dict(py, &used)?))
     }
 

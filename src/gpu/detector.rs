@@ -109,6 +109,12 @@ impl GpuDetector {
         Ok((corners, used))
     }
 
+    /// [`detect`](Self::detect) within a region of interest of the image's
+    /// size (see [`crate::roi`]): no corner where it is 0.
+    pub fn detect_masked(&self, input: &GrayInput, roi: &Roi) -> Result<Vec<Corner>, Error> {
+        Ok(self.detect_masked_with_thresholds(input, roi)?.0)
+    }
+
     /// [`detect_with_thresholds`](Self::detect_with_thresholds) within a
     /// region of interest (see [`crate::roi`]), in tiles too.
     pub fn detect_masked_with_thresholds(

@@ -67,6 +67,12 @@ impl ReferenceDetector {
         self.detect_within(input, None)
     }
 
+    /// [`detect`](Self::detect) within a region of interest of the image's
+    /// size (see [`crate::roi`]): no corner where it is 0.
+    pub fn detect_masked(&self, input: &GrayInput, roi: &Roi) -> Result<Vec<Corner>, Error> {
+        Ok(self.detect_masked_with_thresholds(input, roi)?.0)
+    }
+
     /// [`detect_with_thresholds`](Self::detect_with_thresholds) within a
     /// region of interest (see [`crate::roi`]).
     pub fn detect_masked_with_thresholds(
