@@ -155,7 +155,7 @@ fn a_masked_tiled_run_gives_the_untiled_result_bit_for_bit() {
         for (x, y, p) in mask_with_holes.enumerate_pixels_mut() {
             if x < 64 && y < 64 {
                 p.0[0] = 0;
-            } else if x >= 128 && y >= 64 && y < 128 {
+            } else if x >= 128 && (64..128).contains(&y) {
                 p.0[0] = 9;
             }
         }
