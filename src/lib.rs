@@ -41,6 +41,7 @@ pub mod corner;
 pub mod error;
 pub mod gpu;
 pub mod input;
+pub mod knobs;
 pub mod masks;
 pub mod plane;
 pub mod reference;
@@ -52,6 +53,7 @@ pub use config::{CannyConfig, DetectorConfig, EdgeThresholds, EdgeThresholdsUsed
 pub use corner::{Corner, CornerAngle};
 pub use error::Error;
 pub use input::{AsGrayInput, GrayInput, Pixels};
+pub use knobs::{Knob, KnobValue};
 pub use masks::{ConeReference, CornerType};
 pub use roi::Roi;
 pub use symmetry::Symmetry;

@@ -109,9 +109,7 @@ impl ReferenceDetector {
         if let Some(roi) = roi {
             roi.retain_allowed(&mut corners);
         }
-        if let Some(k) = self.config.max_corners {
-            corners.truncate(k);
-        }
+        crate::corner::keep_strongest(&mut corners, &self.config);
         Ok((corners, used))
     }
 
