@@ -206,3 +206,25 @@ fn a_region_of_the_wrong_size_is_an_error_naming_both_sizes() {
         })
     ));
 }
+
+#[test]
+fn max_corners_counts_allowed_corners_only() {
+    let image = common::random_blocks(241, 163, 1);
+    let mask = common::random_blob_mask(241, 163, 1);
+    let limited = DetectorConfig {
+        max_corners: Some(5),
+        ..DetectorConfig::default()
+    };
+    let all = common::both_backends(DetectorConfig::default());
+    for (unlimited, five) in all.iter().zip(common::both_backends(limited)) {
+        let every = unlimited.detect_masked(&image, &mask).unwrap();
+        assert!(every.len() > 5, "{} corners", every.len());
+        let strongest = five.detect(&image).unwrap();
+        assert!(
+            !on_masked_pixel(&strongest, &mask).is_empty(),
+            "the test needs a masked corner among the five strongest"
+        );
+        // Dropping after the cut would leave fewer than five here.
+        assert_eq!(five.detect_masked(&image, &mask).unwrap(), every[..5]);
+    }
+}
