@@ -338,15 +338,20 @@ fn degenerate_sizes_flat_images_and_alpha_give_results() {
 }
 
 /// Every number in `v` (recursively) is finite, and nothing is `null`
-/// (what serde writes for NaN) but the unset optional parameters and a
-/// corner angle the detector could not measure.
+/// (what serde writes for NaN) but an unset knob (one the table lets be
+/// unset, and unset in this configuration) and a corner angle the
+/// detector could not measure.
 fn assert_all_finite(v: &Value, at: &str) {
+    let unset_knob = |at: &str| {
+        let name = at.rsplit(".parameters.").next().unwrap_or("");
+        at.contains(".parameters.")
+            && optcorner::knobs::find(name).is_some_and(|k| {
+                k.get(&optcorner::DetectorConfig::default()) == optcorner::KnobValue::Unset
+            })
+    };
     match v {
         Value::Null => assert!(
-            at.contains(".parameters.max_corners")
-                || at.contains(".parameters.tile_size")
-                || at.ends_with(".opening_angle")
-                || at.ends_with(".bisector"),
+            unset_knob(at) || at.ends_with(".opening_angle") || at.ends_with(".bisector"),
             "null at {at}"
         ),
         Value::Number(n) => assert!(n.as_f64().is_some_and(f64::is_finite), "{n} at {at}"),
