@@ -44,4 +44,9 @@ pub enum Error {
     /// The GPU reported an error while running the detector.
     #[error("GPU error: {0}")]
     Gpu(String),
+    /// The GPU device was lost (a driver reset, a removed GPU, or
+    /// `wgpu::Device::destroy`). The detector that met it fails every later
+    /// call the same way; a new one opens a new device.
+    #[error("GPU device lost: {0}")]
+    DeviceLost(String),
 }

@@ -99,6 +99,16 @@ impl Detector {
         }
     }
 
+    /// Whether this detector's GPU device was lost ([`Error::DeviceLost`]):
+    /// it fails every call from then on, and a new detector is needed.
+    /// Never for [`Backend::Reference`].
+    pub fn is_device_lost(&self) -> bool {
+        match &self.engine {
+            Engine::Gpu(g) => g.is_device_lost(),
+            Engine::Reference(_) => false,
+        }
+    }
+
     pub fn config(&self) -> &DetectorConfig {
         match &self.engine {
             Engine::Gpu(g) => g.config(),

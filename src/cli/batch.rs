@@ -187,7 +187,11 @@ impl Engine {
             },
         };
         let elapsed = t.elapsed();
-        let lost = matches!(result, Err(Error::Gpu(_) | Error::Device { .. }));
+        // A lost device fails every later call too, whatever this one said.
+        let lost = matches!(
+            result,
+            Err(Error::Gpu(_) | Error::Device { .. } | Error::DeviceLost(_))
+        ) || detector.is_device_lost();
         let notice = (lost && detector.backend() == Backend::Gpu)
             .then(|| self.replace(&detector))
             .flatten();

@@ -28,6 +28,10 @@ pub struct GpuContext {
     pub queue: wgpu::Queue,
     pub summary: AdapterSummary,
     errors: Arc<Mutex<Vec<String>>>,
+    /// Why the device was lost, once it is. wgpu drops the errors of calls
+    /// on a lost device (they are "surfaced via the device-lost callback"),
+    /// so this, not `errors`, is what tells a lost device apart.
+    lost: Arc<Mutex<Option<String>>>,
 }
 
 /// The window-system surface extensions that wgpu-hal enables on every
@@ -137,6 +141,20 @@ impl GpuContext {
                 .unwrap_or_else(|p| p.into_inner())
                 .push(e.to_string());
         }));
+        let lost = Arc::new(Mutex::new(None));
+        let lost_sink = lost.clone();
+        device.set_device_lost_callback(move |reason, message| {
+            let why = match (reason, message.trim()) {
+                (wgpu::DeviceLostReason::Destroyed, "") => "the device was destroyed".to_string(),
+                (wgpu::DeviceLostReason::Destroyed, m) => format!("the device was destroyed: {m}"),
+                (_, "") => "reason unknown".to_string(),
+                (_, m) => m.to_string(),
+            };
+            lost_sink
+                .lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .get_or_insert(why);
+        });
         let summary = AdapterSummary {
             name: info.name.clone(),
             backend: format!("{:?}", info.backend),
@@ -154,11 +172,40 @@ impl GpuContext {
             queue,
             summary,
             errors,
+            lost,
         })
     }
 
-    /// The first GPU error since the last call, if any.
+    /// Whether the device was lost; nothing runs on it again.
+    pub fn is_lost(&self) -> bool {
+        self.lost_error().is_some()
+    }
+
+    /// [`Error::DeviceLost`] once the device is lost.
+    pub fn check_lost(&self) -> Result<(), Error> {
+        match self.lost_error() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+
+    fn lost_error(&self) -> Option<Error> {
+        let lost = self.lost.lock().unwrap_or_else(|p| p.into_inner());
+        lost.as_ref().map(|why| Error::DeviceLost(why.clone()))
+    }
+
+    fn mark_lost(&self, why: String) {
+        self.lost
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .get_or_insert(why);
+    }
+
+    /// The first GPU error since the last call, if any; a lost device
+    /// first, since the errors after a loss are only its echoes (a
+    /// read-back buffer that could not be made, say).
     pub fn take_error(&self) -> Result<(), Error> {
+        self.check_lost()?;
         let mut errors = self.errors.lock().unwrap_or_else(|p| p.into_inner());
         let first = errors.drain(..).next();
         match first {
@@ -256,9 +303,28 @@ impl GpuContext {
     }
 
     pub fn wait(&self) -> Result<(), Error> {
-        self.device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| Error::Gpu(e.to_string()))?;
+        // Nothing completes on a lost device: fail before waiting on it.
+        self.check_lost()?;
+        // wgpu 30's `Device::poll` answers a timeout as an error but panics
+        // on any other (`handle_error_fatal`), and a device lost in the
+        // driver (`VK_ERROR_DEVICE_LOST`) is such an error. wgpu-core has
+        // already marked the device lost by the time it panics, so the
+        // device is not used again; the panic hook still prints the message.
+        let polled = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            self.device.poll(wgpu::PollType::wait_indefinitely())
+        }));
+        match polled {
+            Ok(Ok(_)) => {}
+            Ok(Err(e)) => return Err(Error::Gpu(e.to_string())),
+            Err(panic) => {
+                let message = panic
+                    .downcast_ref::<String>()
+                    .map(String::as_str)
+                    .or_else(|| panic.downcast_ref::<&str>().copied())
+                    .unwrap_or("Device::poll panicked");
+                self.mark_lost(message.trim().to_string());
+            }
+        }
         self.take_error()
     }
 
@@ -286,10 +352,15 @@ impl GpuContext {
             let _ = sender.send(r);
         });
         self.wait()?;
+        // The wait above ran the callback, whatever became of the mapping;
+        // `recv` would block for good on a callback wgpu kept and never ran.
         receiver
-            .recv()
-            .map_err(|e| Error::Gpu(e.to_string()))?
-            .map_err(|e| Error::Gpu(e.to_string()))?;
+            .try_recv()
+            .map_err(|_| Error::Gpu("the read-back's mapping never completed".into()))?
+            .map_err(|e| {
+                self.lost_error()
+                    .unwrap_or_else(|| Error::Gpu(e.to_string()))
+            })?;
         let view = staging
             .slice(..)
             .get_mapped_range()

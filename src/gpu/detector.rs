@@ -79,6 +79,12 @@ impl GpuDetector {
         &self.context
     }
 
+    /// Whether this detector's device was lost: every call now fails with
+    /// [`Error::DeviceLost`], and only a new detector runs again.
+    pub fn is_device_lost(&self) -> bool {
+        self.context.is_lost()
+    }
+
     /// Corners of `input`, strongest first, at most `max_corners`. Images
     /// larger than the adapter can bind (or than `tile_size`) run in tiles,
     /// with the same result.
@@ -142,6 +148,7 @@ impl GpuDetector {
         input: &GrayInput,
         roi: Option<&Roi>,
     ) -> Result<(Vec<Corner>, RunStats, EdgeThresholdsUsed), Error> {
+        self.context.check_lost()?;
         check_not_empty(input)?;
         if let Some(roi) = roi {
             roi.check_size(input.width, input.height)?;
@@ -168,6 +175,7 @@ impl GpuDetector {
         &self,
         input: &GrayInput,
     ) -> Result<(Vec<Corner>, Vec<StageTiming>), Error> {
+        self.context.check_lost()?;
         check_not_empty(input)?;
         let mode = RunMode {
             profile: true,
@@ -193,6 +201,7 @@ impl GpuDetector {
     }
 
     fn run_stages_within(&self, input: &GrayInput, roi: Option<&Roi>) -> Result<GpuStages, Error> {
+        self.context.check_lost()?;
         check_not_empty(input)?;
         if let Some(roi) = roi {
             roi.check_size(input.width, input.height)?;
