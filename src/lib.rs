@@ -109,6 +109,17 @@ impl Detector {
         }
     }
 
+    /// Destroys the GPU device (`wgpu::Device::destroy`), so that the CLI's
+    /// recovery tests meet wgpu's real device-loss path; nothing for the
+    /// reference backend.
+    #[cfg(feature = "test-hooks")]
+    #[doc(hidden)]
+    pub fn destroy_gpu_device_for_tests(&self) {
+        if let Engine::Gpu(g) = &self.engine {
+            g.context().device.destroy();
+        }
+    }
+
     pub fn config(&self) -> &DetectorConfig {
         match &self.engine {
             Engine::Gpu(g) => g.config(),

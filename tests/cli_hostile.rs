@@ -564,6 +564,7 @@ fn without_the_test_hooks_feature_the_hooks_are_ignored() {
             ],
             &[
                 ("OPTCORNER_TEST_FAIL_GPU_AT", at),
+                ("OPTCORNER_TEST_DESTROY_DEVICE_AT", at),
                 ("OPTCORNER_TEST_FAIL_GPU_REBUILD", rebuild),
             ],
             None,

@@ -117,6 +117,55 @@ fn a_lost_gpu_device_fails_one_image_and_the_batch_goes_on() {
 }
 
 #[test]
+fn a_destroyed_gpu_device_fails_one_image_and_the_batch_goes_on() {
+    // wgpu's own loss path (`Device::destroy` before the second detect call),
+    // not a simulated error: it must reach the batch as a GPU error.
+    let t = TempDir::new("destroyed");
+    let names = four_images(&t);
+    let o = run_in(&t.0, &["detect", "in", "--out", "normal", "--jobs", "1"]);
+    if no_adapter_skip(&o, "destroyed device") {
+        return;
+    }
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = run_with(
+        &t.0,
+        &["detect", "in", "--out", "out", "--jobs", "1", "-v"],
+        &[("OPTCORNER_TEST_DESTROY_DEVICE_AT", "1")],
+    );
+    assert_no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains(&format!(
+            "error: {}: detection failed: GPU device lost: ",
+            names[1]
+        )),
+        "{err}"
+    );
+    assert_eq!(err.matches("rebuilt the GPU device").count(), 1, "{err}");
+    assert!(!err.contains("reference backend"), "{err}");
+    assert!(err.contains("1 of 4 inputs failed"), "{err}");
+    let backends = backends_in_verbose(&err, &names);
+    for (i, (name, backend)) in backends.iter().enumerate() {
+        let want = (i != 1).then_some("gpu");
+        assert_eq!(*backend, want, "{name}: {err}");
+    }
+    assert_eq!(files_under(&t.join("out")), ["0.json", "2.json", "3.json"]);
+    for f in ["0.json", "2.json", "3.json"] {
+        let got = std::fs::read(t.join("out").join(f)).unwrap();
+        let want = std::fs::read(t.join("normal").join(f)).unwrap();
+        assert!(got == want, "{f}: same bytes as without the loss");
+    }
+    // A malformed hook is a usage error.
+    let o = run_with(
+        &t.0,
+        &["detect", "in", "--out", "bad"],
+        &[("OPTCORNER_TEST_DESTROY_DEVICE_AT", "soon")],
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
+
+#[test]
 fn when_the_gpu_cannot_be_rebuilt_the_rest_runs_on_the_reference() {
     let t = TempDir::new("fallback");
     let names = four_images(&t);

@@ -13,9 +13,11 @@
 //! tests of that recovery: `OPTCORNER_TEST_FAIL_GPU_AT=K` makes the K-th
 //! detect call of the run (0-based, in the order the calls are made, which is
 //! input order with `--jobs 1`) return `Error::Gpu("test: simulated device
-//! loss")` before touching the GPU; `OPTCORNER_TEST_FAIL_GPU_REBUILD=1` makes
-//! rebuilding the GPU detector fail, so the batch goes on on the reference
-//! backend.
+//! loss")` before touching the GPU; `OPTCORNER_TEST_DESTROY_DEVICE_AT=K`
+//! destroys the GPU device (`wgpu::Device::destroy`) just before the K-th
+//! detect call runs, so that call meets wgpu's own device-loss path;
+//! `OPTCORNER_TEST_FAIL_GPU_REBUILD=1` makes rebuilding the GPU detector
+//! fail, so the batch goes on on the reference backend.
 
 use std::collections::BTreeMap;
 use std::io::{self, Write};
@@ -42,33 +44,41 @@ struct Hooks {
     #[cfg(feature = "test-hooks")]
     fail_at: Option<usize>,
     #[cfg(feature = "test-hooks")]
+    destroy_at: Option<usize>,
+    #[cfg(feature = "test-hooks")]
     fail_rebuild: bool,
 }
 
 #[cfg(feature = "test-hooks")]
 impl Hooks {
     const FAIL_GPU_AT_VAR: &str = "OPTCORNER_TEST_FAIL_GPU_AT";
+    const DESTROY_DEVICE_AT_VAR: &str = "OPTCORNER_TEST_DESTROY_DEVICE_AT";
     const FAIL_GPU_REBUILD_VAR: &str = "OPTCORNER_TEST_FAIL_GPU_REBUILD";
 
     fn from_env() -> Result<Hooks, String> {
-        let fail_at = match std::env::var(Self::FAIL_GPU_AT_VAR) {
-            Ok(v) => Some(
-                v.trim()
-                    .parse()
-                    .map_err(|_| format!("{}={v}: not a call number", Self::FAIL_GPU_AT_VAR))?,
-            ),
-            Err(_) => None,
+        let call_number = |var: &str| match std::env::var(var) {
+            Ok(v) => v
+                .trim()
+                .parse()
+                .map(Some)
+                .map_err(|_| format!("{var}={v}: not a call number")),
+            Err(_) => Ok(None),
         };
         Ok(Hooks {
             calls: AtomicUsize::new(0),
-            fail_at,
+            fail_at: call_number(Self::FAIL_GPU_AT_VAR)?,
+            destroy_at: call_number(Self::DESTROY_DEVICE_AT_VAR)?,
             fail_rebuild: std::env::var_os(Self::FAIL_GPU_REBUILD_VAR).is_some_and(|v| v == "1"),
         })
     }
 
-    /// Counts a detect call; the simulated error if it is the one to fail.
-    fn detect_call(&self) -> Option<Error> {
+    /// Counts a detect call on `detector`; the simulated error if it is the
+    /// one to fail. Destroys its device if it is the one to lose it.
+    fn detect_call(&self, detector: &Detector) -> Option<Error> {
         let call = self.calls.fetch_add(1, Ordering::SeqCst);
+        if self.destroy_at == Some(call) {
+            detector.destroy_gpu_device_for_tests();
+        }
         (self.fail_at == Some(call)).then(|| Error::Gpu("test: simulated device loss".into()))
     }
 
@@ -85,7 +95,7 @@ impl Hooks {
         Ok(Hooks {})
     }
 
-    fn detect_call(&self) -> Option<Error> {
+    fn detect_call(&self, _detector: &Detector) -> Option<Error> {
         None
     }
 
@@ -175,7 +185,7 @@ impl Engine {
         // is not used again.
         let detector = self.current();
         let t = Instant::now();
-        let result = match self.hooks.detect_call() {
+        let result = match self.hooks.detect_call(&detector) {
             Some(simulated) => Err(simulated),
             None => match (gray, roi) {
                 (Gray::U8(i), None) => detector.detect_with_thresholds(i),

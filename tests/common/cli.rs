@@ -6,8 +6,9 @@ use std::process::{Command, Output};
 use serde_json::Value;
 
 /// The variables of the binary's test hooks (`src/cli/batch.rs`).
-pub const TEST_HOOK_VARS: [&str; 2] = [
+pub const TEST_HOOK_VARS: [&str; 3] = [
     "OPTCORNER_TEST_FAIL_GPU_AT",
+    "OPTCORNER_TEST_DESTROY_DEVICE_AT",
     "OPTCORNER_TEST_FAIL_GPU_REBUILD",
 ];
 
