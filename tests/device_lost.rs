@@ -111,3 +111,26 @@ fn a_new_detector_runs_after_another_lost_its_device() {
     assert!(!fresh.is_device_lost());
     assert!(!fresh.detect(&input).unwrap().is_empty());
 }
+
+/// A validation error (an uncaptured one, which wgpu's default handler
+/// would turn into a panic) is `Error::Gpu` too, and it does not lose the
+/// device.
+#[test]
+fn a_validation_error_is_an_error_and_the_device_stays() {
+    let Some(detector) = common::gpu_detector(DetectorConfig::default()) else {
+        return;
+    };
+    let context = detector.context();
+    let buffer = context.storage_init("words", &[1u32, 2, 3, 4]);
+    // Buffer copies must be a multiple of 4 bytes.
+    let bad = no_panic("unaligned read", || context.read::<u8>(&buffer, 0, 3));
+    match &bad {
+        Err(Error::Gpu(message)) => assert!(message.contains("COPY_BUFFER_ALIGNMENT"), "{message}"),
+        other => panic!("want Err(Gpu), got {other:?}"),
+    }
+    assert!(!detector.is_device_lost());
+    let good: Vec<u32> = context.read(&buffer, 4, 8).unwrap();
+    assert_eq!(good, [2, 3]);
+    let image = common::bundled_sample();
+    assert!(!detector.detect(&image.as_gray_input()).unwrap().is_empty());
+}
