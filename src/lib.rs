@@ -99,6 +99,27 @@ impl Detector {
         }
     }
 
+    /// Whether this detector's GPU device was lost ([`Error::DeviceLost`]):
+    /// it fails every call from then on, and a new detector is needed.
+    /// Never for [`Backend::Reference`].
+    pub fn is_device_lost(&self) -> bool {
+        match &self.engine {
+            Engine::Gpu(g) => g.is_device_lost(),
+            Engine::Reference(_) => false,
+        }
+    }
+
+    /// Destroys the GPU device (`wgpu::Device::destroy`), so that the CLI's
+    /// recovery tests meet wgpu's real device-loss path; nothing for the
+    /// reference backend.
+    #[cfg(feature = "test-hooks")]
+    #[doc(hidden)]
+    pub fn destroy_gpu_device_for_tests(&self) {
+        if let Engine::Gpu(g) = &self.engine {
+            g.context().device.destroy();
+        }
+    }
+
     pub fn config(&self) -> &DetectorConfig {
         match &self.engine {
             Engine::Gpu(g) => g.config(),
