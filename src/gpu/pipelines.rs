@@ -6,6 +6,9 @@ use super::shaders;
 use crate::config::{DetectorConfig, EdgeThresholds};
 use crate::submask::{CombineTable, SubMaskProfiles};
 
+/// A pipeline to build: its label, WGSL source and `override` constants.
+type PipelineJob<'a> = (&'a str, &'a str, &'a [(&'a str, f64)]);
+
 pub(super) struct Pipelines {
     pub decode: wgpu::ComputePipeline,
     pub horizontal: wgpu::ComputePipeline,
@@ -47,26 +50,63 @@ impl Pipelines {
             ("LOW_RATIO", low_ratio),
         ];
         let refine_radius = [("REFINE_RADIUS", config.refine_radius as f64), tie];
+        let jobs: [PipelineJob; 15] = [
+            ("decode", shaders::DECODE, &[]),
+            ("submask_horizontal", &sources.horizontal, &half_size),
+            ("submask_vertical", &sources.vertical, &half_size),
+            ("combine", &sources.combine, &half_size),
+            ("reduce_max", shaders::REDUCE_MAX, &[]),
+            ("gaussian", &sources.gaussian, &radius),
+            ("sobel", shaders::SOBEL, &[]),
+            ("gradient_histogram", shaders::GRADIENT_HISTOGRAM, &[]),
+            ("edge_thresholds", shaders::EDGE_THRESHOLDS, &rule),
+            ("canny_nms", shaders::CANNY_NMS, &[tie]),
+            ("hysteresis_seed", shaders::HYSTERESIS_SEED, &[]),
+            ("hysteresis", shaders::HYSTERESIS, &[]),
+            ("gate", shaders::GATE, &edge_radius),
+            ("select", shaders::SELECT, &nms_radius),
+            ("refine", shaders::REFINE, &refine_radius),
+        ];
+        // Compiling the shaders is most of a detector's start-up (on
+        // lavapipe: 220-300 ms of about 350 at 320x240), and each compiles
+        // on its own, so they compile on threads of their own.
+        let built: Vec<wgpu::ComputePipeline> = std::thread::scope(|scope| {
+            let handles: Vec<_> = jobs
+                .iter()
+                .map(|&(label, source, constants)| {
+                    scope.spawn(move || c.compute_pipeline(label, source, constants))
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| {
+                    h.join()
+                        .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+                })
+                .collect()
+        });
+        let Ok(
+            [decode, horizontal, vertical, combine, reduce_max, gaussian, sobel, gradient_histogram, edge_thresholds, canny_nms, hysteresis_seed, hysteresis, gate, select, refine],
+        ) = <[wgpu::ComputePipeline; 15]>::try_from(built)
+        else {
+            unreachable!("one pipeline per job")
+        };
         Pipelines {
-            decode: c.compute_pipeline("decode", shaders::DECODE, &[]),
-            horizontal: c.compute_pipeline("submask_horizontal", &sources.horizontal, &half_size),
-            vertical: c.compute_pipeline("submask_vertical", &sources.vertical, &half_size),
-            combine: c.compute_pipeline("combine", &sources.combine, &half_size),
-            reduce_max: c.compute_pipeline("reduce_max", shaders::REDUCE_MAX, &[]),
-            gaussian: c.compute_pipeline("gaussian", &sources.gaussian, &radius),
-            sobel: c.compute_pipeline("sobel", shaders::SOBEL, &[]),
-            gradient_histogram: c.compute_pipeline(
-                "gradient_histogram",
-                shaders::GRADIENT_HISTOGRAM,
-                &[],
-            ),
-            edge_thresholds: c.compute_pipeline("edge_thresholds", shaders::EDGE_THRESHOLDS, &rule),
-            canny_nms: c.compute_pipeline("canny_nms", shaders::CANNY_NMS, &[tie]),
-            hysteresis_seed: c.compute_pipeline("hysteresis_seed", shaders::HYSTERESIS_SEED, &[]),
-            hysteresis: c.compute_pipeline("hysteresis", shaders::HYSTERESIS, &[]),
-            gate: c.compute_pipeline("gate", shaders::GATE, &edge_radius),
-            select: c.compute_pipeline("select", shaders::SELECT, &nms_radius),
-            refine: c.compute_pipeline("refine", shaders::REFINE, &refine_radius),
+            decode,
+            horizontal,
+            vertical,
+            combine,
+            reduce_max,
+            gaussian,
+            sobel,
+            gradient_histogram,
+            edge_thresholds,
+            canny_nms,
+            hysteresis_seed,
+            hysteresis,
+            gate,
+            select,
+            refine,
         }
     }
 }
