@@ -161,7 +161,7 @@ fn whole(v: &KnobValue) -> u64 {
     }
 }
 
-fn radius(v: &KnobValue) -> u32 {
+fn whole_u32(v: &KnobValue) -> u32 {
     u32::try_from(whole(v)).unwrap_or(u32::MAX)
 }
 
@@ -368,7 +368,7 @@ pub static KNOBS: &[Knob] = &[
         kind: RADIUS,
         unset: None,
         get: |c| KnobValue::Whole(c.edge_radius.into()),
-        set: |c, v| c.edge_radius = radius(v),
+        set: |c, v| c.edge_radius = whole_u32(v),
     },
     Knob {
         name: "angle_tolerance_degrees",
@@ -395,7 +395,7 @@ pub static KNOBS: &[Knob] = &[
         kind: RADIUS,
         unset: None,
         get: |c| KnobValue::Whole(c.nms_radius.into()),
-        set: |c, v| c.nms_radius = radius(v),
+        set: |c, v| c.nms_radius = whole_u32(v),
     },
     Knob {
         name: "border_margin",
@@ -409,7 +409,7 @@ pub static KNOBS: &[Knob] = &[
         },
         unset: None,
         get: |c| KnobValue::Whole(c.border_margin.into()),
-        set: |c, v| c.border_margin = radius(v),
+        set: |c, v| c.border_margin = whole_u32(v),
     },
     Knob {
         name: "refine_radius",
@@ -420,7 +420,7 @@ pub static KNOBS: &[Knob] = &[
         kind: RADIUS,
         unset: None,
         get: |c| KnobValue::Whole(c.refine_radius.into()),
-        set: |c, v| c.refine_radius = radius(v),
+        set: |c, v| c.refine_radius = whole_u32(v),
     },
     Knob {
         name: "cell_size",
@@ -438,7 +438,7 @@ pub static KNOBS: &[Knob] = &[
             c.cell_size
                 .map_or(KnobValue::Unset, |s| KnobValue::Whole(s.into()))
         },
-        set: |c, v| c.cell_size = v.is_set().then(|| radius(v)),
+        set: |c, v| c.cell_size = v.is_set().then(|| whole_u32(v)),
     },
     Knob {
         name: "max_per_cell",
@@ -452,7 +452,7 @@ pub static KNOBS: &[Knob] = &[
         },
         unset: None,
         get: |c| KnobValue::Whole(c.max_per_cell.into()),
-        set: |c, v| c.max_per_cell = radius(v),
+        set: |c, v| c.max_per_cell = whole_u32(v),
     },
     Knob {
         name: "max_corners",
@@ -491,7 +491,7 @@ pub static KNOBS: &[Knob] = &[
             c.tile_size
                 .map_or(KnobValue::Unset, |s| KnobValue::Whole(s.into()))
         },
-        set: |c, v| c.tile_size = v.is_set().then(|| radius(v)),
+        set: |c, v| c.tile_size = v.is_set().then(|| whole_u32(v)),
     },
 ];
 
@@ -597,10 +597,15 @@ impl Knob {
         }
     }
 
+    /// Whether `text` unsets this knob: its own word for that, or `none`.
+    pub fn is_unset_word(&self, text: &str) -> bool {
+        self.unset.is_some_and(|u| text == u || text == "none")
+    }
+
     /// Reads a value written as text (a CLI flag, `--set NAME=VALUE`).
     pub fn parse(&self, text: &str) -> Result<KnobValue, Error> {
         let text = text.trim();
-        if self.unset.is_some_and(|u| u == text) || (self.unset.is_some() && text == "none") {
+        if self.is_unset_word(text) {
             return Ok(KnobValue::Unset);
         }
         let bad = || config_error(self.name, format!("must be {}, got `{text}`", self.kind));

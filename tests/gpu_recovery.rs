@@ -75,31 +75,36 @@ fn backends_in_verbose(err: &str, names: &[String]) -> Vec<(String, Option<&'sta
         .collect()
 }
 
-#[test]
-fn a_lost_gpu_device_fails_one_image_and_the_batch_goes_on() {
-    let t = TempDir::new("lost");
+/// Four images, run once as they are and once with `hook` failing the
+/// GPU at the second detect call. Checks what every loss must give: only
+/// that image fails, with `message`; no fall-back to the reference; the
+/// others on the (rebuilt) GPU, byte for byte as the clean run. Returns the
+/// folder and the lossy run's stderr, or `None` without an adapter.
+fn second_image_lost(
+    name: &str,
+    hook: &str,
+    what: &str,
+    message: &str,
+) -> Option<(TempDir, String)> {
+    let t = TempDir::new(name);
     let names = four_images(&t);
     let o = run_in(&t.0, &["detect", "in", "--out", "normal", "--jobs", "1"]);
-    if no_adapter_skip(&o, "simulated device loss") {
-        return;
+    if no_adapter_skip(&o, what) {
+        return None;
     }
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let o = run_with(
         &t.0,
         &["detect", "in", "--out", "out", "--jobs", "1", "-v"],
-        &[("OPTCORNER_TEST_FAIL_GPU_AT", "1")],
+        &[(hook, "1")],
     );
     assert_no_panic(&o);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let err = stderr(&o);
     assert!(
-        err.contains(&format!(
-            "error: {}: detection failed: GPU error: test: simulated device loss",
-            names[1]
-        )),
+        err.contains(&format!("error: {}: detection failed: {message}", names[1])),
         "{err}"
     );
-    assert!(err.contains("rebuilt the GPU device"), "{err}");
     assert!(!err.contains("reference backend"), "{err}");
     assert!(err.contains("1 of 4 inputs failed"), "{err}");
     // Before and after the loss, on the (rebuilt) GPU.
@@ -112,50 +117,37 @@ fn a_lost_gpu_device_fails_one_image_and_the_batch_goes_on() {
     for f in ["0.json", "2.json", "3.json"] {
         let got = std::fs::read(t.join("out").join(f)).unwrap();
         let want = std::fs::read(t.join("normal").join(f)).unwrap();
-        assert!(got == want, "{f}: same bytes as without the failure");
+        assert!(got == want, "{f}: same bytes as without the loss");
     }
+    Some((t, err))
+}
+
+#[test]
+fn a_lost_gpu_device_fails_one_image_and_the_batch_goes_on() {
+    let Some((_, err)) = second_image_lost(
+        "lost",
+        "OPTCORNER_TEST_FAIL_GPU_AT",
+        "simulated device loss",
+        "GPU error: test: simulated device loss",
+    ) else {
+        return;
+    };
+    assert!(err.contains("rebuilt the GPU device"), "{err}");
 }
 
 #[test]
 fn a_destroyed_gpu_device_fails_one_image_and_the_batch_goes_on() {
     // wgpu's own loss path (`Device::destroy` before the second detect call),
     // not a simulated error: it must reach the batch as a GPU error.
-    let t = TempDir::new("destroyed");
-    let names = four_images(&t);
-    let o = run_in(&t.0, &["detect", "in", "--out", "normal", "--jobs", "1"]);
-    if no_adapter_skip(&o, "destroyed device") {
+    let Some((t, err)) = second_image_lost(
+        "destroyed",
+        "OPTCORNER_TEST_DESTROY_DEVICE_AT",
+        "destroyed device",
+        "GPU device lost: ",
+    ) else {
         return;
-    }
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let o = run_with(
-        &t.0,
-        &["detect", "in", "--out", "out", "--jobs", "1", "-v"],
-        &[("OPTCORNER_TEST_DESTROY_DEVICE_AT", "1")],
-    );
-    assert_no_panic(&o);
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    let err = stderr(&o);
-    assert!(
-        err.contains(&format!(
-            "error: {}: detection failed: GPU device lost: ",
-            names[1]
-        )),
-        "{err}"
-    );
+    };
     assert_eq!(err.matches("rebuilt the GPU device").count(), 1, "{err}");
-    assert!(!err.contains("reference backend"), "{err}");
-    assert!(err.contains("1 of 4 inputs failed"), "{err}");
-    let backends = backends_in_verbose(&err, &names);
-    for (i, (name, backend)) in backends.iter().enumerate() {
-        let want = (i != 1).then_some("gpu");
-        assert_eq!(*backend, want, "{name}: {err}");
-    }
-    assert_eq!(files_under(&t.join("out")), ["0.json", "2.json", "3.json"]);
-    for f in ["0.json", "2.json", "3.json"] {
-        let got = std::fs::read(t.join("out").join(f)).unwrap();
-        let want = std::fs::read(t.join("normal").join(f)).unwrap();
-        assert!(got == want, "{f}: same bytes as without the loss");
-    }
     // A malformed hook is a usage error.
     let o = run_with(
         &t.0,

@@ -56,8 +56,11 @@ fn type_name(value: &Bound<'_, PyAny>) -> String {
 /// checks the range. `None`, or the word for it, unsets a knob that can be.
 fn knob_value(knob: &Knob, value: &Bound<'_, PyAny>) -> PyResult<KnobValue> {
     let name = knob.name;
-    let unset_word = |s: &str| knob.unset.is_some_and(|u| s == u || s == "none");
-    if value.is_none() || value.extract::<String>().is_ok_and(|s| unset_word(&s)) {
+    if value.is_none()
+        || value
+            .extract::<String>()
+            .is_ok_and(|s| knob.is_unset_word(&s))
+    {
         return Ok(KnobValue::Unset);
     }
     // `bool` and `numpy.bool_` are truth values, not numbers.

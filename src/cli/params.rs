@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use clap::{value_parser, Arg, ArgMatches, Command, ValueEnum};
 use optcorner::knobs::{self, Knob, KNOBS};
-use optcorner::{DetectorConfig, EdgeThresholdsUsed, Error};
+use optcorner::{DetectorConfig, EdgeThresholdsUsed, Error, KnobValue};
 use serde::Serialize;
 
 /// `--preset`, `--config` and one flag per knob, in the table's order.
@@ -16,8 +16,8 @@ use serde::Serialize;
 pub struct ParamArgs {
     pub preset: Preset,
     pub config_file: Option<PathBuf>,
-    /// The knobs given as flags, with their text.
-    pub knobs: Vec<(&'static str, String)>,
+    /// The knobs given as flags, as their flags' parsers read them.
+    pub knobs: Vec<(&'static str, KnobValue)>,
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
@@ -66,7 +66,7 @@ fn knob_arg(knob: &'static Knob) -> Arg {
         ))
         .help_heading("Detector")
         .value_parser(move |text: &str| match knob.parse(text) {
-            Ok(_) => Ok(text.to_string()),
+            Ok(value) => Ok(value),
             Err(Error::Config { reason, .. }) => Err(reason),
             Err(e) => Err(e.to_string()),
         })
@@ -120,9 +120,9 @@ impl clap::FromArgMatches for ParamArgs {
             self.config_file = Some(path.clone());
         }
         for knob in KNOBS {
-            if let Some(text) = matches.get_one::<String>(knob.name) {
+            if let Some(value) = matches.get_one::<KnobValue>(knob.name) {
                 self.knobs.retain(|(name, _)| *name != knob.name);
-                self.knobs.push((knob.name, text.clone()));
+                self.knobs.push((knob.name, value.clone()));
             }
         }
         Ok(())
@@ -185,15 +185,7 @@ impl ParamArgs {
                 .apply_json(&json)
                 .map_err(|e| in_file(e.to_string()))?;
         }
-        let mut given = Vec::new();
-        for (name, text) in &self.knobs {
-            let knob = knobs::find(name).ok_or_else(|| ConfigError {
-                flag: format!("--{name}"),
-                reason: "no such knob".into(),
-            })?;
-            given.push((knob.name, knob.parse(text).map_err(blame)?));
-        }
-        config.apply(given).map_err(blame)?;
+        config.apply(self.knobs.iter().cloned()).map_err(blame)?;
         Ok(config)
     }
 }
