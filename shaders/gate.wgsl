@@ -1,24 +1,21 @@
-// Paper §7 steps 2–4: relative (and absolute) threshold, a margin at the
-// border (replicated borders turn edges that leave the image at a slant into
-// false corners), edge gating and gradient-angle gating (see
+// Paper §7 step 4 and the edge gate, over the candidates that
+// candidates.wgsl listed (threshold, border margin and region of interest
+// already passed): edge gating and gradient-angle gating (see
 // `reference::gating` for why the gate judges the window's edge pixels, not
-// the candidate's own gradient). Writes the cornerness where a pixel survives and 0
-// elsewhere; select.wgsl then suppresses non-maxima among the survivors.
-// With a region of interest a masked pixel never survives, so select neither
-// lists it nor lets it suppress an allowed neighbour (OpenCV's mask
-// semantics), and the costly edge and angle gates skip it.
+// the candidate's own gradient). Writes the cornerness of every candidate
+// that passes into the survivors plane (candidates.wgsl cleared it);
+// select.wgsl then suppresses non-maxima among the survivors.
 
 struct Params {
     // this run's plane (the whole image, or a tile with its apron)
     width: u32,
     height: u32,
-    // the plane's place in the whole image
+    // the plane's place in the whole image (candidates.wgsl)
     origin_x: u32,
     origin_y: u32,
     image_width: u32,
     image_height: u32,
     border_margin: u32,
-    // 1: only pixels that `roi` allows can survive
     masked: u32,
     threshold_relative: f32,
     threshold_absolute: f32,
@@ -28,6 +25,8 @@ struct Params {
 }
 
 const STRONG_EDGE: u32 = 2u;
+// Invocations per workgroup of the stages over a list (list_dispatch.wgsl).
+const LIST_GROUP: u32 = 64u;
 
 // The tie rule of `symmetry::beats`: `a` exceeds `b` by more than the tie
 // tolerance, so values that differ by rounding alone are equal.
@@ -42,24 +41,11 @@ override EDGE_RADIUS: u32;
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> cornerness: array<f32>;
-// The order-preserving encoding written by reduce_max.wgsl.
-@group(0) @binding(2) var<storage, read> maximum: array<u32>;
-@group(0) @binding(3) var<storage, read> gradient: array<vec2<f32>>;
-@group(0) @binding(4) var<storage, read> edges: array<u32>;
-@group(0) @binding(5) var<storage, read_write> survivors: array<f32>;
-// The region of interest over the plane, a byte a pixel, four to a word.
-@group(0) @binding(6) var<storage, read> roi: array<u32>;
-
-fn allowed(i: u32) -> bool {
-    return ((roi[i / 4u] >> ((i % 4u) * 8u)) & 0xffu) != 0u;
-}
-
-fn decode_ordered(encoded: u32) -> f32 {
-    if (encoded & 0x80000000u) != 0u {
-        return bitcast<f32>(encoded & 0x7fffffffu);
-    }
-    return bitcast<f32>(~encoded);
-}
+@group(0) @binding(2) var<storage, read> gradient: array<vec2<f32>>;
+@group(0) @binding(3) var<storage, read> edges: array<u32>;
+@group(0) @binding(4) var<storage, read> candidate_count: array<u32>;
+@group(0) @binding(5) var<storage, read> candidates: array<u32>;
+@group(0) @binding(6) var<storage, read_write> survivors: array<f32>;
 
 fn inside(p: vec2<i32>) -> bool {
     return p.x >= 0 && p.y >= 0 && p.x < i32(params.width) && p.y < i32(params.height);
@@ -135,38 +121,14 @@ fn passes_edge_and_angle_gates(p: vec2<i32>) -> bool {
     return false;
 }
 
-fn passes(p: vec2<i32>) -> bool {
-    if params.masked != 0u && !allowed(index(p)) {
-        return false;
+@compute @workgroup_size(64)
+fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let count = candidate_count[0];
+    for (var k = id.x; k < count; k += groups.x * LIST_GROUP) {
+        let i = candidates[k];
+        let p = vec2<i32>(i32(i % params.width), i32(i / params.width));
+        if passes_edge_and_angle_gates(p) {
+            survivors[i] = cornerness[i];
+        }
     }
-    let encoded = maximum[0];
-    if encoded == 0u {
-        return false;
-    }
-    let max_response = decode_ordered(encoded);
-    let response = cornerness[index(p)];
-    let threshold = max(params.threshold_relative * max_response, params.threshold_absolute);
-    if !(max_response > 0.0 && response > 0.0 && response >= threshold) {
-        return false;
-    }
-    let margin = i32(params.border_margin);
-    let in_image = p + vec2<i32>(i32(params.origin_x), i32(params.origin_y));
-    let image_size = vec2<i32>(i32(params.image_width), i32(params.image_height));
-    if any(in_image < vec2<i32>(margin)) || any(in_image >= image_size - margin) {
-        return false;
-    }
-    return passes_edge_and_angle_gates(p);
-}
-
-@compute @workgroup_size(16, 16)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    if id.x >= params.width || id.y >= params.height {
-        return;
-    }
-    let p = vec2<i32>(id.xy);
-    var kept = 0.0;
-    if passes(p) {
-        kept = cornerness[index(p)];
-    }
-    survivors[index(p)] = kept;
 }

@@ -1,9 +1,12 @@
 // Canny, step 4: hysteresis. A weak edge pixel (1) next to a strong one (2)
 // becomes strong, in place, and the invocation that promoted it walks on
 // along the chain of weak pixels, so one pass carries strength far. The host repeats passes over the weak pixels listed
-// by hysteresis_seed.wgsl, alternating the direction through the list, until
-// one changes nothing: the result is the unique fixed point whatever the
-// order, so there is no iteration cap.
+// by hysteresis_seed.wgsl, alternating the direction through the list, in
+// batches recorded ahead, all in one submit: a batch runs only if the one
+// before it changed something (`go`, copied from `changed` before the batch),
+// and the host adds batches only when the last one still changed something.
+// The result is the unique fixed point whatever the order, so there is no
+// iteration cap.
 //
 // Pixels read neighbours that other invocations may be promoting: a race,
 // but only ever from 1 to 2 on whole words, so a read sees either value and a
@@ -22,6 +25,8 @@ const WEAK: u32 = 1u;
 const STRONG: u32 = 2u;
 // The longest chain one invocation follows in a pass.
 const WALK: u32 = 256u;
+// Invocations per workgroup of the stages over a list (list_dispatch.wgsl).
+const LIST_GROUP: u32 = 64u;
 const NEIGHBOURS = array<vec2<i32>, 8>(
     vec2<i32>(-1, -1), vec2<i32>(0, -1), vec2<i32>(1, -1), vec2<i32>(-1, 0),
     vec2<i32>(1, 0), vec2<i32>(-1, 1), vec2<i32>(0, 1), vec2<i32>(1, 1),
@@ -32,6 +37,8 @@ const NEIGHBOURS = array<vec2<i32>, 8>(
 @group(0) @binding(2) var<storage, read> weak_count: array<u32>;
 @group(0) @binding(3) var<storage, read> weak_pixels: array<u32>;
 @group(0) @binding(4) var<storage, read_write> changed: atomic<u32>;
+// Whether the batch before this pass's changed anything (else: converged).
+@group(0) @binding(5) var<storage, read> go: array<u32>;
 
 fn is_strong(x: i32, y: i32) -> bool {
     if x < 0 || y < 0 || x >= i32(params.width) || y >= i32(params.height) {
@@ -69,10 +76,13 @@ fn walk_from(start: vec2<i32>) {
     }
 }
 
-@compute @workgroup_size(256)
+@compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    if go[0] == 0u {
+        return;
+    }
     let count = weak_count[0];
-    let stride = groups.x * 256u;
+    let stride = groups.x * LIST_GROUP;
     for (var i = id.x; i < count; i += stride) {
         var k = i;
         if params.backwards == 1u {

@@ -29,6 +29,9 @@ override REFINE_RADIUS: u32;
 // det(A) ≥ MIN_CONDITION · trace(A)²: two edge directions in the window.
 const MIN_CONDITION: f32 = 0.01;
 
+// Invocations per workgroup of the stages over a list (list_dispatch.wgsl).
+const LIST_GROUP: u32 = 64u;
+
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> gradient: array<vec2<f32>>;
 @group(0) @binding(2) var<storage, read> count: array<u32>;
@@ -267,15 +270,15 @@ fn corner_angle(column: i32, row: i32, apex: vec2<f32>) -> vec2<f32> {
 }
 
 @compute @workgroup_size(64)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    if id.x >= min(count[0], params.capacity) {
-        return;
+fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let listed = min(count[0], params.capacity);
+    for (var k = id.x; k < listed; k += groups.x * LIST_GROUP) {
+        let corner = corners[k];
+        let column = i32(corner.x) - i32(params.origin_x);
+        let row = i32(corner.y) - i32(params.origin_y);
+        let offset = refined_offset(column, row);
+        angles[k] = corner_angle(column, row, offset);
+        corners[k].x = corner.x + offset.x;
+        corners[k].y = corner.y + offset.y;
     }
-    let corner = corners[id.x];
-    let column = i32(corner.x) - i32(params.origin_x);
-    let row = i32(corner.y) - i32(params.origin_y);
-    let offset = refined_offset(column, row);
-    angles[id.x] = corner_angle(column, row, offset);
-    corners[id.x].x = corner.x + offset.x;
-    corners[id.x].y = corner.y + offset.y;
 }

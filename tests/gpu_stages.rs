@@ -193,8 +193,21 @@ fn check_stages_within(
         "hysteresis at {size:?}"
     );
 
-    // Gating and compaction (§7).
+    // Gating and compaction (§7): the cheap gates' list as a set, then the
+    // edge and angle gates over it.
     let params = gating::GateParams::new(&config);
+    let mut listed = gpu.candidates.clone();
+    listed.sort_unstable();
+    let candidates: Vec<u32> = gating::candidates(
+        &gpu.cornerness.map(|v| v as f64),
+        gpu.maximum.unwrap() as f64,
+        &params,
+        roi,
+    )
+    .into_iter()
+    .map(|(c, r)| (r * size.0 as i64 + c) as u32)
+    .collect();
+    assert_eq!(listed, candidates, "candidates at {size:?}");
     let survivors = gating::gate_within(
         &gpu.cornerness.map(|v| v as f64),
         gpu.maximum.unwrap() as f64,
@@ -226,6 +239,25 @@ fn check_stages_within(
             .then(p.x.total_cmp(&q.x))
     });
     assert_eq!(gpu.corners.len(), corners.len(), "select at {size:?}");
+    // The workgroups of the stages over lists, from the lists' lengths.
+    let weak = gpu.nms_classes.data.iter().filter(|&&c| c == 1).count() as u32;
+    let max_groups = detector
+        .context()
+        .summary
+        .max_compute_workgroups_per_dimension;
+    let [weak_list, candidate_list, corner_list] = gpu.list_dispatches;
+    assert_eq!(weak_list.0, weak, "weak pixels listed at {size:?}");
+    assert_eq!(candidate_list.0, candidates.len() as u32);
+    if roi.is_none() {
+        assert_eq!(corner_list.0, corners.len() as u32);
+    }
+    for (count, workgroups) in gpu.list_dispatches {
+        assert_eq!(
+            workgroups,
+            reference::list_dispatch(count, max_groups),
+            "list dispatch for {count} at {size:?}"
+        );
+    }
     for (g, c) in gpu.corners.iter().zip(&corners) {
         assert_eq!(
             (g.response, g.corner_type),

@@ -256,6 +256,19 @@ impl GpuContext {
         })
     }
 
+    /// Three workgroup counts that a shader writes and
+    /// `dispatch_workgroups_indirect` reads.
+    pub fn indirect(&self, label: &str) -> wgpu::Buffer {
+        self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: 12,
+            usage: wgpu::BufferUsages::STORAGE
+                | wgpu::BufferUsages::INDIRECT
+                | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        })
+    }
+
     pub fn storage_init<T: Pod>(&self, label: &str, data: &[T]) -> wgpu::Buffer {
         self.device
             .create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -347,10 +360,18 @@ impl GpuContext {
         let mut encoder = self.device.create_command_encoder(&Default::default());
         encoder.copy_buffer_to_buffer(buffer, offset, &staging, 0, bytes);
         self.submit_and_wait(encoder)?;
+        self.map_read(&staging, bytes)
+    }
+
+    /// The first `bytes` bytes of a `MAP_READ` buffer whose copies have been
+    /// submitted and waited for.
+    pub fn map_read<T: Pod>(&self, staging: &wgpu::Buffer, bytes: u64) -> Result<Vec<T>, Error> {
         let (sender, receiver) = std::sync::mpsc::channel();
-        staging.slice(..).map_async(wgpu::MapMode::Read, move |r| {
-            let _ = sender.send(r);
-        });
+        staging
+            .slice(..bytes)
+            .map_async(wgpu::MapMode::Read, move |r| {
+                let _ = sender.send(r);
+            });
         self.wait()?;
         // The wait above ran the callback, whatever became of the mapping;
         // `recv` would block for good on a callback wgpu kept and never ran.
@@ -362,7 +383,7 @@ impl GpuContext {
                     .unwrap_or_else(|| Error::Gpu(e.to_string()))
             })?;
         let view = staging
-            .slice(..)
+            .slice(..bytes)
             .get_mapped_range()
             .map_err(|e| Error::Gpu(e.to_string()))?;
         let data = bytemuck::cast_slice(&view).to_vec();

@@ -10,9 +10,10 @@ use std::sync::Mutex;
 
 use super::context::GpuContext;
 use super::pipelines::Pipelines;
-use super::recorder::{Recorder, StageTiming};
+use super::recorder::{Recorder, StageEncoder, StageTiming};
 use super::resources::{
-    groups, too_large, CornerRecord, DecodeParams, EdgeStatistics, Placement, SizedResources,
+    groups, too_large, CornerRecord, DecodeParams, EdgeStatistics, Placement, ReadBackLayout,
+    SizedResources,
 };
 use super::stages::GpuStages;
 use crate::config::{DetectorConfig, EdgeThresholds, EdgeThresholdsUsed};
@@ -22,8 +23,15 @@ use crate::masks::CornerType;
 use crate::roi::Roi;
 use crate::Error;
 
-/// Hysteresis passes per check of the `changed` flag.
+/// Hysteresis passes per batch: one copy of the `changed` flag each.
 const HYSTERESIS_BATCH: usize = 4;
+
+/// Hysteresis batches recorded ahead in a run's one submit. A run whose last
+/// batch still changed something goes on from the host (and repeats the
+/// stages after hysteresis). Three suffice for the 63 photographs of the
+/// repeatability benchmark and the bundled sample, with either preset; two
+/// left 4 of 64 to the host.
+const HYSTERESIS_BATCHES_AHEAD: usize = 3;
 
 /// The detector on a GPU. Pipelines are built once; buffers are kept and
 /// reused for every image (or tile) that fits them.
@@ -303,14 +311,21 @@ impl GpuDetector {
         self.encode_maximum(&mut rec, s)?;
         self.encode_edge_thresholds(&mut rec, s, &at)?;
         self.encode_edge_classes(&mut rec, s, &at, mode.snapshot)?;
-        self.hysteresis(&mut rec, s, &at)?;
+        self.encode_hysteresis(&mut rec, s, &at, HYSTERESIS_BATCHES_AHEAD)?;
         self.encode_gate_and_select(&mut rec, s, &at)?;
-        let (mut corners, used) = self.read_corners(&mut rec, s)?;
+        let mut results = self.read_results(&mut rec, s)?;
+        if results.hysteresis_changed {
+            // Hysteresis needed more batches than were recorded.
+            self.hysteresis_to_fixed_point(&mut rec, s, &at)?;
+            self.encode_gate_and_select(&mut rec, s, &at)?;
+            results = self.read_results(&mut rec, s)?;
+        }
+        let mut corners = results.corners;
         merge_and_sort(&mut corners);
         if let Some(roi) = roi {
             roi.retain_allowed(&mut corners);
         }
-        Ok((corners, used, rec.finish()?))
+        Ok((corners, results.thresholds, rec.finish()?))
     }
 
     /// Writes this run's uniforms, the plane's pixels as they are stored,
@@ -493,13 +508,15 @@ impl GpuDetector {
     }
 
     /// Canny's hysteresis, in place on the edge classes: list the weak
-    /// pixels, then repeat passes over them, alternating direction, until a
-    /// batch's last pass changes nothing.
-    pub(super) fn hysteresis(
+    /// pixels, then `batches` batches of passes over them, alternating
+    /// direction; a batch runs only while the one before changed something
+    /// (hysteresis.wgsl). Nothing is read back.
+    pub(super) fn encode_hysteresis(
         &self,
         rec: &mut Recorder,
         s: &SizedResources,
         at: &Placement,
+        batches: usize,
     ) -> Result<(), Error> {
         let (p, g) = (&self.pipelines, &s.groups);
         rec.stage("hysteresis", |e| {
@@ -510,32 +527,52 @@ impl GpuDetector {
                 groups(at.width),
                 groups(at.height),
             );
+            e.dispatch(&p.list_dispatch, &g.weak_dispatch, 1, 1);
         })?;
-        rec.flush()?;
-        let weak: Vec<u32> = self.context.read(&s.weak_count, 0, 4)?;
-        if weak[0] == 0 {
-            return Ok(());
-        }
-        let limit = self.context.summary.max_compute_workgroups_per_dimension;
-        let list_groups = weak[0].div_ceil(256).clamp(1, limit);
-        loop {
-            rec.stage("hysteresis", |e| {
+        self.encode_hysteresis_batches(rec, s, batches)
+    }
+
+    fn encode_hysteresis_batches(
+        &self,
+        rec: &mut Recorder,
+        s: &SizedResources,
+        batches: usize,
+    ) -> Result<(), Error> {
+        let (p, g) = (&self.pipelines, &s.groups);
+        rec.stage("hysteresis", |e| {
+            for _ in 0..batches {
+                e.encoder.copy_buffer_to_buffer(&s.changed, 0, &s.go, 0, 4);
+                e.encoder.clear_buffer(&s.changed, 0, None);
                 for i in 0..HYSTERESIS_BATCH {
-                    if i + 1 == HYSTERESIS_BATCH {
-                        e.encoder.clear_buffer(&s.changed, 0, None);
-                    }
-                    e.dispatch(&p.hysteresis, &g.hysteresis[i % 2], list_groups, 1);
+                    e.dispatch_indirect(&p.hysteresis, &g.hysteresis[i % 2], &s.dispatches.weak);
                 }
-            })?;
+            }
+        })
+    }
+
+    /// Hysteresis to its fixed point, a batch at a time, reading the
+    /// `changed` flag after each: for tiles, and for a run whose batches
+    /// recorded ahead did not reach it. It lists the weak pixels again
+    /// first, since the candidates may have taken their list's place.
+    pub(super) fn hysteresis_to_fixed_point(
+        &self,
+        rec: &mut Recorder,
+        s: &SizedResources,
+        at: &Placement,
+    ) -> Result<(), Error> {
+        self.encode_hysteresis(rec, s, at, 1)?;
+        loop {
             rec.flush()?;
             let changed: Vec<u32> = self.context.read(&s.changed, 0, 4)?;
             if changed[0] == 0 {
                 return Ok(());
             }
+            self.encode_hysteresis_batches(rec, s, 1)?;
         }
     }
 
-    /// The threshold, edge and angle gates, selection (§7 steps 2–5), and
+    /// The cheap gates, listing the candidates, then over that list the
+    /// edge and angle gates (§7 steps 2–4), selection (step 5) and
     /// sub-pixel refinement of the selected corners.
     pub(super) fn encode_gate_and_select(
         &self,
@@ -545,45 +582,68 @@ impl GpuDetector {
     ) -> Result<(), Error> {
         let (p, g) = (&self.pipelines, &s.groups);
         let (width, height) = (at.width, at.height);
+        rec.stage("candidates", |e| {
+            e.encoder.clear_buffer(&s.candidate_count, 0, None);
+            e.dispatch(&p.candidates, &g.candidates, groups(width), groups(height));
+            e.dispatch(&p.list_dispatch, &g.candidate_dispatch, 1, 1);
+        })?;
         rec.stage("gate", |e| {
-            e.dispatch(&p.gate, &g.gate, groups(width), groups(height))
+            e.dispatch_indirect(&p.gate, &g.gate, &s.dispatches.candidates)
         })?;
         rec.stage("select", |e| {
             e.encoder.clear_buffer(&s.count, 0, None);
-            e.dispatch(&p.select, &g.select, groups(width), groups(height));
+            e.dispatch_indirect(&p.select, &g.select, &s.dispatches.candidates);
         })?;
         if self.config.refine_radius == 0 {
             return Ok(());
         }
-        let limit = self.context.summary.max_compute_workgroups_per_dimension;
-        let list_groups = s.corner_capacity.div_ceil(64).clamp(1, limit);
         rec.stage("refine", |e| {
-            e.dispatch(&p.refine, &g.refine, list_groups, 1)
+            e.dispatch(&p.list_dispatch, &g.corner_dispatch, 1, 1);
+            e.dispatch_indirect(&p.refine, &g.refine, &s.dispatches.corners);
         })
     }
 
-    /// The compacted corner list, unsorted.
-    pub(super) fn read_corners(
+    /// Copies a run's results into the read-back buffer, submits all that
+    /// is recorded and reads them: a run's one read-back.
+    pub(super) fn read_results(
         &self,
         rec: &mut Recorder,
         s: &SizedResources,
-    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
-        rec.flush()?;
+    ) -> Result<RunResults, Error> {
+        let capacity = s.corner_capacity as u64;
         let with_angles = self.config.refine_radius > 0;
-        let (records, angles, used) = rec.host("read back", || {
-            let count: Vec<u32> = self.context.read(&s.count, 0, 4)?;
-            let kept = count[0].min(s.corner_capacity) as u64;
-            let records = self.context.read(&s.corners, 0, kept * 16)?;
-            let angles: Vec<f32> = if with_angles {
-                self.context.read(&s.angles, 0, kept * 8)?
-            } else {
-                Vec::new()
+        rec.stage("read back", |e| {
+            let copy = |e: &mut StageEncoder, from: &wgpu::Buffer, to: u64, bytes: u64| {
+                e.encoder
+                    .copy_buffer_to_buffer(from, 0, &s.read_back, to, bytes)
             };
-            let used = self.read_thresholds()?;
-            let angles: Vec<[f32; 2]> = angles.chunks(2).map(|a| [a[0], a[1]]).collect();
-            Ok((records, angles, used))
+            copy(e, &s.count, ReadBackLayout::COUNT, 4);
+            copy(e, &s.changed, ReadBackLayout::CHANGED, 4);
+            copy(
+                e,
+                &self.statistics.thresholds,
+                ReadBackLayout::THRESHOLDS,
+                16,
+            );
+            copy(e, &s.corners, ReadBackLayout::CORNERS, capacity * 16);
+            if with_angles {
+                let angles = ReadBackLayout::angles(s.corner_capacity);
+                copy(e, &s.angles, angles, capacity * 8);
+            }
         })?;
-        let records: Vec<CornerRecord> = records;
+        rec.flush()?;
+        let bytes: Vec<u8> = rec.host("map read-back", || {
+            self.context.map_read(&s.read_back, s.read_back.size())
+        })?;
+        let at = |offset: u64, len: u64| &bytes[offset as usize..(offset + len) as usize];
+        let word = |offset: u64| u32::from_le_bytes(at(offset, 4).try_into().expect("4 bytes"));
+        let kept = word(ReadBackLayout::COUNT).min(s.corner_capacity) as u64;
+        let records: &[CornerRecord] = bytemuck::cast_slice(at(ReadBackLayout::CORNERS, kept * 16));
+        let angles: &[[f32; 2]] = if with_angles {
+            bytemuck::cast_slice(at(ReadBackLayout::angles(s.corner_capacity), kept * 8))
+        } else {
+            &[]
+        };
         let corners = records
             .iter()
             .enumerate()
@@ -604,22 +664,41 @@ impl GpuDetector {
                 })
             })
             .collect::<Result<Vec<Corner>, Error>>()?;
-        Ok((corners, used))
+        let thresholds: &[f32] = bytemuck::cast_slice(at(ReadBackLayout::THRESHOLDS, 16));
+        Ok(RunResults {
+            corners,
+            thresholds: self.thresholds_used(thresholds),
+            hysteresis_changed: word(ReadBackLayout::CHANGED) != 0,
+        })
     }
 
     /// The thresholds this image ran with, as the GPU holds them.
     pub(super) fn read_thresholds(&self) -> Result<EdgeThresholdsUsed, Error> {
         let t: Vec<f32> = self.context.read(&self.statistics.thresholds, 0, 16)?;
+        Ok(self.thresholds_used(&t))
+    }
+
+    /// `(low, high, noise level, 0)` as `edge_thresholds.wgsl` writes them.
+    fn thresholds_used(&self, t: &[f32]) -> EdgeThresholdsUsed {
         let adaptive = matches!(
             self.config.canny.thresholds,
             EdgeThresholds::Adaptive { .. }
         );
-        Ok(EdgeThresholdsUsed {
+        EdgeThresholdsUsed {
             low: t[0] as f64,
             high: t[1] as f64,
             noise_level: adaptive.then_some(t[2] as f64),
-        })
+        }
     }
+}
+
+/// What a run reads back.
+pub(super) struct RunResults {
+    /// The compacted corner list, unsorted.
+    pub corners: Vec<Corner>,
+    pub thresholds: EdgeThresholdsUsed,
+    /// Whether hysteresis's last batch still changed something.
+    pub hysteresis_changed: bool,
 }
 
 /// Writes `bytes` at the start of `buffer`, the last word padded with 0:

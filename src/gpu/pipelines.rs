@@ -22,9 +22,11 @@ pub(super) struct Pipelines {
     pub canny_nms: wgpu::ComputePipeline,
     pub hysteresis_seed: wgpu::ComputePipeline,
     pub hysteresis: wgpu::ComputePipeline,
+    pub candidates: wgpu::ComputePipeline,
     pub gate: wgpu::ComputePipeline,
     pub select: wgpu::ComputePipeline,
     pub refine: wgpu::ComputePipeline,
+    pub list_dispatch: wgpu::ComputePipeline,
 }
 
 impl Pipelines {
@@ -50,7 +52,11 @@ impl Pipelines {
             ("LOW_RATIO", low_ratio),
         ];
         let refine_radius = [("REFINE_RADIUS", config.refine_radius as f64), tie];
-        let jobs: [PipelineJob; 15] = [
+        let max_groups = [(
+            "MAX_GROUPS",
+            c.summary.max_compute_workgroups_per_dimension as f64,
+        )];
+        let jobs: [PipelineJob; 17] = [
             ("decode", shaders::DECODE, &[]),
             ("submask_horizontal", &sources.horizontal, &half_size),
             ("submask_vertical", &sources.vertical, &half_size),
@@ -63,9 +69,11 @@ impl Pipelines {
             ("canny_nms", shaders::CANNY_NMS, &[tie]),
             ("hysteresis_seed", shaders::HYSTERESIS_SEED, &[]),
             ("hysteresis", shaders::HYSTERESIS, &[]),
+            ("candidates", shaders::CANDIDATES, &[]),
             ("gate", shaders::GATE, &edge_radius),
             ("select", shaders::SELECT, &nms_radius),
             ("refine", shaders::REFINE, &refine_radius),
+            ("list_dispatch", shaders::LIST_DISPATCH, &max_groups),
         ];
         // Compiling the shaders is most of a detector's start-up (on
         // lavapipe: 220-300 ms of about 350 at 320x240), and each compiles
@@ -86,8 +94,8 @@ impl Pipelines {
                 .collect()
         });
         let Ok(
-            [decode, horizontal, vertical, combine, reduce_max, gaussian, sobel, gradient_histogram, edge_thresholds, canny_nms, hysteresis_seed, hysteresis, gate, select, refine],
-        ) = <[wgpu::ComputePipeline; 15]>::try_from(built)
+            [decode, horizontal, vertical, combine, reduce_max, gaussian, sobel, gradient_histogram, edge_thresholds, canny_nms, hysteresis_seed, hysteresis, candidates, gate, select, refine, list_dispatch],
+        ) = <[wgpu::ComputePipeline; 17]>::try_from(built)
         else {
             unreachable!("one pipeline per job")
         };
@@ -104,9 +112,11 @@ impl Pipelines {
             canny_nms,
             hysteresis_seed,
             hysteresis,
+            candidates,
             gate,
             select,
             refine,
+            list_dispatch,
         }
     }
 }

@@ -45,6 +45,26 @@ impl StageEncoder<'_> {
         x: u32,
         y: u32,
     ) {
+        let mut pass = self.pass();
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, group, &[]);
+        pass.dispatch_workgroups(x, y, 1);
+    }
+
+    /// A dispatch whose workgroup counts a shader wrote into `counts`.
+    pub fn dispatch_indirect(
+        &mut self,
+        pipeline: &wgpu::ComputePipeline,
+        group: &wgpu::BindGroup,
+        counts: &wgpu::Buffer,
+    ) {
+        let mut pass = self.pass();
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, group, &[]);
+        pass.dispatch_workgroups_indirect(counts, 0);
+    }
+
+    fn pass(&mut self) -> wgpu::ComputePass<'_> {
         let timestamp_writes =
             self.timestamps
                 .map(|(query_set, stage)| wgpu::ComputePassTimestampWrites {
@@ -53,15 +73,11 @@ impl StageEncoder<'_> {
                     end_of_pass_write_index: Some(2 * stage + 1),
                 });
         *self.begun = true;
-        let mut pass = self
-            .encoder
+        self.encoder
             .begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: None,
                 timestamp_writes,
-            });
-        pass.set_pipeline(pipeline);
-        pass.set_bind_group(0, group, &[]);
-        pass.dispatch_workgroups(x, y, 1);
+            })
     }
 }
 

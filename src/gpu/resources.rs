@@ -18,6 +18,10 @@ pub(super) fn groups(n: u32) -> u32 {
     n.div_ceil(TILE)
 }
 
+/// Bytes of the read-back's header: the corner count, hysteresis's
+/// `changed` flag, two spare words, then the four edge-threshold floats.
+const READ_BACK_HEADER: u64 = 32;
+
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 pub(super) struct DecodeParams {
@@ -153,9 +157,23 @@ pub(super) struct BindGroups {
     pub hysteresis_seed: wgpu::BindGroup,
     /// Forward and backward through the list of weak pixels.
     pub hysteresis: [wgpu::BindGroup; 2],
+    pub candidates: wgpu::BindGroup,
     pub gate: wgpu::BindGroup,
     pub select: wgpu::BindGroup,
     pub refine: wgpu::BindGroup,
+    /// `list_dispatch.wgsl` for the weak pixels, the candidates and the
+    /// corners.
+    pub weak_dispatch: wgpu::BindGroup,
+    pub candidate_dispatch: wgpu::BindGroup,
+    pub corner_dispatch: wgpu::BindGroup,
+}
+
+/// Workgroup counts that `list_dispatch.wgsl` writes for the stages over a
+/// list, read by `dispatch_workgroups_indirect`.
+pub(super) struct ListDispatches {
+    pub weak: wgpu::Buffer,
+    pub candidates: wgpu::Buffer,
+    pub corners: wgpu::Buffer,
 }
 
 /// Buffers for planes of up to `capacity_width × capacity_height` pixels.
@@ -180,13 +198,22 @@ pub(super) struct SizedResources {
     /// when the uniforms say the run is masked).
     pub roi: wgpu::Buffer,
     pub changed: wgpu::Buffer,
+    /// A copy of `changed` taken before each hysteresis batch.
+    pub go: wgpu::Buffer,
     pub weak_count: wgpu::Buffer,
+    /// Hysteresis's weak pixels, then the gate's candidates.
+    pub pixel_list: wgpu::Buffer,
+    pub candidate_count: wgpu::Buffer,
+    pub dispatches: ListDispatches,
     pub count: wgpu::Buffer,
     pub corners: wgpu::Buffer,
     /// Per corner: (opening, bisector) degrees, opening −1 where unknown.
     pub angles: wgpu::Buffer,
     /// Entries in `corners`.
     pub corner_capacity: u32,
+    /// Where a run's results are copied for the host: the header (see
+    /// `READ_BACK_HEADER`), the corners, their angles. Made once.
+    pub read_back: wgpu::Buffer,
     pub groups: BindGroups,
 }
 
@@ -274,11 +301,27 @@ impl SizedResources {
         let survivors = c.storage("survivors", pixels * 4);
         let roi = c.storage("region of interest", pixels.div_ceil(4) * 4);
         let changed = c.storage("changed", 4);
+        let go = c.storage("go", 4);
         let weak_count = c.storage("weak count", 4);
-        let weak_pixels = c.storage("weak pixels", pixels * 4);
+        // Hysteresis's weak pixels, then the gate's candidates: one list of
+        // pixel indices, since hysteresis is over when the candidates are
+        // listed.
+        let pixel_list = c.storage("pixel list", pixels * 4);
+        let candidate_count = c.storage("candidate count", 4);
+        let dispatches = ListDispatches {
+            weak: c.indirect("weak pixels' workgroups"),
+            candidates: c.indirect("candidates' workgroups"),
+            corners: c.indirect("corners' workgroups"),
+        };
         let count = c.storage("count", 4);
         let corners = c.storage("corners", corner_capacity as u64 * 16);
         let angles = c.storage("corner angles", corner_capacity as u64 * 8);
+        let read_back = c.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("read-back"),
+            size: READ_BACK_HEADER + corner_capacity as u64 * 24,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
 
         let groups = BindGroups {
             decode: c.bind_group(&p.decode, &[&u.decode, &words, &image]),
@@ -312,34 +355,60 @@ impl SizedResources {
             ),
             hysteresis_seed: c.bind_group(
                 &p.hysteresis_seed,
-                &[&u.size, &edges, &weak_count, &weak_pixels],
+                &[&u.size, &edges, &weak_count, &pixel_list],
             ),
             hysteresis: [&u.hysteresis_forward, &u.hysteresis_backward].map(|direction| {
                 c.bind_group(
                     &p.hysteresis,
-                    &[direction, &edges, &weak_count, &weak_pixels, &changed],
+                    &[direction, &edges, &weak_count, &pixel_list, &changed, &go],
                 )
             }),
+            candidates: c.bind_group(
+                &p.candidates,
+                &[
+                    &u.gate,
+                    &cornerness,
+                    &maximum,
+                    &roi,
+                    &survivors,
+                    &candidate_count,
+                    &pixel_list,
+                ],
+            ),
             gate: c.bind_group(
                 &p.gate,
                 &[
                     &u.gate,
                     &cornerness,
-                    &maximum,
                     &gradient,
                     &edges,
+                    &candidate_count,
+                    &pixel_list,
                     &survivors,
-                    &roi,
                 ],
             ),
             select: c.bind_group(
                 &p.select,
-                &[&u.select, &survivors, &types, &count, &corners],
+                &[
+                    &u.select,
+                    &survivors,
+                    &types,
+                    &candidate_count,
+                    &pixel_list,
+                    &count,
+                    &corners,
+                ],
             ),
             refine: c.bind_group(
                 &p.refine,
                 &[&u.refine, &gradient, &count, &corners, &angles],
             ),
+            weak_dispatch: c.bind_group(&p.list_dispatch, &[&weak_count, &dispatches.weak]),
+            candidate_dispatch: c.bind_group(
+                &p.list_dispatch,
+                &[&candidate_count, &dispatches.candidates],
+            ),
+            corner_dispatch: c.bind_group(&p.list_dispatch, &[&count, &dispatches.corners]),
         };
         c.take_error()?;
         Ok(SizedResources {
@@ -361,11 +430,16 @@ impl SizedResources {
             survivors,
             roi,
             changed,
+            go,
             weak_count,
+            pixel_list,
+            candidate_count,
+            dispatches,
             count,
             corners,
             angles,
             corner_capacity,
+            read_back,
             groups,
         })
     }
@@ -402,6 +476,8 @@ impl SizedResources {
         );
         write(&u.hysteresis_forward, bytemuck::cast_slice(&[w, h, 0, 0]));
         write(&u.hysteresis_backward, bytemuck::cast_slice(&[w, h, 1, 0]));
+        // Hysteresis's first batch runs (see hysteresis.wgsl).
+        write(&self.changed, bytemuck::bytes_of(&1u32));
         let gate = GateParams::new(config);
         let gate = GateUniform {
             width: w,
@@ -441,7 +517,7 @@ impl SizedResources {
     }
 
     /// Every buffer a stage writes, for poisoning before a test run.
-    pub fn intermediates(&self) -> [&wgpu::Buffer; 12] {
+    pub fn intermediates(&self) -> [&wgpu::Buffer; 13] {
         [
             &self.image,
             &self.horizontal,
@@ -454,7 +530,22 @@ impl SizedResources {
             &self.gradient,
             &self.edges,
             &self.survivors,
+            &self.pixel_list,
             &self.corners,
         ]
+    }
+}
+
+/// Where the read-back buffer holds each part of a run's results.
+pub(super) struct ReadBackLayout;
+
+impl ReadBackLayout {
+    pub const COUNT: u64 = 0;
+    pub const CHANGED: u64 = 4;
+    pub const THRESHOLDS: u64 = 16;
+    pub const CORNERS: u64 = READ_BACK_HEADER;
+
+    pub fn angles(corner_capacity: u32) -> u64 {
+        READ_BACK_HEADER + corner_capacity as u64 * 16
     }
 }

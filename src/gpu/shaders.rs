@@ -12,9 +12,11 @@ pub const EDGE_THRESHOLDS: &str = include_str!("../../shaders/edge_thresholds.wg
 pub const CANNY_NMS: &str = include_str!("../../shaders/canny_nms.wgsl");
 pub const HYSTERESIS_SEED: &str = include_str!("../../shaders/hysteresis_seed.wgsl");
 pub const HYSTERESIS: &str = include_str!("../../shaders/hysteresis.wgsl");
+pub const CANDIDATES: &str = include_str!("../../shaders/candidates.wgsl");
 pub const GATE: &str = include_str!("../../shaders/gate.wgsl");
 pub const SELECT: &str = include_str!("../../shaders/select.wgsl");
 pub const REFINE: &str = include_str!("../../shaders/refine.wgsl");
+pub const LIST_DISPATCH: &str = include_str!("../../shaders/list_dispatch.wgsl");
 
 /// Replaces the one-line declaration `const NAME ...;` in `source` by
 /// `const NAME = array<TYPE, len>(values);`. WGSL has no override arrays, so
@@ -57,7 +59,7 @@ pub fn vec4(v: [f32; 4]) -> String {
 }
 
 /// Every shader with its file name, for validation.
-pub const ALL: [(&str, &str); 15] = [
+pub const ALL: [(&str, &str); 17] = [
     ("decode.wgsl", DECODE),
     ("submask_horizontal.wgsl", SUBMASK_HORIZONTAL),
     ("submask_vertical.wgsl", SUBMASK_VERTICAL),
@@ -70,7 +72,9 @@ pub const ALL: [(&str, &str); 15] = [
     ("canny_nms.wgsl", CANNY_NMS),
     ("hysteresis_seed.wgsl", HYSTERESIS_SEED),
     ("hysteresis.wgsl", HYSTERESIS),
+    ("candidates.wgsl", CANDIDATES),
     ("gate.wgsl", GATE),
     ("select.wgsl", SELECT),
     ("refine.wgsl", REFINE),
+    ("list_dispatch.wgsl", LIST_DISPATCH),
 ];

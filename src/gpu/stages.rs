@@ -25,6 +25,12 @@ pub struct GpuStages {
     pub nms_classes: Plane<u32>,
     /// Edge classes after hysteresis.
     pub edges: Plane<u32>,
+    /// The pixels (row-major indices) that passed the cheap half of the
+    /// gate, in the order listed.
+    pub candidates: Vec<u32>,
+    /// For the weak pixels, the candidates and the corners: the list's
+    /// length and the workgroup counts `list_dispatch.wgsl` wrote for it.
+    pub list_dispatches: [(u32, [u32; 3]); 3],
     /// The gate's output: the cornerness where a pixel survives, else 0.
     pub survivors: Plane<f32>,
     /// The histogram of |g|² keys (adaptive thresholds only; else empty).
@@ -67,6 +73,18 @@ impl GpuStages {
         let extended_rows = ((width + wu) * height) as u64;
         let extended = ((width + wu) * (height + wu)) as u64;
         let maximum: Vec<u32> = c.read(&s.maximum, 0, 4)?;
+        let candidate_count: Vec<u32> = c.read(&s.candidate_count, 0, 4)?;
+        let candidates = c.read(&s.pixel_list, 0, candidate_count[0] as u64 * 4)?;
+        let dispatch = |count: &wgpu::Buffer, counts: &wgpu::Buffer| -> Result<_, Error> {
+            let n: Vec<u32> = c.read(count, 0, 4)?;
+            let args: Vec<u32> = c.read(counts, 0, 12)?;
+            Ok((n[0], [args[0], args[1], args[2]]))
+        };
+        let list_dispatches = [
+            dispatch(&s.weak_count, &s.dispatches.weak)?,
+            dispatch(&s.candidate_count, &s.dispatches.candidates)?,
+            dispatch(&s.count, &s.dispatches.corners)?,
+        ];
         let gradient = read(&s.gradient, pixels, 8)?;
         Ok(GpuStages {
             image: Plane::new(width, height, read(&s.image, pixels, 4)?),
@@ -103,6 +121,8 @@ impl GpuStages {
             ),
             nms_classes: Plane::new(width, height, read_u32(snapshot)?),
             edges: Plane::new(width, height, read_u32(&s.edges)?),
+            candidates,
+            list_dispatches,
             survivors: Plane::new(width, height, read(&s.survivors, pixels, 4)?),
             histogram,
             edge_thresholds,

@@ -222,7 +222,7 @@ impl GpuDetector {
                 let mut rec = Recorder::new(&self.context, false);
                 self.encode_cornerness_and_gradient(&mut rec, s, &at)?;
                 self.encode_gate_and_select(&mut rec, s, &at)?;
-                Ok(self.read_corners(&mut rec, s)?.0)
+                Ok(self.read_results(&mut rec, s)?.corners)
             })?);
         }
         merge_and_sort(&mut corners);
@@ -353,7 +353,7 @@ impl GpuDetector {
                         .queue
                         .write_buffer(&s.edges, 0, bytemuck::cast_slice(&classes));
                     let mut rec = Recorder::new(&self.context, false);
-                    self.hysteresis(&mut rec, s, &at)?;
+                    self.hysteresis_to_fixed_point(&mut rec, s, &at)?;
                     self.context
                         .read::<u32>(&s.edges, 0, classes.len() as u64 * 4)
                 })?;

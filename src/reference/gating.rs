@@ -1,5 +1,6 @@
-//! f64 twins of `shaders/gate.wgsl` (threshold, edge gating, gradient-angle
-//! gating: paper §7 steps 2–4) and `shaders/select.wgsl` (non-maximum
+//! f64 twins of `shaders/candidates.wgsl` (threshold, border margin, region
+//! of interest: paper §7 steps 2–3), `shaders/gate.wgsl` (edge gating,
+//! gradient-angle gating: step 4) and `shaders/select.wgsl` (non-maximum
 //! suppression among the survivors and compaction: step 5).
 //!
 //! Suppression runs after the gates, among survivors only: a straight edge
@@ -72,32 +73,46 @@ pub fn gate_within(
     params: &GateParams,
     roi: Option<&Roi>,
 ) -> Plane<f64> {
+    let mut survivors = cornerness.map(|_| 0.0);
+    for (c, r) in candidates(cornerness, max_response, params, roi) {
+        if near_edge(edges, c, r, params.edge_radius as i64)
+            && spans_two_orientations(gradient, edges, c, r, params)
+        {
+            survivors.set(c, r, cornerness.get(c, r));
+        }
+    }
+    survivors
+}
+
+/// The pixels that pass the threshold, the border margin and the region of
+/// interest, in row-major order: the cheap half of the gate, which the edge
+/// and angle gates then judge.
+pub fn candidates(
+    cornerness: &Plane<f64>,
+    max_response: f64,
+    params: &GateParams,
+    roi: Option<&Roi>,
+) -> Vec<(i64, i64)> {
     let threshold = f64::max(
         params.threshold_relative * max_response,
         params.threshold_absolute,
     );
-    let mut survivors = cornerness.map(|_| 0.0);
     let (width, height) = (cornerness.width as i64, cornerness.height as i64);
     let margin = params.border_margin as i64;
-    for (c, r) in cornerness.coordinates() {
-        if roi.is_some_and(|m| !m.allows(c as u32, r as u32)) {
-            continue;
-        }
-        let response = cornerness.get(c, r);
-        if !(max_response > 0.0 && response > 0.0 && response >= threshold) {
-            continue;
-        }
-        if c < margin || r < margin || c >= width - margin || r >= height - margin {
-            continue;
-        }
-        if !near_edge(edges, c, r, params.edge_radius as i64) {
-            continue;
-        }
-        if spans_two_orientations(gradient, edges, c, r, params) {
-            survivors.set(c, r, response);
-        }
-    }
-    survivors
+    cornerness
+        .coordinates()
+        .filter(|&(c, r)| {
+            let response = cornerness.get(c, r);
+            roi.is_none_or(|m| m.allows(c as u32, r as u32))
+                && max_response > 0.0
+                && response > 0.0
+                && response >= threshold
+                && c >= margin
+                && r >= margin
+                && c < width - margin
+                && r < height - margin
+        })
+        .collect()
 }
 
 fn near_edge(edges: &Plane<u32>, c: i64, r: i64, radius: i64) -> bool {

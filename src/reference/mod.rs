@@ -28,6 +28,13 @@ pub fn decode(input: &GrayInput) -> Plane<f64> {
     Plane::new(input.width as usize, input.height as usize, data)
 }
 
+/// Twin of `shaders/list_dispatch.wgsl`: the workgroups, of 64
+/// invocations, that a stage walking a list of `count` entries is
+/// dispatched with, at most `max_groups` (the stage strides over the rest).
+pub fn list_dispatch(count: u32, max_groups: u32) -> [u32; 3] {
+    [count.div_ceil(64).min(max_groups), 1, 1]
+}
+
 /// The detector on the CPU in f64.
 pub struct ReferenceDetector {
     config: DetectorConfig,
