@@ -34,10 +34,13 @@ struct Responses {
     types_9_12: vec4<f32>,
 }
 
-fn add(r: ptr<function, Responses>, feature: u32, value: f32) {
-    (*r).types_1_4 += value * WEIGHTS[3u * feature];
-    (*r).types_5_8 += value * WEIGHTS[3u * feature + 1u];
-    (*r).types_9_12 += value * WEIGHTS[3u * feature + 2u];
+// The weights come as constant indices into WEIGHTS, which WGSL folds into
+// literals: indexed by a variable, the array was copied into a local for
+// each feature, and compiling that took 80-110 ms on lavapipe.
+fn add(r: ptr<function, Responses>, value: f32, types_1_4: vec4<f32>, types_5_8: vec4<f32>, types_9_12: vec4<f32>) {
+    (*r).types_1_4 += value * types_1_4;
+    (*r).types_5_8 += value * types_5_8;
+    (*r).types_9_12 += value * types_9_12;
 }
 
 struct Best {
@@ -77,27 +80,27 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
 
     var r = Responses(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
     // Non-cone blocks: −(sine ⊗ sine).
-    add(&r, 0u, -a_up.x);
-    add(&r, 1u, -a_up_left.x);
-    add(&r, 2u, -a_left.x);
-    add(&r, 3u, -a_here.x);
+    add(&r, -a_up.x, WEIGHTS[0], WEIGHTS[1], WEIGHTS[2]);
+    add(&r, -a_up_left.x, WEIGHTS[3], WEIGHTS[4], WEIGHTS[5]);
+    add(&r, -a_left.x, WEIGHTS[6], WEIGHTS[7], WEIGHTS[8]);
+    add(&r, -a_here.x, WEIGHTS[9], WEIGHTS[10], WEIGHTS[11]);
     // Cone blocks along x: sine along x, cosh along y (reversed looking up).
-    add(&r, 4u, a_up.z);
-    add(&r, 5u, a_up_left.z);
-    add(&r, 6u, a_left.y);
-    add(&r, 7u, a_here.y);
+    add(&r, a_up.z, WEIGHTS[12], WEIGHTS[13], WEIGHTS[14]);
+    add(&r, a_up_left.z, WEIGHTS[15], WEIGHTS[16], WEIGHTS[17]);
+    add(&r, a_left.y, WEIGHTS[18], WEIGHTS[19], WEIGHTS[20]);
+    add(&r, a_here.y, WEIGHTS[21], WEIGHTS[22], WEIGHTS[23]);
     // Cone blocks along y: cosh along x (reversed looking left), sine along y.
-    add(&r, 8u, a_up.w);
-    add(&r, 9u, b_up_left.x);
-    add(&r, 10u, b_left.x);
-    add(&r, 11u, a_here.w);
+    add(&r, a_up.w, WEIGHTS[24], WEIGHTS[25], WEIGHTS[26]);
+    add(&r, b_up_left.x, WEIGHTS[27], WEIGHTS[28], WEIGHTS[29]);
+    add(&r, b_left.x, WEIGHTS[30], WEIGHTS[31], WEIGHTS[32]);
+    add(&r, a_here.w, WEIGHTS[33], WEIGHTS[34], WEIGHTS[35]);
     // Rays +x, +y, −x, −y.
-    add(&r, 12u, b_here.z);
-    add(&r, 13u, b_up.y);
-    add(&r, 14u, b_left.z);
-    add(&r, 15u, b_here.y);
+    add(&r, b_here.z, WEIGHTS[36], WEIGHTS[37], WEIGHTS[38]);
+    add(&r, b_up.y, WEIGHTS[39], WEIGHTS[40], WEIGHTS[41]);
+    add(&r, b_left.z, WEIGHTS[42], WEIGHTS[43], WEIGHTS[44]);
+    add(&r, b_here.y, WEIGHTS[45], WEIGHTS[46], WEIGHTS[47]);
     // Box sum (zero-mean correction).
-    add(&r, 16u, b_here.w);
+    add(&r, b_here.w, WEIGHTS[48], WEIGHTS[49], WEIGHTS[50]);
 
     var best = Best(r.types_1_4.x, 1u);
     keep_best(&best, r.types_1_4, 1u);

@@ -12,7 +12,10 @@ struct Params {
     origin_x: u32,
     origin_y: u32,
     capacity: u32,
-    _pad0: u32,
+    // Window radius, pixels. A uniform rather than an override: unrolled,
+    // the window loops took most of the detector's shader compilation (80 ms
+    // on lavapipe), for a stage that runs over a few hundred corners.
+    radius: u32,
     _pad1: u32,
     _pad2: u32,
 }
@@ -24,8 +27,6 @@ struct Corner {
     corner_type: u32,
 }
 
-// Window radius, pixels.
-override REFINE_RADIUS: u32;
 // det(A) ≥ MIN_CONDITION · trace(A)²: two edge directions in the window.
 const MIN_CONDITION: f32 = 0.01;
 
@@ -68,7 +69,7 @@ fn unit(v: vec2<f32>) -> vec2<f32> {
 // The least-squares meeting point of the edges' lines, as an offset from
 // the detection; zero where the window is ill-conditioned or it lands too far.
 fn refined_offset(column: i32, row: i32) -> vec2<f32> {
-    let r = i32(REFINE_RADIUS);
+    let r = i32(params.radius);
     var a00 = 0.0;
     var a01 = 0.0;
     var a11 = 0.0;
@@ -95,7 +96,7 @@ fn refined_offset(column: i32, row: i32) -> vec2<f32> {
         return vec2<f32>(0.0);
     }
     let offset = vec2<f32>(a11 * b0 - a01 * b1, a00 * b1 - a01 * b0) / det;
-    let reach = 2.0 * f32(REFINE_RADIUS);
+    let reach = 2.0 * f32(params.radius);
     if dot(offset, offset) > reach * reach {
         return vec2<f32>(0.0);
     }
@@ -124,7 +125,7 @@ fn edge_of(v: vec2<f32>, u1: vec2<f32>, u2: vec2<f32>) -> u32 {
 // Opening angle and bisector from two clusters of the window's gradients.
 fn corner_angle(column: i32, row: i32, apex: vec2<f32>) -> vec2<f32> {
     let none = vec2<f32>(-1.0, 0.0);
-    let r = i32(REFINE_RADIUS);
+    let r = i32(params.radius);
     // 2-means' start: the doubled gradients (unit vectors weighted by |g|²)
     // split across their mean along the axis of largest spread (see
     // `reference::angle::initial_split`): nothing picks one of two near-equal

@@ -38,5 +38,12 @@ pub fn run() -> ExitCode {
         "timestamp queries: {}",
         if s.timestamp_queries { "yes" } else { "no" }
     );
+    let _ = writeln!(
+        text,
+        "pipeline cache: {}",
+        s.pipeline_cache
+            .as_ref()
+            .map_or("none".to_string(), |p| p.display().to_string())
+    );
     emit(&text)
 }

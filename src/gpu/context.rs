@@ -3,6 +3,8 @@
 
 use std::sync::{Arc, Mutex};
 
+use super::pipeline_cache::DiskPipelineCache;
+
 use bytemuck::Pod;
 use wgpu::util::DeviceExt;
 
@@ -19,6 +21,10 @@ pub struct AdapterSummary {
     pub max_buffer_size: u64,
     pub max_compute_workgroups_per_dimension: u32,
     pub timestamp_queries: bool,
+    /// The file that keeps compiled pipelines between processes, where the
+    /// adapter has a pipeline cache and there is a cache directory (see
+    /// `src/gpu/pipeline_cache.rs`).
+    pub pipeline_cache: Option<std::path::PathBuf>,
 }
 
 /// A device and queue on the first adapter found, with errors captured
@@ -32,6 +38,7 @@ pub struct GpuContext {
     /// on a lost device (they are "surfaced via the device-lost callback"),
     /// so this, not `errors`, is what tells a lost device apart.
     lost: Arc<Mutex<Option<String>>>,
+    pipeline_cache: Option<DiskPipelineCache>,
 }
 
 /// The window-system surface extensions that wgpu-hal enables on every
@@ -119,11 +126,8 @@ impl GpuContext {
         let info = adapter.get_info();
         let limits = adapter.limits();
         let timestamp_queries = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
-        let required_features = if timestamp_queries {
-            wgpu::Features::TIMESTAMP_QUERY
-        } else {
-            wgpu::Features::empty()
-        };
+        let required_features =
+            adapter.features() & (wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::PIPELINE_CACHE);
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("optcorner"),
             required_features,
@@ -155,6 +159,7 @@ impl GpuContext {
                 .unwrap_or_else(|p| p.into_inner())
                 .get_or_insert(why);
         });
+        let pipeline_cache = DiskPipelineCache::open(&device, &info);
         let summary = AdapterSummary {
             name: info.name.clone(),
             backend: format!("{:?}", info.backend),
@@ -166,6 +171,7 @@ impl GpuContext {
             max_buffer_size: limits.max_buffer_size,
             max_compute_workgroups_per_dimension: limits.max_compute_workgroups_per_dimension,
             timestamp_queries,
+            pipeline_cache: pipeline_cache.as_ref().map(|c| c.path().to_path_buf()),
         };
         Ok(GpuContext {
             device,
@@ -173,6 +179,7 @@ impl GpuContext {
             summary,
             errors,
             lost,
+            pipeline_cache,
         })
     }
 
@@ -239,8 +246,15 @@ impl GpuContext {
                     // Every shader writes its workgroup memory before reading it.
                     zero_initialize_workgroup_memory: false,
                 },
-                cache: None,
+                cache: self.pipeline_cache.as_ref().map(|c| &c.cache),
             })
+    }
+
+    /// Keeps what the pipeline cache learnt for the next process.
+    pub fn save_pipeline_cache(&self) {
+        if let Some(cache) = &self.pipeline_cache {
+            cache.save();
+        }
     }
 
     /// A storage buffer of `size` bytes that can also be cleared, written and

@@ -68,6 +68,7 @@ impl GpuDetector {
     pub fn with_context(context: GpuContext, config: DetectorConfig) -> Result<GpuDetector, Error> {
         config.validate()?;
         let pipelines = Pipelines::new(&context, &config);
+        context.save_pipeline_cache();
         let statistics = EdgeStatistics::new(&context);
         context.take_error()?;
         Ok(GpuDetector {

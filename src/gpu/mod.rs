@@ -2,6 +2,7 @@
 
 pub mod context;
 mod detector;
+mod pipeline_cache;
 mod pipelines;
 mod recorder;
 mod resources;

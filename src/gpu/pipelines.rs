@@ -51,7 +51,6 @@ impl Pipelines {
             ("CONTRAST_FRACTION", contrast_fraction),
             ("LOW_RATIO", low_ratio),
         ];
-        let refine_radius = [("REFINE_RADIUS", config.refine_radius as f64), tie];
         let max_groups = [(
             "MAX_GROUPS",
             c.summary.max_compute_workgroups_per_dimension as f64,
@@ -72,7 +71,7 @@ impl Pipelines {
             ("candidates", shaders::CANDIDATES, &[]),
             ("gate", shaders::GATE, &edge_radius),
             ("select", shaders::SELECT, &nms_radius),
-            ("refine", shaders::REFINE, &refine_radius),
+            ("refine", shaders::REFINE, &[tie]),
             ("list_dispatch", shaders::LIST_DISPATCH, &max_groups),
         ];
         // Compiling the shaders is most of a detector's start-up (on

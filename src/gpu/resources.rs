@@ -125,7 +125,8 @@ struct RefineUniform {
     origin_x: u32,
     origin_y: u32,
     capacity: u32,
-    _pad: [u32; 3],
+    radius: u32,
+    _pad: [u32; 2],
 }
 
 struct Uniforms {
@@ -511,7 +512,8 @@ impl SizedResources {
             origin_x: at.origin_x,
             origin_y: at.origin_y,
             capacity: self.corner_capacity,
-            _pad: [0; 3],
+            radius: config.refine_radius,
+            _pad: [0; 2],
         };
         write(&u.refine, bytemuck::bytes_of(&refine));
     }
