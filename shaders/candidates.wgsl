@@ -9,26 +9,6 @@
 // so a dense gate paid for its windows at every pixel. The list's order
 // follows scheduling; no later stage depends on it.
 
-struct Params {
-    // this run's plane (the whole image, or a tile with its apron)
-    width: u32,
-    height: u32,
-    // the plane's place in the whole image
-    origin_x: u32,
-    origin_y: u32,
-    image_width: u32,
-    image_height: u32,
-    border_margin: u32,
-    // 1: only pixels that `roi` allows can survive
-    masked: u32,
-    threshold_relative: f32,
-    threshold_absolute: f32,
-    // cos² of the angle tolerance (gate.wgsl)
-    angle_cos2: f32,
-    _pad1: u32,
-}
-
-@group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> cornerness: array<f32>;
 // The order-preserving encoding written by reduce_max.wgsl.
 @group(0) @binding(2) var<storage, read> maximum: array<u32>;

@@ -4,13 +4,6 @@
 // beat a pixel, and it must beat one of them. Neighbours outside the
 // image count as 0.
 
-struct Params {
-    width: u32,
-    height: u32,
-    _pad0: u32,
-    _pad1: u32,
-}
-
 const TAN_22_5: f32 = 0.41421356237;
 
 // The tie rule of `symmetry::beats`: `a` exceeds `b` by more than the tie
@@ -21,7 +14,6 @@ fn beats(a: f32, b: f32) -> bool {
     return a > b * (1.0 + TIE_TOLERANCE);
 }
 
-@group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> gradient: array<vec2<f32>>;
 @group(0) @binding(2) var<storage, read_write> classes: array<u32>;
 // (low, high, …): edge_thresholds.wgsl's, or the absolute ones the host wrote.

@@ -4,15 +4,6 @@
 // The host uploads the image's bytes as they are, so no per-pixel work runs on
 // the CPU; u8 and u16 pixels are unpacked from little-endian u32 words.
 
-struct Params {
-    width: u32,
-    height: u32,
-    // 0: u8, 1: u16, 2: f32
-    format: u32,
-    scale: f32,
-}
-
-@group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> words: array<u32>;
 @group(0) @binding(2) var<storage, read_write> image: array<f32>;
 

@@ -13,9 +13,9 @@ const KEY_SHIFT: u32 = 16u;
 const BINS: u32 = 32768u;
 const RAYLEIGH_MEDIAN: f32 = 1.1774100225;
 
-@group(0) @binding(0) var<storage, read> histogram: array<u32>;
+@group(0) @binding(1) var<storage, read> histogram: array<u32>;
 // (low, high, noise level, 0)
-@group(0) @binding(1) var<storage, read_write> thresholds: vec4<f32>;
+@group(0) @binding(2) var<storage, read_write> thresholds: vec4<f32>;
 
 // The value of rank `rank` inside bin `key`, `below` values lying lower.
 fn interpolated(key: u32, below: u32, count: u32, rank: u32) -> f32 {

@@ -6,24 +6,6 @@
 // that passes into the survivors plane (candidates.wgsl cleared it);
 // select.wgsl then suppresses non-maxima among the survivors.
 
-struct Params {
-    // this run's plane (the whole image, or a tile with its apron)
-    width: u32,
-    height: u32,
-    // the plane's place in the whole image (candidates.wgsl)
-    origin_x: u32,
-    origin_y: u32,
-    image_width: u32,
-    image_height: u32,
-    border_margin: u32,
-    masked: u32,
-    threshold_relative: f32,
-    threshold_absolute: f32,
-    // cos² of the angle tolerance
-    angle_cos2: f32,
-    _pad1: u32,
-}
-
 const STRONG_EDGE: u32 = 2u;
 // Invocations per workgroup of the stages over a list (list_dispatch.wgsl).
 const LIST_GROUP: u32 = 64u;
@@ -39,7 +21,6 @@ fn beats(a: f32, b: f32) -> bool {
 // A candidate needs an edge pixel within this Chebyshev radius.
 override EDGE_RADIUS: u32;
 
-@group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> cornerness: array<f32>;
 @group(0) @binding(2) var<storage, read> gradient: array<vec2<f32>>;
 @group(0) @binding(3) var<storage, read> edges: array<u32>;

@@ -1,18 +1,12 @@
 // Canny, step 1: one direction of the separable Gaussian smoothing, over
 // clamped pixels. The host runs it along rows, then along columns.
 
-struct Params {
-    width: u32,
-    height: u32,
-    _pad: u32,
-    // 0: along rows, 1: along columns
-    vertical: u32,
-}
-
 // The kernel's radius.
 override RADIUS: u32;
+// false: along rows; true: along columns (a pipeline each, so that no
+// invocation evaluates both sides of the choice, as CPU drivers would).
+override VERTICAL: bool;
 
-@group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> source: array<f32>;
 @group(0) @binding(2) var<storage, read_write> destination: array<f32>;
 
@@ -29,7 +23,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     for (var j = -r; j <= r; j++) {
         var column = i32(id.x);
         var row = i32(id.y);
-        if params.vertical == 0u {
+        if !VERTICAL {
             column = clamp(column + j, 0, i32(params.width) - 1);
         } else {
             row = clamp(row + j, 0, i32(params.height) - 1);

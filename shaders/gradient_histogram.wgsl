@@ -3,21 +3,8 @@
 // relative width, see `reference::thresholds`). Counts add up across calls
 // until the host clears them, so the tiles of one image build one histogram.
 
-struct Params {
-    width: u32,
-    height: u32,
-    // the part of the plane counted: [x0, x1) × [y0, y1)
-    core_x0: u32,
-    core_y0: u32,
-    core_x1: u32,
-    core_y1: u32,
-    _pad0: u32,
-    _pad1: u32,
-}
-
 const KEY_SHIFT: u32 = 16u;
 
-@group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> gradient: array<vec2<f32>>;
 @group(0) @binding(2) var<storage, read_write> histogram: array<atomic<u32>>;
 

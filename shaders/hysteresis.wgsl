@@ -13,13 +13,8 @@
 // missed promotion is made by a later pass. No workgroup memory and no
 // barriers: those are costly on CPU drivers.
 
-struct Params {
-    width: u32,
-    height: u32,
-    // 1: walk the list backwards
-    backwards: u32,
-    _pad: u32,
-}
+// true: walk the list backwards (a pipeline each way).
+override BACKWARDS: bool;
 
 const WEAK: u32 = 1u;
 const STRONG: u32 = 2u;
@@ -32,7 +27,6 @@ const NEIGHBOURS = array<vec2<i32>, 8>(
     vec2<i32>(1, 0), vec2<i32>(-1, 1), vec2<i32>(0, 1), vec2<i32>(1, 1),
 );
 
-@group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read_write> classes: array<u32>;
 @group(0) @binding(2) var<storage, read> weak_count: array<u32>;
 @group(0) @binding(3) var<storage, read> weak_pixels: array<u32>;
@@ -85,7 +79,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) g
     let stride = groups.x * LIST_GROUP;
     for (var i = id.x; i < count; i += stride) {
         var k = i;
-        if params.backwards == 1u {
+        if BACKWARDS {
             k = count - 1u - i;
         }
         let pixel = weak_pixels[k];

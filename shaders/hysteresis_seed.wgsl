@@ -2,16 +2,8 @@
 // hysteresis can change. The list's order follows scheduling; hysteresis
 // reaches the same fixed point in any order.
 
-struct Params {
-    width: u32,
-    height: u32,
-    _pad0: u32,
-    _pad1: u32,
-}
-
 const WEAK: u32 = 1u;
 
-@group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> classes: array<u32>;
 @group(0) @binding(2) var<storage, read_write> weak_count: atomic<u32>;
 @group(0) @binding(3) var<storage, read_write> weak_pixels: array<u32>;

@@ -10,8 +10,8 @@ const LIST_GROUP: u32 = 64u;
 // The adapter's limit on workgroups per dimension.
 override MAX_GROUPS: u32;
 
-@group(0) @binding(0) var<storage, read> count: array<u32>;
-@group(0) @binding(1) var<storage, read_write> dispatch: array<u32, 3>;
+@group(0) @binding(1) var<storage, read> count: array<u32>;
+@group(0) @binding(2) var<storage, read_write> dispatch: array<u32, 3>;
 
 @compute @workgroup_size(1)
 fn main() {

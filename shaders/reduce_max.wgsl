@@ -6,22 +6,8 @@
 // the relative threshold follows the strongest response where corners may
 // be); a workgroup that sees none writes −∞.
 
-struct Params {
-    // row stride of the plane
-    width: u32,
-    x0: u32,
-    y0: u32,
-    rect_width: u32,
-    rect_height: u32,
-    // 1: only pixels that `roi` allows count
-    masked: u32,
-    _pad1: u32,
-    _pad2: u32,
-}
-
 const WORKGROUP: u32 = 256u;
 
-@group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> cornerness: array<f32>;
 @group(0) @binding(2) var<storage, read_write> maximum: atomic<u32>;
 // The region of interest over the plane, a byte a pixel, four to a word.
@@ -50,10 +36,11 @@ fn main(
 ) {
     let stride = groups.x * WORKGROUP;
     var best = bitcast<f32>(0xff800000u); // −∞
-    let count = params.rect_width * params.rect_height;
+    let core_width = params.core_x1 - params.core_x0;
+    let count = core_width * (params.core_y1 - params.core_y0);
     for (var i = global_id.x; i < count; i += stride) {
-        let x = params.x0 + i % params.rect_width;
-        let y = params.y0 + i / params.rect_width;
+        let x = params.core_x0 + i % core_width;
+        let y = params.core_y0 + i / core_width;
         let pixel = y * params.width + x;
         if params.masked == 0u || allowed(pixel) {
             best = max(best, cornerness[pixel]);

@@ -5,21 +5,6 @@
 // gradient g. Ill-conditioned windows (one edge direction) and points beyond
 // twice the window's radius keep the detection. One invocation a listed corner.
 
-struct Params {
-    // this run's plane and its place in the whole image
-    width: u32,
-    height: u32,
-    origin_x: u32,
-    origin_y: u32,
-    capacity: u32,
-    // Window radius, pixels. A uniform rather than an override: unrolled,
-    // the window loops took most of the detector's shader compilation (80 ms
-    // on lavapipe), for a stage that runs over a few hundred corners.
-    radius: u32,
-    _pad1: u32,
-    _pad2: u32,
-}
-
 struct Corner {
     x: f32,
     y: f32,
@@ -33,7 +18,6 @@ const MIN_CONDITION: f32 = 0.01;
 // Invocations per workgroup of the stages over a list (list_dispatch.wgsl).
 const LIST_GROUP: u32 = 64u;
 
-@group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> gradient: array<vec2<f32>>;
 @group(0) @binding(2) var<storage, read> count: array<u32>;
 @group(0) @binding(3) var<storage, read_write> corners: array<Corner>;
@@ -69,7 +53,7 @@ fn unit(v: vec2<f32>) -> vec2<f32> {
 // The least-squares meeting point of the edges' lines, as an offset from
 // the detection; zero where the window is ill-conditioned or it lands too far.
 fn refined_offset(column: i32, row: i32) -> vec2<f32> {
-    let r = i32(params.radius);
+    let r = i32(params.refine_radius);
     var a00 = 0.0;
     var a01 = 0.0;
     var a11 = 0.0;
@@ -96,7 +80,7 @@ fn refined_offset(column: i32, row: i32) -> vec2<f32> {
         return vec2<f32>(0.0);
     }
     let offset = vec2<f32>(a11 * b0 - a01 * b1, a00 * b1 - a01 * b0) / det;
-    let reach = 2.0 * f32(params.radius);
+    let reach = 2.0 * f32(params.refine_radius);
     if dot(offset, offset) > reach * reach {
         return vec2<f32>(0.0);
     }
@@ -125,7 +109,7 @@ fn edge_of(v: vec2<f32>, u1: vec2<f32>, u2: vec2<f32>) -> u32 {
 // Opening angle and bisector from two clusters of the window's gradients.
 fn corner_angle(column: i32, row: i32, apex: vec2<f32>) -> vec2<f32> {
     let none = vec2<f32>(-1.0, 0.0);
-    let r = i32(params.radius);
+    let r = i32(params.refine_radius);
     // 2-means' start: the doubled gradients (unit vectors weighted by |g|²)
     // split across their mean along the axis of largest spread (see
     // `reference::angle::initial_split`): nothing picks one of two near-equal
@@ -272,7 +256,7 @@ fn corner_angle(column: i32, row: i32, apex: vec2<f32>) -> vec2<f32> {
 
 @compute @workgroup_size(64)
 fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
-    let listed = min(count[0], params.capacity);
+    let listed = min(count[0], params.corner_capacity);
     for (var k = id.x; k < listed; k += groups.x * LIST_GROUP) {
         let corner = corners[k];
         let column = i32(corner.x) - i32(params.origin_x);

@@ -7,24 +7,6 @@
 // listed and coordinates are the whole image's, so tiles add up to the
 // untiled result.
 
-struct Params {
-    // this run's plane (the whole image, or a tile with its apron)
-    width: u32,
-    height: u32,
-    // the plane's place in the whole image
-    origin_x: u32,
-    origin_y: u32,
-    image_width: u32,
-    capacity: u32,
-    // the part of the plane whose corners are listed: [x0, x1) × [y0, y1)
-    core_x0: u32,
-    core_y0: u32,
-    core_x1: u32,
-    core_y1: u32,
-    _pad0: u32,
-    _pad1: u32,
-}
-
 struct Corner {
     x: f32,
     y: f32,
@@ -46,7 +28,6 @@ fn beats(a: f32, b: f32) -> bool {
     return a > b * (1.0 + TIE_TOLERANCE);
 }
 
-@group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> survivors: array<f32>;
 @group(0) @binding(2) var<storage, read> corner_type: array<u32>;
 @group(0) @binding(3) var<storage, read> candidate_count: array<u32>;
@@ -80,7 +61,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) g
         let in_core = p.x >= params.core_x0 && p.y >= params.core_y0 && p.x < params.core_x1 && p.y < params.core_y1;
         if in_core && response > 0.0 && is_local_maximum(vec2<i32>(p), response) {
             let slot = atomicAdd(&count, 1u);
-            if slot < params.capacity {
+            if slot < params.corner_capacity {
                 let x = f32(p.x + params.origin_x);
                 let y = f32(p.y + params.origin_y);
                 corners[slot] = Corner(x, y, response, corner_type[i]);

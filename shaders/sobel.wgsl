@@ -1,14 +1,6 @@
 // Canny, step 2: the Sobel gradient (∂/∂column, ∂/∂row) of the smoothed
 // image, divided by 8 so that it is in grey levels per pixel.
 
-struct Params {
-    width: u32,
-    height: u32,
-    _pad0: u32,
-    _pad1: u32,
-}
-
-@group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> smoothed: array<f32>;
 @group(0) @binding(2) var<storage, read_write> gradient: array<vec2<f32>>;
 

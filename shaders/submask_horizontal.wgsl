@@ -4,17 +4,9 @@
 // −W..width (W = n + 1) so that later reads at c − W stay inside it; pixels
 // outside the image are clamped (replicated borders).
 
-struct Params {
-    width: u32,
-    height: u32,
-    _pad0: u32,
-    _pad1: u32,
-}
-
 // The mask half-size n.
 override HALF_SIZE: u32;
 
-@group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> image: array<f32>;
 @group(0) @binding(2) var<storage, read_write> horizontal: array<vec4<f32>>;
 

@@ -7,17 +7,9 @@
 // image are clamped, which is exact because each row of the horizontal pass
 // depends on that image row alone.
 
-struct Params {
-    width: u32,
-    height: u32,
-    _pad0: u32,
-    _pad1: u32,
-}
-
 // The mask half-size n.
 override HALF_SIZE: u32;
 
-@group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> horizontal: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> image: array<f32>;
 @group(0) @binding(3) var<storage, read_write> plane_a: array<vec4<f32>>;

@@ -36,6 +36,7 @@
 //! # Ok::<(), optcorner::Error>(())
 //! ```
 
+pub mod canny_codes;
 pub mod config;
 pub mod corner;
 pub mod error;

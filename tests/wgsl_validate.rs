@@ -29,7 +29,15 @@ fn every_file_in_shaders_is_compiled_into_the_crate() {
         .filter(|n| n.ends_with(".wgsl"))
         .collect();
     on_disk.sort();
+    // params.wgsl is in every stage's source, ahead of the stage's file.
     let mut listed: Vec<String> = shaders::ALL.iter().map(|(n, _)| n.to_string()).collect();
+    listed.push("params.wgsl".into());
+    for (name, source) in shaders::ALL {
+        assert!(
+            source.starts_with(shaders::PARAMS),
+            "{name} lacks the prelude"
+        );
+    }
     listed.sort();
     assert_eq!(on_disk, listed);
 }

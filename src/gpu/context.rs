@@ -308,11 +308,22 @@ impl GpuContext {
         pipeline: &wgpu::ComputePipeline,
         buffers: &[&wgpu::Buffer],
     ) -> wgpu::BindGroup {
+        self.bind_group_from(pipeline, 0, buffers)
+    }
+
+    /// Like [`bind_group`](Self::bind_group), from binding `first` on: for
+    /// the shaders that do not read the shared uniform at binding 0.
+    pub fn bind_group_from(
+        &self,
+        pipeline: &wgpu::ComputePipeline,
+        first: u32,
+        buffers: &[&wgpu::Buffer],
+    ) -> wgpu::BindGroup {
         let entries: Vec<wgpu::BindGroupEntry> = buffers
             .iter()
             .enumerate()
             .map(|(i, b)| wgpu::BindGroupEntry {
-                binding: i as u32,
+                binding: first + i as u32,
                 resource: b.as_entire_binding(),
             })
             .collect();

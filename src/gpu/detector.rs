@@ -1,30 +1,25 @@
-//! The one place that runs the GPU pipeline of stages:
-//! decode → sub-mask passes (§6) → combine (§6–7) → maximum → Canny →
-//! gating, selection and compaction (§7).
+//! The GPU detector: a run records the stages of [`Stage::ORDER`] (decode →
+//! sub-mask passes (§6) → combine (§6–7) → maximum → Canny → candidates,
+//! gating, selection (§7) → refinement) into one submit and reads its
+//! results back once.
 //!
 //! A run covers one plane: the whole image, or a tile of it (see
-//! [`super::tiling`]). The phases below are the pipeline's stages in order;
-//! `run` strings them together for a whole image.
+//! [`super::tiling`], which records the same stages in phases).
 
 use std::sync::Mutex;
 
 use super::context::GpuContext;
-use super::pipelines::Pipelines;
+use super::params::{InputFormat, Params, Placement};
 use super::recorder::{Recorder, StageEncoder, StageTiming};
-use super::resources::{
-    groups, too_large, CornerRecord, DecodeParams, EdgeStatistics, Placement, ReadBackLayout,
-    SizedResources,
-};
-use super::stages::GpuStages;
+use super::resources::{too_large, CornerRecord, EdgeStatistics, ReadBackLayout, SizedResources};
+use super::snapshot::GpuStages;
+use super::stages::{Stage, Stages};
 use crate::config::{DetectorConfig, EdgeThresholds, EdgeThresholdsUsed};
 use crate::corner::{merge_and_sort, Corner, CornerAngle};
 use crate::input::{GrayInput, Pixels};
 use crate::masks::CornerType;
 use crate::roi::Roi;
 use crate::Error;
-
-/// Hysteresis passes per batch: one copy of the `changed` flag each.
-const HYSTERESIS_BATCH: usize = 4;
 
 /// Hysteresis batches recorded ahead in a run's one submit. A run whose last
 /// batch still changed something goes on from the host (and repeats the
@@ -38,7 +33,7 @@ const HYSTERESIS_BATCHES_AHEAD: usize = 3;
 pub struct GpuDetector {
     pub(super) context: GpuContext,
     pub(super) config: DetectorConfig,
-    pub(super) pipelines: Pipelines,
+    pub(super) stages: Stages,
     pub(super) statistics: EdgeStatistics,
     sized: Mutex<Option<SizedResources>>,
 }
@@ -67,14 +62,14 @@ impl GpuDetector {
 
     pub fn with_context(context: GpuContext, config: DetectorConfig) -> Result<GpuDetector, Error> {
         config.validate()?;
-        let pipelines = Pipelines::new(&context, &config);
+        let stages = Stages::new(&context, &config);
         context.save_pipeline_cache();
         let statistics = EdgeStatistics::new(&context);
         context.take_error()?;
         Ok(GpuDetector {
             context,
             config,
-            pipelines,
+            stages,
             statistics,
             sized: Mutex::new(None),
         })
@@ -280,7 +275,7 @@ impl GpuDetector {
             *guard = None;
             *guard = Some(SizedResources::new(
                 &self.context,
-                &self.pipelines,
+                &self.stages,
                 &self.config,
                 &self.statistics,
                 w,
@@ -308,17 +303,27 @@ impl GpuDetector {
         let at = Placement::whole(input.width, input.height);
         self.upload(s, &at, input.pixels, input.scale(), roi.map(|r| r.data()));
         let mut rec = Recorder::new(&self.context, mode.profile);
-        self.encode_cornerness_and_gradient(&mut rec, s, &at)?;
-        self.encode_maximum(&mut rec, s)?;
-        self.encode_edge_thresholds(&mut rec, s, &at)?;
-        self.encode_edge_classes(&mut rec, s, &at, mode.snapshot)?;
-        self.encode_hysteresis(&mut rec, s, &at, HYSTERESIS_BATCHES_AHEAD)?;
-        self.encode_gate_and_select(&mut rec, s, &at)?;
+        self.start_edge_statistics(&mut rec)?;
+        for stage in self.stages_where(|_| true) {
+            self.stages
+                .record(stage, &mut rec, s, &at, HYSTERESIS_BATCHES_AHEAD)?;
+            if let (Stage::CannyNms, Some(snapshot)) = (stage, mode.snapshot) {
+                // Keep the classes before hysteresis changes them in place.
+                let bytes = at.width as u64 * at.height as u64 * 4;
+                rec.stage(stage.name(), |e| {
+                    e.encoder
+                        .copy_buffer_to_buffer(&s.edges, 0, snapshot, 0, bytes)
+                })?;
+            }
+        }
         let mut results = self.read_results(&mut rec, s)?;
         if results.hysteresis_changed {
-            // Hysteresis needed more batches than were recorded.
+            // Hysteresis needed more batches than were recorded: finish it,
+            // then run again what comes after it.
             self.hysteresis_to_fixed_point(&mut rec, s, &at)?;
-            self.encode_gate_and_select(&mut rec, s, &at)?;
+            for stage in self.stages_where(|s| s.after(Stage::Hysteresis)) {
+                self.stages.record(stage, &mut rec, s, &at, 0)?;
+            }
             results = self.read_results(&mut rec, s)?;
         }
         let mut corners = results.corners;
@@ -329,7 +334,31 @@ impl GpuDetector {
         Ok((corners, results.thresholds, rec.finish()?))
     }
 
-    /// Writes this run's uniforms, the plane's pixels as they are stored,
+    /// The stages this configuration runs that `keep` keeps, in their order.
+    pub(super) fn stages_where<F: Fn(Stage) -> bool>(
+        &self,
+        keep: F,
+    ) -> impl Iterator<Item = Stage> + use<'_, F> {
+        Stage::ORDER
+            .into_iter()
+            .filter(move |&s| s.runs_with(&self.config) && keep(s))
+    }
+
+    /// Records the stages this configuration runs that `keep` keeps.
+    pub(super) fn record_where(
+        &self,
+        rec: &mut Recorder,
+        s: &SizedResources,
+        at: &Placement,
+        keep: impl Fn(Stage) -> bool,
+    ) -> Result<(), Error> {
+        for stage in self.stages_where(keep) {
+            self.stages.record(stage, rec, s, at, 0)?;
+        }
+        Ok(())
+    }
+
+    /// Writes this run's uniform, the plane's pixels as they are stored,
     /// and its region of interest, if any (a byte a pixel, over the plane).
     pub(super) fn upload(
         &self,
@@ -344,103 +373,32 @@ impl GpuDetector {
             Pixels::U16(p) => (1, bytemuck::cast_slice(p)),
             Pixels::F32(p) => (2, bytemuck::cast_slice(p)),
         };
-        let decode = DecodeParams {
-            width: at.width,
-            height: at.height,
+        let input = InputFormat {
             format,
             scale: scale as f32,
         };
+        self.write_params(s, at, input, roi.is_some());
         let queue = &self.context.queue;
-        s.write_params(queue, &self.config, at, decode, roi.is_some());
         write_padded(queue, &s.words, bytes);
         if let Some(roi) = roi {
             write_padded(queue, &s.roi, roi);
         }
     }
 
-    /// Decode, the sub-mask passes and combine (§6), Gaussian and Sobel.
-    pub(super) fn encode_cornerness_and_gradient(
+    pub(super) fn write_params(
         &self,
-        rec: &mut Recorder,
         s: &SizedResources,
         at: &Placement,
-    ) -> Result<(), Error> {
-        let (p, g) = (&self.pipelines, &s.groups);
-        let (width, height) = (at.width, at.height);
-        let w = self.config.half_size as u32 + 1;
-        rec.stage("decode", |e| {
-            e.dispatch(&p.decode, &g.decode, groups(width), groups(height))
-        })?;
-        rec.stage("submask horizontal", |e| {
-            e.dispatch(
-                &p.horizontal,
-                &g.horizontal,
-                groups(width + w),
-                groups(height),
-            )
-        })?;
-        rec.stage("submask vertical", |e| {
-            e.dispatch(
-                &p.vertical,
-                &g.vertical,
-                groups(width + w),
-                groups(height + w),
-            )
-        })?;
-        rec.stage("combine", |e| {
-            e.dispatch(&p.combine, &g.combine, groups(width), groups(height))
-        })?;
-        rec.stage("gaussian", |e| {
-            e.dispatch(&p.gaussian, &g.gaussian_rows, groups(width), groups(height));
-            e.dispatch(
-                &p.gaussian,
-                &g.gaussian_columns,
-                groups(width),
-                groups(height),
-            );
-        })?;
-        rec.stage("sobel", |e| {
-            e.dispatch(&p.sobel, &g.sobel, groups(width), groups(height))
-        })
+        input: InputFormat,
+        masked: bool,
+    ) {
+        let params = Params::new(&self.config, at, input, masked, s.corner_capacity);
+        s.write_params(&self.context.queue, &params);
     }
 
-    /// The maximum cornerness over the placement's core (§7 step 2).
-    pub(super) fn encode_maximum(
-        &self,
-        rec: &mut Recorder,
-        s: &SizedResources,
-    ) -> Result<(), Error> {
-        let limit = self.context.summary.max_compute_workgroups_per_dimension as u64;
-        let pixels = s.capacity_width as u64 * s.capacity_height as u64;
-        let count = pixels.div_ceil(256 * 64).clamp(1, limit) as u32;
-        rec.stage("reduce max", |e| {
-            e.encoder.clear_buffer(&s.maximum, 0, None);
-            e.dispatch(&self.pipelines.reduce_max, &s.groups.reduce_max, count, 1)
-        })
-    }
-
-    /// Canny's non-maximum suppression and double threshold.
-    /// Canny's thresholds for this image: absolute ones written by the
-    /// host, or the adaptive rule's from the histogram of the gradient.
-    pub(super) fn encode_edge_thresholds(
-        &self,
-        rec: &mut Recorder,
-        s: &SizedResources,
-        at: &Placement,
-    ) -> Result<(), Error> {
-        if self.write_absolute_thresholds() {
-            return Ok(());
-        }
-        rec.stage("edge thresholds", |e| {
-            e.encoder.clear_buffer(&self.statistics.histogram, 0, None);
-        })?;
-        self.encode_histogram(rec, s, at)?;
-        self.encode_threshold_rule(rec, s)
-    }
-
-    /// Writes absolute thresholds where the configuration has them; whether
-    /// it does.
-    pub(super) fn write_absolute_thresholds(&self) -> bool {
+    /// Canny's thresholds for an image start from an empty histogram (the
+    /// adaptive rule), or are written by the host (absolute ones).
+    pub(super) fn start_edge_statistics(&self, rec: &mut Recorder) -> Result<(), Error> {
         match self.config.canny.thresholds {
             EdgeThresholds::Absolute { low, high } => {
                 let values = [low as f32, high as f32, 0.0, 0.0];
@@ -448,107 +406,12 @@ impl GpuDetector {
                 self.context
                     .queue
                     .write_buffer(&self.statistics.thresholds, 0, bytes);
-                true
+                Ok(())
             }
-            EdgeThresholds::Adaptive { .. } => false,
+            EdgeThresholds::Adaptive { .. } => rec.stage(Stage::GradientHistogram.name(), |e| {
+                e.encoder.clear_buffer(&self.statistics.histogram, 0, None);
+            }),
         }
-    }
-
-    /// Adds the placement's core to the histogram of |g|².
-    pub(super) fn encode_histogram(
-        &self,
-        rec: &mut Recorder,
-        s: &SizedResources,
-        at: &Placement,
-    ) -> Result<(), Error> {
-        let (p, g) = (&self.pipelines, &s.groups);
-        rec.stage("edge thresholds", |e| {
-            e.dispatch(
-                &p.gradient_histogram,
-                &g.gradient_histogram,
-                groups(at.width),
-                groups(at.height),
-            )
-        })
-    }
-
-    /// The adaptive rule, from the histogram to the thresholds.
-    pub(super) fn encode_threshold_rule(
-        &self,
-        rec: &mut Recorder,
-        s: &SizedResources,
-    ) -> Result<(), Error> {
-        let (p, g) = (&self.pipelines, &s.groups);
-        rec.stage("edge thresholds", |e| {
-            e.dispatch(&p.edge_thresholds, &g.edge_thresholds, 1, 1)
-        })
-    }
-
-    pub(super) fn encode_edge_classes(
-        &self,
-        rec: &mut Recorder,
-        s: &SizedResources,
-        at: &Placement,
-        snapshot: Option<&wgpu::Buffer>,
-    ) -> Result<(), Error> {
-        let (p, g) = (&self.pipelines, &s.groups);
-        rec.stage("canny nms", |e| {
-            e.dispatch(
-                &p.canny_nms,
-                &g.canny_nms,
-                groups(at.width),
-                groups(at.height),
-            );
-            if let Some(snapshot) = snapshot {
-                // Keep the classes before hysteresis overwrites them in place.
-                let bytes = at.width as u64 * at.height as u64 * 4;
-                e.encoder
-                    .copy_buffer_to_buffer(&s.edges, 0, snapshot, 0, bytes);
-            }
-        })
-    }
-
-    /// Canny's hysteresis, in place on the edge classes: list the weak
-    /// pixels, then `batches` batches of passes over them, alternating
-    /// direction; a batch runs only while the one before changed something
-    /// (hysteresis.wgsl). Nothing is read back.
-    pub(super) fn encode_hysteresis(
-        &self,
-        rec: &mut Recorder,
-        s: &SizedResources,
-        at: &Placement,
-        batches: usize,
-    ) -> Result<(), Error> {
-        let (p, g) = (&self.pipelines, &s.groups);
-        rec.stage("hysteresis", |e| {
-            e.encoder.clear_buffer(&s.weak_count, 0, None);
-            e.dispatch(
-                &p.hysteresis_seed,
-                &g.hysteresis_seed,
-                groups(at.width),
-                groups(at.height),
-            );
-            e.dispatch(&p.list_dispatch, &g.weak_dispatch, 1, 1);
-        })?;
-        self.encode_hysteresis_batches(rec, s, batches)
-    }
-
-    fn encode_hysteresis_batches(
-        &self,
-        rec: &mut Recorder,
-        s: &SizedResources,
-        batches: usize,
-    ) -> Result<(), Error> {
-        let (p, g) = (&self.pipelines, &s.groups);
-        rec.stage("hysteresis", |e| {
-            for _ in 0..batches {
-                e.encoder.copy_buffer_to_buffer(&s.changed, 0, &s.go, 0, 4);
-                e.encoder.clear_buffer(&s.changed, 0, None);
-                for i in 0..HYSTERESIS_BATCH {
-                    e.dispatch_indirect(&p.hysteresis, &g.hysteresis[i % 2], &s.dispatches.weak);
-                }
-            }
-        })
     }
 
     /// Hysteresis to its fixed point, a batch at a time, reading the
@@ -561,47 +424,15 @@ impl GpuDetector {
         s: &SizedResources,
         at: &Placement,
     ) -> Result<(), Error> {
-        self.encode_hysteresis(rec, s, at, 1)?;
+        self.stages.record(Stage::Hysteresis, rec, s, at, 1)?;
         loop {
             rec.flush()?;
             let changed: Vec<u32> = self.context.read(&s.changed, 0, 4)?;
             if changed[0] == 0 {
                 return Ok(());
             }
-            self.encode_hysteresis_batches(rec, s, 1)?;
+            self.stages.record_hysteresis_batch(rec, s)?;
         }
-    }
-
-    /// The cheap gates, listing the candidates, then over that list the
-    /// edge and angle gates (§7 steps 2–4), selection (step 5) and
-    /// sub-pixel refinement of the selected corners.
-    pub(super) fn encode_gate_and_select(
-        &self,
-        rec: &mut Recorder,
-        s: &SizedResources,
-        at: &Placement,
-    ) -> Result<(), Error> {
-        let (p, g) = (&self.pipelines, &s.groups);
-        let (width, height) = (at.width, at.height);
-        rec.stage("candidates", |e| {
-            e.encoder.clear_buffer(&s.candidate_count, 0, None);
-            e.dispatch(&p.candidates, &g.candidates, groups(width), groups(height));
-            e.dispatch(&p.list_dispatch, &g.candidate_dispatch, 1, 1);
-        })?;
-        rec.stage("gate", |e| {
-            e.dispatch_indirect(&p.gate, &g.gate, &s.dispatches.candidates)
-        })?;
-        rec.stage("select", |e| {
-            e.encoder.clear_buffer(&s.count, 0, None);
-            e.dispatch_indirect(&p.select, &g.select, &s.dispatches.candidates);
-        })?;
-        if self.config.refine_radius == 0 {
-            return Ok(());
-        }
-        rec.stage("refine", |e| {
-            e.dispatch(&p.list_dispatch, &g.corner_dispatch, 1, 1);
-            e.dispatch_indirect(&p.refine, &g.refine, &s.dispatches.corners);
-        })
     }
 
     /// Copies a run's results into the read-back buffer, submits all that

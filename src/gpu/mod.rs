@@ -2,15 +2,17 @@
 
 pub mod context;
 mod detector;
+mod params;
 mod pipeline_cache;
-mod pipelines;
 mod recorder;
 mod resources;
 pub mod shaders;
+mod snapshot;
 mod stages;
 mod tiling;
 
 pub use context::{AdapterSummary, GpuContext};
 pub use detector::{GpuDetector, RunStats};
 pub use recorder::StageTiming;
-pub use stages::GpuStages;
+pub use snapshot::GpuStages;
+pub use stages::Stage;

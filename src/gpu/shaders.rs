@@ -1,22 +1,36 @@
-//! The WGSL sources, one file a stage, compiled into the binary.
+//! The WGSL sources, one file a stage, compiled into the binary, each after
+//! `shaders/params.wgsl` (the uniform they share).
 
-pub const DECODE: &str = include_str!("../../shaders/decode.wgsl");
-pub const SUBMASK_HORIZONTAL: &str = include_str!("../../shaders/submask_horizontal.wgsl");
-pub const SUBMASK_VERTICAL: &str = include_str!("../../shaders/submask_vertical.wgsl");
-pub const COMBINE: &str = include_str!("../../shaders/combine.wgsl");
-pub const REDUCE_MAX: &str = include_str!("../../shaders/reduce_max.wgsl");
-pub const GAUSSIAN: &str = include_str!("../../shaders/gaussian.wgsl");
-pub const SOBEL: &str = include_str!("../../shaders/sobel.wgsl");
-pub const GRADIENT_HISTOGRAM: &str = include_str!("../../shaders/gradient_histogram.wgsl");
-pub const EDGE_THRESHOLDS: &str = include_str!("../../shaders/edge_thresholds.wgsl");
-pub const CANNY_NMS: &str = include_str!("../../shaders/canny_nms.wgsl");
-pub const HYSTERESIS_SEED: &str = include_str!("../../shaders/hysteresis_seed.wgsl");
-pub const HYSTERESIS: &str = include_str!("../../shaders/hysteresis.wgsl");
-pub const CANDIDATES: &str = include_str!("../../shaders/candidates.wgsl");
-pub const GATE: &str = include_str!("../../shaders/gate.wgsl");
-pub const SELECT: &str = include_str!("../../shaders/select.wgsl");
-pub const REFINE: &str = include_str!("../../shaders/refine.wgsl");
-pub const LIST_DISPATCH: &str = include_str!("../../shaders/list_dispatch.wgsl");
+/// A stage's file after the shared prelude.
+macro_rules! stage_source {
+    ($file:literal) => {
+        concat!(
+            include_str!("../../shaders/params.wgsl"),
+            include_str!(concat!("../../shaders/", $file))
+        )
+    };
+}
+
+/// The uniform every stage reads, prepended to each of the sources below.
+pub const PARAMS: &str = include_str!("../../shaders/params.wgsl");
+
+pub const DECODE: &str = stage_source!("decode.wgsl");
+pub const SUBMASK_HORIZONTAL: &str = stage_source!("submask_horizontal.wgsl");
+pub const SUBMASK_VERTICAL: &str = stage_source!("submask_vertical.wgsl");
+pub const COMBINE: &str = stage_source!("combine.wgsl");
+pub const REDUCE_MAX: &str = stage_source!("reduce_max.wgsl");
+pub const GAUSSIAN: &str = stage_source!("gaussian.wgsl");
+pub const SOBEL: &str = stage_source!("sobel.wgsl");
+pub const GRADIENT_HISTOGRAM: &str = stage_source!("gradient_histogram.wgsl");
+pub const EDGE_THRESHOLDS: &str = stage_source!("edge_thresholds.wgsl");
+pub const CANNY_NMS: &str = stage_source!("canny_nms.wgsl");
+pub const HYSTERESIS_SEED: &str = stage_source!("hysteresis_seed.wgsl");
+pub const HYSTERESIS: &str = stage_source!("hysteresis.wgsl");
+pub const CANDIDATES: &str = stage_source!("candidates.wgsl");
+pub const GATE: &str = stage_source!("gate.wgsl");
+pub const SELECT: &str = stage_source!("select.wgsl");
+pub const REFINE: &str = stage_source!("refine.wgsl");
+pub const LIST_DISPATCH: &str = stage_source!("list_dispatch.wgsl");
 
 /// Replaces the one-line declaration `const NAME ...;` in `source` by
 /// `const NAME = array<TYPE, len>(values);`. WGSL has no override arrays, so

@@ -21,8 +21,10 @@
 //! [`DetectorConfig::reach`]: crate::DetectorConfig::reach
 
 use super::detector::{GpuDetector, RunStats};
+use super::params::{InputFormat, Placement};
 use super::recorder::Recorder;
-use super::resources::{largest_buffer, too_large, DecodeParams, Placement};
+use super::resources::{largest_buffer, too_large};
+use super::stages::Stage;
 use crate::config::EdgeThresholdsUsed;
 use crate::corner::{merge_and_sort, Corner};
 use crate::input::{GrayInput, Pixels};
@@ -220,8 +222,18 @@ impl GpuDetector {
                 queue.write_buffer(&s.edges, 0, bytemuck::cast_slice(&edges));
                 queue.write_buffer(&s.maximum, 0, bytemuck::bytes_of(&maximum));
                 let mut rec = Recorder::new(&self.context, false);
-                self.encode_cornerness_and_gradient(&mut rec, s, &at)?;
-                self.encode_gate_and_select(&mut rec, s, &at)?;
+                // The edges and the maximum are the whole image's, written
+                // above: not this tile's own.
+                self.record_where(&mut rec, s, &at, |s| {
+                    !matches!(
+                        s,
+                        Stage::ReduceMax
+                            | Stage::GradientHistogram
+                            | Stage::EdgeThresholds
+                            | Stage::CannyNms
+                            | Stage::Hysteresis
+                    )
+                })?;
                 Ok(self.read_results(&mut rec, s)?.corners)
             })?);
         }
@@ -247,15 +259,13 @@ impl GpuDetector {
         cores: &[Rect],
         apron: u32,
     ) -> Result<EdgeThresholdsUsed, Error> {
-        if self.write_absolute_thresholds() {
+        let mut rec = Recorder::new(&self.context, false);
+        self.start_edge_statistics(&mut rec)?;
+        rec.flush()?;
+        if !Stage::EdgeThresholds.runs_with(&self.config) {
             return self.read_thresholds();
         }
         let (width, height) = (input.width, input.height);
-        let mut rec = Recorder::new(&self.context, false);
-        rec.stage("edge thresholds", |e| {
-            e.encoder.clear_buffer(&self.statistics.histogram, 0, None);
-        })?;
-        rec.flush()?;
         for core in cores {
             let region = core.grown(apron, width, height);
             let at = region.placement(core, width, height);
@@ -263,14 +273,16 @@ impl GpuDetector {
             self.with_resources(region.width(), region.height(), |s| {
                 self.upload(s, &at, pixels.pixels(), input.scale(), None);
                 let mut rec = Recorder::new(&self.context, false);
-                self.encode_cornerness_and_gradient(&mut rec, s, &at)?;
-                self.encode_histogram(&mut rec, s, &at)?;
+                self.record_where(&mut rec, s, &at, |s| {
+                    !s.after(Stage::GradientHistogram) && s != Stage::ReduceMax
+                })?;
                 rec.flush()
             })?;
         }
         self.with_resources(16, 16, |s| {
             let mut rec = Recorder::new(&self.context, false);
-            self.encode_threshold_rule(&mut rec, s)?;
+            let at = Placement::whole(16, 16);
+            self.record_where(&mut rec, s, &at, |s| s == Stage::EdgeThresholds)?;
             rec.flush()
         })?;
         self.read_thresholds()
@@ -304,9 +316,10 @@ impl GpuDetector {
                         region_roi.as_deref(),
                     );
                     let mut rec = Recorder::new(&self.context, false);
-                    self.encode_cornerness_and_gradient(&mut rec, s, &at)?;
-                    self.encode_maximum(&mut rec, s)?;
-                    self.encode_edge_classes(&mut rec, s, &at, None)?;
+                    self.record_where(&mut rec, s, &at, |s| {
+                        !s.after(Stage::CannyNms)
+                            && !matches!(s, Stage::GradientHistogram | Stage::EdgeThresholds)
+                    })?;
                     rec.flush()?;
                     let m: Vec<u32> = self.context.read(&s.maximum, 0, 4)?;
                     let pixels = region.width() as u64 * region.height() as u64;
@@ -342,13 +355,11 @@ impl GpuDetector {
                 let at = region.placement(core, width, height);
                 let classes = plane.read(&region);
                 let after = self.with_resources(region.width(), region.height(), |s| {
-                    let unused = DecodeParams {
-                        width: at.width,
-                        height: at.height,
+                    let unused = InputFormat {
                         format: 0,
                         scale: 1.0,
                     };
-                    s.write_params(&self.context.queue, &self.config, &at, unused, false);
+                    self.write_params(s, &at, unused, false);
                     self.context
                         .queue
                         .write_buffer(&s.edges, 0, bytemuck::cast_slice(&classes));

@@ -4,10 +4,7 @@
 use crate::plane::Plane;
 use crate::symmetry::beats;
 
-/// Edge classes as the shaders store them.
-pub const NOT_EDGE: u32 = 0;
-pub const WEAK_EDGE: u32 = 1;
-pub const STRONG_EDGE: u32 = 2;
+pub use crate::canny_codes::{NOT_EDGE, STRONG_EDGE, WEAK_EDGE};
 
 /// `tan(22.5°)`: the gradient direction is quantised to 4 sectors.
 pub const TAN_22_5: f64 = 0.414_213_562_373_095_1;

@@ -15,31 +15,7 @@ use crate::reference::canny::STRONG_EDGE;
 use crate::roi::Roi;
 use crate::symmetry::beats;
 
-/// The gates' parameters, as the shaders receive them.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct GateParams {
-    pub threshold_relative: f64,
-    pub threshold_absolute: f64,
-    pub edge_radius: u32,
-    /// `cos²` of the angle tolerance.
-    pub angle_cos2: f64,
-    pub nms_radius: u32,
-    pub border_margin: u32,
-}
-
-impl GateParams {
-    pub fn new(config: &crate::DetectorConfig) -> GateParams {
-        let cos = config.angle_tolerance_degrees.to_radians().cos();
-        GateParams {
-            threshold_relative: config.threshold_relative,
-            threshold_absolute: config.threshold_absolute,
-            edge_radius: config.edge_radius,
-            angle_cos2: cos * cos,
-            nms_radius: config.nms_radius,
-            border_margin: config.border_margin,
-        }
-    }
-}
+pub use crate::config::GateParams;
 
 /// Whether two gradients are within the tolerance of each other as
 /// orientations (modulo 180°: the two sides of a thin line count as one).

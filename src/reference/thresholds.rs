@@ -11,10 +11,7 @@
 use crate::config::{EdgeThresholds, EdgeThresholdsUsed};
 use crate::plane::Plane;
 
-/// `|g|²`'s f32 bits shifted right by this give its bin.
-pub const KEY_SHIFT: u32 = 16;
-/// Bins of the histogram: every key of a non-negative f32.
-pub const BINS: usize = 1 << (31 - KEY_SHIFT);
+pub use crate::canny_codes::{BINS, KEY_SHIFT};
 /// The median of the magnitude of a 2-D Gaussian vector, per unit of its
 /// components' σ: `sqrt(2 ln 2)`.
 pub const RAYLEIGH_MEDIAN: f64 = 1.177_410_022_515_474_7;

@@ -1,0 +1,47 @@
+// The one uniform every stage reads, prepended to each stage's file (see
+// `src/gpu/shaders.rs`); `src/gpu/params.rs` mirrors it, and a test holds
+// the two to the same fields at the same offsets. The host writes it once
+// per run: for the whole image, or for one tile.
+
+struct Params {
+    // This run's plane: the whole image, or a tile with its apron.
+    width: u32,
+    height: u32,
+    // The plane's place in the whole image.
+    origin_x: u32,
+    origin_y: u32,
+    image_width: u32,
+    image_height: u32,
+    // The part of the plane whose maximum, histogram and corners count:
+    // [core_x0, core_x1) × [core_y0, core_y1).
+    core_x0: u32,
+    core_y0: u32,
+    core_x1: u32,
+    core_y1: u32,
+    // How the input words hold the pixels (0: u8, 1: u16, 2: f32), and the
+    // factor to grey levels.
+    format: u32,
+    scale: f32,
+    // 1: only pixels the region of interest allows count.
+    masked: u32,
+    border_margin: u32,
+    threshold_relative: f32,
+    threshold_absolute: f32,
+    // cos² of the angle tolerance.
+    angle_cos2: f32,
+    // Entries in the corner list.
+    corner_capacity: u32,
+    // Sub-pixel refinement's window radius, pixels. A uniform rather than an
+    // override: unrolled, refine's window loops took most of the detector's
+    // shader compilation (80 ms on lavapipe), for a stage over a few hundred
+    // corners.
+    refine_radius: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+    _pad3: u32,
+    _pad4: u32,
+}
+
+@group(0) @binding(0) var<uniform> params: Params;
+

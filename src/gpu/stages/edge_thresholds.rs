@@ -1,0 +1,45 @@
+//! Canny's adaptive thresholds, second half: the rule, from the histogram
+//! to `(low, high, noise level)`. Absolute thresholds skip it: the host
+//! writes them. Twin: `reference::thresholds::edge_thresholds`.
+
+use super::super::context::GpuContext;
+use super::super::recorder::StageEncoder;
+use super::super::resources::EdgeStatistics;
+use super::super::shaders;
+use crate::config::{DetectorConfig, EdgeThresholds};
+
+pub(in crate::gpu) struct EdgeThresholdRule {
+    pipeline: wgpu::ComputePipeline,
+}
+
+impl EdgeThresholdRule {
+    pub fn new(c: &GpuContext, config: &DetectorConfig) -> EdgeThresholdRule {
+        // Absolute thresholds never run the shader; any values build it.
+        let (noise_multiple, contrast_fraction, low_ratio) = match config.canny.thresholds {
+            EdgeThresholds::Adaptive {
+                noise_multiple,
+                contrast_fraction,
+                low_ratio,
+            } => (noise_multiple, contrast_fraction, low_ratio),
+            EdgeThresholds::Absolute { .. } => (0.0, 0.0, 0.0),
+        };
+        let rule = [
+            ("NOISE_MULTIPLE", noise_multiple),
+            ("CONTRAST_FRACTION", contrast_fraction),
+            ("LOW_RATIO", low_ratio),
+        ];
+        EdgeThresholdRule {
+            pipeline: c.compute_pipeline("edge_thresholds", shaders::EDGE_THRESHOLDS, &rule),
+        }
+    }
+
+    /// It reads no uniform: its bindings start at 1.
+    pub fn bind(&self, c: &GpuContext, statistics: &EdgeStatistics) -> wgpu::BindGroup {
+        let planes = [&statistics.histogram, &statistics.thresholds];
+        c.bind_group_from(&self.pipeline, 1, &planes)
+    }
+
+    pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup) {
+        e.dispatch(&self.pipeline, group, 1, 1);
+    }
+}

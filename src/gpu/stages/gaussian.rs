@@ -1,0 +1,46 @@
+//! Canny, step 1: the separable Gaussian, along rows then along columns,
+//! over clamped pixels. Twin: `reference::canny::gaussian_pass`.
+
+use super::super::context::GpuContext;
+use super::super::params::Placement;
+use super::super::recorder::StageEncoder;
+use super::super::resources::{groups, Buffers};
+use super::super::shaders;
+use crate::config::DetectorConfig;
+
+pub(in crate::gpu) struct Gaussian {
+    /// Along rows, then along columns.
+    pipelines: [wgpu::ComputePipeline; 2],
+}
+
+impl Gaussian {
+    pub fn new(c: &GpuContext, config: &DetectorConfig) -> Gaussian {
+        let kernel = config.gaussian_kernel();
+        let taps: Vec<String> = kernel.iter().map(|&k| shaders::float(k as f32)).collect();
+        let source = shaders::with_const_array(shaders::GAUSSIAN, "KERNEL", "f32", &taps);
+        let radius = ("RADIUS", (kernel.len() / 2) as f64);
+        let pass = |vertical: bool| {
+            let constants = [radius, ("VERTICAL", vertical as u8 as f64)];
+            c.compute_pipeline("gaussian", &source, &constants)
+        };
+        Gaussian {
+            pipelines: [pass(false), pass(true)],
+        }
+    }
+
+    pub fn bind(&self, c: &GpuContext, b: &Buffers) -> [wgpu::BindGroup; 2] {
+        [
+            c.bind_group(&self.pipelines[0], &[&b.params, &b.image, &b.smoothed_rows]),
+            c.bind_group(
+                &self.pipelines[1],
+                &[&b.params, &b.smoothed_rows, &b.smoothed],
+            ),
+        ]
+    }
+
+    pub fn record(&self, e: &mut StageEncoder, groups_: &[wgpu::BindGroup; 2], at: &Placement) {
+        for (pipeline, group) in self.pipelines.iter().zip(groups_) {
+            e.dispatch(pipeline, group, groups(at.width), groups(at.height));
+        }
+    }
+}

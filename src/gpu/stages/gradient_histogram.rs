@@ -1,0 +1,35 @@
+//! Canny's adaptive thresholds, first half: adds the placement's core to
+//! the histogram of `|g|²` keys (which tiles add up). Twin:
+//! `reference::thresholds::histogram`.
+
+use super::super::context::GpuContext;
+use super::super::params::Placement;
+use super::super::recorder::StageEncoder;
+use super::super::resources::{groups, Buffers, EdgeStatistics};
+use super::super::shaders;
+
+pub(in crate::gpu) struct GradientHistogram {
+    pipeline: wgpu::ComputePipeline,
+}
+
+impl GradientHistogram {
+    pub fn new(c: &GpuContext) -> GradientHistogram {
+        GradientHistogram {
+            pipeline: c.compute_pipeline("gradient_histogram", shaders::GRADIENT_HISTOGRAM, &[]),
+        }
+    }
+
+    pub fn bind(
+        &self,
+        c: &GpuContext,
+        b: &Buffers,
+        statistics: &EdgeStatistics,
+    ) -> wgpu::BindGroup {
+        let planes = [&b.params, &b.gradient, &statistics.histogram];
+        c.bind_group(&self.pipeline, &planes)
+    }
+
+    pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {
+        e.dispatch(&self.pipeline, group, groups(at.width), groups(at.height));
+    }
+}

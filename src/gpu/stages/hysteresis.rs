@@ -1,0 +1,89 @@
+//! Canny, step 4: hysteresis, in place on the edge classes. The seed pass
+//! lists the weak pixels; then batches of passes over that list,
+//! alternating direction, each batch run only while the one before it
+//! changed something (`go`, a copy of `changed`). Twin:
+//! `reference::canny::hysteresis`.
+
+use super::super::context::GpuContext;
+use super::super::params::Placement;
+use super::super::recorder::StageEncoder;
+use super::super::resources::{groups, Buffers};
+use super::super::shaders;
+use super::list_dispatch::ListDispatch;
+
+/// Passes per batch: one copy of the `changed` flag each.
+const PASSES_PER_BATCH: usize = 4;
+
+pub(in crate::gpu) struct Hysteresis {
+    seed: wgpu::ComputePipeline,
+    /// Forward and backward through the list.
+    passes: [wgpu::ComputePipeline; 2],
+}
+
+pub(in crate::gpu) struct HysteresisGroups {
+    seed: wgpu::BindGroup,
+    workgroups: wgpu::BindGroup,
+    passes: [wgpu::BindGroup; 2],
+}
+
+impl Hysteresis {
+    pub fn new(c: &GpuContext) -> Hysteresis {
+        let pass = |backwards: bool| {
+            let constants = [("BACKWARDS", backwards as u8 as f64)];
+            c.compute_pipeline("hysteresis", shaders::HYSTERESIS, &constants)
+        };
+        Hysteresis {
+            seed: c.compute_pipeline("hysteresis_seed", shaders::HYSTERESIS_SEED, &[]),
+            passes: [pass(false), pass(true)],
+        }
+    }
+
+    pub fn bind(&self, c: &GpuContext, b: &Buffers, lists: &ListDispatch) -> HysteresisGroups {
+        let seed = [&b.params, &b.edges, &b.weak_count, &b.pixel_list];
+        let pass = [
+            &b.params,
+            &b.edges,
+            &b.weak_count,
+            &b.pixel_list,
+            &b.changed,
+            &b.go,
+        ];
+        HysteresisGroups {
+            seed: c.bind_group(&self.seed, &seed),
+            workgroups: lists.bind(c, &b.weak_count, &b.dispatches.weak),
+            passes: self.passes.each_ref().map(|p| c.bind_group(p, &pass)),
+        }
+    }
+
+    /// Lists the weak pixels.
+    pub fn record_seed(
+        &self,
+        e: &mut StageEncoder,
+        g: &HysteresisGroups,
+        b: &Buffers,
+        lists: &ListDispatch,
+        at: &Placement,
+    ) {
+        e.encoder.clear_buffer(&b.weak_count, 0, None);
+        e.dispatch(&self.seed, &g.seed, groups(at.width), groups(at.height));
+        lists.record(e, &g.workgroups);
+    }
+
+    pub fn record_batches(
+        &self,
+        e: &mut StageEncoder,
+        g: &HysteresisGroups,
+        b: &Buffers,
+        batches: usize,
+    ) {
+        for _ in 0..batches {
+            e.encoder.copy_buffer_to_buffer(&b.changed, 0, &b.go, 0, 4);
+            e.encoder.clear_buffer(&b.changed, 0, None);
+            for i in 0..PASSES_PER_BATCH {
+                let direction = i % 2;
+                let (pipeline, group) = (&self.passes[direction], &g.passes[direction]);
+                e.dispatch_indirect(pipeline, group, &b.dispatches.weak);
+            }
+        }
+    }
+}

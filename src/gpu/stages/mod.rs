@@ -1,0 +1,306 @@
+//! The GPU pipeline's stages, one file each (its pipeline, its bindings,
+//! its dispatch), and the one list of them in the order they run, which the
+//! detector, tiling and the stage tests all read. Each stage's f64 twin in
+//! [`crate::reference`] is named in its file.
+
+mod candidates;
+mod canny_nms;
+mod combine;
+mod decode;
+mod edge_thresholds;
+mod gate;
+mod gaussian;
+mod gradient_histogram;
+mod hysteresis;
+mod list_dispatch;
+mod reduce_max;
+mod refine;
+mod select;
+mod sobel;
+mod submask_horizontal;
+mod submask_vertical;
+
+use super::context::GpuContext;
+use super::params::Placement;
+use super::recorder::Recorder;
+use super::resources::{Buffers, EdgeStatistics, SizedResources};
+use super::shaders;
+use crate::config::{DetectorConfig, EdgeThresholds};
+use crate::submask::SubMaskProfiles;
+use crate::Error;
+
+use candidates::{CandidateGroups, Candidates};
+use canny_nms::CannyNms;
+use combine::Combine;
+use decode::Decode;
+use edge_thresholds::EdgeThresholdRule;
+use gate::Gate;
+use gaussian::Gaussian;
+use gradient_histogram::GradientHistogram;
+use hysteresis::{Hysteresis, HysteresisGroups};
+use list_dispatch::ListDispatch;
+use reduce_max::ReduceMax;
+use refine::{Refine, RefineGroups};
+use select::Select;
+use sobel::Sobel;
+use submask_horizontal::SubmaskHorizontal;
+use submask_vertical::SubmaskVertical;
+
+/// A stage of the GPU pipeline.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    Decode,
+    SubmaskHorizontal,
+    SubmaskVertical,
+    Combine,
+    ReduceMax,
+    Gaussian,
+    Sobel,
+    GradientHistogram,
+    EdgeThresholds,
+    CannyNms,
+    Hysteresis,
+    Candidates,
+    Gate,
+    Select,
+    Refine,
+}
+
+impl Stage {
+    /// Every stage, in the order a run records them.
+    pub const ORDER: [Stage; 15] = [
+        Stage::Decode,
+        Stage::SubmaskHorizontal,
+        Stage::SubmaskVertical,
+        Stage::Combine,
+        Stage::ReduceMax,
+        Stage::Gaussian,
+        Stage::Sobel,
+        Stage::GradientHistogram,
+        Stage::EdgeThresholds,
+        Stage::CannyNms,
+        Stage::Hysteresis,
+        Stage::Candidates,
+        Stage::Gate,
+        Stage::Select,
+        Stage::Refine,
+    ];
+
+    /// Whether it runs after `other`.
+    pub fn after(self, other: Stage) -> bool {
+        let position = |s: Stage| Stage::ORDER.iter().position(|&o| o == s);
+        position(self) > position(other)
+    }
+
+    /// Its name in timings and in the stage tests.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Decode => "decode",
+            Stage::SubmaskHorizontal => "submask horizontal",
+            Stage::SubmaskVertical => "submask vertical",
+            Stage::Combine => "combine",
+            Stage::ReduceMax => "reduce max",
+            Stage::Gaussian => "gaussian",
+            Stage::Sobel => "sobel",
+            Stage::GradientHistogram => "gradient histogram",
+            Stage::EdgeThresholds => "edge thresholds",
+            Stage::CannyNms => "canny nms",
+            Stage::Hysteresis => "hysteresis",
+            Stage::Candidates => "candidates",
+            Stage::Gate => "gate",
+            Stage::Select => "select",
+            Stage::Refine => "refine",
+        }
+    }
+
+    /// Whether a run with this configuration records it: absolute Canny
+    /// thresholds need no histogram, no refinement radius no refinement.
+    pub fn runs_with(self, config: &DetectorConfig) -> bool {
+        let adaptive = matches!(config.canny.thresholds, EdgeThresholds::Adaptive { .. });
+        match self {
+            Stage::GradientHistogram | Stage::EdgeThresholds => adaptive,
+            Stage::Refine => config.refine_radius > 0,
+            _ => true,
+        }
+    }
+}
+
+/// Every stage's pipelines, built once per detector.
+pub(super) struct Stages {
+    decode: Decode,
+    submask_horizontal: SubmaskHorizontal,
+    submask_vertical: SubmaskVertical,
+    combine: Combine,
+    reduce_max: ReduceMax,
+    gaussian: Gaussian,
+    sobel: Sobel,
+    gradient_histogram: GradientHistogram,
+    edge_thresholds: EdgeThresholdRule,
+    canny_nms: CannyNms,
+    hysteresis: Hysteresis,
+    candidates: Candidates,
+    gate: Gate,
+    select: Select,
+    refine: Refine,
+    list_dispatch: ListDispatch,
+}
+
+/// Every stage's bind groups over one set of buffers.
+pub(super) struct StageGroups {
+    decode: wgpu::BindGroup,
+    submask_horizontal: wgpu::BindGroup,
+    submask_vertical: wgpu::BindGroup,
+    combine: wgpu::BindGroup,
+    reduce_max: wgpu::BindGroup,
+    gaussian: [wgpu::BindGroup; 2],
+    sobel: wgpu::BindGroup,
+    gradient_histogram: wgpu::BindGroup,
+    edge_thresholds: wgpu::BindGroup,
+    canny_nms: wgpu::BindGroup,
+    hysteresis: HysteresisGroups,
+    candidates: CandidateGroups,
+    gate: wgpu::BindGroup,
+    select: wgpu::BindGroup,
+    refine: RefineGroups,
+}
+
+impl Stages {
+    /// Compiling the shaders is most of a detector's start-up, and each
+    /// compiles on its own, so they compile on threads of their own.
+    pub fn new(c: &GpuContext, config: &DetectorConfig) -> Stages {
+        std::thread::scope(|scope| {
+            let submask_horizontal = scope.spawn(|| SubmaskHorizontal::new(c, config));
+            let submask_vertical = scope.spawn(|| SubmaskVertical::new(c, config));
+            let combine = scope.spawn(|| Combine::new(c, config));
+            let gaussian = scope.spawn(|| Gaussian::new(c, config));
+            let edge_thresholds = scope.spawn(|| EdgeThresholdRule::new(c, config));
+            let hysteresis = scope.spawn(|| Hysteresis::new(c));
+            let gate = scope.spawn(|| Gate::new(c, config));
+            let select = scope.spawn(|| Select::new(c, config));
+            let refine = scope.spawn(|| Refine::new(c));
+            // The small ones on this thread while the large ones compile.
+            let decode = Decode::new(c);
+            let reduce_max = ReduceMax::new(c);
+            let sobel = Sobel::new(c);
+            let gradient_histogram = GradientHistogram::new(c);
+            let canny_nms = CannyNms::new(c);
+            let candidates = Candidates::new(c);
+            let list_dispatch = ListDispatch::new(c);
+            Stages {
+                decode,
+                submask_horizontal: join(submask_horizontal),
+                submask_vertical: join(submask_vertical),
+                combine: join(combine),
+                reduce_max,
+                gaussian: join(gaussian),
+                sobel,
+                gradient_histogram,
+                edge_thresholds: join(edge_thresholds),
+                canny_nms,
+                hysteresis: join(hysteresis),
+                candidates,
+                gate: join(gate),
+                select: join(select),
+                refine: join(refine),
+                list_dispatch,
+            }
+        })
+    }
+
+    /// Records `stage` for a run over the plane `at` describes.
+    /// `hysteresis_batches`: how many batches of hysteresis to record ahead.
+    pub fn record(
+        &self,
+        stage: Stage,
+        rec: &mut Recorder,
+        s: &SizedResources,
+        at: &Placement,
+        hysteresis_batches: usize,
+    ) -> Result<(), Error> {
+        let (g, b) = (&s.groups, &s.buffers);
+        let lists = &self.list_dispatch;
+        let capacity = s.capacity_width as u64 * s.capacity_height as u64;
+        rec.stage(stage.name(), |e| match stage {
+            Stage::Decode => self.decode.record(e, &g.decode, at),
+            Stage::SubmaskHorizontal => {
+                self.submask_horizontal.record(e, &g.submask_horizontal, at)
+            }
+            Stage::SubmaskVertical => self.submask_vertical.record(e, &g.submask_vertical, at),
+            Stage::Combine => self.combine.record(e, &g.combine, at),
+            Stage::ReduceMax => self.reduce_max.record(e, &g.reduce_max, b, capacity),
+            Stage::Gaussian => self.gaussian.record(e, &g.gaussian, at),
+            Stage::Sobel => self.sobel.record(e, &g.sobel, at),
+            Stage::GradientHistogram => {
+                self.gradient_histogram.record(e, &g.gradient_histogram, at)
+            }
+            Stage::EdgeThresholds => self.edge_thresholds.record(e, &g.edge_thresholds),
+            Stage::CannyNms => self.canny_nms.record(e, &g.canny_nms, at),
+            Stage::Hysteresis => {
+                self.hysteresis.record_seed(e, &g.hysteresis, b, lists, at);
+                self.hysteresis
+                    .record_batches(e, &g.hysteresis, b, hysteresis_batches);
+            }
+            Stage::Candidates => self.candidates.record(e, &g.candidates, b, lists, at),
+            Stage::Gate => self.gate.record(e, &g.gate, b),
+            Stage::Select => self.select.record(e, &g.select, b),
+            Stage::Refine => self.refine.record(e, &g.refine, b, lists),
+        })
+    }
+
+    /// One more batch of hysteresis passes over the weak pixels listed.
+    pub fn record_hysteresis_batch(
+        &self,
+        rec: &mut Recorder,
+        s: &SizedResources,
+    ) -> Result<(), Error> {
+        rec.stage(Stage::Hysteresis.name(), |e| {
+            self.hysteresis
+                .record_batches(e, &s.groups.hysteresis, &s.buffers, 1)
+        })
+    }
+}
+
+impl StageGroups {
+    pub fn new(
+        c: &GpuContext,
+        k: &Stages,
+        b: &Buffers,
+        statistics: &EdgeStatistics,
+    ) -> StageGroups {
+        let lists = &k.list_dispatch;
+        StageGroups {
+            decode: k.decode.bind(c, b),
+            submask_horizontal: k.submask_horizontal.bind(c, b),
+            submask_vertical: k.submask_vertical.bind(c, b),
+            combine: k.combine.bind(c, b),
+            reduce_max: k.reduce_max.bind(c, b),
+            gaussian: k.gaussian.bind(c, b),
+            sobel: k.sobel.bind(c, b),
+            gradient_histogram: k.gradient_histogram.bind(c, b, statistics),
+            edge_thresholds: k.edge_thresholds.bind(c, statistics),
+            canny_nms: k.canny_nms.bind(c, b, statistics),
+            hysteresis: k.hysteresis.bind(c, b, lists),
+            candidates: k.candidates.bind(c, b, lists),
+            gate: k.gate.bind(c, b),
+            select: k.select.bind(c, b),
+            refine: k.refine.bind(c, b, lists),
+        }
+    }
+}
+
+/// A compiled stage from its thread (a panic there goes on here).
+fn join<T>(handle: std::thread::ScopedJoinHandle<'_, T>) -> T {
+    handle
+        .join()
+        .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+}
+
+/// A sub-mask pass's source with the configuration's profiles written in.
+fn with_profiles(source: &str, config: &DetectorConfig) -> String {
+    let profiles = SubMaskProfiles::new(config.half_size, config.z);
+    let floats =
+        |v: &[f64]| -> Vec<String> { v.iter().map(|&x| shaders::float(x as f32)).collect() };
+    let s = shaders::with_const_array(source, "SINE", "f32", &floats(&profiles.sine));
+    let s = shaders::with_const_array(&s, "CONE", "f32", &floats(&profiles.cone));
+    shaders::with_const_array(&s, "CONE_REVERSED", "f32", &floats(&profiles.cone_reversed))
+}
