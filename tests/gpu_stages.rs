@@ -4,7 +4,7 @@
 
 mod common;
 
-use optcorner::gpu::{GpuDetector, GpuStages};
+use optcorner::gpu::{GpuDetector, GpuStages, Stage};
 use optcorner::plane::Plane;
 use optcorner::reference::{self, canny, gating, refine, submask, thresholds};
 use optcorner::submask::{CombineTable, SubMaskProfiles};
@@ -78,18 +78,23 @@ fn check_stages_within(
     }
     .expect("GPU run");
 
+    // Every stage this configuration runs is checked below, in order.
+    let mut checked = Vec::new();
     // Decode: exact for u8 (integers), within rounding for the scaled types.
     let decoded = reference::decode(input);
     assert_close("decode", &scalar(&gpu.image), &scalar(&decoded), size);
+    checked.push(Stage::Decode);
 
     // Sub-mask passes (§6).
     let image = gpu.image.map(|v| v as f64);
     let profiles = SubMaskProfiles::new(config.half_size, config.z);
     let horizontal = submask::horizontal_pass(&image, &profiles);
     assert_close("horizontal pass", &gpu.horizontal, &horizontal, size);
+    checked.push(Stage::SubmaskHorizontal);
     let (a, b) = submask::vertical_pass(&f64_plane(&gpu.horizontal), &image, &profiles);
     assert_close("vertical pass A", &gpu.plane_a, &a, size);
     assert_close("vertical pass B", &gpu.plane_b, &b, size);
+    checked.push(Stage::SubmaskVertical);
 
     // Combine (§6–7): the cornerness closely; the type wherever the best two
     // responses are further apart than f32 rounding.
@@ -138,6 +143,8 @@ fn check_stages_within(
         );
     }
 
+    checked.push(Stage::Combine);
+
     // Maximum: exact (max is exact in any precision).
     let max = submask::max_response_within(&gpu.cornerness.map(|v| v as f64), roi);
     assert_eq!(
@@ -145,6 +152,8 @@ fn check_stages_within(
         Some(max),
         "maximum at {size:?}"
     );
+
+    checked.push(Stage::ReduceMax);
 
     // Canny.
     let kernel = config.gaussian_kernel();
@@ -162,8 +171,10 @@ fn check_stages_within(
         &scalar(&columns),
         size,
     );
+    checked.push(Stage::Gaussian);
     let gradient = canny::sobel(&gpu.smoothed.map(|v| v as f64));
     assert_close("sobel", &gpu.gradient, &gradient, size);
+    checked.push(Stage::Sobel);
 
     let gpu_gradient = f64_plane(&gpu.gradient);
     // Adaptive thresholds: the histogram of the GPU's gradient, exactly,
@@ -174,6 +185,7 @@ fn check_stages_within(
             thresholds::histogram(&gpu_gradient),
             "gradient histogram at {size:?}"
         );
+        checked.push(Stage::GradientHistogram);
         let used = thresholds::edge_thresholds(&gpu.histogram, &config.canny.thresholds);
         let (g, r) = (gpu.edge_thresholds, used);
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-5 * a.abs().max(b.abs()) + 1e-12;
@@ -181,17 +193,20 @@ fn check_stages_within(
             close(g.low, r.low) && close(g.high, r.high),
             "edge thresholds at {size:?}: GPU {g:?}, f64 {r:?}"
         );
+        checked.push(Stage::EdgeThresholds);
         gpu.edge_thresholds
     } else {
         thresholds::edge_thresholds(&[], &config.canny.thresholds)
     };
     let classes = canny::non_maximum_suppression(&gpu_gradient, used.low, used.high);
     assert_eq!(gpu.nms_classes, classes, "canny nms at {size:?}");
+    checked.push(Stage::CannyNms);
     assert_eq!(
         gpu.edges,
         canny::hysteresis(&gpu.nms_classes),
         "hysteresis at {size:?}"
     );
+    checked.push(Stage::Hysteresis);
 
     // Gating and compaction (§7): the cheap gates' list as a set, then the
     // edge and angle gates over it.
@@ -208,6 +223,7 @@ fn check_stages_within(
     .map(|(c, r)| (r * size.0 as i64 + c) as u32)
     .collect();
     assert_eq!(listed, candidates, "candidates at {size:?}");
+    checked.push(Stage::Candidates);
     let survivors = gating::gate_within(
         &gpu.cornerness.map(|v| v as f64),
         gpu.maximum.unwrap() as f64,
@@ -221,6 +237,7 @@ fn check_stages_within(
         survivors,
         "gate at {size:?}"
     );
+    checked.push(Stage::Gate);
     // Selection is exact on the GPU's survivors; refinement (sub-pixel
     // positions) agrees within f32 rounding of its window sums.
     let mut corners = gating::select(
@@ -239,6 +256,7 @@ fn check_stages_within(
             .then(p.x.total_cmp(&q.x))
     });
     assert_eq!(gpu.corners.len(), corners.len(), "select at {size:?}");
+    checked.push(Stage::Select);
     // The workgroups of the stages over lists, from the lists' lengths.
     let weak = gpu.nms_classes.data.iter().filter(|&&c| c == 1).count() as u32;
     let max_groups = detector
@@ -280,6 +298,14 @@ fn check_stages_within(
             _ => panic!("angle at {size:?}: GPU {:?}, f64 {:?}", g.angle, c.angle),
         }
     }
+    if config.refine_radius > 0 {
+        checked.push(Stage::Refine);
+    }
+    let runs: Vec<Stage> = Stage::ORDER
+        .into_iter()
+        .filter(|s| s.runs_with(&config))
+        .collect();
+    assert_eq!(checked, runs, "the stages checked against their twins");
     gpu
 }
 
