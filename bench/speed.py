@@ -14,12 +14,21 @@ of grey PNGs made from scikit-image's photographs and times:
   over the folder, so the first image's buffer set-up does not count)
   against the same OpenCV calls on the same decoded arrays.
 
+- one image, whole process: ``optcorner detect one.png --out OUT`` against
+  the Python script on a folder of that one image (interpreter start and
+  ``import cv2`` included), the median of ``--repeats`` runs of each,
+  interleaved, at ``--one-image`` (512x512 by default).
+
+``--baseline CLI`` times a second optcorner binary (an earlier build, say)
+in the same run, on the same images, as extra rows.
+
 Ratios above 1 mean optcorner is slower. Both sides run on this machine's
 CPU cores when the adapter is lavapipe; the adapter is printed.
 
     cargo build --release
     pip install opencv-python-headless scikit-image
     python bench/speed.py [--count 10] [--sizes 640x480,1920x1080,3840x2160]
+                          [--one-image 512x512] [--repeats 7] [--baseline OLD_CLI]
 
 Not part of CI: timings depend on the machine and its load.
 """
@@ -118,36 +127,68 @@ def peer_detect(folder: Path, kind: str) -> float:
     return statistics.median(times)
 
 
+def one_image(clis: list[tuple[str, str]], root: Path, size: str, repeats: int, backend: str):
+    """Median whole-process seconds for one image: each CLI, then the peer."""
+    width, height = map(int, size.split("x"))
+    folder = root / "one"
+    folder.mkdir()
+    image = cv2.resize(photo(PHOTOS[0]), (width, height), interpolation=cv2.INTER_AREA)
+    cv2.imwrite(str(folder / "000.png"), image)
+    times = {name: [] for name, _ in clis}
+    times["peer"] = []
+    for _ in range(repeats):
+        for name, cli in clis:
+            out = root / "one-out"
+            shutil.rmtree(out, ignore_errors=True)
+            seconds, _ = timed([cli, "detect", str(folder / "000.png"), "--out", str(out), "--backend", backend])
+            times[name].append(seconds)
+        times["peer"].append(peer_job(folder, root / "one-peer", "gftt"))
+    return {name: statistics.median(t) for name, t in times.items()}
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--cli", default="target/release/optcorner")
+    p.add_argument("--baseline", help="a second optcorner binary, timed in the same run")
     p.add_argument("--backend", default="gpu", choices=("gpu", "reference"))
     p.add_argument("--count", type=int, default=10, help="images per size [10]")
     p.add_argument("--sizes", default="640x480,1920x1080,3840x2160")
+    p.add_argument("--one-image", default="512x512", help="size of the one-image run ['' skips it]")
+    p.add_argument("--repeats", type=int, default=7, help="runs of the one-image job [7]")
     args = p.parse_args()
     info = subprocess.run([args.cli, "info"], capture_output=True, text=True)
     adapter = next((l for l in info.stdout.splitlines() if l.startswith("adapter:")), "no adapter")
     print(f"optcorner {args.backend} on: {adapter}")
     print(f"OpenCV {cv2.__version__}, {cv2.getNumThreads()} threads; {args.count} images per size\n")
+    clis = [("optcorner", args.cli)] + ([("baseline", args.baseline)] if args.baseline else [])
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
-        for size in args.sizes.split(","):
+        for size in filter(None, args.sizes.split(",")):
             width, height = map(int, size.split("x"))
             folder = make_folder(root, width, height, args.count)
-            job, detect = optcorner_job(args.cli, folder, root / "out", args.backend)
+            runs = [(name, *optcorner_job(cli, folder, root / "out", args.backend)) for name, cli in clis]
             for kind in ("gftt", "harris"):
                 peer = peer_job(folder, root / "peer", kind)
                 peer_d = peer_detect(folder, kind)
-                rows.append((size, kind, job, peer, detect, peer_d))
-    print("| size | peer | whole job optcorner s | peer s | ratio | detect optcorner ms | peer ms | ratio |")
-    print("|---|---|---:|---:|---:|---:|---:|---:|")
-    for size, kind, job, peer, detect, peer_d in rows:
-        name = "goodFeaturesToTrack" if kind == "gftt" else "cornerHarris"
+                for name, job, detect in runs:
+                    rows.append((size, name, kind, job, peer, detect, peer_d))
+        single = one_image(clis, root, args.one_image, args.repeats, args.backend) if args.one_image else None
+    if rows:
+        print("| size | optcorner | peer | whole job optcorner s | peer s | ratio | detect optcorner ms | peer ms | ratio |")
+        print("|---|---|---|---:|---:|---:|---:|---:|---:|")
+    for size, name, kind, job, peer, detect, peer_d in rows:
+        peer_name = "goodFeaturesToTrack" if kind == "gftt" else "cornerHarris"
         print(
-            f"| {size} | {name} | {job:.2f} | {peer:.2f} | {job / peer:.1f}× "
+            f"| {size} | {name} | {peer_name} | {job:.2f} | {peer:.2f} | {job / peer:.1f}× "
             f"| {detect * 1000:.1f} | {peer_d * 1000:.1f} | {detect / peer_d:.1f}× |"
         )
+    if single:
+        print(f"\nOne {args.one_image} image, whole process, median of {args.repeats}:")
+        print("| optcorner | optcorner s | Python + OpenCV gftt s | ratio |")
+        print("|---|---:|---:|---:|")
+        for name, _ in clis:
+            print(f"| {name} | {single[name]:.3f} | {single['peer']:.3f} | {single[name] / single['peer']:.2f}× |")
 
 
 if __name__ == "__main__":
