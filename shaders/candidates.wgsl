@@ -1,8 +1,8 @@
 // Paper §7 steps 2–3, the cheap half of the gate: the relative (and
 // absolute) threshold, a margin at the border (replicated borders turn edges
 // that leave the image at a slant into false corners) and the region of
-// interest. Lists the pixels that pass, for gate.wgsl to judge by the edges,
-// and clears the survivors plane it will write into.
+// interest. Lists the pixels that pass, for gate.wgsl to judge by the edges
+// (the host clears the survivors plane it writes into).
 //
 // The costly edge and angle gates run over this list, not over the plane:
 // CPU drivers such as lavapipe run both sides of a branch under a lane mask,
@@ -14,9 +14,8 @@
 @group(0) @binding(2) var<storage, read> maximum: array<u32>;
 // The region of interest over the plane, a byte a pixel, four to a word.
 @group(0) @binding(3) var<storage, read> roi: array<u32>;
-@group(0) @binding(4) var<storage, read_write> survivors: array<f32>;
-@group(0) @binding(5) var<storage, read_write> candidate_count: atomic<u32>;
-@group(0) @binding(6) var<storage, read_write> candidates: array<u32>;
+@group(0) @binding(4) var<storage, read_write> candidate_count: atomic<u32>;
+@group(0) @binding(5) var<storage, read_write> candidates: array<u32>;
 
 fn allowed(i: u32) -> bool {
     return ((roi[i / 4u] >> ((i % 4u) * 8u)) & 0xffu) != 0u;
@@ -55,7 +54,6 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let i = id.y * params.width + id.x;
-    survivors[i] = 0.0;
     if is_candidate(id.xy, i) {
         candidates[atomicAdd(&candidate_count, 1u)] = i;
     }

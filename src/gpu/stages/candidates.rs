@@ -1,6 +1,7 @@
 //! Paper §7 steps 2–3, the cheap half of the gate: threshold, border
-//! margin, region of interest. Lists the pixels that pass and clears the
-//! survivors plane. Twin: `reference::gating::candidates`.
+//! margin, region of interest. Lists the pixels that pass, and clears the
+//! survivors plane (a fill, cheaper than a store per invocation). Twin:
+//! `reference::gating::candidates`.
 
 use super::super::context::GpuContext;
 use super::super::params::Placement;
@@ -31,7 +32,6 @@ impl Candidates {
             &b.cornerness,
             &b.maximum,
             &b.roi,
-            &b.survivors,
             &b.candidate_count,
             &b.pixel_list,
         ];
@@ -50,6 +50,7 @@ impl Candidates {
         at: &Placement,
     ) {
         e.encoder.clear_buffer(&b.candidate_count, 0, None);
+        e.encoder.clear_buffer(&b.survivors, 0, None);
         e.dispatch(&self.pipeline, &g.list, groups(at.width), groups(at.height));
         lists.record(e, &g.workgroups);
     }
