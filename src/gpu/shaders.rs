@@ -56,6 +56,18 @@ pub fn with_const_array(source: &str, name: &str, element: &str, values: &[Strin
     source.replacen(line, &declaration, 1)
 }
 
+/// Replaces the one-line declaration `const NAME ...;` in `source` by
+/// `const NAME: u32 = value;`, for sizes that arrays depend on (which an
+/// `override` cannot set).
+pub fn with_const_u32(source: &str, name: &str, value: u32) -> String {
+    let prefix = format!("const {name}: u32 = ");
+    let line = source
+        .lines()
+        .find(|l| l.starts_with(&prefix))
+        .unwrap_or_else(|| panic!("shader has no `{prefix}` declaration"));
+    source.replacen(line, &format!("{prefix}{value}u;"), 1)
+}
+
 /// A float as a WGSL literal that round-trips exactly.
 pub fn float(v: f32) -> String {
     format!("{v:?}")

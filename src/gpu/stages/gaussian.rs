@@ -8,6 +8,9 @@ use super::super::resources::{groups, Buffers};
 use super::super::shaders;
 use crate::config::DetectorConfig;
 
+/// Pixels each invocation writes along its pass (`OUTPUTS` in the shader).
+const OUTPUTS: u32 = 4;
+
 pub(in crate::gpu) struct Gaussian {
     /// Along rows, then along columns.
     pipelines: [wgpu::ComputePipeline; 2],
@@ -18,9 +21,10 @@ impl Gaussian {
         let kernel = config.gaussian_kernel();
         let taps: Vec<String> = kernel.iter().map(|&k| shaders::float(k as f32)).collect();
         let source = shaders::with_const_array(shaders::GAUSSIAN, "KERNEL", "f32", &taps);
-        let radius = ("RADIUS", (kernel.len() / 2) as f64);
+        let source = shaders::with_const_u32(&source, "RADIUS", (kernel.len() / 2) as u32);
+        let source = shaders::with_const_u32(&source, "OUTPUTS", OUTPUTS);
         let pass = |vertical: bool| {
-            let constants = [radius, ("VERTICAL", vertical as u8 as f64)];
+            let constants = [("VERTICAL", vertical as u8 as f64)];
             c.compute_pipeline("gaussian", &source, &constants)
         };
         Gaussian {
@@ -38,9 +42,20 @@ impl Gaussian {
         ]
     }
 
-    pub fn record(&self, e: &mut StageEncoder, groups_: &[wgpu::BindGroup; 2], at: &Placement) {
-        for (pipeline, group) in self.pipelines.iter().zip(groups_) {
-            e.dispatch(pipeline, group, groups(at.width), groups(at.height));
-        }
+    pub fn record(&self, e: &mut StageEncoder, bound: &[wgpu::BindGroup; 2], at: &Placement) {
+        let (width, height) = (at.width, at.height);
+        let [rows, columns] = &self.pipelines;
+        e.dispatch(
+            rows,
+            &bound[0],
+            groups(width.div_ceil(OUTPUTS)),
+            groups(height),
+        );
+        e.dispatch(
+            columns,
+            &bound[1],
+            groups(width),
+            groups(height.div_ceil(OUTPUTS)),
+        );
     }
 }
