@@ -7,6 +7,9 @@ use super::super::recorder::StageEncoder;
 use super::super::resources::{groups, Buffers};
 use super::super::shaders;
 
+/// Rows each invocation writes (`OUTPUTS` in the shader).
+const OUTPUTS: u32 = 4;
+
 pub(in crate::gpu) struct Sobel {
     pipeline: wgpu::ComputePipeline,
 }
@@ -14,7 +17,11 @@ pub(in crate::gpu) struct Sobel {
 impl Sobel {
     pub fn new(c: &GpuContext) -> Sobel {
         Sobel {
-            pipeline: c.compute_pipeline("sobel", shaders::SOBEL, &[]),
+            pipeline: c.compute_pipeline(
+                "sobel",
+                &shaders::with_const_u32(shaders::SOBEL, "OUTPUTS", OUTPUTS),
+                &[],
+            ),
         }
     }
 
@@ -23,6 +30,12 @@ impl Sobel {
     }
 
     pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {
-        e.dispatch(&self.pipeline, group, groups(at.width), groups(at.height));
+        let invocation_rows = at.height.div_ceil(OUTPUTS);
+        e.dispatch(
+            &self.pipeline,
+            group,
+            groups(at.width),
+            groups(invocation_rows),
+        );
     }
 }
