@@ -13,6 +13,8 @@
 //! any number of detection files side by side. All scoring is in
 //! `bench/metrics.rs`.
 
+#[path = "bench/families.rs"]
+mod families;
 #[path = "bench/metrics.rs"]
 mod metrics;
 #[path = "bench/scenes.rs"]
@@ -52,9 +54,19 @@ enum Command {
         #[arg(long, default_value_t = 256)]
         size: u32,
         /// `standard`: contrast 100, noise σ 0/4/8/16. `dim`: contrast 20,
-        /// blurred by a Gaussian of σ 1.5 px, noise σ 0/2/4.
+        /// blurred by a Gaussian of σ 1.5 px, noise σ 0/2/4. `blur`: contrast
+        /// 100, blurred by σ 1, 1.25, 1.5, 1.75, 2 px (scene i: i mod 5),
+        /// noise 0/4/8. `low-contrast`: contrast 20, sharp, noise 0/2/4.
+        /// `junctions`: T, Y and X junctions in polygons of 3–4 grey
+        /// levels. `adjacent`: corners with a bar 3–6 px beyond them. Both
+        /// of the last at noise 0/4/8/16 (see `bench/families.rs`).
         #[arg(long, default_value = "standard")]
         family: String,
+        /// `tuning` (scene seeds 1000 + i: the benchmark's usual scenes) or
+        /// `held-out` (seeds 2 000 000 + i), to choose parameters on one and
+        /// report the other.
+        #[arg(long, default_value = "tuning")]
+        split: String,
     },
     /// Run optcorner on every image, score it, print tables.
     Evaluate {
@@ -72,6 +84,13 @@ enum Command {
         /// Match tolerance, pixels.
         #[arg(long, default_value_t = metrics::TOLERANCE)]
         tolerance: f64,
+        /// Override knobs of the preset, e.g. `--set evidence_weight=0.9
+        /// --set angle_gate=false` (any knob of `optcorner knobs`).
+        #[arg(long)]
+        set: Vec<String>,
+        /// Detection file name (default optcorner-<preset>).
+        #[arg(long)]
+        name: Option<String>,
     },
     /// Score detection files side by side.
     Score {
@@ -112,6 +131,14 @@ struct GtCorner {
     x: f64,
     y: f64,
     angle: f64,
+    /// `corner` (two grey levels) or `junction` (three or more: family
+    /// `junctions`; its `angle` is its smallest sector).
+    #[serde(default = "corner_kind")]
+    kind: String,
+}
+
+fn corner_kind() -> String {
+    "corner".into()
 }
 
 #[derive(Serialize, Deserialize, Clone)]
@@ -127,6 +154,10 @@ struct GtImage {
 
 #[derive(Serialize, Deserialize)]
 struct GroundTruth {
+    #[serde(default)]
+    family: String,
+    #[serde(default)]
+    split: String,
     images: Vec<GtImage>,
 }
 
@@ -185,7 +216,8 @@ fn main() -> AnyResult<()> {
             per_level,
             size,
             family,
-        } => generate(&dir, per_level, size, &family),
+            split,
+        } => generate(&dir, per_level, size, &family, &split),
         Command::Evaluate {
             dir,
             preset,
@@ -193,16 +225,19 @@ fn main() -> AnyResult<()> {
             with,
             results,
             tolerance,
+            set,
+            name,
         } => {
             let gt = load_truth(&dir)?;
-            let config = preset_config(&preset)?;
-            let det = run_optcorner(
-                &dir,
-                &gt,
-                config,
-                parse_backend(&backend)?,
-                &format!("optcorner-{preset}"),
-            )?;
+            let mut config = preset_config(&preset)?;
+            for assignment in &set {
+                let (knob, value) = assignment
+                    .split_once('=')
+                    .ok_or_else(|| format!("--set wants KNOB=VALUE, got {assignment}"))?;
+                config.set_knob(knob, value)?;
+            }
+            let name = name.unwrap_or_else(|| format!("optcorner-{preset}"));
+            let det = run_optcorner(&dir, &gt, config, parse_backend(&backend)?, &name)?;
             let out_dir = dir.join("detections");
             std::fs::create_dir_all(&out_dir)?;
             let path = out_dir.join(format!("{}.json", det.name));
@@ -263,11 +298,58 @@ fn preset_config(s: &str) -> AnyResult<DetectorConfig> {
     }
 }
 
-fn generate(dir: &Path, per_level: usize, size: u32, family: &str) -> AnyResult<()> {
-    let (levels, blur, sigmas): ((f64, f64), f64, &[f64]) = match family {
-        "standard" => ((scenes::DARK, scenes::BRIGHT), 0.0, &SIGMAS),
-        "dim" => ((118.0, 138.0), 1.5, &[0.0, 2.0, 4.0]),
-        _ => return Err(format!("--family must be standard or dim, got {family}").into()),
+/// Scene seeds of the tuning split are `1000 + i` (the benchmark as it
+/// always was), of the held-out split `2_000_000 + i`; noise seeds likewise.
+fn split_seeds(split: &str) -> AnyResult<(u64, u64)> {
+    match split {
+        "tuning" => Ok((1000, 7_000_000)),
+        "held-out" => Ok((2_000_000, 9_000_000)),
+        _ => Err(format!("--split must be tuning or held-out, got {split}").into()),
+    }
+}
+
+/// Grey levels plus seeded Gaussian noise, rounded to 8 bits.
+fn render_levels(levels: &[f64], size: u32, sigma: f64, noise_seed: u64) -> image::GrayImage {
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(noise_seed);
+    let mut img = image::GrayImage::new(size, size);
+    for (p, &v) in img.pixels_mut().zip(levels) {
+        let v = if sigma > 0.0 {
+            v + sigma * scenes::gaussian(&mut rng)
+        } else {
+            v
+        };
+        p.0[0] = v.round().clamp(0.0, 255.0) as u8;
+    }
+    img
+}
+
+/// A scene's grey levels before noise.
+enum Grey {
+    /// The standard polygons' coverage, drawn between two levels.
+    Polygons(scenes::Scene, Vec<f64>),
+    Levels(Vec<f64>),
+}
+
+fn generate(dir: &Path, per_level: usize, size: u32, family: &str, split: &str) -> AnyResult<()> {
+    let (scene_base, noise_base) = split_seeds(split)?;
+    // (grey levels, blur σ for scene i, noise levels)
+    type Blur = fn(usize) -> f64;
+    let (levels, blur, sigmas): ((f64, f64), Blur, &[f64]) = match family {
+        "standard" | "junctions" | "adjacent" => ((scenes::DARK, scenes::BRIGHT), |_| 0.0, &SIGMAS),
+        "dim" => ((118.0, 138.0), |_| 1.5, &[0.0, 2.0, 4.0]),
+        "blur" => (
+            (scenes::DARK, scenes::BRIGHT),
+            |i| 1.0 + 0.25 * (i % 5) as f64,
+            &[0.0, 4.0, 8.0],
+        ),
+        "low-contrast" => ((118.0, 138.0), |_| 0.0, &[0.0, 2.0, 4.0]),
+        _ => {
+            return Err(format!(
+                "--family must be standard, dim, blur, low-contrast, junctions or adjacent, got {family}"
+            )
+            .into())
+        }
     };
     std::fs::create_dir_all(dir)?;
     let mut images = Vec::new();
@@ -277,26 +359,53 @@ fn generate(dir: &Path, per_level: usize, size: u32, family: &str) -> AnyResult<
         } else {
             Polarity::DarkOnBright
         };
-        let scene = scenes::random_scene(1000 + scene_index as u64, size, polarity);
-        let mut coverage = scene.coverage();
-        if blur > 0.0 {
-            coverage = scenes::blur(&coverage, size as usize, blur);
-        }
-        let corners: Vec<GtCorner> = scene
-            .ground_truth()
-            .iter()
-            .map(|c| GtCorner {
-                x: c.x,
-                y: c.y,
-                angle: c.angle,
-            })
-            .collect();
+        let seed = scene_base + scene_index as u64;
+        let (grey, corners): (Grey, Vec<GtCorner>) = match family {
+            "junctions" | "adjacent" => {
+                let s =
+                    families::family_scene(family, seed, size, polarity == Polarity::BrightOnDark);
+                let corners = s
+                    .truth
+                    .iter()
+                    .map(|t| GtCorner {
+                        x: t.corner.x,
+                        y: t.corner.y,
+                        angle: t.corner.angle,
+                        kind: if t.junction { "junction" } else { "corner" }.into(),
+                    })
+                    .collect();
+                (Grey::Levels(s.levels), corners)
+            }
+            _ => {
+                let scene = scenes::random_scene(seed, size, polarity);
+                let mut coverage = scene.coverage();
+                let b = blur(scene_index);
+                if b > 0.0 {
+                    coverage = scenes::blur(&coverage, size as usize, b);
+                }
+                let corners = scene
+                    .ground_truth()
+                    .iter()
+                    .map(|c| GtCorner {
+                        x: c.x,
+                        y: c.y,
+                        angle: c.angle,
+                        kind: "corner".into(),
+                    })
+                    .collect();
+                (Grey::Polygons(scene, coverage), corners)
+            }
+        };
         for &sigma in sigmas {
             let file = format!("s{:02}_{:03}.png", sigma as u32, scene_index);
-            let noise_seed = 7_000_000 + scene_index as u64 * 100 + sigma as u64;
-            scene
-                .render_between(&coverage, levels, sigma, noise_seed)
-                .save(dir.join(&file))?;
+            let noise_seed = noise_base + scene_index as u64 * 100 + sigma as u64;
+            match &grey {
+                Grey::Polygons(scene, coverage) => {
+                    scene.render_between(coverage, levels, sigma, noise_seed)
+                }
+                Grey::Levels(grey) => render_levels(grey, size, sigma, noise_seed),
+            }
+            .save(dir.join(&file))?;
             images.push(GtImage {
                 file,
                 width: size,
@@ -321,10 +430,14 @@ fn generate(dir: &Path, per_level: usize, size: u32, family: &str) -> AnyResult<
     }
     std::fs::write(
         dir.join("ground_truth.json"),
-        serde_json::to_string_pretty(&GroundTruth { images })?,
+        serde_json::to_string_pretty(&GroundTruth {
+            family: family.into(),
+            split: split.into(),
+            images,
+        })?,
     )?;
     eprintln!(
-        "wrote {} images per noise level ({size}×{size}) and ground_truth.json to {}; true corners per level by angle {:?}: {:?}",
+        "wrote {} images per noise level ({size}×{size}, family {family}, split {split}) and ground_truth.json to {}; true corners per level by angle {:?}: {:?}",
         per_level,
         dir.display(),
         BUCKETS,
@@ -396,7 +509,7 @@ fn run_optcorner(
         let img = image::open(dir.join(&im.file))?.to_luma8();
         let found = default.detect(&img)?;
         let errors = angle_errors.entry(im.noise_sigma as u32).or_default();
-        for truth in &im.corners {
+        for truth in im.corners.iter().filter(|c| c.kind == "corner") {
             // The opening is measured through the bright side.
             let want = if im.polarity == "bright-on-dark" {
                 truth.angle
@@ -416,7 +529,7 @@ fn run_optcorner(
             default: to_points(&found),
         });
     }
-    if name.contains("default") {
+    {
         eprintln!(
             "| σ | matched corners with an angle | median opening error ° | 90th percentile ° |"
         );
