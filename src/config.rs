@@ -161,6 +161,30 @@ pub struct DetectorConfig {
     /// least 3×3 as in the paper) have a gradient direction within this many
     /// degrees of its own. Default 10.
     pub angle_tolerance_degrees: f64,
+    /// The edge gate (paper §7 step 3): a candidate needs a Canny edge pixel
+    /// within [`edge_radius`](Self::edge_radius). Default true (the
+    /// paper's). Reference backend only when false.
+    pub edge_gate: bool,
+    /// The angle gate (paper §7 step 4, with
+    /// [`angle_tolerance_degrees`](Self::angle_tolerance_degrees)). Default
+    /// true (the paper's). Reference backend only when false.
+    pub angle_gate: bool,
+    /// Corner evidence in the score, a fraction `w` in `[0, 1]`: candidates
+    /// are ranked by `S = C₊^(1−w) · √λ₂^w`, with `C₊` the cornerness
+    /// (negative as 0) and `λ₂` the smaller eigenvalue of the structure
+    /// tensor of the Canny gradient under a Gaussian window of
+    /// [`evidence_sigma`](Self::evidence_sigma) (see
+    /// [`crate::reference::evidence`]). The thresholds and the suppression
+    /// apply to `S`. Default 0: the cornerness alone, as in the paper.
+    /// Reference backend only when above 0.
+    pub evidence_weight: f64,
+    /// The structure tensor's Gaussian window σ, pixels (with
+    /// `evidence_weight` > 0). Default 1.5.
+    pub evidence_sigma: f64,
+    /// With `evidence_weight` > 0, candidates also need `√λ₂ ≥ K·σ̂`, σ̂ the
+    /// image's gradient noise level (median |g| / 1.1774, as the adaptive
+    /// Canny thresholds estimate it). Default 0 (off).
+    pub evidence_noise_multiple: f64,
     /// Non-maximum suppression of the cornerness over a square of this radius,
     /// in pixels (0: none, as in the paper). Default 3.
     pub nms_radius: u32,
@@ -205,6 +229,11 @@ impl Default for DetectorConfig {
             canny: CannyConfig::default(),
             edge_radius: 2,
             angle_tolerance_degrees: 10.0,
+            edge_gate: true,
+            angle_gate: true,
+            evidence_weight: 0.0,
+            evidence_sigma: 1.5,
+            evidence_noise_multiple: 0.0,
             nms_radius: 3,
             border_margin: 4,
             refine_radius: 5,
@@ -243,10 +272,51 @@ impl DetectorConfig {
         let gaussian = (3.0 * self.canny.sigma).ceil() as u32;
         let window = self.edge_radius.max(1);
         let refine = self.refine_radius + gaussian + 1;
+        let evidence = if self.evidence_weight > 0.0 {
+            crate::reference::evidence::window_radius(self.evidence_sigma) + gaussian + 1
+        } else {
+            0
+        };
         self.nms_radius
             + (self.half_size as u32)
                 .max(window + gaussian + 1)
                 .max(refine)
+                .max(evidence)
+    }
+
+    /// Whether the GPU backend runs this configuration: it does not
+    /// implement the reference-only knobs (`edge_gate` or `angle_gate`
+    /// false, `evidence_weight` above 0, `evidence_sigma` other than its
+    /// default) yet. An [`Error::Config`](crate::Error::Config) naming the
+    /// knob where it does not.
+    pub fn check_gpu_support(&self) -> Result<(), crate::Error> {
+        let default = DetectorConfig::default();
+        let unsupported = [
+            ("edge_gate", self.edge_gate != default.edge_gate),
+            ("angle_gate", self.angle_gate != default.angle_gate),
+            (
+                "evidence_weight",
+                self.evidence_weight != default.evidence_weight,
+            ),
+            (
+                "evidence_sigma",
+                self.evidence_sigma != default.evidence_sigma,
+            ),
+            (
+                "evidence_noise_multiple",
+                self.evidence_noise_multiple != default.evidence_noise_multiple,
+            ),
+        ];
+        match unsupported.iter().find(|(_, differs)| *differs) {
+            Some((field, _)) => Err(crate::Error::Config {
+                field: field.to_string(),
+                reason: format!(
+                    "the GPU backend does not implement {field} other than its default yet; \
+                     use the reference backend"
+                ),
+            }),
+            None => Ok(()),
+        }
     }
 
     /// The 1-D Gaussian kernel for Canny's smoothing: radius `ceil(3σ)`,

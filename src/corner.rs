@@ -9,7 +9,9 @@ use crate::masks::CornerType;
 pub struct Corner {
     pub x: f32,
     pub y: f32,
-    /// The cornerness `C = max_T R_T` at the corner, in response units.
+    /// The score at the corner: the cornerness `C = max_T R_T`, in response
+    /// units, or with `evidence_weight` > 0 the score `S` of
+    /// [`crate::reference::evidence`].
     pub response: f32,
     pub corner_type: CornerType,
     /// The corner's opening angle and bisector, where the refinement window

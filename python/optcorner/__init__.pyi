@@ -46,6 +46,11 @@ class Parameters(TypedDict):
     canny_low_ratio: Optional[float]
     edge_radius: int
     angle_tolerance_degrees: float
+    edge_gate: bool
+    angle_gate: bool
+    evidence_weight: float
+    evidence_sigma: float
+    evidence_noise_multiple: float
     nms_radius: int
     border_margin: int
     refine_radius: int
@@ -83,6 +88,11 @@ class Detector:
         canny_low_ratio: Optional[float] = ...,
         edge_radius: int = ...,
         angle_tolerance_degrees: float = ...,
+        edge_gate: bool = ...,
+        angle_gate: bool = ...,
+        evidence_weight: float = ...,
+        evidence_sigma: float = ...,
+        evidence_noise_multiple: float = ...,
         nms_radius: int = ...,
         border_margin: int = ...,
         refine_radius: int = ...,

@@ -115,7 +115,9 @@ def test_config_is_the_cli_parameters_object():
         "threshold_relative": 0.5, "threshold_absolute": 0.0, "canny_sigma": 1.0,
         "canny_thresholds": "adaptive", "canny_low": None, "canny_high": None,
         "canny_noise_multiple": 5.0, "canny_contrast_fraction": 0.2, "canny_low_ratio": 0.4,
-        "edge_radius": 2, "angle_tolerance_degrees": 10.0, "nms_radius": 3,
+        "edge_radius": 2, "angle_tolerance_degrees": 10.0, "edge_gate": True,
+        "angle_gate": True, "evidence_weight": 0.0, "evidence_sigma": 1.5,
+        "evidence_noise_multiple": 0.0, "nms_radius": 3,
         "border_margin": 4, "refine_radius": 5, "cell_size": None, "max_per_cell": 1,
         "max_corners": None, "tile_size": None,
     }  # fmt: skip
@@ -188,7 +190,7 @@ def test_knobs_are_the_librarys_table_and_the_stubs():
     import pathlib
 
     assert optcorner.KNOBS[:3] == ("half_size", "z", "cone_reference")
-    assert len(optcorner.KNOBS) == len(set(optcorner.KNOBS)) == 22
+    assert len(optcorner.KNOBS) == len(set(optcorner.KNOBS)) == 27
     stub = ast.parse((pathlib.Path(optcorner.__file__).parent / "__init__.pyi").read_text())
     classes = {n.name: n for n in stub.body if isinstance(n, ast.ClassDef)}
     typed = [n.target.id for n in classes["Parameters"].body if isinstance(n, ast.AnnAssign)]

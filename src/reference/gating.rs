@@ -24,6 +24,10 @@ pub struct GateParams {
     pub angle_cos2: f64,
     pub nms_radius: u32,
     pub border_margin: u32,
+    /// [`crate::DetectorConfig::edge_gate`].
+    pub edge_gate: bool,
+    /// [`crate::DetectorConfig::angle_gate`].
+    pub angle_gate: bool,
 }
 
 impl GateParams {
@@ -36,6 +40,8 @@ impl GateParams {
             angle_cos2: cos * cos,
             nms_radius: config.nms_radius,
             border_margin: config.border_margin,
+            edge_gate: config.edge_gate,
+            angle_gate: config.angle_gate,
         }
     }
 }
@@ -48,8 +54,8 @@ pub fn similar_orientation(a: [f64; 2], b: [f64; 2], angle_cos2: f64) -> bool {
     dot * dot >= angle_cos2 * na * nb
 }
 
-/// The cornerness where a pixel passes the threshold, the border margin, the
-/// edge gate and the angle gate; 0 elsewhere (every survivor has a positive
+/// The cornerness (or score) where a pixel passes the threshold, the border
+/// margin, the edge gate and the angle gate (each where switched on); 0 elsewhere (every survivor has a positive
 /// response).
 pub fn gate(
     cornerness: &Plane<f64>,
@@ -90,10 +96,10 @@ pub fn gate_within(
         if c < margin || r < margin || c >= width - margin || r >= height - margin {
             continue;
         }
-        if !near_edge(edges, c, r, params.edge_radius as i64) {
+        if params.edge_gate && !near_edge(edges, c, r, params.edge_radius as i64) {
             continue;
         }
-        if spans_two_orientations(gradient, edges, c, r, params) {
+        if !params.angle_gate || spans_two_orientations(gradient, edges, c, r, params) {
             survivors.set(c, r, response);
         }
     }
@@ -208,6 +214,8 @@ mod tests {
             angle_cos2: 10f64.to_radians().cos().powi(2),
             nms_radius: 1,
             border_margin: 0,
+            edge_gate: true,
+            angle_gate: true,
         };
         let none = [0.0, 0.0];
         let own = [1.0, 1.0];

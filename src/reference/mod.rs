@@ -4,6 +4,7 @@
 
 pub mod angle;
 pub mod canny;
+pub mod evidence;
 pub mod gating;
 pub mod refine;
 pub mod submask;
@@ -99,8 +100,27 @@ impl ReferenceDetector {
         }
         let image = decode(input);
         let (cornerness, types) = self.cornerness(&image);
-        let max = submask::max_response_within(&cornerness, roi);
         let (gradient, edges, used) = self.edges(&image);
+        let cornerness = if self.config.evidence_weight > 0.0 {
+            // The floor follows the image's gradient noise level, as the
+            // adaptive Canny thresholds do (whatever rule Canny runs with).
+            let noise = thresholds::edge_thresholds(
+                &thresholds::histogram(&gradient),
+                &crate::config::EdgeThresholds::ADAPTIVE,
+            )
+            .noise_level
+            .unwrap_or(0.0);
+            evidence::score(
+                &cornerness,
+                &gradient,
+                self.config.evidence_weight,
+                self.config.evidence_sigma,
+                self.config.evidence_noise_multiple * noise,
+            )
+        } else {
+            cornerness
+        };
+        let max = submask::max_response_within(&cornerness, roi);
         let params = gating::GateParams::new(&self.config);
         let survivors = gating::gate_within(&cornerness, max, &gradient, &edges, &params, roi);
         let mut corners = gating::select(&survivors, &types, params.nms_radius);
