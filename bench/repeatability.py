@@ -305,14 +305,21 @@ def apply_h(H, pts):
     return p[:, :2] / p[:, 2:3]
 
 
-def repeatability(H, w, h, a, b, eps_list):
-    """a, b: (N, 2) corners of the original and the warped image."""
+def common_region(H, w, h, a, b):
+    """Indices of a's and b's corners that land in the region both images see."""
     H = np.asarray(H, np.float64)
     a2 = apply_h(H, a)
     ka = inside(a2[:, 0], a2[:, 1], w, h) & inside(a[:, 0], a[:, 1], w, h)
     b1 = apply_h(np.linalg.inv(H), b)
     kb = inside(b1[:, 0], b1[:, 1], w, h) & inside(b[:, 0], b[:, 1], w, h)
-    pa, pb = a2[ka], b[kb]
+    return np.nonzero(ka)[0], np.nonzero(kb)[0]
+
+
+def repeatability(H, w, h, a, b, eps_list):
+    """a, b: (N, 2) corners of the original and the warped image."""
+    H = np.asarray(H, np.float64)
+    ia, ib = common_region(H, w, h, a, b)
+    pa, pb = apply_h(H, a)[ia], b[ib]
     n1, n2 = len(pa), len(pb)
     out = {"n_original": n1, "n_warped": n2}
     if n1 == 0 or n2 == 0:
@@ -330,6 +337,11 @@ def repeatability(H, w, h, a, b, eps_list):
 
 def one_to_one(d, eps):
     """Distances of a greedy one-to-one matching, nearest pairs first, within eps."""
+    return np.asarray([d[a, b] for a, b in one_to_one_pairs(d, eps)])
+
+
+def one_to_one_pairs(d, eps):
+    """The (row, column) pairs of that matching, nearest first."""
     i, j = np.nonzero(d <= eps)
     order = np.argsort(d[i, j], kind="stable")
     used_a, used_b, out = set(), set(), []
@@ -338,8 +350,60 @@ def one_to_one(d, eps):
         if a not in used_a and b not in used_b:
             used_a.add(a)
             used_b.add(b)
-            out.append(d[a, b])
-    return np.asarray(out)
+            out.append((a, b))
+    return out
+
+
+# optcorner's corner types (1..=12) as sets of quadrants, counter-clockwise
+# from +x/+y with y up (I = 0 ... IV = 3): types 1-4 one quadrant, 5-8 two
+# (I+II, II+III, III+IV, IV+I), 9-12 three (all but IV, I, II, III).
+TYPE_QUADRANTS = {1: {0}, 2: {1}, 3: {2}, 4: {3}, 5: {0, 1}, 6: {1, 2}, 7: {2, 3}, 8: {3, 0},
+                  9: {0, 1, 2}, 10: {1, 2, 3}, 11: {2, 3, 0}, 12: {3, 0, 1}}
+QUADRANT_TYPE = {frozenset(q): t for t, q in TYPE_QUADRANTS.items()}
+
+
+def rotation_degrees(H, x, y):
+    """The local rotation of H at (x, y), degrees, as seen with y up
+    (counter-clockwise positive): from the Jacobian's first column."""
+    H = np.asarray(H, np.float64)
+    p = np.array([x, y, 1.0])
+    w = H[2] @ p
+    u = (H[0] @ p) / w
+    jx = (H[0, 0] - u * H[2, 0]) / w
+    jy = (H[1, 0] - ((H[1] @ p) / w) * H[2, 0]) / w
+    # Image rows grow downward: negate y for the angle with y up.
+    return math.degrees(math.atan2(-jy, jx))
+
+
+def turned_type(t, degrees):
+    """Type t after a rotation of the image by `degrees` (counter-clockwise,
+    y up), rounded to the nearest multiple of 90°: the quadrants move on by
+    the number of quarter turns."""
+    k = int(round(degrees / 90.0)) % 4
+    return QUADRANT_TYPE[frozenset((q + k) % 4 for q in TYPE_QUADRANTS[t])]
+
+
+def attribute_agreement(H, w, h, a, b, ia, ib, eps):
+    """Type and angle agreement of the matched pairs within eps: a, b the
+    detections (lists of image dicts' fields: xy, types, angles) of the
+    original and the warped image, ia/ib the indices kept in the common
+    region."""
+    (xa, ta, aa), (xb, tb, ab) = a, b
+    if len(ia) == 0 or len(ib) == 0:
+        return None
+    pa = apply_h(H, xa[ia])
+    d = np.sqrt(((pa[:, None, :] - xb[ib][None, :, :]) ** 2).sum(-1))
+    same_type, opening, bisector = [], [], []
+    for i, j in one_to_one_pairs(d, eps):
+        oi, wj = ia[i], ib[j]
+        turn = rotation_degrees(H, xa[oi, 0], xa[oi, 1])
+        same_type.append(turned_type(ta[oi], turn) == tb[wj])
+        if aa[oi] is not None and ab[wj] is not None:
+            opening.append(abs(aa[oi][0] - ab[wj][0]))
+            diff = (ab[wj][1] - (aa[oi][1] + turn) + 180.0) % 360.0 - 180.0
+            bisector.append(abs(diff))
+    return {"matched": len(same_type), "same_type": int(np.sum(same_type)),
+            "with_angles": len(opening), "opening_diffs": opening, "bisector_diffs": bisector}
 
 
 def score(args):
@@ -358,6 +422,10 @@ def score(args):
         by_file = {im["file"]: np.asarray([p[:2] for p in im["ranked"][:KEEP]],
                                           np.float64).reshape(-1, 2)
                    for im in det["images"]}
+        # optcorner's detection files also carry each corner's type and angle.
+        attributes = {im["file"]: (by_file[im["file"]], im["corner_types"][:KEEP],
+                                   im["angles"][:KEEP])
+                      for im in det["images"] if "corner_types" in im}
         per_pair = []
         for p in meta["pairs"]:
             if p["original"] not in by_file or p["warped"] not in by_file:
@@ -365,6 +433,11 @@ def score(args):
             r = repeatability(p["H"], p["width"], p["height"], by_file[p["original"]],
                               by_file[p["warped"]], EPS)
             r.update(photo=p["photo"], warp=p["warp"])
+            if p["original"] in attributes and p["warped"] in attributes:
+                a, b = attributes[p["original"]], attributes[p["warped"]]
+                ia, ib = common_region(p["H"], p["width"], p["height"], a[0], b[0])
+                r["attributes"] = attribute_agreement(p["H"], p["width"], p["height"], a, b,
+                                                      ia, ib, EPS[0])
             per_pair.append(r)
         counts = [len(v) for v in by_file.values()]
         results.append({"name": det["name"], "label": det["label"], "params": det.get("params", ""),
@@ -419,6 +492,34 @@ def score(args):
                      f"{d['min_corners_per_image']} | {denom:.0f} | "
                      f"{mean(d, 'median_error_px'):.2f} | {d['seconds']:.1f} |")
     lines.append("")
+    with_types = [d for d in results if any("attributes" in r for r in d["pairs"])]
+    if with_types:
+        lines.append(f"### Type and angle agreement of matched pairs ({EPS[0]:g} px)\n")
+        lines.append("Detectors that report them (optcorner). **type**: share of matched pairs "
+                     "whose warped corner has the original's type turned by the warp's local "
+                     "rotation rounded to a multiple of 90° (types are sets of quadrants of "
+                     "the axis-aligned masks, so between the axes a turned corner may fairly "
+                     "change type); **opening**: median |Δ opening| in degrees over pairs where "
+                     "both have an angle (the share within 10° in brackets); **bisector**: "
+                     "median error of the bisector after the rotation, degrees.\n")
+        lines.append("| detector | measure | " + " | ".join(labels[w] for w in warps) + " | all |")
+        lines.append("|---|---|" + "---:|" * (len(warps) + 1))
+        for d in with_types:
+            cells = {"type": [], "opening": [], "bisector": []}
+            for w in warps + [None]:
+                att = [r["attributes"] for r in d["pairs"] if r.get("attributes")
+                       and (w is None or r["warp"] == w)]
+                m = sum(a["matched"] for a in att)
+                same = sum(a["same_type"] for a in att)
+                op = np.concatenate([a["opening_diffs"] for a in att] + [[]])
+                bi = np.concatenate([a["bisector_diffs"] for a in att] + [[]])
+                cells["type"].append(f"{same / m:.3f}" if m else "–")
+                cells["opening"].append(f"{np.median(op):.1f} ({np.mean(op <= 10):.2f})"
+                                        if len(op) else "–")
+                cells["bisector"].append(f"{np.median(bi):.1f}" if len(bi) else "–")
+            for k, v in cells.items():
+                lines.append(f"| {d['label']} | {k} | " + " | ".join(v) + " |")
+        lines.append("")
     lines.append("Adapters: " + "; ".join(f"{d['label']}: {d['adapter']}" for d in results))
     text = "\n".join(lines) + "\n"
     sys.stdout.write(text)

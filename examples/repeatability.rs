@@ -70,6 +70,11 @@ struct ImageDetections {
     height: u32,
     /// `[x, y, score]`, strongest first; x the column, y the row (pixel centres).
     ranked: Vec<[f64; 3]>,
+    /// Each ranked corner's type number (1..=12, `optcorner::CornerType`).
+    corner_types: Vec<u32>,
+    /// Each ranked corner's `[opening, bisector]`, degrees (bisector
+    /// counter-clockwise from +x, y up), or null where it has none.
+    angles: Vec<Option<[f64; 2]>>,
 }
 
 #[derive(Serialize)]
@@ -167,19 +172,32 @@ fn detect(
             .to_luma8();
         let (w, h) = img.dimensions();
         let (max_x, max_y) = ((w - 1) as f64 - border, (h - 1) as f64 - border);
-        let ranked: Vec<[f64; 3]> = detector
+        let kept: Vec<optcorner::Corner> = detector
             .detect(&img)?
-            .iter()
-            .map(|c| [c.x as f64, c.y as f64, c.response as f64])
-            .filter(|&[x, y, _]| x >= border && y >= border && x <= max_x && y <= max_y)
+            .into_iter()
+            .filter(|c| {
+                let (x, y) = (c.x as f64, c.y as f64);
+                x >= border && y >= border && x <= max_x && y <= max_y
+            })
             .take(keep)
             .collect();
-        total += ranked.len();
+        total += kept.len();
         images.push(ImageDetections {
             file: file.clone(),
             width: w,
             height: h,
-            ranked,
+            ranked: kept
+                .iter()
+                .map(|c| [c.x as f64, c.y as f64, c.response as f64])
+                .collect(),
+            corner_types: kept.iter().map(|c| c.corner_type.number()).collect(),
+            angles: kept
+                .iter()
+                .map(|c| {
+                    c.angle
+                        .map(|a| [a.opening_degrees as f64, a.bisector_degrees as f64])
+                })
+                .collect(),
         });
     }
     let seconds = started.elapsed().as_secs_f64();
