@@ -62,6 +62,7 @@ impl GpuDetector {
 
     pub fn with_context(context: GpuContext, config: DetectorConfig) -> Result<GpuDetector, Error> {
         config.validate()?;
+        config.check_gpu_support()?;
         let stages = Stages::new(&context, &config);
         context.save_pipeline_cache();
         let statistics = EdgeStatistics::new(&context);

@@ -25,8 +25,8 @@ pub fn similar_orientation(a: [f64; 2], b: [f64; 2], angle_cos2: f64) -> bool {
     dot * dot >= angle_cos2 * na * nb
 }
 
-/// The cornerness where a pixel passes the threshold, the border margin, the
-/// edge gate and the angle gate; 0 elsewhere (every survivor has a positive
+/// The cornerness (or score) where a pixel passes the threshold, the border
+/// margin, the edge gate and the angle gate (each where switched on); 0 elsewhere (every survivor has a positive
 /// response).
 pub fn gate(
     cornerness: &Plane<f64>,
@@ -51,8 +51,8 @@ pub fn gate_within(
 ) -> Plane<f64> {
     let mut survivors = cornerness.map(|_| 0.0);
     for (c, r) in candidates(cornerness, max_response, params, roi) {
-        if near_edge(edges, c, r, params.edge_radius as i64)
-            && spans_two_orientations(gradient, edges, c, r, params)
+        if (!params.edge_gate || near_edge(edges, c, r, params.edge_radius as i64))
+            && (!params.angle_gate || spans_two_orientations(gradient, edges, c, r, params))
         {
             survivors.set(c, r, cornerness.get(c, r));
         }
@@ -199,6 +199,8 @@ mod tests {
             angle_cos2: 10f64.to_radians().cos().powi(2),
             nms_radius: 1,
             border_margin: 0,
+            edge_gate: true,
+            angle_gate: true,
         };
         let none = [0.0, 0.0];
         let own = [1.0, 1.0];
