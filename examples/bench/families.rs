@@ -21,7 +21,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::PI;
 
-use crate::scenes::{interior_angles, TrueCorner, CELL_MARGIN, MIN_VERTEX_GAP, SUPERSAMPLE};
+use crate::scenes::{
+    inside_polygon, interior_angles, TrueCorner, CELL_MARGIN, MIN_VERTEX_GAP, SUPERSAMPLE,
+};
 
 /// A true point and what it is: `corner` (two grey levels) or `junction`.
 #[derive(Clone, Copy, Debug)]
@@ -51,21 +53,6 @@ fn convex(rng: &mut ChaCha8Rng, k: usize, radius: f64, cx: f64, cy: f64) -> Vec<
             (cx + r * t.cos(), cy + r * t.sin())
         })
         .collect()
-}
-
-fn inside_polygon(v: &[(f64, f64)], px: f64, py: f64) -> bool {
-    let mut inside = false;
-    let n = v.len();
-    let mut j = n - 1;
-    for i in 0..n {
-        let (xi, yi) = v[i];
-        let (xj, yj) = v[j];
-        if (yi > py) != (yj > py) && px < (xj - xi) * (py - yi) / (yj - yi) + xi {
-            inside = !inside;
-        }
-        j = i;
-    }
-    inside
 }
 
 /// Where the ray from `p` along angle `t` leaves the convex polygon `v`,

@@ -415,21 +415,7 @@ impl Shape {
 
     fn contains(&self, px: f64, py: f64) -> bool {
         match self {
-            Shape::Polygon(v) => {
-                // Even-odd crossing test.
-                let mut inside = false;
-                let n = v.len();
-                let mut j = n - 1;
-                for i in 0..n {
-                    let (xi, yi) = v[i];
-                    let (xj, yj) = v[j];
-                    if (yi > py) != (yj > py) && px < (xj - xi) * (py - yi) / (yj - yi) + xi {
-                        inside = !inside;
-                    }
-                    j = i;
-                }
-                inside
-            }
+            Shape::Polygon(v) => inside_polygon(v, px, py),
             Shape::Ellipse {
                 cx,
                 cy,
@@ -445,4 +431,20 @@ impl Shape {
             }
         }
     }
+}
+
+/// Whether `(px, py)` is inside the polygon `v` (even-odd crossing test).
+pub fn inside_polygon(v: &[(f64, f64)], px: f64, py: f64) -> bool {
+    let mut inside = false;
+    let n = v.len();
+    let mut j = n - 1;
+    for i in 0..n {
+        let (xi, yi) = v[i];
+        let (xj, yj) = v[j];
+        if (yi > py) != (yj > py) && px < (xj - xi) * (py - yi) / (yj - yi) + xi {
+            inside = !inside;
+        }
+        j = i;
+    }
+    inside
 }
