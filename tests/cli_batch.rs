@@ -649,6 +649,9 @@ fn parameter_flags_change_the_recorded_parameters() {
         "nms_radius": d.nms_radius, "border_margin": d.border_margin,
         "refine_radius": d.refine_radius, "cell_size": null, "max_per_cell": 1,
         "max_corners": null, "tile_size": null,
+        "edge_gate": d.edge_gate, "angle_gate": d.angle_gate,
+        "evidence_weight": d.evidence_weight, "evidence_sigma": d.evidence_sigma,
+        "evidence_noise_multiple": d.evidence_noise_multiple,
     });
     assert_eq!(p, expected);
     let (low, high, noise) = (
@@ -696,6 +699,16 @@ fn parameter_flags_change_the_recorded_parameters() {
         "7",
         "--tile-size",
         "64",
+        "--edge-gate",
+        "false",
+        "--angle-gate",
+        "false",
+        "--evidence-weight",
+        "0.9",
+        "--evidence-sigma",
+        "2",
+        "--evidence-noise-multiple",
+        "1.5",
     ]);
     let used = p
         .as_object_mut()
@@ -713,7 +726,8 @@ fn parameter_flags_change_the_recorded_parameters() {
         "canny_noise_multiple": null, "canny_contrast_fraction": null, "canny_low_ratio": null,
         "edge_radius": 1, "angle_tolerance_degrees": 15.0, "nms_radius": 2,
         "border_margin": 5, "refine_radius": 3, "cell_size": 40, "max_per_cell": 2,
-        "max_corners": 7, "tile_size": 64,
+        "max_corners": 7, "tile_size": 64, "edge_gate": false, "angle_gate": false,
+        "evidence_weight": 0.9, "evidence_sigma": 2.0, "evidence_noise_multiple": 1.5,
     });
     assert_eq!(p, expected);
 
