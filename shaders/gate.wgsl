@@ -3,12 +3,10 @@
 // already passed): edge gating and gradient-angle gating (see
 // `reference::gating` for why the gate judges the window's edge pixels, not
 // the candidate's own gradient). Writes the cornerness of every candidate
-// that passes into the survivors plane (candidates.wgsl cleared it);
+// that passes into the survivors plane (which the host cleared);
 // select.wgsl then suppresses non-maxima among the survivors.
 
 const STRONG_EDGE: u32 = 2u;
-// Invocations per workgroup of the stages over a list (list_dispatch.wgsl).
-const LIST_GROUP: u32 = 64u;
 
 // The tie rule of `symmetry::beats`: `a` exceeds `b` by more than the tie
 // tolerance, so values that differ by rounding alone are equal.
@@ -102,7 +100,7 @@ fn passes_edge_and_angle_gates(p: vec2<i32>) -> bool {
     return false;
 }
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(LIST_GROUP)
 fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     let count = candidate_count[0];
     for (var k = id.x; k < count; k += groups.x * LIST_GROUP) {

@@ -20,8 +20,6 @@ const WEAK: u32 = 1u;
 const STRONG: u32 = 2u;
 // The longest chain one invocation follows in a pass.
 const WALK: u32 = 256u;
-// Invocations per workgroup of the stages over a list (list_dispatch.wgsl).
-const LIST_GROUP: u32 = 64u;
 const NEIGHBOURS = array<vec2<i32>, 8>(
     vec2<i32>(-1, -1), vec2<i32>(0, -1), vec2<i32>(1, -1), vec2<i32>(-1, 0),
     vec2<i32>(1, 0), vec2<i32>(-1, 1), vec2<i32>(0, 1), vec2<i32>(1, 1),
@@ -70,7 +68,7 @@ fn walk_from(start: vec2<i32>) {
     }
 }
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(LIST_GROUP)
 fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     if go[0] == 0u {
         return;

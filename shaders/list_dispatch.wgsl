@@ -4,9 +4,6 @@
 // whole pipeline. Those stages walk their list in strides of the grid, so a
 // count capped at the adapter's limit still covers every entry.
 
-// Invocations per workgroup of the stages over a list.
-const LIST_GROUP: u32 = 64u;
-
 // The adapter's limit on workgroups per dimension.
 override MAX_GROUPS: u32;
 

@@ -1,7 +1,12 @@
-// The one uniform every stage reads, prepended to each stage's file (see
-// `src/gpu/shaders.rs`); `src/gpu/params.rs` mirrors it, and a test holds
-// the two to the same fields at the same offsets. The host writes it once
-// per run: for the whole image, or for one tile.
+// What every stage shares, prepended to each stage's file (see
+// `src/gpu/shaders.rs`): the one uniform they read, which
+// `src/gpu/params.rs` mirrors (a test holds the two to the same fields at
+// the same offsets) and the host writes once per run, for the whole image or
+// one tile; and the workgroup size of the stages that walk a list.
+
+// Invocations per workgroup of the stages that walk a list (gate, select,
+// refine, hysteresis), and the unit in which list_dispatch.wgsl counts them.
+const LIST_GROUP: u32 = 64u;
 
 struct Params {
     // This run's plane: the whole image, or a tile with its apron.

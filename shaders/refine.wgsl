@@ -15,9 +15,6 @@ struct Corner {
 // det(A) ≥ MIN_CONDITION · trace(A)²: two edge directions in the window.
 const MIN_CONDITION: f32 = 0.01;
 
-// Invocations per workgroup of the stages over a list (list_dispatch.wgsl).
-const LIST_GROUP: u32 = 64u;
-
 @group(0) @binding(1) var<storage, read> gradient: array<vec2<f32>>;
 @group(0) @binding(2) var<storage, read> count: array<u32>;
 @group(0) @binding(3) var<storage, read_write> corners: array<Corner>;
@@ -254,7 +251,7 @@ fn corner_angle(column: i32, row: i32, apex: vec2<f32>) -> vec2<f32> {
     return vec2<f32>(opening, bisector);
 }
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(LIST_GROUP)
 fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     let listed = min(count[0], params.corner_capacity);
     for (var k = id.x; k < listed; k += groups.x * LIST_GROUP) {

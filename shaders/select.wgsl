@@ -14,9 +14,6 @@ struct Corner {
     corner_type: u32,
 }
 
-// Invocations per workgroup of the stages over a list (list_dispatch.wgsl).
-const LIST_GROUP: u32 = 64u;
-
 // Suppression radius.
 override NMS_RADIUS: u32;
 
@@ -51,7 +48,7 @@ fn is_local_maximum(p: vec2<i32>, response: f32) -> bool {
     return true;
 }
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(LIST_GROUP)
 fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     let listed = candidate_count[0];
     for (var k = id.x; k < listed; k += groups.x * LIST_GROUP) {

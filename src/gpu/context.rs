@@ -391,6 +391,17 @@ impl GpuContext {
     /// The first `bytes` bytes of a `MAP_READ` buffer whose copies have been
     /// submitted and waited for.
     pub fn map_read<T: Pod>(&self, staging: &wgpu::Buffer, bytes: u64) -> Result<Vec<T>, Error> {
+        self.map_read_with(staging, bytes, |view| bytemuck::cast_slice(view).to_vec())
+    }
+
+    /// `f` of the first `bytes` bytes of a `MAP_READ` buffer whose copies
+    /// have been submitted and waited for, read where they are mapped.
+    pub fn map_read_with<R>(
+        &self,
+        staging: &wgpu::Buffer,
+        bytes: u64,
+        f: impl FnOnce(&[u8]) -> R,
+    ) -> Result<R, Error> {
         let (sender, receiver) = std::sync::mpsc::channel();
         staging
             .slice(..bytes)
@@ -411,10 +422,10 @@ impl GpuContext {
             .slice(..bytes)
             .get_mapped_range()
             .map_err(|e| Error::Gpu(e.to_string()))?;
-        let data = bytemuck::cast_slice(&view).to_vec();
+        let out = f(&view);
         drop(view);
         staging.unmap();
-        Ok(data)
+        Ok(out)
     }
 
     /// The whole of `buffer`.

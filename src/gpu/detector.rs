@@ -465,15 +465,25 @@ impl GpuDetector {
             }
         })?;
         rec.flush()?;
-        let bytes: Vec<u8> = rec.host("map read-back", || {
-            self.context.map_read(&s.read_back, s.read_back.size())
-        })?;
+        rec.host("map read-back", || {
+            self.context
+                .map_read_with(&s.read_back, s.read_back.size(), |bytes| {
+                    self.parse_results(bytes, s.corner_capacity)
+                })?
+        })
+    }
+
+    /// A run's results from the read-back buffer, read where it is mapped
+    /// (it holds the whole corner capacity; only the listed corners are
+    /// read).
+    fn parse_results(&self, bytes: &[u8], corner_capacity: u32) -> Result<RunResults, Error> {
+        let with_angles = self.config.refine_radius > 0;
         let at = |offset: u64, len: u64| &bytes[offset as usize..(offset + len) as usize];
         let word = |offset: u64| u32::from_le_bytes(at(offset, 4).try_into().expect("4 bytes"));
-        let kept = word(ReadBackLayout::COUNT).min(s.corner_capacity) as u64;
+        let kept = word(ReadBackLayout::COUNT).min(corner_capacity) as u64;
         let records: &[CornerRecord] = bytemuck::cast_slice(at(ReadBackLayout::CORNERS, kept * 16));
         let angles: &[[f32; 2]] = if with_angles {
-            bytemuck::cast_slice(at(ReadBackLayout::angles(s.corner_capacity), kept * 8))
+            bytemuck::cast_slice(at(ReadBackLayout::angles(corner_capacity), kept * 8))
         } else {
             &[]
         };

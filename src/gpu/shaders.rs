@@ -43,29 +43,33 @@ pub const LIST_DISPATCH: &str = stage_source!("list_dispatch.wgsl");
 /// If `source` has no such declaration: a mismatch between a shader and the
 /// host, which the stage tests catch.
 pub fn with_const_array(source: &str, name: &str, element: &str, values: &[String]) -> String {
-    let prefix = format!("const {name} ");
-    let line = source
-        .lines()
-        .find(|l| l.starts_with(&prefix))
-        .unwrap_or_else(|| panic!("shader has no `{prefix}` declaration"));
     let declaration = format!(
         "const {name} = array<{element}, {}>({});",
         values.len(),
         values.join(", ")
     );
-    source.replacen(line, &declaration, 1)
+    with_declaration(source, name, &declaration)
 }
 
-/// Replaces the one-line declaration `const NAME ...;` in `source` by
+/// Replaces the one-line declaration `const NAME: u32 = ...;` in `source` by
 /// `const NAME: u32 = value;`, for sizes that arrays depend on (which an
 /// `override` cannot set).
 pub fn with_const_u32(source: &str, name: &str, value: u32) -> String {
-    let prefix = format!("const {name}: u32 = ");
+    with_declaration(source, name, &format!("const {name}: u32 = {value}u;"))
+}
+
+/// `source` with the line that declares `const NAME` replaced by
+/// `declaration`.
+fn with_declaration(source: &str, name: &str, declaration: &str) -> String {
     let line = source
         .lines()
-        .find(|l| l.starts_with(&prefix))
-        .unwrap_or_else(|| panic!("shader has no `{prefix}` declaration"));
-    source.replacen(line, &format!("{prefix}{value}u;"), 1)
+        .find(|l| {
+            l.strip_prefix("const ")
+                .and_then(|rest| rest.strip_prefix(name))
+                .is_some_and(|rest| rest.starts_with([' ', ':']))
+        })
+        .unwrap_or_else(|| panic!("shader has no `const {name}` declaration"));
+    source.replacen(line, declaration, 1)
 }
 
 /// A float as a WGSL literal that round-trips exactly.
