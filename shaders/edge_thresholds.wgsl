@@ -3,7 +3,11 @@
 // percentile of |g|² from the histogram, interpolated inside their bins;
 // the noise level is the median |g| over sqrt(2 ln 2); high =
 // max(NOISE_MULTIPLE · noise, CONTRAST_FRACTION · |g|₉₉), low = LOW_RATIO ·
-// high. One invocation: the histogram is small, and this runs once an image.
+// high. With absolute thresholds (ADAPTIVE false) it runs only for the
+// evidence floor, which follows the noise level: the host's low and high
+// stay. One invocation: the histogram is small, and this runs once an image.
+
+override ADAPTIVE: bool;
 
 override NOISE_MULTIPLE: f32;
 override CONTRAST_FRACTION: f32;
@@ -51,6 +55,10 @@ fn main() {
         below += count;
     }
     let noise = sqrt(median) / RAYLEIGH_MEDIAN;
+    if !ADAPTIVE {
+        thresholds = vec4<f32>(thresholds.x, thresholds.y, noise, 0.0);
+        return;
+    }
     let high = max(NOISE_MULTIPLE * noise, CONTRAST_FRACTION * sqrt(upper));
     thresholds = vec4<f32>(LOW_RATIO * high, high, noise, 0.0);
 }

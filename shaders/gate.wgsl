@@ -18,6 +18,10 @@ fn beats(a: f32, b: f32) -> bool {
 
 // A candidate needs an edge pixel within this Chebyshev radius.
 override EDGE_RADIUS: u32;
+// Whether the edge gate and the angle gate judge (`edge_gate`,
+// `angle_gate`): with both off every candidate survives.
+override EDGE_GATE: bool;
+override ANGLE_GATE: bool;
 
 @group(0) @binding(1) var<storage, read> cornerness: array<f32>;
 @group(0) @binding(2) var<storage, read> gradient: array<vec2<f32>>;
@@ -51,6 +55,9 @@ fn similar_orientation(a: vec2<f32>, b: vec2<f32>) -> bool {
 // paper's test); and edge pixels spanning two orientations (at least two turn
 // away from a strongest one by more than the tolerance).
 fn passes_edge_and_angle_gates(p: vec2<i32>) -> bool {
+    if !EDGE_GATE && !ANGLE_GATE {
+        return true;
+    }
     let radius = i32(EDGE_RADIUS);
     let window = max(radius, 1);
     let own = gradient[index(p)];
@@ -71,8 +78,11 @@ fn passes_edge_and_angle_gates(p: vec2<i32>) -> bool {
             }
         }
     }
-    if !near_edge || along_own >= 2u {
+    if (EDGE_GATE && !near_edge) || (ANGLE_GATE && along_own >= 2u) {
         return false;
+    }
+    if !ANGLE_GATE {
+        return true;
     }
     // Every edge pixel that ties with the strongest is tried, so a tie does
     // not depend on the scan's direction.

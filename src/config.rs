@@ -163,11 +163,11 @@ pub struct DetectorConfig {
     pub angle_tolerance_degrees: f64,
     /// The edge gate (paper §7 step 3): a candidate needs a Canny edge pixel
     /// within [`edge_radius`](Self::edge_radius). Default true (the
-    /// paper's). Reference backend only when false.
+    /// paper's).
     pub edge_gate: bool,
     /// The angle gate (paper §7 step 4, with
     /// [`angle_tolerance_degrees`](Self::angle_tolerance_degrees)). Default
-    /// true (the paper's). Reference backend only when false.
+    /// true (the paper's).
     pub angle_gate: bool,
     /// Corner evidence in the score, a fraction `w` in `[0, 1]`: candidates
     /// are ranked by `S = C₊^(1−w) · √λ₂^w`, with `C₊` the cornerness
@@ -176,7 +176,6 @@ pub struct DetectorConfig {
     /// [`evidence_sigma`](Self::evidence_sigma) (see
     /// [`crate::reference::evidence`]). The thresholds and the suppression
     /// apply to `S`. Default 0: the cornerness alone, as in the paper.
-    /// Reference backend only when above 0.
     pub evidence_weight: f64,
     /// The structure tensor's Gaussian window σ, pixels (with
     /// `evidence_weight` > 0). Default 1.5.
@@ -273,7 +272,7 @@ impl DetectorConfig {
         let window = self.edge_radius.max(1);
         let refine = self.refine_radius + gaussian + 1;
         let evidence = if self.evidence_weight > 0.0 {
-            crate::reference::evidence::window_radius(self.evidence_sigma) + gaussian + 1
+            evidence_window_radius(self.evidence_sigma) + gaussian + 1
         } else {
             0
         };
@@ -284,52 +283,36 @@ impl DetectorConfig {
                 .max(evidence)
     }
 
-    /// Whether the GPU backend runs this configuration: it does not
-    /// implement the reference-only knobs (`edge_gate` or `angle_gate`
-    /// false, `evidence_weight` above 0, `evidence_sigma` other than its
-    /// default) yet. An [`Error::Config`](crate::Error::Config) naming the
-    /// knob where it does not.
-    pub fn check_gpu_support(&self) -> Result<(), crate::Error> {
-        let default = DetectorConfig::default();
-        let unsupported = [
-            ("edge_gate", self.edge_gate != default.edge_gate),
-            ("angle_gate", self.angle_gate != default.angle_gate),
-            (
-                "evidence_weight",
-                self.evidence_weight != default.evidence_weight,
-            ),
-            (
-                "evidence_sigma",
-                self.evidence_sigma != default.evidence_sigma,
-            ),
-            (
-                "evidence_noise_multiple",
-                self.evidence_noise_multiple != default.evidence_noise_multiple,
-            ),
-        ];
-        match unsupported.iter().find(|(_, differs)| *differs) {
-            Some((field, _)) => Err(crate::Error::Config {
-                field: field.to_string(),
-                reason: format!(
-                    "the GPU backend does not implement {field} other than its default yet; \
-                     use the reference backend"
-                ),
-            }),
-            None => Ok(()),
-        }
-    }
-
     /// The 1-D Gaussian kernel for Canny's smoothing: radius `ceil(3σ)`,
     /// weights summing to 1; element `radius` is the centre.
     pub fn gaussian_kernel(&self) -> Vec<f64> {
         let sigma = self.canny.sigma;
-        let radius = (3.0 * sigma).ceil() as i64;
-        let raw: Vec<f64> = (-radius..=radius)
-            .map(|j| (-(j * j) as f64 / (2.0 * sigma * sigma)).exp())
-            .collect();
-        let total: f64 = raw.iter().sum();
-        raw.iter().map(|v| v / total).collect()
+        gaussian_weights(sigma, (3.0 * sigma).ceil() as u32)
     }
+
+    /// The 1-D window of the corner evidence's structure tensor (see
+    /// [`crate::reference::evidence`]): σ
+    /// [`evidence_sigma`](Self::evidence_sigma), radius
+    /// [`evidence_window_radius`], weights summing to 1.
+    pub fn evidence_window(&self) -> Vec<f64> {
+        let sigma = self.evidence_sigma;
+        gaussian_weights(sigma, evidence_window_radius(sigma))
+    }
+}
+
+/// The truncation radius of the evidence window of σ `sigma`.
+pub fn evidence_window_radius(sigma: f64) -> u32 {
+    (2.5 * sigma).ceil() as u32
+}
+
+/// Gaussian weights of σ `sigma` at `-radius..=radius`, summing to 1.
+pub fn gaussian_weights(sigma: f64, radius: u32) -> Vec<f64> {
+    let radius = radius as i64;
+    let raw: Vec<f64> = (-radius..=radius)
+        .map(|j| (-(j * j) as f64 / (2.0 * sigma * sigma)).exp())
+        .collect();
+    let total: f64 = raw.iter().sum();
+    raw.iter().map(|v| v / total).collect()
 }
 
 /// The gates' parameters (paper §7 steps 2–5), as both backends use them.

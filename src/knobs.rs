@@ -393,7 +393,7 @@ pub static KNOBS: &[Knob] = &[
         value_name: "BOOL",
         unit: "",
         doc: "The edge gate: a candidate needs a Canny edge pixel within edge_radius \
-              (paper §7 step 3). Reference backend only when false.",
+              (paper §7 step 3).",
         kind: KnobKind::Bool,
         unset: None,
         get: |c| KnobValue::Bool(c.edge_gate),
@@ -404,8 +404,7 @@ pub static KNOBS: &[Knob] = &[
         aliases: &[],
         value_name: "BOOL",
         unit: "",
-        doc: "The angle gate with angle_tolerance_degrees (paper §7 step 4). \
-              Reference backend only when false.",
+        doc: "The angle gate with angle_tolerance_degrees (paper §7 step 4).",
         kind: KnobKind::Bool,
         unset: None,
         get: |c| KnobValue::Bool(c.angle_gate),
@@ -417,7 +416,7 @@ pub static KNOBS: &[Knob] = &[
         value_name: "W",
         unit: "",
         doc: "Rank by S = C^(1−W)·√λ₂^W, λ₂ the structure tensor's smaller eigenvalue \
-              (0: the cornerness C alone). Reference backend only when above 0.",
+              (0: the cornerness C alone).",
         kind: FRACTION,
         unset: None,
         get: |c| KnobValue::Number(c.evidence_weight),
@@ -428,8 +427,7 @@ pub static KNOBS: &[Knob] = &[
         aliases: &[],
         value_name: "SIGMA",
         unit: "px",
-        doc: "The structure tensor's Gaussian window σ (with evidence_weight > 0). \
-              Reference backend only when not the default.",
+        doc: "The structure tensor's Gaussian window σ (with evidence_weight > 0).",
         kind: KnobKind::Number {
             min: 0.0,
             max: MAX_SIGMA,
@@ -446,7 +444,7 @@ pub static KNOBS: &[Knob] = &[
         value_name: "K",
         unit: "",
         doc: "With evidence_weight > 0, candidates need √λ₂ ≥ K × the image's gradient \
-              noise level (median |g| / 1.1774). Reference backend only when not 0.",
+              noise level (median |g| / 1.1774).",
         kind: NON_NEGATIVE,
         unset: None,
         get: |c| KnobValue::Number(c.evidence_noise_multiple),

@@ -87,10 +87,7 @@ impl Detector {
     /// builds every pipeline.
     pub fn new(config: DetectorConfig, backend: Backend) -> Result<Detector, Error> {
         let engine = match backend {
-            Backend::Gpu => {
-                config.check_gpu_support()?;
-                Engine::Gpu(Box::new(GpuDetector::new(config)?))
-            }
+            Backend::Gpu => Engine::Gpu(Box::new(GpuDetector::new(config)?)),
             Backend::Reference => Engine::Reference(Box::new(ReferenceDetector::new(config)?)),
         };
         Ok(Detector { engine })

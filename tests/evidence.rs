@@ -1,7 +1,9 @@
-//! The corner-evidence score and the gates as switches (issue 9), on the
-//! reference backend; and the GPU backend's refusal of them.
+//! The corner-evidence score and the gates as switches (issue 9): what the
+//! score ranks first, and both backends agreeing on it.
 
-use optcorner::{Backend, Detector, DetectorConfig, Error};
+mod common;
+
+use optcorner::{Backend, Detector, DetectorConfig};
 
 /// A bright square (contrast 100 on 78) of half-side `half` about (64, 64)
 /// in a 128×128 image, turned by `degrees`, area-sampled 8×8; and its
@@ -98,58 +100,84 @@ fn weight_zero_with_the_gates_on_is_the_default_detector() {
     assert_eq!(plain.detect(&img).unwrap(), same.detect(&img).unwrap());
 }
 
+/// The evidence knobs and the gate switches on both backends: the same
+/// corners on a photograph-like scene (the bundled sample) and on turned
+/// squares, for each knob away from its default, with absolute Canny
+/// thresholds too (the floor then still follows the noise level).
 #[test]
-fn the_gpu_backend_refuses_the_reference_only_knobs() {
-    let cases = [
-        (
-            "evidence_weight",
-            DetectorConfig {
-                evidence_weight: 0.5,
-                ..Default::default()
+fn both_backends_give_the_same_corners_with_the_evidence_knobs() {
+    use optcorner::EdgeThresholds;
+    let absolute = DetectorConfig {
+        canny: optcorner::CannyConfig {
+            thresholds: EdgeThresholds::Absolute {
+                low: 4.0,
+                high: 10.0,
             },
-        ),
-        (
-            "evidence_sigma",
-            DetectorConfig {
-                evidence_sigma: 2.0,
-                ..Default::default()
-            },
-        ),
-        (
-            "evidence_noise_multiple",
-            DetectorConfig {
-                evidence_noise_multiple: 2.0,
-                ..Default::default()
-            },
-        ),
-        (
-            "edge_gate",
-            DetectorConfig {
-                edge_gate: false,
-                ..Default::default()
-            },
-        ),
-        (
-            "angle_gate",
-            DetectorConfig {
-                angle_gate: false,
-                ..Default::default()
-            },
-        ),
+            ..DetectorConfig::default().canny
+        },
+        evidence_noise_multiple: 2.0,
+        threshold_relative: 0.1,
+        ..evidence_config()
+    };
+    // Above the weakest scores, where f32 rounding can reorder near-ties
+    // or flip a suppression between them.
+    let evidence = DetectorConfig {
+        threshold_relative: 0.1,
+        ..evidence_config()
+    };
+    let configs = [
+        evidence,
+        DetectorConfig {
+            evidence_weight: 1.0,
+            evidence_sigma: 2.2,
+            evidence_noise_multiple: 2.0,
+            threshold_relative: 0.2,
+            ..evidence
+        },
+        DetectorConfig {
+            edge_gate: false,
+            ..DetectorConfig::default()
+        },
+        DetectorConfig {
+            angle_gate: false,
+            ..DetectorConfig::default()
+        },
+        absolute,
     ];
-    for (knob, config) in cases {
-        // Refused before any adapter is opened, so this holds without a GPU.
-        match Detector::new(config, Backend::Gpu) {
-            Err(Error::Config { field, reason }) => {
-                assert_eq!(field, knob);
-                assert!(reason.contains("reference backend"), "{reason}");
+    let sample = common::bundled_sample();
+    let (turned, _) = square(24.0, 30.0);
+    let mut compared = 0;
+    for config in configs {
+        let backends = common::both_backends(config);
+        let [reference, gpu] = &backends[..] else {
+            return;
+        };
+        for img in [&sample, &turned] {
+            // In position order: near-equal scores may rank either way.
+            let by_position = |mut v: Vec<optcorner::Corner>| {
+                v.sort_by(|p, q| p.y.total_cmp(&q.y).then(p.x.total_cmp(&q.x)));
+                v
+            };
+            let r = by_position(reference.detect(img).unwrap());
+            let g = by_position(gpu.detect(img).unwrap());
+            assert!(!r.is_empty(), "{config:?}: no corners");
+            assert_eq!(r.len(), g.len(), "{config:?}");
+            // √λ₂ cancels in f32 where a window holds one direction: judge
+            // the scores by the strongest one.
+            let strongest = r.iter().map(|c| c.response).fold(0.0, f32::max);
+            for (a, b) in r.iter().zip(&g) {
+                assert_eq!(a.corner_type, b.corner_type, "{config:?}");
+                assert!(
+                    (a.x - b.x).abs() <= 1e-3 && (a.y - b.y).abs() <= 1e-3,
+                    "{config:?}: reference {a:?}, GPU {b:?}"
+                );
+                assert!(
+                    (a.response - b.response).abs() <= 1e-4 * strongest,
+                    "{config:?}: reference {a:?}, GPU {b:?}"
+                );
             }
-            Err(e) => panic!("{knob}: {e}"),
-            Ok(_) => panic!("{knob}: the GPU backend took it"),
+            compared += r.len();
         }
-        assert!(config.check_gpu_support().is_err());
-        Detector::new(config, Backend::Reference).unwrap();
     }
-    assert!(DetectorConfig::default().check_gpu_support().is_ok());
-    assert!(DetectorConfig::paper().check_gpu_support().is_ok());
+    assert!(compared > 50, "only {compared} corners compared");
 }

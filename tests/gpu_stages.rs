@@ -6,7 +6,7 @@ mod common;
 
 use optcorner::gpu::{GpuDetector, GpuStages, Stage};
 use optcorner::plane::Plane;
-use optcorner::reference::{self, canny, gating, refine, submask, thresholds};
+use optcorner::reference::{self, canny, evidence, gating, refine, submask, thresholds};
 use optcorner::submask::{CombineTable, SubMaskProfiles};
 use optcorner::{AsGrayInput, DetectorConfig, EdgeThresholds, GrayInput, Roi};
 
@@ -145,16 +145,6 @@ fn check_stages_within(
 
     checked.push(Stage::Combine);
 
-    // Maximum: exact (max is exact in any precision).
-    let max = submask::max_response_within(&gpu.cornerness.map(|v| v as f64), roi);
-    assert_eq!(
-        gpu.maximum.map(|m| m as f64),
-        Some(max),
-        "maximum at {size:?}"
-    );
-
-    checked.push(Stage::ReduceMax);
-
     // Canny.
     let kernel = config.gaussian_kernel();
     let rows = canny::gaussian_pass(&image, &kernel, false);
@@ -177,27 +167,88 @@ fn check_stages_within(
     checked.push(Stage::Sobel);
 
     let gpu_gradient = f64_plane(&gpu.gradient);
-    // Adaptive thresholds: the histogram of the GPU's gradient, exactly,
-    // and the rule's thresholds from it within f32 rounding.
-    let used = if matches!(config.canny.thresholds, EdgeThresholds::Adaptive { .. }) {
+    // The histogram (adaptive thresholds, or the evidence floor): of the
+    // GPU's gradient, exactly; the rule's thresholds and noise level from
+    // it within f32 rounding (absolute thresholds keep the given ones).
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-5 * a.abs().max(b.abs()) + 1e-12;
+    let noise_level = if Stage::GradientHistogram.runs_with(&config) {
         assert_eq!(
             gpu.histogram,
             thresholds::histogram(&gpu_gradient),
             "gradient histogram at {size:?}"
         );
         checked.push(Stage::GradientHistogram);
-        let used = thresholds::edge_thresholds(&gpu.histogram, &config.canny.thresholds);
-        let (g, r) = (gpu.edge_thresholds, used);
-        let close = |a: f64, b: f64| (a - b).abs() <= 1e-5 * a.abs().max(b.abs()) + 1e-12;
+        let rule = thresholds::edge_thresholds(&gpu.histogram, &config.canny.thresholds);
+        let noise = thresholds::edge_thresholds(&gpu.histogram, &EdgeThresholds::ADAPTIVE)
+            .noise_level
+            .unwrap();
+        let (g, r) = (gpu.edge_thresholds, rule);
         assert!(
             close(g.low, r.low) && close(g.high, r.high),
             "edge thresholds at {size:?}: GPU {g:?}, f64 {r:?}"
         );
+        if let Some(gpu_noise) = g.noise_level {
+            assert!(
+                close(gpu_noise, noise),
+                "noise level at {size:?}: GPU {g:?}"
+            );
+        }
         checked.push(Stage::EdgeThresholds);
-        gpu.edge_thresholds
+        noise
     } else {
-        thresholds::edge_thresholds(&[], &config.canny.thresholds)
+        0.0
     };
+    let used = gpu.edge_thresholds;
+    if let EdgeThresholds::Absolute { low, high } = config.canny.thresholds {
+        assert_eq!(
+            (used.low, used.high),
+            (low as f32 as f64, high as f32 as f64)
+        );
+    }
+
+    // Corner evidence: the rows' sums closely; the score within the f32
+    // rounding of the smaller eigenvalue, which cancels: each pixel's score
+    // must lie between those of λ₂ ∓ 1e-5 of the tensor's trace.
+    if Stage::Evidence.runs_with(&config) {
+        let sigma = config.evidence_sigma;
+        let rows = evidence::structure_tensor_rows(&gpu_gradient, sigma);
+        let gpu_rows = gpu.tensor_rows.map(|v| [v[0], v[1], v[2]]);
+        let largest = common::max_abs(rows.data.iter().flatten().copied());
+        assert_close_scaled("structure tensor", &gpu_rows, &rows, size, largest);
+        checked.push(Stage::StructureTensor);
+        let tensor = evidence::structure_tensor_columns(&f64_plane(&gpu_rows), sigma);
+        let floor = config.evidence_noise_multiple * noise_level;
+        let weight = config.evidence_weight;
+        for (i, m) in tensor.data.iter().enumerate() {
+            let response = gpu.cornerness.data[i] as f64;
+            let slack = 1e-5 * (m[0] + m[2]) + 1e-12;
+            let lambda = evidence::smaller_eigenvalue(*m);
+            let bound = |l: f64, r: f64| evidence::pixel_score(r, l.max(0.0).sqrt(), weight, floor);
+            let (low, high) = (
+                bound(lambda - slack, response * (1.0 - 1e-6)),
+                bound(lambda + slack, response * (1.0 + 1e-6)),
+            );
+            let got = gpu.score.data[i] as f64;
+            assert!(
+                got >= low.min(high) * (1.0 - 1e-5) && got <= low.max(high) * (1.0 + 1e-5),
+                "evidence at pixel {i}, size {size:?}: GPU {got}, f64 in [{low}, {high}]"
+            );
+        }
+        checked.push(Stage::Evidence);
+    } else {
+        assert_eq!(gpu.score, gpu.cornerness, "the score is the cornerness");
+    }
+    let score = gpu.score.map(|v| v as f64);
+
+    // Maximum: exact (max is exact in any precision).
+    let max = submask::max_response_within(&score, roi);
+    assert_eq!(
+        gpu.maximum.map(|m| m as f64),
+        Some(max),
+        "maximum at {size:?}"
+    );
+    checked.push(Stage::ReduceMax);
+
     let classes = canny::non_maximum_suppression(&gpu_gradient, used.low, used.high);
     assert_eq!(gpu.nms_classes, classes, "canny nms at {size:?}");
     checked.push(Stage::CannyNms);
@@ -213,19 +264,15 @@ fn check_stages_within(
     let params = gating::GateParams::new(&config);
     let mut listed = gpu.candidates.clone();
     listed.sort_unstable();
-    let candidates: Vec<u32> = gating::candidates(
-        &gpu.cornerness.map(|v| v as f64),
-        gpu.maximum.unwrap() as f64,
-        &params,
-        roi,
-    )
-    .into_iter()
-    .map(|(c, r)| (r * size.0 as i64 + c) as u32)
-    .collect();
+    let candidates: Vec<u32> =
+        gating::candidates(&score, gpu.maximum.unwrap() as f64, &params, roi)
+            .into_iter()
+            .map(|(c, r)| (r * size.0 as i64 + c) as u32)
+            .collect();
     assert_eq!(listed, candidates, "candidates at {size:?}");
     checked.push(Stage::Candidates);
     let survivors = gating::gate_within(
-        &gpu.cornerness.map(|v| v as f64),
+        &score,
         gpu.maximum.unwrap() as f64,
         &gpu_gradient,
         &gpu.edges,
@@ -381,6 +428,51 @@ fn masked_stages_match_their_f64_twins_on_awkward_sizes() {
     eprintln!("masked: {kept} corners kept, {dropped} unmasked ones on masked pixels");
     // Only meaningful if the regions both kept and removed corners.
     assert!(kept > 5 && dropped > 5, "kept {kept}, dropped {dropped}");
+}
+
+/// The evidence stages and the gate switches against their twins, on the
+/// awkward sizes: the score with a noise floor (adaptive thresholds), and
+/// with absolute thresholds, where the histogram runs for the floor alone.
+#[test]
+fn evidence_stages_match_their_f64_twins_on_awkward_sizes() {
+    let evidence = DetectorConfig {
+        evidence_weight: 0.9,
+        evidence_noise_multiple: 2.0,
+        edge_gate: false,
+        angle_gate: false,
+        threshold_relative: 0.3,
+        refine_radius: 4,
+        ..DetectorConfig::default()
+    };
+    let absolute = DetectorConfig {
+        evidence_weight: 0.6,
+        evidence_sigma: 1.0,
+        angle_gate: false,
+        canny: optcorner::CannyConfig {
+            thresholds: EdgeThresholds::Absolute {
+                low: 5.0,
+                high: 12.0,
+            },
+            ..DetectorConfig::default().canny
+        },
+        ..evidence
+    };
+    for config in [evidence, absolute] {
+        let Some(detector) = common::gpu_detector(config) else {
+            return;
+        };
+        let mut corners_seen = 0;
+        for (i, &(w, h)) in common::AWKWARD_SIZES.iter().enumerate() {
+            let image = if i % 2 == 0 {
+                common::random_blocks(w, h, 7 + i as u64)
+            } else {
+                common::random_u8(w, h, 7 + i as u64)
+            };
+            let stages = check_stages(&detector, &image.as_gray_input(), (w, h));
+            corners_seen += stages.corners.len();
+        }
+        assert!(corners_seen > 10, "only {corners_seen} corners, {config:?}");
+    }
 }
 
 #[test]

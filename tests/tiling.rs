@@ -53,6 +53,27 @@ fn small_tiles_give_the_untiled_result_bit_for_bit() {
     for (name, base) in [
         ("default", DetectorConfig::default()),
         ("paper", DetectorConfig::paper()),
+        (
+            "evidence, no gates",
+            DetectorConfig {
+                evidence_weight: 0.9,
+                evidence_noise_multiple: 2.0,
+                edge_gate: false,
+                angle_gate: false,
+                threshold_relative: 0.3,
+                refine_radius: 4,
+                ..DetectorConfig::default()
+            },
+        ),
+        (
+            // Absolute Canny thresholds: the histogram runs for the floor.
+            "paper with an evidence floor",
+            DetectorConfig {
+                evidence_weight: 0.8,
+                evidence_noise_multiple: 2.0,
+                ..DetectorConfig::paper()
+            },
+        ),
     ] {
         let Some(whole) = common::gpu_detector(base) else {
             return;

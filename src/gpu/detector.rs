@@ -12,7 +12,7 @@ use super::context::GpuContext;
 use super::params::{InputFormat, Params, Placement};
 use super::recorder::{Recorder, StageEncoder, StageTiming};
 use super::resources::{too_large, CornerRecord, EdgeStatistics, ReadBackLayout, SizedResources};
-use super::snapshot::GpuStages;
+use super::snapshot::{GpuStages, Snapshots};
 use super::stages::{Stage, Stages};
 use crate::config::{DetectorConfig, EdgeThresholds, EdgeThresholdsUsed};
 use crate::corner::{merge_and_sort, Corner, CornerAngle};
@@ -51,8 +51,8 @@ pub struct RunStats {
 struct RunMode<'a> {
     poison: bool,
     profile: bool,
-    /// Where to keep the edge classes before hysteresis, for the stage tests.
-    snapshot: Option<&'a wgpu::Buffer>,
+    /// Where to keep the planes later stages overwrite, for the stage tests.
+    snapshots: Option<&'a Snapshots>,
 }
 
 impl GpuDetector {
@@ -62,7 +62,6 @@ impl GpuDetector {
 
     pub fn with_context(context: GpuContext, config: DetectorConfig) -> Result<GpuDetector, Error> {
         config.validate()?;
-        config.check_gpu_support()?;
         let stages = Stages::new(&context, &config);
         context.save_pipeline_cache();
         let statistics = EdgeStatistics::new(&context);
@@ -211,32 +210,28 @@ impl GpuDetector {
         if let Some(roi) = roi {
             roi.check_size(input.width, input.height)?;
         }
-        let pixels = input.width as u64 * input.height as u64;
-        let snapshot = self
-            .context
-            .storage("edge classes before hysteresis", pixels * 4);
-        let poison = vec![0xFFu8; snapshot.size() as usize];
-        self.context.queue.write_buffer(&snapshot, 0, &poison);
-        let mode = RunMode {
-            poison: true,
-            snapshot: Some(&snapshot),
-            ..RunMode::default()
-        };
         self.with_resources(input.width, input.height, |s| {
+            let snapshots = Snapshots::new(&self.context, s);
+            let mode = RunMode {
+                poison: true,
+                snapshots: Some(&snapshots),
+                ..RunMode::default()
+            };
             let (corners, used, _) = self.run(s, input, roi, mode)?;
             let size = (input.width as usize, input.height as usize);
-            let histogram = match self.config.canny.thresholds {
-                EdgeThresholds::Adaptive { .. } => self.context.read(
+            let histogram = if Stage::GradientHistogram.runs_with(&self.config) {
+                self.context.read(
                     &self.statistics.histogram,
                     0,
                     self.statistics.histogram.size(),
-                )?,
-                EdgeThresholds::Absolute { .. } => Vec::new(),
+                )?
+            } else {
+                Vec::new()
             };
             GpuStages::read(
                 &self.context,
                 s,
-                &snapshot,
+                &snapshots,
                 self.config.half_size,
                 size,
                 corners,
@@ -308,13 +303,8 @@ impl GpuDetector {
         for stage in self.stages_where(|_| true) {
             self.stages
                 .record(stage, &mut rec, s, &at, HYSTERESIS_BATCHES_AHEAD)?;
-            if let (Stage::CannyNms, Some(snapshot)) = (stage, mode.snapshot) {
-                // Keep the classes before hysteresis changes them in place.
-                let bytes = at.width as u64 * at.height as u64 * 4;
-                rec.stage(stage.name(), |e| {
-                    e.encoder
-                        .copy_buffer_to_buffer(&s.edges, 0, snapshot, 0, bytes)
-                })?;
+            if let Some(snapshots) = mode.snapshots {
+                snapshots.keep_after(stage, &mut rec, s, &at)?;
             }
         }
         let mut results = self.read_results(&mut rec, s)?;
@@ -398,21 +388,22 @@ impl GpuDetector {
     }
 
     /// Canny's thresholds for an image start from an empty histogram (the
-    /// adaptive rule), or are written by the host (absolute ones).
+    /// adaptive rule, and the evidence floor), or are written by the host
+    /// (absolute ones).
     pub(super) fn start_edge_statistics(&self, rec: &mut Recorder) -> Result<(), Error> {
-        match self.config.canny.thresholds {
-            EdgeThresholds::Absolute { low, high } => {
-                let values = [low as f32, high as f32, 0.0, 0.0];
-                let bytes = bytemuck::cast_slice(&values);
-                self.context
-                    .queue
-                    .write_buffer(&self.statistics.thresholds, 0, bytes);
-                Ok(())
-            }
-            EdgeThresholds::Adaptive { .. } => rec.stage(Stage::GradientHistogram.name(), |e| {
-                e.encoder.clear_buffer(&self.statistics.histogram, 0, None);
-            }),
+        if let EdgeThresholds::Absolute { low, high } = self.config.canny.thresholds {
+            let values = [low as f32, high as f32, 0.0, 0.0];
+            let bytes = bytemuck::cast_slice(&values);
+            self.context
+                .queue
+                .write_buffer(&self.statistics.thresholds, 0, bytes);
         }
+        if Stage::GradientHistogram.runs_with(&self.config) {
+            rec.stage(Stage::GradientHistogram.name(), |e| {
+                e.encoder.clear_buffer(&self.statistics.histogram, 0, None);
+            })?;
+        }
+        Ok(())
     }
 
     /// Hysteresis to its fixed point, a batch at a time, reading the

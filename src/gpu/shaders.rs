@@ -23,6 +23,8 @@ pub const GAUSSIAN: &str = stage_source!("gaussian.wgsl");
 pub const SOBEL: &str = stage_source!("sobel.wgsl");
 pub const GRADIENT_HISTOGRAM: &str = stage_source!("gradient_histogram.wgsl");
 pub const EDGE_THRESHOLDS: &str = stage_source!("edge_thresholds.wgsl");
+pub const STRUCTURE_TENSOR: &str = stage_source!("structure_tensor.wgsl");
+pub const EVIDENCE: &str = stage_source!("evidence.wgsl");
 pub const CANNY_NMS: &str = stage_source!("canny_nms.wgsl");
 pub const HYSTERESIS_SEED: &str = stage_source!("hysteresis_seed.wgsl");
 pub const HYSTERESIS: &str = stage_source!("hysteresis.wgsl");
@@ -89,7 +91,7 @@ pub fn vec4(v: [f32; 4]) -> String {
 }
 
 /// Every shader with its file name, for validation.
-pub const ALL: [(&str, &str); 17] = [
+pub const ALL: [(&str, &str); 19] = [
     ("decode.wgsl", DECODE),
     ("submask_horizontal.wgsl", SUBMASK_HORIZONTAL),
     ("submask_vertical.wgsl", SUBMASK_VERTICAL),
@@ -99,6 +101,8 @@ pub const ALL: [(&str, &str); 17] = [
     ("sobel.wgsl", SOBEL),
     ("gradient_histogram.wgsl", GRADIENT_HISTOGRAM),
     ("edge_thresholds.wgsl", EDGE_THRESHOLDS),
+    ("structure_tensor.wgsl", STRUCTURE_TENSOR),
+    ("evidence.wgsl", EVIDENCE),
     ("canny_nms.wgsl", CANNY_NMS),
     ("hysteresis_seed.wgsl", HYSTERESIS_SEED),
     ("hysteresis.wgsl", HYSTERESIS),

@@ -1,11 +1,61 @@
 //! Every intermediate plane of one GPU run, read back for the stage tests.
 
 use super::context::GpuContext;
+use super::params::Placement;
+use super::recorder::Recorder;
 use super::resources::SizedResources;
+use super::stages::Stage;
 use crate::config::EdgeThresholdsUsed;
 use crate::corner::Corner;
 use crate::plane::Plane;
 use crate::Error;
+
+/// Copies of the planes a later stage overwrites in place, taken as the
+/// stage that wrote them finishes (poisoned until then).
+pub(super) struct Snapshots {
+    /// The horizontal sub-mask pass, whose buffer the structure tensor reuses.
+    horizontal: wgpu::Buffer,
+    /// Combine's cornerness, which the evidence stage turns into the score.
+    cornerness: wgpu::Buffer,
+    /// The edge classes before hysteresis changes them.
+    nms_classes: wgpu::Buffer,
+}
+
+impl Snapshots {
+    pub fn new(c: &GpuContext, s: &SizedResources) -> Snapshots {
+        let snapshot = |label: &str, of: &wgpu::Buffer| {
+            let b = c.storage(label, of.size());
+            c.queue
+                .write_buffer(&b, 0, &vec![0xFFu8; of.size() as usize]);
+            b
+        };
+        Snapshots {
+            horizontal: snapshot("horizontal pass snapshot", &s.horizontal),
+            cornerness: snapshot("cornerness snapshot", &s.cornerness),
+            nms_classes: snapshot("edge classes before hysteresis", &s.edges),
+        }
+    }
+
+    /// Keeps what `stage`, just recorded, wrote that a later one overwrites.
+    pub fn keep_after(
+        &self,
+        stage: Stage,
+        rec: &mut Recorder,
+        s: &SizedResources,
+        at: &Placement,
+    ) -> Result<(), Error> {
+        let pixels = at.width as u64 * at.height as u64;
+        let (from, to, bytes) = match stage {
+            Stage::SubmaskHorizontal => (&s.horizontal, &self.horizontal, s.horizontal.size()),
+            Stage::Combine => (&s.cornerness, &self.cornerness, pixels * 4),
+            Stage::CannyNms => (&s.edges, &self.nms_classes, pixels * 4),
+            _ => return Ok(()),
+        };
+        rec.stage(stage.name(), |e| {
+            e.encoder.copy_buffer_to_buffer(from, 0, to, 0, bytes)
+        })
+    }
+}
 
 /// Every intermediate plane of one GPU run. Extended planes start at column
 /// and row `−W` (see [`crate::submask`]).
@@ -14,8 +64,15 @@ pub struct GpuStages {
     pub horizontal: Plane<[f32; 4]>,
     pub plane_a: Plane<[f32; 4]>,
     pub plane_b: Plane<[f32; 4]>,
+    /// Combine's cornerness.
     pub cornerness: Plane<f32>,
     pub types: Plane<u32>,
+    /// The structure tensor's sums along rows, `(xx, xy, yy, 0)` (only where
+    /// the evidence stages ran).
+    pub tensor_rows: Plane<[f32; 4]>,
+    /// What the maximum, the gates and the suppression rank: the evidence
+    /// score where the evidence stages ran, else the cornerness.
+    pub score: Plane<f32>,
     /// The reduction's result, decoded (`None` when it wrote nothing).
     pub maximum: Option<f32>,
     pub smoothed_rows: Plane<f32>,
@@ -54,7 +111,7 @@ impl GpuStages {
     pub(super) fn read(
         c: &GpuContext,
         s: &SizedResources,
-        snapshot: &wgpu::Buffer,
+        snapshots: &Snapshots,
         half_size: usize,
         (width, height): (usize, usize),
         corners: Vec<Corner>,
@@ -93,7 +150,7 @@ impl GpuStages {
                 0,
                 width + wu,
                 height,
-                vec4(read(&s.horizontal, extended_rows, 16)?),
+                vec4(read(&snapshots.horizontal, extended_rows, 16)?),
             ),
             plane_a: Plane::with_origin(
                 -w,
@@ -109,8 +166,10 @@ impl GpuStages {
                 height + wu,
                 vec4(read(&s.plane_b, extended, 16)?),
             ),
-            cornerness: Plane::new(width, height, read(&s.cornerness, pixels, 4)?),
+            cornerness: Plane::new(width, height, read(&snapshots.cornerness, pixels, 4)?),
             types: Plane::new(width, height, read_u32(&s.types)?),
+            tensor_rows: Plane::new(width, height, vec4(read(&s.horizontal, pixels, 16)?)),
+            score: Plane::new(width, height, read(&s.cornerness, pixels, 4)?),
             maximum: decode_ordered(maximum[0]),
             smoothed_rows: Plane::new(width, height, read(&s.smoothed_rows, pixels, 4)?),
             smoothed: Plane::new(width, height, read(&s.smoothed, pixels, 4)?),
@@ -119,7 +178,7 @@ impl GpuStages {
                 height,
                 gradient.chunks(2).map(|g| [g[0], g[1]]).collect(),
             ),
-            nms_classes: Plane::new(width, height, read_u32(snapshot)?),
+            nms_classes: Plane::new(width, height, read_u32(&snapshots.nms_classes)?),
             edges: Plane::new(width, height, read_u32(&s.edges)?),
             candidates,
             list_dispatches,

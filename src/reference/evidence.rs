@@ -1,4 +1,4 @@
-//! Corner evidence for the score (issue 9; reference backend only): the
+//! Corner evidence for the score (issue 9): the
 //! smaller eigenvalue `λ₂` of the structure tensor of the Canny gradient,
 //! `M = Σ w(d) g gᵀ` under a Gaussian window `w` of σ
 //! [`evidence_sigma`](crate::DetectorConfig::evidence_sigma) (truncated at
@@ -17,42 +17,53 @@
 
 use crate::plane::Plane;
 
-/// The truncation radius of the window of σ `sigma`.
-pub fn window_radius(sigma: f64) -> u32 {
-    (2.5 * sigma).ceil() as u32
+pub use crate::config::evidence_window_radius as window_radius;
+
+/// The window's weights, `2r + 1` of them for radius `r`, summing to 1, so
+/// that `√λ₂` is a gradient magnitude (grey levels per pixel).
+pub fn window(sigma: f64) -> Vec<f64> {
+    crate::config::gaussian_weights(sigma, window_radius(sigma))
+}
+
+/// One direction of the window over clamped borders.
+fn window_pass(input: &Plane<[f64; 3]>, sigma: f64, along_rows: bool) -> Plane<[f64; 3]> {
+    let kernel = window(sigma);
+    let radius = (kernel.len() / 2) as i64;
+    let mut out = input.clone();
+    for (c, r) in input.coordinates().collect::<Vec<_>>() {
+        let mut sum = [0.0; 3];
+        for (k, w) in kernel.iter().enumerate() {
+            let j = k as i64 - radius;
+            let v = if along_rows {
+                input.get_clamped(c + j, r)
+            } else {
+                input.get_clamped(c, r + j)
+            };
+            for (s, v) in sum.iter_mut().zip(v) {
+                *s += w * v;
+            }
+        }
+        out.set(c, r, sum);
+    }
+    out
+}
+
+/// Twin of `shaders/structure_tensor.wgsl`: the gradient's products
+/// `(gx², gx gy, gy²)` under the window along rows.
+pub fn structure_tensor_rows(gradient: &Plane<[f64; 2]>, sigma: f64) -> Plane<[f64; 3]> {
+    let products = gradient.map(|g| [g[0] * g[0], g[0] * g[1], g[1] * g[1]]);
+    window_pass(&products, sigma, true)
+}
+
+/// The second half of the window, along columns, over the rows' sums.
+pub fn structure_tensor_columns(rows: &Plane<[f64; 3]>, sigma: f64) -> Plane<[f64; 3]> {
+    window_pass(rows, sigma, false)
 }
 
 /// The structure tensor `(Σ w gx², Σ w gx gy, Σ w gy²)` at every pixel,
-/// by two separable passes over clamped borders; the window's weights sum
-/// to 1, so `√λ₂` is a gradient magnitude (grey levels per pixel).
+/// by two separable passes over clamped borders.
 pub fn structure_tensor(gradient: &Plane<[f64; 2]>, sigma: f64) -> Plane<[f64; 3]> {
-    let radius = window_radius(sigma) as i64;
-    let raw: Vec<f64> = (-radius..=radius)
-        .map(|j| (-((j * j) as f64) / (2.0 * sigma * sigma)).exp())
-        .collect();
-    let total: f64 = raw.iter().sum();
-    let kernel: Vec<f64> = raw.iter().map(|w| w / total).collect();
-    let products = gradient.map(|g| [g[0] * g[0], g[0] * g[1], g[1] * g[1]]);
-    let pass = |input: &Plane<[f64; 3]>, along_rows: bool| {
-        let mut out = input.clone();
-        for (c, r) in input.coordinates().collect::<Vec<_>>() {
-            let mut sum = [0.0; 3];
-            for (k, w) in kernel.iter().enumerate() {
-                let j = k as i64 - radius;
-                let v = if along_rows {
-                    input.get_clamped(c + j, r)
-                } else {
-                    input.get_clamped(c, r + j)
-                };
-                for (s, v) in sum.iter_mut().zip(v) {
-                    *s += w * v;
-                }
-            }
-            out.set(c, r, sum);
-        }
-        out
-    };
-    pass(&pass(&products, true), false)
+    structure_tensor_columns(&structure_tensor_rows(gradient, sigma), sigma)
 }
 
 /// The smaller eigenvalue of the symmetric 2×2 matrix `(xx, xy, yy)`, ≥ 0.
@@ -60,6 +71,38 @@ pub fn smaller_eigenvalue(m: [f64; 3]) -> f64 {
     let half_trace = 0.5 * (m[0] + m[2]);
     let spread = (0.25 * (m[0] - m[2]).powi(2) + m[1] * m[1]).sqrt();
     (half_trace - spread).max(0.0)
+}
+
+/// The score of one pixel from its cornerness and its evidence `√λ₂`: 0
+/// where `C ≤ 0` or `√λ₂ ≤ floor`.
+pub fn pixel_score(response: f64, evidence: f64, weight: f64, floor: f64) -> f64 {
+    if response > 0.0 && evidence > 0.0 && evidence > floor {
+        response.powf(1.0 - weight) * evidence.powf(weight)
+    } else {
+        0.0
+    }
+}
+
+/// Twin of `shaders/evidence.wgsl`: the window along columns over the rows'
+/// sums, then the score `S` at every pixel, in place of the cornerness.
+pub fn evidence(
+    cornerness: &Plane<f64>,
+    rows: &Plane<[f64; 3]>,
+    weight: f64,
+    sigma: f64,
+    floor: f64,
+) -> Plane<f64> {
+    let tensor = structure_tensor_columns(rows, sigma);
+    let mut out = cornerness.clone();
+    for (c, r) in cornerness.coordinates().collect::<Vec<_>>() {
+        let evidence = smaller_eigenvalue(tensor.get(c, r)).sqrt();
+        out.set(
+            c,
+            r,
+            pixel_score(cornerness.get(c, r), evidence, weight, floor),
+        );
+    }
+    out
 }
 
 /// The score `S = C₊^(1−w) · √λ₂^w` at every pixel; 0 where `C ≤ 0` or
@@ -71,19 +114,8 @@ pub fn score(
     sigma: f64,
     floor: f64,
 ) -> Plane<f64> {
-    let tensor = structure_tensor(gradient, sigma);
-    let mut out = cornerness.clone();
-    for (c, r) in cornerness.coordinates().collect::<Vec<_>>() {
-        let response = cornerness.get(c, r);
-        let evidence = smaller_eigenvalue(tensor.get(c, r)).sqrt();
-        let s = if response > 0.0 && evidence > 0.0 && evidence > floor {
-            response.powf(1.0 - weight) * evidence.powf(weight)
-        } else {
-            0.0
-        };
-        out.set(c, r, s);
-    }
-    out
+    let rows = structure_tensor_rows(gradient, sigma);
+    evidence(cornerness, &rows, weight, sigma, floor)
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! Canny's adaptive thresholds, second half: the rule, from the histogram
-//! to `(low, high, noise level)`. Absolute thresholds skip it: the host
-//! writes them. Twin: `reference::thresholds::edge_thresholds`.
+//! to `(low, high, noise level)`. With absolute thresholds the host writes
+//! low and high, and this runs only for the evidence floor's noise level.
+//! Twin: `reference::thresholds::edge_thresholds`.
 
 use super::super::context::GpuContext;
 use super::super::recorder::StageEncoder;
@@ -14,16 +15,18 @@ pub(in crate::gpu) struct EdgeThresholdRule {
 
 impl EdgeThresholdRule {
     pub fn new(c: &GpuContext, config: &DetectorConfig) -> EdgeThresholdRule {
-        // Absolute thresholds never run the shader; any values build it.
-        let (noise_multiple, contrast_fraction, low_ratio) = match config.canny.thresholds {
+        // Absolute thresholds use no rule; any values build it.
+        let (adaptive, noise_multiple, contrast_fraction, low_ratio) = match config.canny.thresholds
+        {
             EdgeThresholds::Adaptive {
                 noise_multiple,
                 contrast_fraction,
                 low_ratio,
-            } => (noise_multiple, contrast_fraction, low_ratio),
-            EdgeThresholds::Absolute { .. } => (0.0, 0.0, 0.0),
+            } => (true, noise_multiple, contrast_fraction, low_ratio),
+            EdgeThresholds::Absolute { .. } => (false, 0.0, 0.0, 0.0),
         };
         let rule = [
+            ("ADAPTIVE", adaptive as u8 as f64),
             ("NOISE_MULTIPLE", noise_multiple),
             ("CONTRAST_FRACTION", contrast_fraction),
             ("LOW_RATIO", low_ratio),

@@ -16,6 +16,8 @@ impl Gate {
     pub fn new(c: &GpuContext, config: &DetectorConfig) -> Gate {
         let constants = [
             ("EDGE_RADIUS", config.edge_radius as f64),
+            ("EDGE_GATE", config.edge_gate as u8 as f64),
+            ("ANGLE_GATE", config.angle_gate as u8 as f64),
             ("TIE_TOLERANCE", crate::symmetry::TIE_TOLERANCE),
         ];
         Gate {

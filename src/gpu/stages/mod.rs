@@ -8,6 +8,7 @@ mod canny_nms;
 mod combine;
 mod decode;
 mod edge_thresholds;
+mod evidence;
 mod gate;
 mod gaussian;
 mod gradient_histogram;
@@ -17,6 +18,7 @@ mod reduce_max;
 mod refine;
 mod select;
 mod sobel;
+mod structure_tensor;
 mod submask_horizontal;
 mod submask_vertical;
 
@@ -34,6 +36,7 @@ use canny_nms::CannyNms;
 use combine::Combine;
 use decode::Decode;
 use edge_thresholds::EdgeThresholdRule;
+use evidence::Evidence;
 use gate::Gate;
 use gaussian::Gaussian;
 use gradient_histogram::GradientHistogram;
@@ -43,6 +46,7 @@ use reduce_max::ReduceMax;
 use refine::{Refine, RefineGroups};
 use select::Select;
 use sobel::Sobel;
+use structure_tensor::StructureTensor;
 use submask_horizontal::SubmaskHorizontal;
 use submask_vertical::SubmaskVertical;
 
@@ -53,11 +57,13 @@ pub enum Stage {
     SubmaskHorizontal,
     SubmaskVertical,
     Combine,
-    ReduceMax,
     Gaussian,
     Sobel,
     GradientHistogram,
     EdgeThresholds,
+    StructureTensor,
+    Evidence,
+    ReduceMax,
     CannyNms,
     Hysteresis,
     Candidates,
@@ -68,16 +74,18 @@ pub enum Stage {
 
 impl Stage {
     /// Every stage, in the order a run records them.
-    pub const ORDER: [Stage; 15] = [
+    pub const ORDER: [Stage; 17] = [
         Stage::Decode,
         Stage::SubmaskHorizontal,
         Stage::SubmaskVertical,
         Stage::Combine,
-        Stage::ReduceMax,
         Stage::Gaussian,
         Stage::Sobel,
         Stage::GradientHistogram,
         Stage::EdgeThresholds,
+        Stage::StructureTensor,
+        Stage::Evidence,
+        Stage::ReduceMax,
         Stage::CannyNms,
         Stage::Hysteresis,
         Stage::Candidates,
@@ -104,6 +112,8 @@ impl Stage {
             Stage::Sobel => "sobel",
             Stage::GradientHistogram => "gradient histogram",
             Stage::EdgeThresholds => "edge thresholds",
+            Stage::StructureTensor => "structure tensor",
+            Stage::Evidence => "evidence",
             Stage::CannyNms => "canny nms",
             Stage::Hysteresis => "hysteresis",
             Stage::Candidates => "candidates",
@@ -113,35 +123,44 @@ impl Stage {
         }
     }
 
-    /// Whether a run with this configuration records it: absolute Canny
-    /// thresholds need no histogram, no refinement radius no refinement.
+    /// Whether a run with this configuration records it: the histogram
+    /// and the rule are for adaptive Canny thresholds or an evidence floor
+    /// (which follows the gradient's noise level), the evidence stages for
+    /// an evidence weight above 0, refinement for a radius above 0.
     pub fn runs_with(self, config: &DetectorConfig) -> bool {
         let adaptive = matches!(config.canny.thresholds, EdgeThresholds::Adaptive { .. });
+        let evidence = config.evidence_weight > 0.0;
         match self {
-            Stage::GradientHistogram | Stage::EdgeThresholds => adaptive,
+            Stage::GradientHistogram | Stage::EdgeThresholds => {
+                adaptive || (evidence && config.evidence_noise_multiple > 0.0)
+            }
+            Stage::StructureTensor | Stage::Evidence => evidence,
             Stage::Refine => config.refine_radius > 0,
             _ => true,
         }
     }
 }
 
-/// Every stage's pipelines, built once per detector.
+/// Every stage's pipelines, built once per detector: those a configuration
+/// never runs (see [`Stage::runs_with`]) are not built.
 pub(super) struct Stages {
     decode: Decode,
     submask_horizontal: SubmaskHorizontal,
     submask_vertical: SubmaskVertical,
     combine: Combine,
-    reduce_max: ReduceMax,
     gaussian: Gaussian,
     sobel: Sobel,
-    gradient_histogram: GradientHistogram,
-    edge_thresholds: EdgeThresholdRule,
+    gradient_histogram: Option<GradientHistogram>,
+    edge_thresholds: Option<EdgeThresholdRule>,
+    structure_tensor: Option<StructureTensor>,
+    evidence: Option<Evidence>,
+    reduce_max: ReduceMax,
     canny_nms: CannyNms,
     hysteresis: Hysteresis,
     candidates: Candidates,
     gate: Gate,
     select: Select,
-    refine: Refine,
+    refine: Option<Refine>,
     list_dispatch: ListDispatch,
 }
 
@@ -151,51 +170,63 @@ pub(super) struct StageGroups {
     submask_horizontal: wgpu::BindGroup,
     submask_vertical: wgpu::BindGroup,
     combine: wgpu::BindGroup,
-    reduce_max: wgpu::BindGroup,
     gaussian: [wgpu::BindGroup; 2],
     sobel: wgpu::BindGroup,
-    gradient_histogram: wgpu::BindGroup,
-    edge_thresholds: wgpu::BindGroup,
+    gradient_histogram: Option<wgpu::BindGroup>,
+    edge_thresholds: Option<wgpu::BindGroup>,
+    structure_tensor: Option<wgpu::BindGroup>,
+    evidence: Option<wgpu::BindGroup>,
+    reduce_max: wgpu::BindGroup,
     canny_nms: wgpu::BindGroup,
     hysteresis: HysteresisGroups,
     candidates: CandidateGroups,
     gate: wgpu::BindGroup,
     select: wgpu::BindGroup,
-    refine: RefineGroups,
+    refine: Option<RefineGroups>,
 }
 
 impl Stages {
     /// Compiling the shaders is most of a detector's start-up, and each
     /// compiles on its own, so they compile on threads of their own.
     pub fn new(c: &GpuContext, config: &DetectorConfig) -> Stages {
+        let runs = |stage: Stage| stage.runs_with(config);
         std::thread::scope(|scope| {
             let submask_horizontal = scope.spawn(|| SubmaskHorizontal::new(c, config));
             let submask_vertical = scope.spawn(|| SubmaskVertical::new(c, config));
             let combine = scope.spawn(|| Combine::new(c, config));
             let gaussian = scope.spawn(|| Gaussian::new(c, config));
-            let edge_thresholds = scope.spawn(|| EdgeThresholdRule::new(c, config));
+            let edge_thresholds = scope
+                .spawn(|| runs(Stage::EdgeThresholds).then(|| EdgeThresholdRule::new(c, config)));
+            let evidence = scope.spawn(|| {
+                runs(Stage::Evidence)
+                    .then(|| (StructureTensor::new(c, config), Evidence::new(c, config)))
+            });
             let hysteresis = scope.spawn(|| Hysteresis::new(c));
             let gate = scope.spawn(|| Gate::new(c, config));
             let select = scope.spawn(|| Select::new(c, config));
-            let refine = scope.spawn(|| Refine::new(c));
+            let refine = scope.spawn(|| runs(Stage::Refine).then(|| Refine::new(c)));
             // The small ones on this thread while the large ones compile.
             let decode = Decode::new(c);
             let reduce_max = ReduceMax::new(c);
             let sobel = Sobel::new(c);
-            let gradient_histogram = GradientHistogram::new(c);
+            let gradient_histogram =
+                runs(Stage::GradientHistogram).then(|| GradientHistogram::new(c));
             let canny_nms = CannyNms::new(c);
             let candidates = Candidates::new(c);
             let list_dispatch = ListDispatch::new(c);
+            let (structure_tensor, evidence) = join(evidence).unzip();
             Stages {
                 decode,
                 submask_horizontal: join(submask_horizontal),
                 submask_vertical: join(submask_vertical),
                 combine: join(combine),
-                reduce_max,
                 gaussian: join(gaussian),
                 sobel,
                 gradient_histogram,
                 edge_thresholds: join(edge_thresholds),
+                structure_tensor,
+                evidence,
+                reduce_max,
                 canny_nms,
                 hysteresis: join(hysteresis),
                 candidates,
@@ -207,7 +238,8 @@ impl Stages {
         })
     }
 
-    /// Records `stage` for a run over the plane `at` describes.
+    /// Records `stage` for a run over the plane `at` describes (a stage
+    /// this configuration does not run records nothing).
     /// `hysteresis_batches`: how many batches of hysteresis to record ahead.
     pub fn record(
         &self,
@@ -227,13 +259,29 @@ impl Stages {
             }
             Stage::SubmaskVertical => self.submask_vertical.record(e, &g.submask_vertical, at),
             Stage::Combine => self.combine.record(e, &g.combine, at),
-            Stage::ReduceMax => self.reduce_max.record(e, &g.reduce_max, b, capacity),
             Stage::Gaussian => self.gaussian.record(e, &g.gaussian, at),
             Stage::Sobel => self.sobel.record(e, &g.sobel, at),
             Stage::GradientHistogram => {
-                self.gradient_histogram.record(e, &g.gradient_histogram, at)
+                if let (Some(k), Some(g)) = (&self.gradient_histogram, &g.gradient_histogram) {
+                    k.record(e, g, at)
+                }
             }
-            Stage::EdgeThresholds => self.edge_thresholds.record(e, &g.edge_thresholds),
+            Stage::EdgeThresholds => {
+                if let (Some(k), Some(g)) = (&self.edge_thresholds, &g.edge_thresholds) {
+                    k.record(e, g)
+                }
+            }
+            Stage::StructureTensor => {
+                if let (Some(k), Some(g)) = (&self.structure_tensor, &g.structure_tensor) {
+                    k.record(e, g, at)
+                }
+            }
+            Stage::Evidence => {
+                if let (Some(k), Some(g)) = (&self.evidence, &g.evidence) {
+                    k.record(e, g, at)
+                }
+            }
+            Stage::ReduceMax => self.reduce_max.record(e, &g.reduce_max, b, capacity),
             Stage::CannyNms => self.canny_nms.record(e, &g.canny_nms, at),
             Stage::Hysteresis => {
                 self.hysteresis.record_seed(e, &g.hysteresis, b, lists, at);
@@ -243,7 +291,11 @@ impl Stages {
             Stage::Candidates => self.candidates.record(e, &g.candidates, b, lists, at),
             Stage::Gate => self.gate.record(e, &g.gate, b),
             Stage::Select => self.select.record(e, &g.select, b),
-            Stage::Refine => self.refine.record(e, &g.refine, b, lists),
+            Stage::Refine => {
+                if let (Some(k), Some(g)) = (&self.refine, &g.refine) {
+                    k.record(e, g, b, lists)
+                }
+            }
         })
     }
 
@@ -273,17 +325,22 @@ impl StageGroups {
             submask_horizontal: k.submask_horizontal.bind(c, b),
             submask_vertical: k.submask_vertical.bind(c, b),
             combine: k.combine.bind(c, b),
-            reduce_max: k.reduce_max.bind(c, b),
             gaussian: k.gaussian.bind(c, b),
             sobel: k.sobel.bind(c, b),
-            gradient_histogram: k.gradient_histogram.bind(c, b, statistics),
-            edge_thresholds: k.edge_thresholds.bind(c, statistics),
+            gradient_histogram: k
+                .gradient_histogram
+                .as_ref()
+                .map(|h| h.bind(c, b, statistics)),
+            edge_thresholds: k.edge_thresholds.as_ref().map(|r| r.bind(c, statistics)),
+            structure_tensor: k.structure_tensor.as_ref().map(|t| t.bind(c, b)),
+            evidence: k.evidence.as_ref().map(|v| v.bind(c, b, statistics)),
+            reduce_max: k.reduce_max.bind(c, b),
             canny_nms: k.canny_nms.bind(c, b, statistics),
             hysteresis: k.hysteresis.bind(c, b, lists),
             candidates: k.candidates.bind(c, b, lists),
             gate: k.gate.bind(c, b),
             select: k.select.bind(c, b),
-            refine: k.refine.bind(c, b, lists),
+            refine: k.refine.as_ref().map(|r| r.bind(c, b, lists)),
         }
     }
 }
