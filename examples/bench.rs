@@ -481,8 +481,9 @@ fn to_points(corners: &[optcorner::Corner]) -> Vec<[f64; 3]> {
         .collect()
 }
 
-/// Runs optcorner with `config` for the default list and with
-/// `threshold_relative = 0` (everything else equal) for the ranked list.
+/// Runs optcorner with `config` for the default list and without its
+/// thresholds (`threshold_relative`, `threshold_absolute` and the evidence
+/// noise floor at 0; everything else equal) for the ranked list.
 fn run_optcorner(
     dir: &Path,
     gt: &GroundTruth,
@@ -496,6 +497,7 @@ fn run_optcorner(
         DetectorConfig {
             threshold_relative: 0.0,
             threshold_absolute: 0.0,
+            evidence_noise_multiple: 0.0,
             max_corners: None,
             ..config
         },

@@ -10,8 +10,10 @@
 //! ```
 //!
 //! `detect` runs optcorner on every image of `DIR/pairs.json` with
-//! `threshold_relative = 0` (every other knob as in the preset, so the edge
-//! and angle gates and NMS still apply), drops corners within `--border`
+//! `threshold_relative = 0` and `evidence_noise_multiple = 0` (the
+//! thresholds, which the peers' long lists do without too; every other knob
+//! as in the preset, so the eigenvalue ratio, the gates where on, and NMS
+//! still apply), drops corners within `--border`
 //! pixels of the image border and keeps the strongest `--keep`, written to
 //! `DIR/detections/optcorner-<preset>.json` in the format the peers use.
 
@@ -146,6 +148,7 @@ fn detect(
     let mut config = DetectorConfig {
         threshold_relative: 0.0,
         threshold_absolute: 0.0,
+        evidence_noise_multiple: 0.0,
         max_corners: None,
         ..preset_config
     };
@@ -215,7 +218,8 @@ fn detect(
     let out = DetectionFile {
         label: format!("optcorner {preset}{tweaks}"),
         params: format!(
-            "preset {preset} with threshold_relative=0, threshold_absolute=0; \
+            "preset {preset} with threshold_relative=0, threshold_absolute=0, \
+             evidence_noise_multiple=0; \
              border {border} px dropped, strongest {keep} kept; {config:?}"
         ),
         adapter,

@@ -1,8 +1,10 @@
 //! Time of each GPU stage and of the whole detector at 512×512 and 1920×1080.
 //!
 //! ```text
-//! cargo run --release --example throughput [-- RUNS]
+//! cargo run --release --example throughput [-- RUNS] [--set KNOB=VALUE ...]
 //! ```
+//!
+//! `--set`: any knob of `optcorner knobs`, over the default configuration.
 //!
 //! Stage times come from GPU timestamp queries where the adapter has them
 //! (and from the wall clock around each stage's own submit otherwise); the
@@ -47,12 +49,19 @@ fn scene(width: u32, height: u32, seed: u64) -> image::GrayImage {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let runs: usize = std::env::args()
-        .nth(1)
-        .map(|a| a.parse())
-        .transpose()?
-        .unwrap_or(10);
-    let gpu = GpuDetector::new(DetectorConfig::default())?;
+    let mut runs = 10;
+    let mut config = DetectorConfig::default();
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        if arg == "--set" {
+            let setting = args.next().ok_or("--set needs KNOB=VALUE")?;
+            let (knob, value) = setting.split_once('=').ok_or("--set needs KNOB=VALUE")?;
+            config.set_knob(knob, value)?;
+        } else {
+            runs = arg.parse()?;
+        }
+    }
+    let gpu = GpuDetector::new(config)?;
     let adapter = &gpu.context().summary;
     println!(
         "adapter: {} ({}, {}), timestamps: {}",
@@ -98,7 +107,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             megapixels / (whole_ms / 1e3)
         );
         if width == 512 {
-            let reference = Detector::new(DetectorConfig::default(), Backend::Reference)?;
+            let reference = Detector::new(config, Backend::Reference)?;
             let started = Instant::now();
             let same = reference.detect(&image)?;
             let reference_ms = started.elapsed().as_secs_f64() * 1e3;

@@ -3,7 +3,7 @@
 // evidence, √λ₂ in grey levels per pixel; the score
 // S = C₊^(1−w) · √λ₂^w replaces the cornerness in place, 0 where C ≤ 0 or
 // √λ₂ ≤ the floor (FLOOR_MULTIPLE times the gradient's noise level, which
-// edge_thresholds.wgsl wrote). The maximum, the threshold, the suppression
+// edge_thresholds.wgsl wrote) or √(λ₂/λ₁) < MIN_RATIO. The maximum, the threshold, the suppression
 // and the refinement then run on S. Twin: `reference::evidence::evidence`.
 
 const RADIUS: u32 = 4u;
@@ -14,16 +14,19 @@ const WINDOW = array<f32, 9>(0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0);
 // `evidence_weight` and `evidence_noise_multiple`.
 override WEIGHT: f32;
 override FLOOR_MULTIPLE: f32;
+// `evidence_min_ratio`.
+override MIN_RATIO: f32;
 
 @group(0) @binding(1) var<storage, read> rows: array<vec4<f32>>;
 // (low, high, noise level, 0)
 @group(0) @binding(2) var<storage, read> thresholds: vec4<f32>;
 @group(0) @binding(3) var<storage, read_write> cornerness: array<f32>;
 
-fn smaller_eigenvalue(m: vec3<f32>) -> f32 {
+// (λ₁, λ₂), λ₁ ≥ λ₂ ≥ 0.
+fn eigenvalues(m: vec3<f32>) -> vec2<f32> {
     let half_trace = 0.5 * (m.x + m.z);
     let spread = sqrt(0.25 * (m.x - m.z) * (m.x - m.z) + m.y * m.y);
-    return max(half_trace - spread, 0.0);
+    return vec2<f32>(half_trace + spread, max(half_trace - spread, 0.0));
 }
 
 @compute @workgroup_size(16, 16)
@@ -49,11 +52,13 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             for (var j = 0u; j <= 2u * RADIUS; j++) {
                 m += WINDOW[j] * column[o + j];
             }
-            let evidence = sqrt(smaller_eigenvalue(m));
+            let lambda = eigenvalues(m);
+            let evidence = sqrt(lambda.y);
+            let both_directions = lambda.y >= MIN_RATIO * MIN_RATIO * lambda.x;
             let i = (first + o) * params.width + id.x;
             let response = cornerness[i];
             var score = 0.0;
-            if response > 0.0 && evidence > 0.0 && evidence > noise_floor {
+            if response > 0.0 && evidence > 0.0 && evidence > noise_floor && both_directions {
                 score = pow(response, 1.0 - WEIGHT) * pow(evidence, WEIGHT);
             }
             cornerness[i] = score;

@@ -145,8 +145,10 @@ pub struct DetectorConfig {
     /// Subtract each mask's mean, so flat regions respond 0 however bright
     /// they are. The paper's masks are not zero-mean; default true.
     pub zero_mean: bool,
-    /// Candidates need `C ≥ threshold_relative · max C` (paper §7 step 2).
-    /// A fraction in `[0, 1]`; default 0.5 (the paper's).
+    /// Candidates need `S ≥ threshold_relative · max S` (paper §7 step 2),
+    /// `S` the score (the cornerness `C` when
+    /// [`evidence_weight`](Self::evidence_weight) is 0). A fraction in
+    /// `[0, 1]`; default 0.3 (the paper's 0.5 is for `C`).
     pub threshold_relative: f64,
     /// Candidates also need `C ≥ threshold_absolute`, in response units
     /// (grey levels × mask weight). Default 0 (off).
@@ -162,12 +164,14 @@ pub struct DetectorConfig {
     /// degrees of its own. Default 10.
     pub angle_tolerance_degrees: f64,
     /// The edge gate (paper §7 step 3): a candidate needs a Canny edge pixel
-    /// within [`edge_radius`](Self::edge_radius). Default true (the
-    /// paper's).
+    /// within [`edge_radius`](Self::edge_radius). Default false: the
+    /// evidence score is its soft form (the paper's, and the paper preset's,
+    /// is true).
     pub edge_gate: bool,
     /// The angle gate (paper §7 step 4, with
     /// [`angle_tolerance_degrees`](Self::angle_tolerance_degrees)). Default
-    /// true (the paper's).
+    /// false, as for the edge gate: binary gates flip under slight
+    /// resampling, which costs repeatability (BENCHMARKS.md, issue 9).
     pub angle_gate: bool,
     /// Corner evidence in the score, a fraction `w` in `[0, 1]`: candidates
     /// are ranked by `S = C₊^(1−w) · √λ₂^w`, with `C₊` the cornerness
@@ -175,15 +179,23 @@ pub struct DetectorConfig {
     /// tensor of the Canny gradient under a Gaussian window of
     /// [`evidence_sigma`](Self::evidence_sigma) (see
     /// [`crate::reference::evidence`]). The thresholds and the suppression
-    /// apply to `S`. Default 0: the cornerness alone, as in the paper.
+    /// apply to `S`. Default 0.9 (the paper preset's 0 is the cornerness
+    /// alone): the ranking hardly depends on the corner's orientation.
     pub evidence_weight: f64,
     /// The structure tensor's Gaussian window σ, pixels (with
     /// `evidence_weight` > 0). Default 1.5.
     pub evidence_sigma: f64,
     /// With `evidence_weight` > 0, candidates also need `√λ₂ ≥ K·σ̂`, σ̂ the
     /// image's gradient noise level (median |g| / 1.1774, as the adaptive
-    /// Canny thresholds estimate it). Default 0 (off).
+    /// Canny thresholds estimate it). Default 2 (0: off).
     pub evidence_noise_multiple: f64,
+    /// With `evidence_weight` > 0, candidates also need `√(λ₂/λ₁) ≥ R`, the
+    /// structure tensor's eigenvalues `λ₁ ≥ λ₂`: a contrast-free test that
+    /// both gradient directions are there. It is 0.02–0.04 on a straight
+    /// anti-aliased edge, which the noise floor cannot drop in a noise-free
+    /// image, about 0.09 at a 165° corner and 0.64 at a right angle.
+    /// Default 0.05 (0: off).
+    pub evidence_min_ratio: f64,
     /// Non-maximum suppression of the cornerness over a square of this radius,
     /// in pixels (0: none, as in the paper). Default 3.
     pub nms_radius: u32,
@@ -195,7 +207,7 @@ pub struct DetectorConfig {
     /// Sub-pixel refinement: each corner moves to where the edges in a
     /// window of this radius (pixels) meet, in least squares (see
     /// [`crate::reference::refine`]). 0 keeps whole-pixel maxima, as in the
-    /// paper. Default 5: wider than the paper's mask half-size, since acute
+    /// paper. Default 4: wider than the paper's mask half-size, since acute
     /// corners peak up to that far inside their apex.
     pub refine_radius: u32,
     /// Spread: divide the image into square cells of this many pixels a
@@ -223,19 +235,20 @@ impl Default for DetectorConfig {
             z: PAPER_Z,
             cone_reference: ConeReference::Symmetric,
             zero_mean: true,
-            threshold_relative: 0.5,
+            threshold_relative: 0.3,
             threshold_absolute: 0.0,
             canny: CannyConfig::default(),
             edge_radius: 2,
             angle_tolerance_degrees: 10.0,
-            edge_gate: true,
-            angle_gate: true,
-            evidence_weight: 0.0,
+            edge_gate: false,
+            angle_gate: false,
+            evidence_weight: 0.9,
             evidence_sigma: 1.5,
-            evidence_noise_multiple: 0.0,
+            evidence_noise_multiple: 2.0,
+            evidence_min_ratio: 0.05,
             nms_radius: 3,
             border_margin: 4,
-            refine_radius: 5,
+            refine_radius: 4,
             cell_size: None,
             max_per_cell: 1,
             max_corners: None,
@@ -252,7 +265,13 @@ impl DetectorConfig {
             half_size: PAPER_HALF_SIZE,
             cone_reference: ConeReference::Paper,
             zero_mean: false,
+            threshold_relative: 0.5,
             edge_radius: 0,
+            edge_gate: true,
+            angle_gate: true,
+            evidence_weight: 0.0,
+            evidence_noise_multiple: 0.0,
+            evidence_min_ratio: 0.0,
             nms_radius: 0,
             border_margin: 0,
             refine_radius: 0,

@@ -451,6 +451,18 @@ pub static KNOBS: &[Knob] = &[
         set: |c, v| c.evidence_noise_multiple = v.number().unwrap_or(f64::NAN),
     },
     Knob {
+        name: "evidence_min_ratio",
+        aliases: &[],
+        value_name: "R",
+        unit: "",
+        doc: "With evidence_weight > 0, candidates need √(λ₂/λ₁) ≥ R: both of the \
+              structure tensor's directions (0 on a straight edge, 1 at a right angle).",
+        kind: FRACTION,
+        unset: None,
+        get: |c| KnobValue::Number(c.evidence_min_ratio),
+        set: |c, v| c.evidence_min_ratio = v.number().unwrap_or(f64::NAN),
+    },
+    Knob {
         name: "nms_radius",
         aliases: &[],
         value_name: "PX",

@@ -382,12 +382,12 @@ fn help_shows_defaults() {
     // configuration table documents them (spelled as the flags take them):
     // literals, not the library's values, so a changed default fails here
     // until the README and this table change with it.
-    let documented: [(&str, &str, &str); 21] = [
+    let documented: [(&str, &str, &str); 26] = [
         ("--half-size", "2", "4"),
         ("--z", "0.2", "0.2"),
         ("--cone-reference", "symmetric", "paper"),
         ("--zero-mean", "true", "false"),
-        ("--threshold-relative", "0.5", "0.5"),
+        ("--threshold-relative", "0.3", "0.5"),
         ("--threshold-absolute", "0", "0"),
         ("--canny-sigma", "1", "1"),
         ("--canny-thresholds", "adaptive", "absolute"),
@@ -398,9 +398,14 @@ fn help_shows_defaults() {
         ("--canny-low-ratio", "0.4", "none (absolute)"),
         ("--edge-radius", "2", "0"),
         ("--angle-tolerance-degrees", "10", "10"),
+        ("--edge-gate", "false", "true"),
+        ("--angle-gate", "false", "true"),
+        ("--evidence-weight", "0.9", "0"),
+        ("--evidence-sigma", "1.5", "1.5"),
+        ("--evidence-noise-multiple", "2", "0"),
         ("--nms-radius", "3", "0"),
         ("--border-margin", "4", "0"),
-        ("--refine-radius", "5", "0"),
+        ("--refine-radius", "4", "0"),
         ("--cell-size", "none", "none"),
         ("--max-per-cell", "1", "1"),
         ("--max-corners", "all", "all"),

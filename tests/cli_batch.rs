@@ -652,6 +652,7 @@ fn parameter_flags_change_the_recorded_parameters() {
         "edge_gate": d.edge_gate, "angle_gate": d.angle_gate,
         "evidence_weight": d.evidence_weight, "evidence_sigma": d.evidence_sigma,
         "evidence_noise_multiple": d.evidence_noise_multiple,
+        "evidence_min_ratio": d.evidence_min_ratio,
     });
     assert_eq!(p, expected);
     let (low, high, noise) = (
@@ -709,6 +710,8 @@ fn parameter_flags_change_the_recorded_parameters() {
         "2",
         "--evidence-noise-multiple",
         "1.5",
+        "--evidence-min-ratio",
+        "0.25",
     ]);
     let used = p
         .as_object_mut()
@@ -728,6 +731,7 @@ fn parameter_flags_change_the_recorded_parameters() {
         "border_margin": 5, "refine_radius": 3, "cell_size": 40, "max_per_cell": 2,
         "max_corners": 7, "tile_size": 64, "edge_gate": false, "angle_gate": false,
         "evidence_weight": 0.9, "evidence_sigma": 2.0, "evidence_noise_multiple": 1.5,
+        "evidence_min_ratio": 0.25,
     });
     assert_eq!(p, expected);
 

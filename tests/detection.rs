@@ -108,23 +108,38 @@ fn corners_of_dark_and_bright_squares_have_their_types() {
     }
 }
 
+/// The detector before the evidence score (issue 9): the cornerness with
+/// the edge and angle gates.
+fn gated() -> DetectorConfig {
+    DetectorConfig {
+        evidence_weight: 0.0,
+        edge_gate: true,
+        angle_gate: true,
+        threshold_relative: 0.5,
+        ..DetectorConfig::default()
+    }
+}
+
 #[test]
 fn straight_edges_a_disc_and_a_constant_image_give_no_corners() {
+    let disc = |x: f64, y: f64| (x - 32.0).powi(2) + (y - 30.0).powi(2) < 400.0;
     let scenes = [
         ("vertical edge", scene(50.0, 150.0, 4.0, 5, |x, _| x > 30.3)),
         (
             "slanted edge",
             scene(50.0, 150.0, 4.0, 6, |x, y| x > 0.4 * y + 10.0),
         ),
+        // Noise-free: no noise floor, only the ratio of the eigenvalues
+        // tells this edge's staircase from a corner.
         (
-            "disc",
-            scene(50.0, 150.0, 4.0, 7, |x, y| {
-                (x - 32.0).powi(2) + (y - 30.0).powi(2) < 400.0
-            }),
+            "slanted edge without noise",
+            scene(50.0, 150.0, 0.0, 6, |x, y| x > 0.13 * y + 20.0),
         ),
         ("constant", scene(128.0, 128.0, 0.0, 8, |_, _| false)),
     ];
-    for detector in detectors() {
+    let mut all = detectors();
+    all.extend(common::both_backends(gated()));
+    for detector in &all {
         for (name, image) in &scenes {
             let corners = detector.detect(image).unwrap();
             assert!(
@@ -134,6 +149,38 @@ fn straight_edges_a_disc_and_a_constant_image_give_no_corners() {
             );
         }
     }
+    // A disc of radius 20 turns its edge by 25° over the evidence window,
+    // as much as a 155° corner: the gates drop it; the evidence score ranks
+    // it well below a square's corners of the same contrast, and alone the
+    // relative threshold lets it through.
+    for detector in common::both_backends(gated()) {
+        let corners = detector.detect(&scene(50.0, 150.0, 4.0, 7, disc)).unwrap();
+        assert!(
+            corners.is_empty(),
+            "{:?} disc: {corners:?}",
+            detector.backend()
+        );
+    }
+    let wide = |f: &dyn Fn(f64, f64) -> bool| {
+        let values = render(2 * SIZE, SIZE, 50.0, 150.0, f);
+        to_u8(&values, 2 * SIZE, SIZE, 4.0, 7)
+    };
+    let beside =
+        wide(&|x, y| disc(x, y) || ((84.0..=108.0).contains(&x) && (20.0..=44.0).contains(&y)));
+    for detector in detectors() {
+        let corners = detector.detect(&beside).unwrap();
+        assert_eq!(
+            corners.len(),
+            4,
+            "{:?} disc and square: {corners:?}",
+            detector.backend()
+        );
+        assert!(corners.iter().all(|c| c.x > 80.0), "{corners:?}");
+    }
+    let scenes: Vec<(&str, image::GrayImage)> = scenes
+        .into_iter()
+        .chain([("disc", scene(50.0, 150.0, 4.0, 7, disc))])
+        .collect();
     // No NaN anywhere in the GPU's cornerness or gradient for these scenes.
     if let Some(gpu) = common::gpu_detector(DetectorConfig::default()) {
         for (name, image) in &scenes {

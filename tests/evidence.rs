@@ -85,19 +85,30 @@ fn the_strongest_four_are_the_vertices_at_every_orientation() {
 }
 
 #[test]
-fn weight_zero_with_the_gates_on_is_the_default_detector() {
+fn weight_zero_with_the_gates_on_is_the_cornerness_detector() {
+    // The detector before issue 9: the cornerness, gated.
+    let gated = DetectorConfig {
+        evidence_weight: 0.0,
+        evidence_noise_multiple: 0.0,
+        edge_gate: true,
+        angle_gate: true,
+        ..DetectorConfig::default()
+    };
     let (img, _) = square(24.0, 30.0);
-    let plain = Detector::new(DetectorConfig::default(), Backend::Reference).unwrap();
+    let plain = Detector::new(gated, Backend::Reference).unwrap();
+    // The window's σ and the floor do nothing without the evidence.
     let same = Detector::new(
         DetectorConfig {
-            evidence_sigma: 1.5,
-            evidence_weight: 0.0,
-            ..DetectorConfig::default()
+            evidence_sigma: 2.5,
+            evidence_noise_multiple: 3.0,
+            ..gated
         },
         Backend::Reference,
     )
     .unwrap();
-    assert_eq!(plain.detect(&img).unwrap(), same.detect(&img).unwrap());
+    let corners = plain.detect(&img).unwrap();
+    assert_eq!(corners.len(), 4, "{corners:?}");
+    assert_eq!(corners, same.detect(&img).unwrap());
 }
 
 /// The evidence knobs and the gate switches on both backends: the same
@@ -130,6 +141,7 @@ fn both_backends_give_the_same_corners_with_the_evidence_knobs() {
         DetectorConfig {
             evidence_weight: 1.0,
             evidence_sigma: 2.2,
+            evidence_min_ratio: 0.1,
             evidence_noise_multiple: 2.0,
             threshold_relative: 0.2,
             ..evidence

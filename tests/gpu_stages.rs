@@ -217,16 +217,27 @@ fn check_stages_within(
         assert_close_scaled("structure tensor", &gpu_rows, &rows, size, largest);
         checked.push(Stage::StructureTensor);
         let tensor = evidence::structure_tensor_columns(&f64_plane(&gpu_rows), sigma);
-        let floor = config.evidence_noise_multiple * noise_level;
-        let weight = config.evidence_weight;
+        let rule = evidence::ScoreRule {
+            weight: config.evidence_weight,
+            floor: config.evidence_noise_multiple * noise_level,
+            min_ratio: config.evidence_min_ratio,
+        };
         for (i, m) in tensor.data.iter().enumerate() {
             let response = gpu.cornerness.data[i] as f64;
             let slack = 1e-5 * (m[0] + m[2]) + 1e-12;
-            let lambda = evidence::smaller_eigenvalue(*m);
-            let bound = |l: f64, r: f64| evidence::pixel_score(r, l.max(0.0).sqrt(), weight, floor);
+            let (large, small) = evidence::eigenvalues(*m);
+            // The score grows with λ₂ and the cornerness, and can only
+            // fall as λ₁ grows.
+            let bound = |small: f64, large: f64, response: f64| {
+                evidence::pixel_score(response, (large, small.max(0.0)), &rule)
+            };
             let (low, high) = (
-                bound(lambda - slack, response * (1.0 - 1e-6)),
-                bound(lambda + slack, response * (1.0 + 1e-6)),
+                bound(small - slack, large + slack, response * (1.0 - 1e-6)),
+                bound(
+                    small + slack,
+                    (large - slack).max(0.0),
+                    response * (1.0 + 1e-6),
+                ),
             );
             let got = gpu.score.data[i] as f64;
             assert!(
@@ -447,6 +458,7 @@ fn evidence_stages_match_their_f64_twins_on_awkward_sizes() {
     let absolute = DetectorConfig {
         evidence_weight: 0.6,
         evidence_sigma: 1.0,
+        evidence_min_ratio: 0.2,
         angle_gate: false,
         canny: optcorner::CannyConfig {
             thresholds: EdgeThresholds::Absolute {

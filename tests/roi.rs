@@ -111,7 +111,7 @@ fn corners_far_inside_a_region_holding_the_maximum_are_unchanged() {
 
 /// A strong square on the left, a faint one on the right: the faint one's
 /// corners are below half the image's maximum, but not below half of the
-/// right half's.
+/// right half's (at a relative threshold of one half).
 #[test]
 fn the_relative_threshold_follows_the_maximum_within_the_region() {
     let (w, h) = (160u32, 80u32);
@@ -126,7 +126,11 @@ fn the_relative_threshold_follows_the_maximum_within_the_region() {
         }])
     });
     let right = image::GrayImage::from_fn(w, h, |x, _| image::Luma([u8::from(x >= 80)]));
-    for detector in common::both_backends(DetectorConfig::default()) {
+    let config = DetectorConfig {
+        threshold_relative: 0.5,
+        ..DetectorConfig::default()
+    };
+    for detector in common::both_backends(config) {
         let unmasked = detector.detect(&image).unwrap();
         let on_right = unmasked.iter().filter(|c| c.x >= 80.0).count();
         assert_eq!(on_right, 0, "{:?}: {unmasked:?}", detector.backend());

@@ -71,6 +71,7 @@ fn small_tiles_give_the_untiled_result_bit_for_bit() {
             DetectorConfig {
                 evidence_weight: 0.8,
                 evidence_noise_multiple: 2.0,
+                evidence_min_ratio: 0.1,
                 ..DetectorConfig::paper()
             },
         ),

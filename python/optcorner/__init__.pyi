@@ -51,6 +51,7 @@ class Parameters(TypedDict):
     evidence_weight: float
     evidence_sigma: float
     evidence_noise_multiple: float
+    evidence_min_ratio: float
     nms_radius: int
     border_margin: int
     refine_radius: int
@@ -93,6 +94,7 @@ class Detector:
         evidence_weight: float = ...,
         evidence_sigma: float = ...,
         evidence_noise_multiple: float = ...,
+        evidence_min_ratio: float = ...,
         nms_radius: int = ...,
         border_margin: int = ...,
         refine_radius: int = ...,

@@ -112,13 +112,13 @@ def test_config_is_the_cli_parameters_object():
     assert list(config) == list(optcorner.KNOBS)
     assert config == {
         "half_size": 2, "z": 0.2, "cone_reference": "symmetric", "zero_mean": True,
-        "threshold_relative": 0.5, "threshold_absolute": 0.0, "canny_sigma": 1.0,
+        "threshold_relative": 0.3, "threshold_absolute": 0.0, "canny_sigma": 1.0,
         "canny_thresholds": "adaptive", "canny_low": None, "canny_high": None,
         "canny_noise_multiple": 5.0, "canny_contrast_fraction": 0.2, "canny_low_ratio": 0.4,
-        "edge_radius": 2, "angle_tolerance_degrees": 10.0, "edge_gate": True,
-        "angle_gate": True, "evidence_weight": 0.0, "evidence_sigma": 1.5,
-        "evidence_noise_multiple": 0.0, "nms_radius": 3,
-        "border_margin": 4, "refine_radius": 5, "cell_size": None, "max_per_cell": 1,
+        "edge_radius": 2, "angle_tolerance_degrees": 10.0, "edge_gate": False,
+        "angle_gate": False, "evidence_weight": 0.9, "evidence_sigma": 1.5,
+        "evidence_noise_multiple": 2.0, "evidence_min_ratio": 0.05, "nms_radius": 3,
+        "border_margin": 4, "refine_radius": 4, "cell_size": None, "max_per_cell": 1,
         "max_corners": None, "tile_size": None,
     }  # fmt: skip
 

@@ -66,18 +66,37 @@ pub fn structure_tensor(gradient: &Plane<[f64; 2]>, sigma: f64) -> Plane<[f64; 3
     structure_tensor_columns(&structure_tensor_rows(gradient, sigma), sigma)
 }
 
-/// The smaller eigenvalue of the symmetric 2×2 matrix `(xx, xy, yy)`, ≥ 0.
-pub fn smaller_eigenvalue(m: [f64; 3]) -> f64 {
+/// The eigenvalues `(λ₁, λ₂)`, `λ₁ ≥ λ₂ ≥ 0`, of the symmetric 2×2 matrix
+/// `(xx, xy, yy)`.
+pub fn eigenvalues(m: [f64; 3]) -> (f64, f64) {
     let half_trace = 0.5 * (m[0] + m[2]);
     let spread = (0.25 * (m[0] - m[2]).powi(2) + m[1] * m[1]).sqrt();
-    (half_trace - spread).max(0.0)
+    (half_trace + spread, (half_trace - spread).max(0.0))
 }
 
-/// The score of one pixel from its cornerness and its evidence `√λ₂`: 0
-/// where `C ≤ 0` or `√λ₂ ≤ floor`.
-pub fn pixel_score(response: f64, evidence: f64, weight: f64, floor: f64) -> f64 {
-    if response > 0.0 && evidence > 0.0 && evidence > floor {
-        response.powf(1.0 - weight) * evidence.powf(weight)
+/// The smaller eigenvalue of the symmetric 2×2 matrix `(xx, xy, yy)`, ≥ 0.
+pub fn smaller_eigenvalue(m: [f64; 3]) -> f64 {
+    eigenvalues(m).1
+}
+
+/// What the score needs besides the cornerness and the eigenvalues.
+#[derive(Clone, Copy, Debug)]
+pub struct ScoreRule {
+    /// `w`.
+    pub weight: f64,
+    /// `√λ₂` must exceed it (grey levels per pixel).
+    pub floor: f64,
+    /// `√(λ₂/λ₁)` must reach it.
+    pub min_ratio: f64,
+}
+
+/// The score of one pixel from its cornerness and the tensor's eigenvalues
+/// `λ₁ ≥ λ₂`: 0 where `C ≤ 0`, `√λ₂ ≤ floor` or `λ₂ < R² λ₁`.
+pub fn pixel_score(response: f64, (large, small): (f64, f64), rule: &ScoreRule) -> f64 {
+    let evidence = small.sqrt();
+    let both_directions = small >= rule.min_ratio * rule.min_ratio * large;
+    if response > 0.0 && evidence > 0.0 && evidence > rule.floor && both_directions {
+        response.powf(1.0 - rule.weight) * evidence.powf(rule.weight)
     } else {
         0.0
     }
@@ -88,34 +107,28 @@ pub fn pixel_score(response: f64, evidence: f64, weight: f64, floor: f64) -> f64
 pub fn evidence(
     cornerness: &Plane<f64>,
     rows: &Plane<[f64; 3]>,
-    weight: f64,
     sigma: f64,
-    floor: f64,
+    rule: &ScoreRule,
 ) -> Plane<f64> {
     let tensor = structure_tensor_columns(rows, sigma);
     let mut out = cornerness.clone();
     for (c, r) in cornerness.coordinates().collect::<Vec<_>>() {
-        let evidence = smaller_eigenvalue(tensor.get(c, r)).sqrt();
-        out.set(
-            c,
-            r,
-            pixel_score(cornerness.get(c, r), evidence, weight, floor),
-        );
+        let score = pixel_score(cornerness.get(c, r), eigenvalues(tensor.get(c, r)), rule);
+        out.set(c, r, score);
     }
     out
 }
 
-/// The score `S = C₊^(1−w) · √λ₂^w` at every pixel; 0 where `C ≤ 0` or
-/// `√λ₂ ≤ floor`.
+/// The score `S = C₊^(1−w) · √λ₂^w` at every pixel; 0 where `C ≤ 0`,
+/// `√λ₂ ≤ floor` or `√(λ₂/λ₁) < R`.
 pub fn score(
     cornerness: &Plane<f64>,
     gradient: &Plane<[f64; 2]>,
-    weight: f64,
     sigma: f64,
-    floor: f64,
+    rule: &ScoreRule,
 ) -> Plane<f64> {
     let rows = structure_tensor_rows(gradient, sigma);
-    evidence(cornerness, &rows, weight, sigma, floor)
+    evidence(cornerness, &rows, sigma, rule)
 }
 
 #[cfg(test)]
@@ -167,7 +180,12 @@ mod tests {
     fn the_score_scales_with_contrast_and_weight_zero_is_the_cornerness() {
         let g = corner_gradient(20, 20);
         let cornerness = Plane::new(41, 41, (0..41 * 41).map(|i| (i % 7) as f64).collect());
-        let plain = score(&cornerness, &g, 0.0, 1.5, 0.0);
+        let rule = |weight| ScoreRule {
+            weight,
+            floor: 0.0,
+            min_ratio: 0.0,
+        };
+        let plain = score(&cornerness, &g, 1.5, &rule(0.0));
         for (c, r) in cornerness.coordinates() {
             let (want, got) = (cornerness.get(c, r), plain.get(c, r));
             let evidence = smaller_eigenvalue(structure_tensor(&g, 1.5).get(c, r));
@@ -178,8 +196,8 @@ mod tests {
         let doubled_g = g.map(|v| [2.0 * v[0], 2.0 * v[1]]);
         let doubled_c = cornerness.map(|v| 2.0 * v);
         let (a, b) = (
-            score(&cornerness, &g, 0.7, 1.5, 0.0),
-            score(&doubled_c, &doubled_g, 0.7, 1.5, 0.0),
+            score(&cornerness, &g, 1.5, &rule(0.7)),
+            score(&doubled_c, &doubled_g, 1.5, &rule(0.7)),
         );
         for (c, r) in a.coordinates() {
             assert!((b.get(c, r) - 2.0 * a.get(c, r)).abs() <= 1e-9 * (1.0 + b.get(c, r)));

@@ -117,13 +117,12 @@ impl ReferenceDetector {
             )
             .noise_level
             .unwrap_or(0.0);
-            evidence::score(
-                &cornerness,
-                &gradient,
-                self.config.evidence_weight,
-                self.config.evidence_sigma,
-                self.config.evidence_noise_multiple * noise,
-            )
+            let rule = evidence::ScoreRule {
+                weight: self.config.evidence_weight,
+                floor: self.config.evidence_noise_multiple * noise,
+                min_ratio: self.config.evidence_min_ratio,
+            };
+            evidence::score(&cornerness, &gradient, self.config.evidence_sigma, &rule)
         } else {
             cornerness
         };

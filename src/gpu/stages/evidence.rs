@@ -23,6 +23,7 @@ impl Evidence {
         let constants = [
             ("WEIGHT", config.evidence_weight),
             ("FLOOR_MULTIPLE", config.evidence_noise_multiple),
+            ("MIN_RATIO", config.evidence_min_ratio),
         ];
         Evidence {
             pipeline: c.compute_pipeline("evidence", &source, &constants),
