@@ -128,7 +128,7 @@ fn right_angles_at_noise_4_are_found_and_located() {
         s.default_count,
         s.n_truth
     );
-    // Measured: 1.000 everywhere and 0.21 px over 66 true corners (51 at
+    // Measured: 1.000 everywhere and 0.24 px over 66 true corners (51 at
     // 90°, 15 at 270°); the bounds allow two misses, two false corners, one
     // missed reflex corner and 0.1 px.
     let reflex = s.default_bucket_recall[4];
@@ -203,4 +203,146 @@ fn scorer_counts_matches_greedily() {
     // AP: precision 1 up to recall 0.5, then nothing more.
     assert!((s.ap - 0.5).abs() < 1e-12);
     assert!((s.best_f1 - 2.0 / 3.0).abs() < 1e-12);
+}
+
+/// The map that turns a `w × h` image's pixel coordinates by `degrees`
+/// about its centre, then moves them by `shift`, and its inverse.
+type Map = Box<dyn Fn((f64, f64)) -> (f64, f64)>;
+
+fn turn(w: u32, h: u32, degrees: f64, shift: (f64, f64)) -> (Map, Map) {
+    let centre = ((w as f64 - 1.0) / 2.0, (h as f64 - 1.0) / 2.0);
+    let (s, c) = degrees.to_radians().sin_cos();
+    let forward = move |(x, y): (f64, f64)| {
+        let (dx, dy) = (x - centre.0, y - centre.1);
+        (
+            centre.0 + c * dx - s * dy + shift.0,
+            centre.1 + s * dx + c * dy + shift.1,
+        )
+    };
+    let back = move |(x, y): (f64, f64)| {
+        let (dx, dy) = (x - shift.0 - centre.0, y - shift.1 - centre.1);
+        (centre.0 + c * dx + s * dy, centre.1 - s * dx + c * dy)
+    };
+    (Box::new(forward), Box::new(back))
+}
+
+/// `image` resampled bilinearly through `back` (black outside, as
+/// `cv2.warpPerspective` fills).
+fn warped(image: &image::GrayImage, back: &Map) -> image::GrayImage {
+    let (w, h) = image.dimensions();
+    image::GrayImage::from_fn(w, h, |col, row| {
+        let (sx, sy) = back((col as f64, row as f64));
+        let (x0, y0) = (sx.floor(), sy.floor());
+        if x0 < 0.0 || y0 < 0.0 || x0 + 1.0 > (w - 1) as f64 || y0 + 1.0 > (h - 1) as f64 {
+            return image::Luma([0]);
+        }
+        let (fx, fy) = (sx - x0, sy - y0);
+        let at = |dx: u32, dy: u32| image.get_pixel(x0 as u32 + dx, y0 as u32 + dy).0[0] as f64;
+        let top = (1.0 - fx) * at(0, 0) + fx * at(1, 0);
+        let bottom = (1.0 - fx) * at(0, 1) + fx * at(1, 1);
+        image::Luma([((1.0 - fy) * top + fy * bottom).round() as u8])
+    })
+}
+
+/// Schmid et al.'s repeatability at `eps` px, as `bench/repeatability.py`
+/// scores it: both lists in the warped frame, each kept where the other
+/// image sees it (12 px inside: the black fill's outline drops out), matched
+/// one to one, nearest pairs first, over the shorter list.
+fn repeatability(
+    detector: &Detector,
+    image: &image::GrayImage,
+    degrees: f64,
+    shift: (f64, f64),
+    eps: f64,
+) -> (usize, usize) {
+    let (w, h) = image.dimensions();
+    let (forward, back) = turn(w, h, degrees, shift);
+    let warped_image = warped(image, &back);
+    let inside =
+        |(x, y): (f64, f64)| x >= 12.0 && y >= 12.0 && x <= w as f64 - 13.0 && y <= h as f64 - 13.0;
+    let original: Vec<(f64, f64)> = detector
+        .detect(image)
+        .unwrap()
+        .iter()
+        .map(|c| forward((c.x as f64, c.y as f64)))
+        .filter(|&p| inside(p) && inside(back(p)))
+        .collect();
+    let moved: Vec<(f64, f64)> = detector
+        .detect(&warped_image)
+        .unwrap()
+        .iter()
+        .map(|c| (c.x as f64, c.y as f64))
+        .filter(|&p| inside(p) && inside(back(p)))
+        .collect();
+    let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
+    for (i, p) in original.iter().enumerate() {
+        for (j, q) in moved.iter().enumerate() {
+            let d = (p.0 - q.0).hypot(p.1 - q.1);
+            if d <= eps {
+                pairs.push((d, i, j));
+            }
+        }
+    }
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (mut taken_a, mut taken_b) = (vec![false; original.len()], vec![false; moved.len()]);
+    let mut matched = 0;
+    for (_, i, j) in pairs {
+        if !taken_a[i] && !taken_b[j] {
+            (taken_a[i], taken_b[j]) = (true, true);
+            matched += 1;
+        }
+    }
+    (matched, original.len().min(moved.len()))
+}
+
+/// Issue 9: the default's corners repeat under rotations between the axes
+/// and a half-pixel shift (bilinear resampling), and more of them than the
+/// gated cornerness (the detector before it), whose binary gates flip.
+#[test]
+fn corners_repeat_under_rotation_and_resampling() {
+    let gated = DetectorConfig {
+        evidence_weight: 0.0,
+        evidence_noise_multiple: 0.0,
+        edge_gate: true,
+        angle_gate: true,
+        threshold_relative: 0.5,
+        refine_radius: 5,
+        ..DetectorConfig::default()
+    };
+    let warps = [(0.0, (0.5, 0.5)), (30.0, (0.0, 0.0)), (45.0, (0.3, 0.0))];
+    let mut rates = Vec::new();
+    for config in [DetectorConfig::default(), gated] {
+        let detector = Detector::new(config, Backend::Reference).unwrap();
+        let (mut matched, mut possible) = (0, 0);
+        for k in 0..6 {
+            let polarity = [Polarity::BrightOnDark, Polarity::DarkOnBright][k % 2];
+            // Seeds the benchmark's splits do not use.
+            let scene = scenes::random_scene(5000 + k as u64, 256, polarity);
+            let image = scene.render_between(
+                &scene.coverage(),
+                (scenes::DARK, scenes::BRIGHT),
+                4.0,
+                77 + k as u64,
+            );
+            for &(degrees, shift) in &warps {
+                let (m, n) = repeatability(&detector, &image, degrees, shift, 2.0);
+                matched += m;
+                possible += n;
+            }
+        }
+        assert!(possible >= 150, "only {possible} corners to match");
+        rates.push(matched as f64 / possible as f64);
+    }
+    eprintln!(
+        "repeatability at 2 px: default {:.3}, gated {:.3}",
+        rates[0], rates[1]
+    );
+    // Measured: 1.000 and 0.980 over 6 scenes × 3 warps.
+    assert!(rates[0] >= 0.97, "default {:.3}", rates[0]);
+    assert!(
+        rates[0] > rates[1],
+        "default {:.3}, gated {:.3}",
+        rates[0],
+        rates[1]
+    );
 }

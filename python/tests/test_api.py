@@ -190,7 +190,7 @@ def test_knobs_are_the_librarys_table_and_the_stubs():
     import pathlib
 
     assert optcorner.KNOBS[:3] == ("half_size", "z", "cone_reference")
-    assert len(optcorner.KNOBS) == len(set(optcorner.KNOBS)) == 27
+    assert len(optcorner.KNOBS) == len(set(optcorner.KNOBS)) == 28
     stub = ast.parse((pathlib.Path(optcorner.__file__).parent / "__init__.pyi").read_text())
     classes = {n.name: n for n in stub.body if isinstance(n, ast.ClassDef)}
     typed = [n.target.id for n in classes["Parameters"].body if isinstance(n, ast.AnnAssign)]
