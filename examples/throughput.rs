@@ -1,10 +1,11 @@
 //! Time of each GPU stage and of the whole detector at 512×512 and 1920×1080.
 //!
 //! ```text
-//! cargo run --release --example throughput [-- RUNS] [--set KNOB=VALUE ...]
+//! cargo run --release --example throughput [-- RUNS] [--set KNOB=VALUE ...] [--size WxH ...]
 //! ```
 //!
-//! `--set`: any knob of `optcorner knobs`, over the default configuration.
+//! `--set`: any knob of `optcorner knobs`, over the default configuration;
+//! `--size`: the sizes to time instead of 512×512 and 1920×1080.
 //!
 //! Stage times come from GPU timestamp queries where the adapter has them
 //! (and from the wall clock around each stage's own submit otherwise); the
@@ -51,9 +52,14 @@ fn scene(width: u32, height: u32, seed: u64) -> image::GrayImage {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut runs = 10;
     let mut config = DetectorConfig::default();
+    let mut sizes = Vec::new();
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
-        if arg == "--set" {
+        if arg == "--size" {
+            let size = args.next().ok_or("--size needs WxH")?;
+            let (w, h) = size.split_once('x').ok_or("--size needs WxH")?;
+            sizes.push((w.parse::<u32>()?, h.parse::<u32>()?));
+        } else if arg == "--set" {
             let setting = args.next().ok_or("--set needs KNOB=VALUE")?;
             let (knob, value) = setting.split_once('=').ok_or("--set needs KNOB=VALUE")?;
             config.set_knob(knob, value)?;
@@ -67,7 +73,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "adapter: {} ({}, {}), timestamps: {}",
         adapter.name, adapter.backend, adapter.device_type, adapter.timestamp_queries
     );
-    for (width, height) in [(512u32, 512u32), (1920, 1080)] {
+    if sizes.is_empty() {
+        sizes = vec![(512, 512), (1920, 1080)];
+    }
+    for (width, height) in sizes {
         let image = scene(width, height, 7);
         let input = image.as_gray_input();
         let megapixels = (width * height) as f64 / 1e6;

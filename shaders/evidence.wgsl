@@ -41,6 +41,8 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if FLOOR_MULTIPLE > 0.0 {
         noise_floor = FLOOR_MULTIPLE * thresholds.z;
     }
+    // √λ₂ > floor, compared squared (the floor is ≥ 0).
+    let floor_squared = noise_floor * noise_floor;
     var column: array<vec3<f32>, SPAN>;
     for (var k = 0u; k < SPAN; k++) {
         let y = u32(clamp(i32(first + k) - i32(RADIUS), 0, i32(params.height) - 1));
@@ -53,13 +55,14 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                 m += WINDOW[j] * column[o + j];
             }
             let lambda = eigenvalues(m);
-            let evidence = sqrt(lambda.y);
             let both_directions = lambda.y >= MIN_RATIO * MIN_RATIO * lambda.x;
             let i = (first + o) * params.width + id.x;
             let response = cornerness[i];
             var score = 0.0;
-            if response > 0.0 && evidence > 0.0 && evidence > noise_floor && both_directions {
-                score = pow(response, 1.0 - WEIGHT) * pow(evidence, WEIGHT);
+            if response > 0.0 && lambda.y > 0.0 && lambda.y > floor_squared && both_directions {
+                // C^(1−w) · (√λ₂)^w as one exp2: the pass's cost on CPU
+                // drivers is its transcendental calls.
+                score = exp2((1.0 - WEIGHT) * log2(response) + 0.5 * WEIGHT * log2(lambda.y));
             }
             cornerness[i] = score;
         }

@@ -19,7 +19,7 @@ pub(in crate::gpu) struct Evidence {
 
 impl Evidence {
     pub fn new(c: &GpuContext, config: &DetectorConfig) -> Evidence {
-        let source = with_window(shaders::EVIDENCE, config);
+        let source = with_window(shaders::EVIDENCE, config, OUTPUTS);
         let constants = [
             ("WEIGHT", config.evidence_weight),
             ("FLOOR_MULTIPLE", config.evidence_noise_multiple),

@@ -15,18 +15,19 @@ pub(in crate::gpu) struct StructureTensor {
     pipeline: wgpu::ComputePipeline,
 }
 
-/// A pass of the window with the configuration's weights written in.
-pub(super) fn with_window(source: &str, config: &DetectorConfig) -> String {
+/// A pass of the window with the configuration's weights, and the pixels
+/// each invocation writes, written in.
+pub(super) fn with_window(source: &str, config: &DetectorConfig, outputs: u32) -> String {
     let window = config.evidence_window();
     let weights: Vec<String> = window.iter().map(|&w| shaders::float(w as f32)).collect();
     let source = shaders::with_const_array(source, "WINDOW", "f32", &weights);
     let source = shaders::with_const_u32(&source, "RADIUS", (window.len() / 2) as u32);
-    shaders::with_const_u32(&source, "OUTPUTS", OUTPUTS)
+    shaders::with_const_u32(&source, "OUTPUTS", outputs)
 }
 
 impl StructureTensor {
     pub fn new(c: &GpuContext, config: &DetectorConfig) -> StructureTensor {
-        let source = with_window(shaders::STRUCTURE_TENSOR, config);
+        let source = with_window(shaders::STRUCTURE_TENSOR, config, OUTPUTS);
         StructureTensor {
             pipeline: c.compute_pipeline("structure tensor", &source, &[]),
         }
