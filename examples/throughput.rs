@@ -5,7 +5,8 @@
 //! ```
 //!
 //! `--set`: any knob of `optcorner knobs`, over the default configuration;
-//! `--size`: the sizes to time instead of 512×512 and 1920×1080.
+//! `--size`: the sizes to time instead of 512×512 and 1920×1080;
+//! `--image`: an image of your own (in grey) instead of the drawn blocks.
 //!
 //! Stage times come from GPU timestamp queries where the adapter has them
 //! (and from the wall clock around each stage's own submit otherwise); the
@@ -53,9 +54,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut runs = 10;
     let mut config = DetectorConfig::default();
     let mut sizes = Vec::new();
+    let mut own_image = None;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
-        if arg == "--size" {
+        if arg == "--image" {
+            let path = args.next().ok_or("--image needs a path")?;
+            own_image = Some(image::open(&path)?.to_luma8());
+        } else if arg == "--size" {
             let size = args.next().ok_or("--size needs WxH")?;
             let (w, h) = size.split_once('x').ok_or("--size needs WxH")?;
             sizes.push((w.parse::<u32>()?, h.parse::<u32>()?));
@@ -73,11 +78,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "adapter: {} ({}, {}), timestamps: {}",
         adapter.name, adapter.backend, adapter.device_type, adapter.timestamp_queries
     );
+    if let Some(image) = &own_image {
+        sizes = vec![image.dimensions()];
+    }
     if sizes.is_empty() {
         sizes = vec![(512, 512), (1920, 1080)];
     }
     for (width, height) in sizes {
-        let image = scene(width, height, 7);
+        let image = own_image.clone().unwrap_or_else(|| scene(width, height, 7));
         let input = image.as_gray_input();
         let megapixels = (width * height) as f64 / 1e6;
         let corners = gpu.detect(&input)?; // warm-up: buffers for this size
