@@ -367,6 +367,17 @@ fn check_stages_within(
     gpu
 }
 
+/// The `i`-th test image at an awkward size: flat blocks and pure noise in
+/// turn (low-contrast images put Sobel's f32 rounding near its tolerance,
+/// which judges by the output's size).
+fn awkward_image(i: usize, w: u32, h: u32) -> image::GrayImage {
+    if i % 2 == 0 {
+        common::random_blocks(w, h, 7 + i as u64)
+    } else {
+        common::random_u8(w, h, 7 + i as u64)
+    }
+}
+
 #[test]
 fn every_stage_matches_its_f64_twin_on_awkward_sizes() {
     let Some(detector) = common::gpu_detector(DetectorConfig::default()) else {
@@ -375,11 +386,7 @@ fn every_stage_matches_its_f64_twin_on_awkward_sizes() {
     let mut corners_seen = 0;
     let mut edges_seen = 0;
     for (i, &(w, h)) in common::AWKWARD_SIZES.iter().enumerate() {
-        let image = if i % 2 == 0 {
-            common::random_blocks(w, h, 7 + i as u64)
-        } else {
-            common::random_u8(w, h, 7 + i as u64)
-        };
+        let image = awkward_image(i, w, h);
         let stages = check_stages(&detector, &image.as_gray_input(), (w, h));
         corners_seen += stages.corners.len();
         edges_seen += stages.edges.data.iter().filter(|&&e| e == 2).count();
@@ -407,13 +414,7 @@ fn masked_stages_match_their_f64_twins_on_awkward_sizes() {
     let sizes = common::AWKWARD_SIZES.iter().chain(&[(97, 61), (61, 97)]);
     let (mut kept, mut dropped) = (0, 0);
     for (i, &(w, h)) in sizes.enumerate() {
-        // The images of the unmasked test: low-contrast ones put Sobel's
-        // f32 rounding near its tolerance, which judges by the output's size.
-        let image = if i % 2 == 0 {
-            common::random_blocks(w, h, 7 + i as u64)
-        } else {
-            common::random_u8(w, h, 7 + i as u64)
-        };
+        let image = awkward_image(i, w, h);
         let input = image.as_gray_input();
         let mask = common::random_blob_mask(w, h, 40 + i as u64);
         let roi = Roi::from(&mask);
@@ -441,25 +442,25 @@ fn masked_stages_match_their_f64_twins_on_awkward_sizes() {
     assert!(kept > 5 && dropped > 5, "kept {kept}, dropped {dropped}");
 }
 
-/// The evidence stages and the gate switches against their twins, on the
-/// awkward sizes: the score with a noise floor (adaptive thresholds), and
-/// with absolute thresholds, where the histogram runs for the floor alone.
+/// The other configurations of the evidence stages and the gates against
+/// their twins, on the awkward sizes (the default, the evidence score with
+/// both gates off, is the test above): the cornerness with both gates (no
+/// evidence stages), and the score with the edge gate alone under absolute
+/// Canny thresholds, where the histogram runs for the noise floor alone.
 #[test]
-fn evidence_stages_match_their_f64_twins_on_awkward_sizes() {
-    let evidence = DetectorConfig {
-        evidence_weight: 0.9,
-        evidence_noise_multiple: 2.0,
-        edge_gate: false,
-        angle_gate: false,
-        threshold_relative: 0.3,
-        refine_radius: 4,
+fn gated_and_absolute_stages_match_their_f64_twins_on_awkward_sizes() {
+    let gated = DetectorConfig {
+        evidence_weight: 0.0,
+        edge_gate: true,
+        angle_gate: true,
+        threshold_relative: 0.5,
         ..DetectorConfig::default()
     };
     let absolute = DetectorConfig {
         evidence_weight: 0.6,
         evidence_sigma: 1.0,
         evidence_min_ratio: 0.2,
-        angle_gate: false,
+        edge_gate: true,
         canny: optcorner::CannyConfig {
             thresholds: EdgeThresholds::Absolute {
                 low: 5.0,
@@ -467,19 +468,15 @@ fn evidence_stages_match_their_f64_twins_on_awkward_sizes() {
             },
             ..DetectorConfig::default().canny
         },
-        ..evidence
+        ..DetectorConfig::default()
     };
-    for config in [evidence, absolute] {
+    for config in [gated, absolute] {
         let Some(detector) = common::gpu_detector(config) else {
             return;
         };
         let mut corners_seen = 0;
         for (i, &(w, h)) in common::AWKWARD_SIZES.iter().enumerate() {
-            let image = if i % 2 == 0 {
-                common::random_blocks(w, h, 7 + i as u64)
-            } else {
-                common::random_u8(w, h, 7 + i as u64)
-            };
+            let image = awkward_image(i, w, h);
             let stages = check_stages(&detector, &image.as_gray_input(), (w, h));
             corners_seen += stages.corners.len();
         }

@@ -54,14 +54,13 @@ fn small_tiles_give_the_untiled_result_bit_for_bit() {
         ("default", DetectorConfig::default()),
         ("paper", DetectorConfig::paper()),
         (
-            "evidence, no gates",
+            // The default before the evidence score: the gates on.
+            "gated cornerness",
             DetectorConfig {
-                evidence_weight: 0.9,
-                evidence_noise_multiple: 2.0,
-                edge_gate: false,
-                angle_gate: false,
-                threshold_relative: 0.3,
-                refine_radius: 4,
+                evidence_weight: 0.0,
+                edge_gate: true,
+                angle_gate: true,
+                threshold_relative: 0.5,
                 ..DetectorConfig::default()
             },
         ),
