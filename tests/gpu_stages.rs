@@ -371,7 +371,7 @@ fn check_stages_within(
 /// turn (low-contrast images put Sobel's f32 rounding near its tolerance,
 /// which judges by the output's size).
 fn awkward_image(i: usize, w: u32, h: u32) -> image::GrayImage {
-    if i % 2 == 0 {
+    if i.is_multiple_of(2) {
         common::random_blocks(w, h, 7 + i as u64)
     } else {
         common::random_u8(w, h, 7 + i as u64)
