@@ -108,18 +108,6 @@ fn corners_of_dark_and_bright_squares_have_their_types() {
     }
 }
 
-/// The detector before the evidence score (issue 9): the cornerness with
-/// the edge and angle gates.
-fn gated() -> DetectorConfig {
-    DetectorConfig {
-        evidence_weight: 0.0,
-        edge_gate: true,
-        angle_gate: true,
-        threshold_relative: 0.5,
-        ..DetectorConfig::default()
-    }
-}
-
 #[test]
 fn straight_edges_a_disc_and_a_constant_image_give_no_corners() {
     let disc = |x: f64, y: f64| (x - 32.0).powi(2) + (y - 30.0).powi(2) < 400.0;
@@ -138,7 +126,7 @@ fn straight_edges_a_disc_and_a_constant_image_give_no_corners() {
         ("constant", scene(128.0, 128.0, 0.0, 8, |_, _| false)),
     ];
     let mut all = detectors();
-    all.extend(common::both_backends(gated()));
+    all.extend(common::both_backends(common::gated_cornerness()));
     for detector in &all {
         for (name, image) in &scenes {
             let corners = detector.detect(image).unwrap();
@@ -153,7 +141,7 @@ fn straight_edges_a_disc_and_a_constant_image_give_no_corners() {
     // as much as a 155° corner: the gates drop it; the evidence score ranks
     // it well below a square's corners of the same contrast, and alone the
     // relative threshold lets it through.
-    for detector in common::both_backends(gated()) {
+    for detector in common::both_backends(common::gated_cornerness()) {
         let corners = detector.detect(&scene(50.0, 150.0, 4.0, 7, disc)).unwrap();
         assert!(
             corners.is_empty(),

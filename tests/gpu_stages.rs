@@ -449,13 +449,7 @@ fn masked_stages_match_their_f64_twins_on_awkward_sizes() {
 /// Canny thresholds, where the histogram runs for the noise floor alone.
 #[test]
 fn gated_and_absolute_stages_match_their_f64_twins_on_awkward_sizes() {
-    let gated = DetectorConfig {
-        evidence_weight: 0.0,
-        edge_gate: true,
-        angle_gate: true,
-        threshold_relative: 0.5,
-        ..DetectorConfig::default()
-    };
+    let gated = common::gated_cornerness();
     let absolute = DetectorConfig {
         evidence_weight: 0.6,
         evidence_sigma: 1.0,

@@ -5,6 +5,8 @@
 //! mean error 0.21 px; the benchmark's σ = 4 set gives about 0.97), so a
 //! real regression fails.
 
+mod common;
+
 #[allow(dead_code)]
 #[path = "../examples/bench/metrics.rs"]
 mod metrics;
@@ -300,15 +302,7 @@ fn repeatability(
 /// gated cornerness (the detector before it), whose binary gates flip.
 #[test]
 fn corners_repeat_under_rotation_and_resampling() {
-    let gated = DetectorConfig {
-        evidence_weight: 0.0,
-        evidence_noise_multiple: 0.0,
-        edge_gate: true,
-        angle_gate: true,
-        threshold_relative: 0.5,
-        refine_radius: 5,
-        ..DetectorConfig::default()
-    };
+    let gated = common::gated_cornerness();
     let warps = [(0.0, (0.5, 0.5)), (30.0, (0.0, 0.0)), (45.0, (0.3, 0.0))];
     let mut rates = Vec::new();
     for config in [DetectorConfig::default(), gated] {

@@ -53,17 +53,7 @@ fn small_tiles_give_the_untiled_result_bit_for_bit() {
     for (name, base) in [
         ("default", DetectorConfig::default()),
         ("paper", DetectorConfig::paper()),
-        (
-            // The default before the evidence score: the gates on.
-            "gated cornerness",
-            DetectorConfig {
-                evidence_weight: 0.0,
-                edge_gate: true,
-                angle_gate: true,
-                threshold_relative: 0.5,
-                ..DetectorConfig::default()
-            },
-        ),
+        ("gated cornerness", common::gated_cornerness()),
         (
             // Absolute Canny thresholds: the histogram runs for the floor.
             "paper with an evidence floor",

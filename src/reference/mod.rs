@@ -109,17 +109,9 @@ impl ReferenceDetector {
         let (cornerness, types) = self.cornerness(&image);
         let (gradient, edges, used) = self.edges(&image);
         let cornerness = if self.config.evidence_weight > 0.0 {
-            // The floor follows the image's gradient noise level, as the
-            // adaptive Canny thresholds do (whatever rule Canny runs with).
-            let noise = thresholds::edge_thresholds(
-                &thresholds::histogram(&gradient),
-                &crate::config::EdgeThresholds::ADAPTIVE,
-            )
-            .noise_level
-            .unwrap_or(0.0);
             let rule = evidence::ScoreRule {
                 weight: self.config.evidence_weight,
-                floor: self.config.evidence_noise_multiple * noise,
+                floor: self.config.evidence_noise_multiple * self.noise_level(&gradient, &used),
                 min_ratio: self.config.evidence_min_ratio,
             };
             evidence::score(&cornerness, &gradient, self.config.evidence_sigma, &rule)
@@ -137,6 +129,23 @@ impl ReferenceDetector {
         }
         crate::corner::keep_strongest(&mut corners, &self.config);
         Ok((corners, used))
+    }
+
+    /// The gradient's noise level for the evidence floor, as the adaptive
+    /// Canny rule estimates it (whatever rule Canny ran with): the rule's own
+    /// where it ran, else from the histogram; 0 with no floor to set.
+    fn noise_level(&self, gradient: &Plane<[f64; 2]>, used: &EdgeThresholdsUsed) -> f64 {
+        if self.config.evidence_noise_multiple <= 0.0 {
+            return 0.0;
+        }
+        used.noise_level.unwrap_or_else(|| {
+            thresholds::edge_thresholds(
+                &thresholds::histogram(gradient),
+                &crate::config::EdgeThresholds::ADAPTIVE,
+            )
+            .noise_level
+            .unwrap_or(0.0)
+        })
     }
 
     /// Paper §6: cornerness and type at every pixel, by the separable passes.

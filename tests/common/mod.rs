@@ -9,6 +9,20 @@ use rand_chacha::ChaCha8Rng;
 /// The awkward sizes every stage is checked on (width, height).
 pub const AWKWARD_SIZES: [(u32, u32); 5] = [(1, 1), (1, 17), (31, 7), (257, 129), (640, 480)];
 
+/// The default before issue 9: the cornerness alone, gated by the edge and
+/// angle gates, at the relative threshold and refinement radius it had.
+pub fn gated_cornerness() -> DetectorConfig {
+    DetectorConfig {
+        evidence_weight: 0.0,
+        evidence_noise_multiple: 0.0,
+        edge_gate: true,
+        angle_gate: true,
+        threshold_relative: 0.5,
+        refine_radius: 5,
+        ..DetectorConfig::default()
+    }
+}
+
 /// Whether a value of the `CI` variable means "this is CI": anything but
 /// unset, empty, `0` or `false` (any case, spaces trimmed).
 pub fn is_ci_value(value: Option<&str>) -> bool {
