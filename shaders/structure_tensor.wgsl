@@ -1,7 +1,6 @@
 // Corner evidence, first half (issue 9): the products of the Canny gradient,
 // (gx², gx·gy, gy²), under the normalised Gaussian window along rows, over
-// clamped pixels, into `rows` (the horizontal sub-mask buffer, which nothing
-// reads after the vertical pass). evidence.wgsl sums them along columns.
+// clamped pixels, into `rows`. evidence.wgsl sums them along columns.
 // Twin: `reference::evidence::structure_tensor_rows`.
 
 // The window's radius and the pixels each invocation writes along its row

@@ -8,8 +8,8 @@
 //! | paper | module | shaders |
 //! |---|---|---|
 //! | §4–5 masks, 12 types | [`masks`] | — |
-//! | §6 sub-mask passes | [`submask`] | `submask_horizontal.wgsl`, `submask_vertical.wgsl` |
-//! | §6–7 combine, maximum | [`submask::CombineTable`] | `combine.wgsl`, `reduce_max.wgsl` |
+//! | §6 sub-mask passes | [`submask`] | `submask.wgsl` (both passes and the combination, in one) |
+//! | §6–7 combine, maximum | [`submask::CombineTable`] | `submask.wgsl`, `reduce_max.wgsl` |
 //! | §7 Canny | [`reference::canny`] | `gaussian`, `sobel`, `canny_nms`, `hysteresis_seed`, `hysteresis.wgsl` |
 //! | §7 gating, selection | [`reference::gating`] | `gate.wgsl`, `select.wgsl` |
 //! | beyond: sub-pixel position, angle | [`reference::refine`], [`reference::angle`] | `refine.wgsl` |

@@ -108,7 +108,7 @@ fn value_index(shift_column: bool, shift_row: bool, channel: usize) -> usize {
 /// Where each feature is read: `feature = sign · value[index]`. In image
 /// units the sine profile along an axis reads forward (offset 0) on the
 /// `+column`/`+row` side and at `−W` on the other; `+row` is the mask's `−y`.
-/// `shaders/combine.wgsl` spells out the same reads.
+/// `shaders/submask.wgsl` spells out the same reads.
 pub fn feature_reads() -> [(usize, f64); FEATURES] {
     let mut reads = [(0usize, 1.0f64); FEATURES];
     for q in Quadrant::ALL {

@@ -85,33 +85,21 @@ fn check_stages_within(
     assert_close("decode", &scalar(&gpu.image), &scalar(&decoded), size);
     checked.push(Stage::Decode);
 
-    // Sub-mask passes (§6).
+    // The sub-mask stage (§6–7), both passes and the combination, against
+    // its twin: the cornerness closely; the type wherever the best two
+    // responses (from the twin's steps) are further apart than f32 rounding.
     let image = gpu.image.map(|v| v as f64);
     let profiles = SubMaskProfiles::new(config.half_size, config.z);
-    let horizontal = submask::horizontal_pass(&image, &profiles);
-    assert_close("horizontal pass", &gpu.horizontal, &horizontal, size);
-    checked.push(Stage::SubmaskHorizontal);
-    let (a, b) = submask::vertical_pass(&f64_plane(&gpu.horizontal), &image, &profiles);
-    assert_close("vertical pass A", &gpu.plane_a, &a, size);
-    assert_close("vertical pass B", &gpu.plane_b, &b, size);
-    checked.push(Stage::SubmaskVertical);
-
-    // Combine (§6–7): the cornerness closely; the type wherever the best two
-    // responses are further apart than f32 rounding.
     let table = CombineTable::new(
         config.half_size,
         config.z,
         config.cone_reference,
         config.zero_mean,
     );
-    let responses = submask::type_responses(
-        &f64_plane(&gpu.plane_a),
-        &f64_plane(&gpu.plane_b),
-        &table,
-        image.width,
-        image.height,
-    );
-    let (cornerness, types) = submask::combine(&responses);
+    let horizontal = submask::horizontal_pass(&image, &profiles);
+    let (a, b) = submask::vertical_pass(&horizontal, &image, &profiles);
+    let responses = submask::type_responses(&a, &b, &table, image.width, image.height);
+    let (cornerness, types) = submask::submask(&image, &profiles, &table);
     // Zero-mean responses cancel large terms: judge them by the terms' size.
     let largest_value = common::max_abs(a.data.iter().chain(&b.data).flatten().copied());
     let largest_weight = table
@@ -142,8 +130,7 @@ fn check_stages_within(
             gpu.types.data[i]
         );
     }
-
-    checked.push(Stage::Combine);
+    checked.push(Stage::Submask);
 
     // Canny.
     let kernel = config.gaussian_kernel();
@@ -500,6 +487,18 @@ fn stages_match_for_u16_and_f32_inputs_and_other_mask_sizes() {
         image::Luma([blocks.get_pixel(y, x).0[0] as f32 / 255.0])
     });
     check_stages(&detector, &float.as_gray_input(), (61, 97));
+    // The sub-mask stage's rings are sized by n: the paper's 4, and 1.
+    for half_size in [1, 4] {
+        let Some(detector) = common::gpu_detector(DetectorConfig {
+            half_size,
+            ..DetectorConfig::default()
+        }) else {
+            return;
+        };
+        check_stages(&detector, &blocks.as_gray_input(), (97, 61));
+        let tall = common::random_blocks(13, 150, 4);
+        check_stages(&detector, &tall.as_gray_input(), (13, 150));
+    }
 }
 
 #[test]

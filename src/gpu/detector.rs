@@ -1,5 +1,6 @@
 //! The GPU detector: a run records the stages of [`Stage::ORDER`] (decode →
-//! sub-mask passes (§6) → combine (§6–7) → maximum → Canny → candidates,
+//! sub-mask passes and their combination (§6–7) → Canny → corner evidence →
+//! maximum → candidates,
 //! gating, selection (§7) → refinement) into one submit and reads its
 //! results back once.
 //!
@@ -232,7 +233,6 @@ impl GpuDetector {
                 &self.context,
                 s,
                 &snapshots,
-                self.config.half_size,
                 size,
                 corners,
                 (histogram, used),

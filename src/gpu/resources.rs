@@ -60,9 +60,8 @@ pub(super) struct Buffers {
     pub params: wgpu::Buffer,
     pub words: wgpu::Buffer,
     pub image: wgpu::Buffer,
-    pub horizontal: wgpu::Buffer,
-    pub plane_a: wgpu::Buffer,
-    pub plane_b: wgpu::Buffer,
+    /// The structure tensor's sums along rows (the evidence stages).
+    pub tensor_rows: wgpu::Buffer,
     pub cornerness: wgpu::Buffer,
     pub types: wgpu::Buffer,
     pub maximum: wgpu::Buffer,
@@ -151,10 +150,7 @@ impl SizedResources {
         capacity_width: u32,
         capacity_height: u32,
     ) -> Result<SizedResources, Error> {
-        let w = config.half_size as u64 + 1;
         let pixels = capacity_width as u64 * capacity_height as u64;
-        let extended_rows = (capacity_width as u64 + w) * capacity_height as u64;
-        let extended = (capacity_width as u64 + w) * (capacity_height as u64 + w);
         let r = config.nms_radius + 1;
         let corner_capacity = (capacity_width.div_ceil(r) as u64
             * capacity_height.div_ceil(r) as u64)
@@ -168,9 +164,7 @@ impl SizedResources {
             }),
             words: c.storage("input words", pixels * 4),
             image: c.storage("image", pixels * 4),
-            horizontal: c.storage("horizontal pass", extended_rows * 16),
-            plane_a: c.storage("plane A", extended * 16),
-            plane_b: c.storage("plane B", extended * 16),
+            tensor_rows: c.storage("structure tensor rows", pixels * 16),
             cornerness: c.storage("cornerness", pixels * 4),
             types: c.storage("types", pixels * 4),
             maximum: c.storage("maximum", 4),
@@ -223,12 +217,10 @@ impl SizedResources {
     }
 
     /// Every buffer a stage writes, for poisoning before a test run.
-    pub fn intermediates(&self) -> [&wgpu::Buffer; 13] {
+    pub fn intermediates(&self) -> [&wgpu::Buffer; 11] {
         [
             &self.image,
-            &self.horizontal,
-            &self.plane_a,
-            &self.plane_b,
+            &self.tensor_rows,
             &self.cornerness,
             &self.types,
             &self.smoothed_rows,

@@ -15,9 +15,7 @@ macro_rules! stage_source {
 pub const PARAMS: &str = include_str!("../../shaders/params.wgsl");
 
 pub const DECODE: &str = stage_source!("decode.wgsl");
-pub const SUBMASK_HORIZONTAL: &str = stage_source!("submask_horizontal.wgsl");
-pub const SUBMASK_VERTICAL: &str = stage_source!("submask_vertical.wgsl");
-pub const COMBINE: &str = stage_source!("combine.wgsl");
+pub const SUBMASK: &str = stage_source!("submask.wgsl");
 pub const REDUCE_MAX: &str = stage_source!("reduce_max.wgsl");
 pub const GAUSSIAN: &str = stage_source!("gaussian.wgsl");
 pub const SOBEL: &str = stage_source!("sobel.wgsl");
@@ -91,11 +89,9 @@ pub fn vec4(v: [f32; 4]) -> String {
 }
 
 /// Every shader with its file name, for validation.
-pub const ALL: [(&str, &str); 19] = [
+pub const ALL: [(&str, &str); 17] = [
     ("decode.wgsl", DECODE),
-    ("submask_horizontal.wgsl", SUBMASK_HORIZONTAL),
-    ("submask_vertical.wgsl", SUBMASK_VERTICAL),
-    ("combine.wgsl", COMBINE),
+    ("submask.wgsl", SUBMASK),
     ("reduce_max.wgsl", REDUCE_MAX),
     ("gaussian.wgsl", GAUSSIAN),
     ("sobel.wgsl", SOBEL),

@@ -13,9 +13,7 @@ use crate::Error;
 /// Copies of the planes a later stage overwrites in place, taken as the
 /// stage that wrote them finishes (poisoned until then).
 pub(super) struct Snapshots {
-    /// The horizontal sub-mask pass, whose buffer the structure tensor reuses.
-    horizontal: wgpu::Buffer,
-    /// Combine's cornerness, which the evidence stage turns into the score.
+    /// The sub-mask stage's cornerness, which the evidence stage turns into the score.
     cornerness: wgpu::Buffer,
     /// The edge classes before hysteresis changes them.
     nms_classes: wgpu::Buffer,
@@ -30,7 +28,6 @@ impl Snapshots {
             b
         };
         Snapshots {
-            horizontal: snapshot("horizontal pass snapshot", &s.horizontal),
             cornerness: snapshot("cornerness snapshot", &s.cornerness),
             nms_classes: snapshot("edge classes before hysteresis", &s.edges),
         }
@@ -46,8 +43,7 @@ impl Snapshots {
     ) -> Result<(), Error> {
         let pixels = at.width as u64 * at.height as u64;
         let (from, to, bytes) = match stage {
-            Stage::SubmaskHorizontal => (&s.horizontal, &self.horizontal, s.horizontal.size()),
-            Stage::Combine => (&s.cornerness, &self.cornerness, pixels * 4),
+            Stage::Submask => (&s.cornerness, &self.cornerness, pixels * 4),
             Stage::CannyNms => (&s.edges, &self.nms_classes, pixels * 4),
             _ => return Ok(()),
         };
@@ -57,14 +53,10 @@ impl Snapshots {
     }
 }
 
-/// Every intermediate plane of one GPU run. Extended planes start at column
-/// and row `−W` (see [`crate::submask`]).
+/// Every intermediate plane of one GPU run.
 pub struct GpuStages {
     pub image: Plane<f32>,
-    pub horizontal: Plane<[f32; 4]>,
-    pub plane_a: Plane<[f32; 4]>,
-    pub plane_b: Plane<[f32; 4]>,
-    /// Combine's cornerness.
+    /// The sub-mask stage's cornerness.
     pub cornerness: Plane<f32>,
     pub types: Plane<u32>,
     /// The structure tensor's sums along rows, `(xx, xy, yy, 0)` (only where
@@ -112,13 +104,10 @@ impl GpuStages {
         c: &GpuContext,
         s: &SizedResources,
         snapshots: &Snapshots,
-        half_size: usize,
         (width, height): (usize, usize),
         corners: Vec<Corner>,
         (histogram, edge_thresholds): (Vec<u32>, EdgeThresholdsUsed),
     ) -> Result<GpuStages, Error> {
-        let w = half_size as i64 + 1;
-        let wu = w as usize;
         let pixels = (width * height) as u64;
         let read = |b: &wgpu::Buffer, elements: u64, size: u64| -> Result<Vec<f32>, Error> {
             c.read(b, 0, elements * size)
@@ -127,8 +116,6 @@ impl GpuStages {
         let vec4 = |raw: Vec<f32>| -> Vec<[f32; 4]> {
             raw.chunks(4).map(|v| [v[0], v[1], v[2], v[3]]).collect()
         };
-        let extended_rows = ((width + wu) * height) as u64;
-        let extended = ((width + wu) * (height + wu)) as u64;
         let maximum: Vec<u32> = c.read(&s.maximum, 0, 4)?;
         let candidate_count: Vec<u32> = c.read(&s.candidate_count, 0, 4)?;
         let candidates = c.read(&s.pixel_list, 0, candidate_count[0] as u64 * 4)?;
@@ -145,30 +132,9 @@ impl GpuStages {
         let gradient = read(&s.gradient, pixels, 8)?;
         Ok(GpuStages {
             image: Plane::new(width, height, read(&s.image, pixels, 4)?),
-            horizontal: Plane::with_origin(
-                -w,
-                0,
-                width + wu,
-                height,
-                vec4(read(&snapshots.horizontal, extended_rows, 16)?),
-            ),
-            plane_a: Plane::with_origin(
-                -w,
-                -w,
-                width + wu,
-                height + wu,
-                vec4(read(&s.plane_a, extended, 16)?),
-            ),
-            plane_b: Plane::with_origin(
-                -w,
-                -w,
-                width + wu,
-                height + wu,
-                vec4(read(&s.plane_b, extended, 16)?),
-            ),
             cornerness: Plane::new(width, height, read(&snapshots.cornerness, pixels, 4)?),
             types: Plane::new(width, height, read_u32(&s.types)?),
-            tensor_rows: Plane::new(width, height, vec4(read(&s.horizontal, pixels, 16)?)),
+            tensor_rows: Plane::new(width, height, vec4(read(&s.tensor_rows, pixels, 16)?)),
             score: Plane::new(width, height, read(&s.cornerness, pixels, 4)?),
             maximum: decode_ordered(maximum[0]),
             smoothed_rows: Plane::new(width, height, read(&s.smoothed_rows, pixels, 4)?),

@@ -150,10 +150,7 @@ impl ReferenceDetector {
 
     /// Paper §6: cornerness and type at every pixel, by the separable passes.
     pub fn cornerness(&self, image: &Plane<f64>) -> (Plane<f64>, Plane<u32>) {
-        let horizontal = submask::horizontal_pass(image, &self.profiles);
-        let (a, b) = submask::vertical_pass(&horizontal, image, &self.profiles);
-        let responses = submask::type_responses(&a, &b, &self.table, image.width, image.height);
-        submask::combine(&responses)
+        submask::submask(image, &self.profiles, &self.table)
     }
 
     /// Canny: the gradient, the edge classes after hysteresis, and the

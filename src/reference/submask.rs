@@ -1,13 +1,14 @@
-//! f64 twins of the sub-mask passes and the combine shader (paper §6), and the
-//! direct 2-D correlation they are checked against.
+//! f64 twin of `shaders/submask.wgsl` (paper §6–7), [`submask`], in the
+//! steps the shader fuses: the horizontal pass, the vertical pass, the type
+//! responses and their maximum; and the direct 2-D correlation they are
+//! checked against.
 
 use crate::masks::Mask;
 use crate::plane::Plane;
 use crate::roi::Roi;
 use crate::submask::{feature_reads, CombineTable, SubMaskProfiles, FEATURES, VALUES_PER_PIXEL};
 
-/// Twin of `shaders/submask_horizontal.wgsl`: over columns `−W..width` and
-/// the image rows, (sine, cosh, reversed cosh) forward sums and a centred box.
+/// The first separable pass: over columns `−W..width` and the image rows, (sine, cosh, reversed cosh) forward sums and a centred box.
 pub fn horizontal_pass(image: &Plane<f64>, profiles: &SubMaskProfiles) -> Plane<[f64; 4]> {
     let n = profiles.half_size as i64;
     let w = n + 1;
@@ -27,7 +28,7 @@ pub fn horizontal_pass(image: &Plane<f64>, profiles: &SubMaskProfiles) -> Plane<
     out
 }
 
-/// Twin of `shaders/submask_vertical.wgsl`: planes A and B of
+/// The second separable pass: planes A and B of
 /// [`crate::submask`] over columns and rows `−W..size`.
 pub fn vertical_pass(
     horizontal: &Plane<[f64; 4]>,
@@ -62,6 +63,18 @@ pub fn vertical_pass(
         b.set(c, r, vb);
     }
     (a, b)
+}
+
+/// Twin of `shaders/submask.wgsl`: the cornerness and type at every pixel,
+/// through both separable passes.
+pub fn submask(
+    image: &Plane<f64>,
+    profiles: &SubMaskProfiles,
+    table: &CombineTable,
+) -> (Plane<f64>, Plane<u32>) {
+    let horizontal = horizontal_pass(image, profiles);
+    let (a, b) = vertical_pass(&horizontal, image, profiles);
+    combine(&type_responses(&a, &b, table, image.width, image.height))
 }
 
 /// The 32 values the combine step reads at image pixel (c, r).
@@ -99,8 +112,8 @@ pub fn type_responses(
     out
 }
 
-/// Twin of `shaders/combine.wgsl`: the cornerness `max_T R_T` and its type
-/// number (1..=12; the lowest number wins a tie).
+/// The cornerness `max_T R_T` and its type number (1..=12; the lowest
+/// number wins a tie).
 pub fn combine(responses: &Plane<[f64; 12]>) -> (Plane<f64>, Plane<u32>) {
     let best = responses.map(|rs| {
         let mut k = 0;

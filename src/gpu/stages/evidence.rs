@@ -38,7 +38,7 @@ impl Evidence {
     ) -> wgpu::BindGroup {
         let planes = [
             &b.params,
-            &b.horizontal,
+            &b.tensor_rows,
             &statistics.thresholds,
             &b.cornerness,
         ];

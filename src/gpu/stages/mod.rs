@@ -5,7 +5,6 @@
 
 mod candidates;
 mod canny_nms;
-mod combine;
 mod decode;
 mod edge_thresholds;
 mod evidence;
@@ -19,21 +18,17 @@ mod refine;
 mod select;
 mod sobel;
 mod structure_tensor;
-mod submask_horizontal;
-mod submask_vertical;
+mod submask;
 
 use super::context::GpuContext;
 use super::params::Placement;
 use super::recorder::Recorder;
 use super::resources::{Buffers, EdgeStatistics, SizedResources};
-use super::shaders;
 use crate::config::{DetectorConfig, EdgeThresholds};
-use crate::submask::SubMaskProfiles;
 use crate::Error;
 
 use candidates::{CandidateGroups, Candidates};
 use canny_nms::CannyNms;
-use combine::Combine;
 use decode::Decode;
 use edge_thresholds::EdgeThresholdRule;
 use evidence::Evidence;
@@ -47,16 +42,13 @@ use refine::{Refine, RefineGroups};
 use select::Select;
 use sobel::Sobel;
 use structure_tensor::StructureTensor;
-use submask_horizontal::SubmaskHorizontal;
-use submask_vertical::SubmaskVertical;
+use submask::Submask;
 
 /// A stage of the GPU pipeline.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
     Decode,
-    SubmaskHorizontal,
-    SubmaskVertical,
-    Combine,
+    Submask,
     Gaussian,
     Sobel,
     GradientHistogram,
@@ -74,11 +66,9 @@ pub enum Stage {
 
 impl Stage {
     /// Every stage, in the order a run records them.
-    pub const ORDER: [Stage; 17] = [
+    pub const ORDER: [Stage; 15] = [
         Stage::Decode,
-        Stage::SubmaskHorizontal,
-        Stage::SubmaskVertical,
-        Stage::Combine,
+        Stage::Submask,
         Stage::Gaussian,
         Stage::Sobel,
         Stage::GradientHistogram,
@@ -104,9 +94,7 @@ impl Stage {
     pub fn name(self) -> &'static str {
         match self {
             Stage::Decode => "decode",
-            Stage::SubmaskHorizontal => "submask horizontal",
-            Stage::SubmaskVertical => "submask vertical",
-            Stage::Combine => "combine",
+            Stage::Submask => "submask",
             Stage::ReduceMax => "reduce max",
             Stage::Gaussian => "gaussian",
             Stage::Sobel => "sobel",
@@ -145,9 +133,7 @@ impl Stage {
 /// never runs (see [`Stage::runs_with`]) are not built.
 pub(super) struct Stages {
     decode: Decode,
-    submask_horizontal: SubmaskHorizontal,
-    submask_vertical: SubmaskVertical,
-    combine: Combine,
+    submask: Submask,
     gaussian: Gaussian,
     sobel: Sobel,
     gradient_histogram: Option<GradientHistogram>,
@@ -167,9 +153,7 @@ pub(super) struct Stages {
 /// Every stage's bind groups over one set of buffers.
 pub(super) struct StageGroups {
     decode: wgpu::BindGroup,
-    submask_horizontal: wgpu::BindGroup,
-    submask_vertical: wgpu::BindGroup,
-    combine: wgpu::BindGroup,
+    submask: wgpu::BindGroup,
     gaussian: [wgpu::BindGroup; 2],
     sobel: wgpu::BindGroup,
     gradient_histogram: Option<wgpu::BindGroup>,
@@ -191,9 +175,7 @@ impl Stages {
     pub fn new(c: &GpuContext, config: &DetectorConfig) -> Stages {
         let runs = |stage: Stage| stage.runs_with(config);
         std::thread::scope(|scope| {
-            let submask_horizontal = scope.spawn(|| SubmaskHorizontal::new(c, config));
-            let submask_vertical = scope.spawn(|| SubmaskVertical::new(c, config));
-            let combine = scope.spawn(|| Combine::new(c, config));
+            let submask = scope.spawn(|| Submask::new(c, config));
             let gaussian = scope.spawn(|| Gaussian::new(c, config));
             let edge_thresholds = scope
                 .spawn(|| runs(Stage::EdgeThresholds).then(|| EdgeThresholdRule::new(c, config)));
@@ -217,9 +199,7 @@ impl Stages {
             let (structure_tensor, evidence) = join(evidence).unzip();
             Stages {
                 decode,
-                submask_horizontal: join(submask_horizontal),
-                submask_vertical: join(submask_vertical),
-                combine: join(combine),
+                submask: join(submask),
                 gaussian: join(gaussian),
                 sobel,
                 gradient_histogram,
@@ -254,11 +234,7 @@ impl Stages {
         let capacity = s.capacity_width as u64 * s.capacity_height as u64;
         rec.stage(stage.name(), |e| match stage {
             Stage::Decode => self.decode.record(e, &g.decode, at),
-            Stage::SubmaskHorizontal => {
-                self.submask_horizontal.record(e, &g.submask_horizontal, at)
-            }
-            Stage::SubmaskVertical => self.submask_vertical.record(e, &g.submask_vertical, at),
-            Stage::Combine => self.combine.record(e, &g.combine, at),
+            Stage::Submask => self.submask.record(e, &g.submask, at),
             Stage::Gaussian => self.gaussian.record(e, &g.gaussian, at),
             Stage::Sobel => self.sobel.record(e, &g.sobel, at),
             Stage::GradientHistogram => {
@@ -322,9 +298,7 @@ impl StageGroups {
         let lists = &k.list_dispatch;
         StageGroups {
             decode: k.decode.bind(c, b),
-            submask_horizontal: k.submask_horizontal.bind(c, b),
-            submask_vertical: k.submask_vertical.bind(c, b),
-            combine: k.combine.bind(c, b),
+            submask: k.submask.bind(c, b),
             gaussian: k.gaussian.bind(c, b),
             sobel: k.sobel.bind(c, b),
             gradient_histogram: k
@@ -350,14 +324,4 @@ fn join<T>(handle: std::thread::ScopedJoinHandle<'_, T>) -> T {
     handle
         .join()
         .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
-}
-
-/// A sub-mask pass's source with the configuration's profiles written in.
-fn with_profiles(source: &str, config: &DetectorConfig) -> String {
-    let profiles = SubMaskProfiles::new(config.half_size, config.z);
-    let floats =
-        |v: &[f64]| -> Vec<String> { v.iter().map(|&x| shaders::float(x as f32)).collect() };
-    let s = shaders::with_const_array(source, "SINE", "f32", &floats(&profiles.sine));
-    let s = shaders::with_const_array(&s, "CONE", "f32", &floats(&profiles.cone));
-    shaders::with_const_array(&s, "CONE_REVERSED", "f32", &floats(&profiles.cone_reversed))
 }

@@ -33,9 +33,8 @@ impl StructureTensor {
         }
     }
 
-    /// Its output goes into the horizontal sub-mask buffer, dead by then.
     pub fn bind(&self, c: &GpuContext, b: &Buffers) -> wgpu::BindGroup {
-        c.bind_group(&self.pipeline, &[&b.params, &b.gradient, &b.horizontal])
+        c.bind_group(&self.pipeline, &[&b.params, &b.gradient, &b.tensor_rows])
     }
 
     pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {

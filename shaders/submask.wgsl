@@ -1,0 +1,212 @@
+// Paper §6–7 in one pass: the two separable sub-mask passes and the
+// combination of their sums into the twelve type responses, the cornerness
+// (the largest response) and its type.
+//
+// Each invocation walks down one column of a strip of STRIP rows. For the
+// combination at pixel p it needs the vertical pass at p, p − (W, 0),
+// p − (0, W) and p − (W, W) (W = n + 1), so it keeps two columns of sums:
+// `here` (the column of p) and `left` (W columns to its left). At each row it
+// adds one row of the horizontal pass (ring of the 2n + 1 rows a vertical sum
+// reads), then one row of the vertical pass (ring of the W + 1 rows the
+// combination reads), then writes one pixel. No intermediate plane reaches
+// memory: on lavapipe the loads were the cost of the three-pass version (its
+// horizontal, vertical and combine passes took 4 times as long at 1080p),
+// and the rings live in registers, since every index into them is a
+// constant once the short loops unroll.
+//
+// The sums are those of `reference::submask::{horizontal_pass,
+// vertical_pass, type_responses}` in the same order: pixels outside the
+// plane are clamped (replicated borders), rows and columns alike.
+
+// The mask half-size n, and the rows of the strip an invocation walks: the
+// host writes both (gpu::shaders::with_const_u32).
+const HALF_SIZE: u32 = 4u;
+const STRIP: u32 = 64u;
+
+const W: u32 = HALF_SIZE + 1u;
+const WINDOW: u32 = 2u * HALF_SIZE + 1u;
+
+@group(0) @binding(1) var<storage, read> image: array<f32>;
+@group(0) @binding(2) var<storage, read_write> cornerness: array<f32>;
+@group(0) @binding(3) var<storage, read_write> corner_type: array<u32>;
+
+// The profiles for j = 1..n (here the paper's n = 4, z = 0.2); the host
+// writes the configuration's (gpu::shaders::with_const_array).
+const SINE = array<f32, 4>(0.58778524, 0.95105654, 0.95105654, 0.58778524);
+const CONE = array<f32, 4>(1.0460278, 0.9240165, 0.71523083, 0.41129138);
+const CONE_REVERSED = array<f32, 4>(0.41129138, 0.71523083, 0.9240165, 1.0460278);
+
+// For feature f, WEIGHTS[3f + k] holds types 4k+1 ..= 4k+4. Here the paper's
+// configuration's table; the host writes the configuration's
+// (CombineTable::to_gpu through gpu::shaders::with_const_array).
+const WEIGHTS = array<vec4<f32>, 51>(vec4<f32>(0.0, 1.0, 1.0, 1.0), vec4<f32>(0.0, 1.0, 1.0, 0.0), vec4<f32>(0.0, 1.0, 0.0, 0.0), vec4<f32>(1.0, 0.0, 1.0, 1.0), vec4<f32>(0.0, 0.0, 1.0, 1.0), vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(1.0, 1.0, 0.0, 1.0), vec4<f32>(1.0, 0.0, 0.0, 1.0), vec4<f32>(0.0, 0.0, 0.0, 1.0), vec4<f32>(1.0, 1.0, 1.0, 0.0), vec4<f32>(1.0, 1.0, 0.0, 0.0), vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0), vec4<f32>(0.0, 0.0, 1.0, 0.5), vec4<f32>(0.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 1.0, 0.0, 0.0), vec4<f32>(0.5, 1.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(0.0, 1.0, 0.0, 0.0), vec4<f32>(1.0, 0.5, 0.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0), vec4<f32>(0.0, 0.0, 0.5, 1.0), vec4<f32>(0.0, 0.0, 0.0, 0.0), vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(1.0, 0.0, 0.0, 0.5), vec4<f32>(0.0, 1.0, 0.0, 0.0), vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(0.5, 0.0, 0.0, 1.0), vec4<f32>(0.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(0.0, 0.5, 1.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0), vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(0.0, 1.0, 0.5, 0.0), vec4<f32>(1.0861613, 0.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0861613), vec4<f32>(0.0, 0.0, 1.0861613, 1.0861613), vec4<f32>(0.0, 1.0861613, 0.0, 0.0), vec4<f32>(1.0861613, 0.0, 0.0, 0.0), vec4<f32>(1.0861613, 0.0, 0.0, 1.0861613), vec4<f32>(0.0, 0.0, 1.0861613, 0.0), vec4<f32>(0.0, 1.0861613, 0.0, 0.0), vec4<f32>(1.0861613, 1.0861613, 0.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0861613), vec4<f32>(0.0, 0.0, 1.0861613, 0.0), vec4<f32>(0.0, 1.0861613, 1.0861613, 0.0), vec4<f32>(0.19189253, 0.19189253, 0.19189253, 0.19189253), vec4<f32>(-0.042704843, -0.042704843, -0.042704843, -0.042704843), vec4<f32>(-0.3185721, -0.3185721, -0.3185721, -0.3185721));
+
+// One column's running sums, oldest row first.
+struct ColumnSums {
+    // The horizontal pass (sine, cosh and reversed-cosh forward sums, and
+    // the centred box sum) of the last 2n + 1 rows, and the pixel itself.
+    horizontal: array<vec4<f32>, WINDOW>,
+    pixel: array<f32, WINDOW>,
+    // The vertical pass of the last W + 1 rows:
+    //   plane_a = (NC, SF, SFr, FS), plane_b = (FrS, CX, SH, BOX)
+    // (profile along x, then along y; S sine, F cosh, Fr reversed cosh; CX
+    // the vertical sine over the raw image; SH the horizontal sine itself;
+    // BOX the (2n+1)² box sum).
+    plane_a: array<vec4<f32>, W + 1u>,
+    plane_b: array<vec4<f32>, W + 1u>,
+}
+
+fn image_at(column: i32, row: u32) -> f32 {
+    let c = clamp(column, 0, i32(params.width) - 1);
+    return image[row * params.width + u32(c)];
+}
+
+// Paper §6, first pass: the sums along `row` forward of `column`.
+fn add_horizontal_row(s: ptr<function, ColumnSums>, column: i32, row: u32) {
+    for (var k = 0u; k + 1u < WINDOW; k++) {
+        (*s).horizontal[k] = (*s).horizontal[k + 1u];
+        (*s).pixel[k] = (*s).pixel[k + 1u];
+    }
+    var sums = vec4<f32>(0.0);
+    var centre = 0.0;
+    for (var j = -i32(HALF_SIZE); j <= i32(HALF_SIZE); j++) {
+        let value = image_at(column + j, row);
+        if j == 0 {
+            centre = value;
+        }
+        if j > 0 {
+            let k = u32(j) - 1u;
+            sums.x += SINE[k] * value;
+            sums.y += CONE[k] * value;
+            sums.z += CONE_REVERSED[k] * value;
+        }
+        sums.w += value;
+    }
+    (*s).horizontal[WINDOW - 1u] = sums;
+    (*s).pixel[WINDOW - 1u] = centre;
+}
+
+// Paper §6, second pass: the sums down the column forward of the middle row
+// of the horizontal ring.
+fn add_vertical_row(s: ptr<function, ColumnSums>) {
+    for (var k = 0u; k < W; k++) {
+        (*s).plane_a[k] = (*s).plane_a[k + 1u];
+        (*s).plane_b[k] = (*s).plane_b[k + 1u];
+    }
+    var a = vec4<f32>(0.0);
+    var b = vec4<f32>(0.0);
+    for (var j = 1u; j <= HALF_SIZE; j++) {
+        let h = (*s).horizontal[HALF_SIZE + j];
+        let sine = SINE[j - 1u];
+        let cone = CONE[j - 1u];
+        let cone_reversed = CONE_REVERSED[j - 1u];
+        a += vec4<f32>(sine * h.x, cone * h.x, cone_reversed * h.x, sine * h.y);
+        b.x += sine * h.z;
+        b.y += sine * (*s).pixel[HALF_SIZE + j];
+    }
+    b.z = (*s).horizontal[HALF_SIZE].x;
+    for (var k = 0u; k < WINDOW; k++) {
+        b.w += (*s).horizontal[k].w;
+    }
+    (*s).plane_a[W] = a;
+    (*s).plane_b[W] = b;
+}
+
+struct Responses {
+    types_1_4: vec4<f32>,
+    types_5_8: vec4<f32>,
+    types_9_12: vec4<f32>,
+}
+
+// The weights come as constant indices into WEIGHTS, which WGSL folds into
+// literals: indexed by a variable, the array was copied into a local for
+// each feature, and compiling that took 80-110 ms on lavapipe.
+fn add(r: ptr<function, Responses>, value: f32, types_1_4: vec4<f32>, types_5_8: vec4<f32>, types_9_12: vec4<f32>) {
+    (*r).types_1_4 += value * types_1_4;
+    (*r).types_5_8 += value * types_5_8;
+    (*r).types_9_12 += value * types_9_12;
+}
+
+struct Best {
+    response: f32,
+    number: u32,
+}
+
+fn keep_best(best: ptr<function, Best>, responses: vec4<f32>, first_number: u32) {
+    for (var i = 0u; i < 4u; i++) {
+        if responses[i] > (*best).response {
+            (*best).response = responses[i];
+            (*best).number = first_number + i;
+        }
+    }
+}
+
+@compute @workgroup_size(64, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let first_row = i32(id.y * STRIP);
+    let end_row = min(first_row + i32(STRIP), i32(params.height));
+    if id.x >= params.width || first_row >= end_row {
+        return;
+    }
+    var here: ColumnSums;
+    var left: ColumnSums;
+    let n = i32(HALF_SIZE);
+    // Row t of the horizontal pass completes the vertical pass at t − n;
+    // the first combination reads the vertical pass W rows above the strip.
+    let first_t = first_row - i32(W) - n;
+    for (var t = first_t; t < end_row + n; t++) {
+        let row = u32(clamp(t, 0, i32(params.height) - 1));
+        add_horizontal_row(&here, i32(id.x), row);
+        add_horizontal_row(&left, i32(id.x) - i32(W), row);
+        if t < first_t + 2 * n {
+            continue;
+        }
+        add_vertical_row(&here);
+        add_vertical_row(&left);
+        let y = t - n;
+        if y < first_row {
+            continue;
+        }
+        // Quadrant I reads at `up`, II at `up_left`, III at `left`, IV at `here`.
+        let a_here = here.plane_a[W];
+        let b_here = here.plane_b[W];
+        let a_left = left.plane_a[W];
+        let b_left = left.plane_b[W];
+        let a_up = here.plane_a[0];
+        let b_up = here.plane_b[0];
+        let a_up_left = left.plane_a[0];
+        let b_up_left = left.plane_b[0];
+
+        var r = Responses(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
+        // Non-cone blocks: −(sine ⊗ sine).
+        add(&r, -a_up.x, WEIGHTS[0], WEIGHTS[1], WEIGHTS[2]);
+        add(&r, -a_up_left.x, WEIGHTS[3], WEIGHTS[4], WEIGHTS[5]);
+        add(&r, -a_left.x, WEIGHTS[6], WEIGHTS[7], WEIGHTS[8]);
+        add(&r, -a_here.x, WEIGHTS[9], WEIGHTS[10], WEIGHTS[11]);
+        // Cone blocks along x: sine along x, cosh along y (reversed looking up).
+        add(&r, a_up.z, WEIGHTS[12], WEIGHTS[13], WEIGHTS[14]);
+        add(&r, a_up_left.z, WEIGHTS[15], WEIGHTS[16], WEIGHTS[17]);
+        add(&r, a_left.y, WEIGHTS[18], WEIGHTS[19], WEIGHTS[20]);
+        add(&r, a_here.y, WEIGHTS[21], WEIGHTS[22], WEIGHTS[23]);
+        // Cone blocks along y: cosh along x (reversed looking left), sine along y.
+        add(&r, a_up.w, WEIGHTS[24], WEIGHTS[25], WEIGHTS[26]);
+        add(&r, b_up_left.x, WEIGHTS[27], WEIGHTS[28], WEIGHTS[29]);
+        add(&r, b_left.x, WEIGHTS[30], WEIGHTS[31], WEIGHTS[32]);
+        add(&r, a_here.w, WEIGHTS[33], WEIGHTS[34], WEIGHTS[35]);
+        // Rays +x, +y, −x, −y.
+        add(&r, b_here.z, WEIGHTS[36], WEIGHTS[37], WEIGHTS[38]);
+        add(&r, b_up.y, WEIGHTS[39], WEIGHTS[40], WEIGHTS[41]);
+        add(&r, b_left.z, WEIGHTS[42], WEIGHTS[43], WEIGHTS[44]);
+        add(&r, b_here.y, WEIGHTS[45], WEIGHTS[46], WEIGHTS[47]);
+        // Box sum (zero-mean correction).
+        add(&r, b_here.w, WEIGHTS[48], WEIGHTS[49], WEIGHTS[50]);
+
+        var best = Best(r.types_1_4.x, 1u);
+        keep_best(&best, r.types_1_4, 1u);
+        keep_best(&best, r.types_5_8, 5u);
+        keep_best(&best, r.types_9_12, 9u);
+        let pixel = u32(y) * params.width + id.x;
+        cornerness[pixel] = best.response;
+        corner_type[pixel] = best.number;
+    }
+}

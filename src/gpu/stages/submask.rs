@@ -1,0 +1,64 @@
+//! Paper §6–7 in one pass: both separable sub-mask passes and their
+//! combination into the twelve type responses, the cornerness and its type,
+//! with the passes' sums kept in registers (see `shaders/submask.wgsl`).
+//! Twin: `reference::submask::submask`.
+
+use super::super::context::GpuContext;
+use super::super::params::Placement;
+use super::super::recorder::StageEncoder;
+use super::super::resources::Buffers;
+use super::super::shaders;
+use crate::config::DetectorConfig;
+use crate::submask::{CombineTable, SubMaskProfiles};
+
+/// Rows of the strip each invocation walks down: each strip recomputes the
+/// 3n + 1 rows above and below it that its sums reach, so longer strips
+/// waste less, and at 64 a 1080p image still has 510 workgroups.
+const STRIP_ROWS: u32 = 64;
+/// Invocations per workgroup, side by side along a row
+/// (`@workgroup_size` in the shader).
+const WORKGROUP_COLUMNS: u32 = 64;
+
+pub(in crate::gpu) struct Submask {
+    pipeline: wgpu::ComputePipeline,
+}
+
+impl Submask {
+    pub fn new(c: &GpuContext, config: &DetectorConfig) -> Submask {
+        let table = CombineTable::new(
+            config.half_size,
+            config.z,
+            config.cone_reference,
+            config.zero_mean,
+        );
+        let weights: Vec<String> = table.to_gpu().into_iter().map(shaders::vec4).collect();
+        let source = with_profiles(shaders::SUBMASK, config);
+        let source = shaders::with_const_u32(&source, "HALF_SIZE", config.half_size as u32);
+        let source = shaders::with_const_u32(&source, "STRIP", STRIP_ROWS);
+        let source = shaders::with_const_array(&source, "WEIGHTS", "vec4<f32>", &weights);
+        Submask {
+            pipeline: c.compute_pipeline("submask", &source, &[]),
+        }
+    }
+
+    pub fn bind(&self, c: &GpuContext, b: &Buffers) -> wgpu::BindGroup {
+        let planes = [&b.params, &b.image, &b.cornerness, &b.types];
+        c.bind_group(&self.pipeline, &planes)
+    }
+
+    pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {
+        let columns = at.width.div_ceil(WORKGROUP_COLUMNS);
+        let strips = at.height.div_ceil(STRIP_ROWS);
+        e.dispatch(&self.pipeline, group, columns, strips);
+    }
+}
+
+/// The source with the configuration's profiles written in.
+fn with_profiles(source: &str, config: &DetectorConfig) -> String {
+    let profiles = SubMaskProfiles::new(config.half_size, config.z);
+    let floats =
+        |v: &[f64]| -> Vec<String> { v.iter().map(|&x| shaders::float(x as f32)).collect() };
+    let s = shaders::with_const_array(source, "SINE", "f32", &floats(&profiles.sine));
+    let s = shaders::with_const_array(&s, "CONE", "f32", &floats(&profiles.cone));
+    shaders::with_const_array(&s, "CONE_REVERSED", "f32", &floats(&profiles.cone_reversed))
+}
