@@ -2,8 +2,12 @@
 
 use crate::masks::{ConeReference, PAPER_HALF_SIZE, PAPER_Z};
 
-/// The largest mask half-size the GPU shaders accept (a 65×65 mask).
-pub const MAX_HALF_SIZE: usize = 32;
+/// The largest mask half-size the GPU shaders accept (a 17×17 mask): the
+/// sub-mask stage keeps 3n + 3 rows of sums per column in registers, which
+/// lavapipe compiles and runs well up to n = 6, 3 times slower than the
+/// three-pass version at n = 8, and at n = 32 (the limit before) took 12 s to
+/// compile and lost a corner the reference found.
+pub const MAX_HALF_SIZE: usize = 8;
 /// The largest radius of any neighbourhood search (NMS, edge gating).
 pub const MAX_RADIUS: u32 = 16;
 /// The largest Gaussian σ for Canny, in pixels.

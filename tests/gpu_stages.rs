@@ -487,8 +487,9 @@ fn stages_match_for_u16_and_f32_inputs_and_other_mask_sizes() {
         image::Luma([blocks.get_pixel(y, x).0[0] as f32 / 255.0])
     });
     check_stages(&detector, &float.as_gray_input(), (61, 97));
-    // The sub-mask stage's rings are sized by n: the paper's 4, and 1.
-    for half_size in [1, 4] {
+    // The sub-mask stage's rings are sized by n: 1, the paper's 4, and the
+    // largest.
+    for half_size in [1, 4, optcorner::config::MAX_HALF_SIZE] {
         let Some(detector) = common::gpu_detector(DetectorConfig {
             half_size,
             ..DetectorConfig::default()

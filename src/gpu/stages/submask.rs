@@ -11,9 +11,9 @@ use super::super::shaders;
 use crate::config::DetectorConfig;
 use crate::submask::{CombineTable, SubMaskProfiles};
 
-/// Rows of the strip each invocation walks down: each strip recomputes the
-/// 3n + 1 rows above and below it that its sums reach, so longer strips
-/// waste less, and at 64 a 1080p image still has 510 workgroups.
+/// Rows of the strip each invocation walks down: each strip also sums the
+/// 3n + 1 rows around it that its sums reach, so longer strips waste less,
+/// and at 64 a 1080p image still has 510 workgroups.
 const STRIP_ROWS: u32 = 64;
 /// Invocations per workgroup, side by side along a row
 /// (`@workgroup_size` in the shader).
