@@ -13,7 +13,7 @@ use super::context::GpuContext;
 use super::params::{InputFormat, Params, Placement};
 use super::recorder::{Recorder, StageEncoder, StageTiming};
 use super::resources::{too_large, CornerRecord, EdgeStatistics, ReadBackLayout, SizedResources};
-use super::snapshot::{GpuStages, Snapshots};
+use super::snapshot::Snapshots;
 use super::stages::{Stage, Stages};
 use crate::config::{DetectorConfig, EdgeThresholds, EdgeThresholdsUsed};
 use crate::corner::{merge_and_sort, Corner, CornerAngle};
@@ -49,11 +49,12 @@ pub struct RunStats {
 }
 
 #[derive(Clone, Copy, Default)]
-struct RunMode<'a> {
-    poison: bool,
-    profile: bool,
-    /// Where to keep the planes later stages overwrite, for the stage tests.
-    snapshots: Option<&'a Snapshots>,
+pub(super) struct RunMode<'a> {
+    pub profile: bool,
+    /// For the stage tests: poison the intermediate buffers first, and keep
+    /// the planes later stages overwrite (without the `stage-snapshots`
+    /// feature no value of it exists).
+    pub snapshots: Option<&'a Snapshots>,
 }
 
 impl GpuDetector {
@@ -192,54 +193,6 @@ impl GpuDetector {
         })
     }
 
-    /// Runs every stage on an image that fits in one piece, with all
-    /// intermediate buffers first filled with `0xFFFFFFFF` (NaN as f32), then
-    /// reads every one back.
-    pub fn run_stages(&self, input: &GrayInput) -> Result<GpuStages, Error> {
-        self.run_stages_within(input, None)
-    }
-
-    /// [`run_stages`](Self::run_stages) within a region of interest; the
-    /// corners are those the region keeps.
-    pub fn run_stages_masked(&self, input: &GrayInput, roi: &Roi) -> Result<GpuStages, Error> {
-        self.run_stages_within(input, Some(roi))
-    }
-
-    fn run_stages_within(&self, input: &GrayInput, roi: Option<&Roi>) -> Result<GpuStages, Error> {
-        self.context.check_lost()?;
-        check_not_empty(input)?;
-        if let Some(roi) = roi {
-            roi.check_size(input.width, input.height)?;
-        }
-        self.with_resources(input.width, input.height, |s| {
-            let snapshots = Snapshots::new(&self.context, s);
-            let mode = RunMode {
-                poison: true,
-                snapshots: Some(&snapshots),
-                ..RunMode::default()
-            };
-            let (corners, used, _) = self.run(s, input, roi, mode)?;
-            let size = (input.width as usize, input.height as usize);
-            let histogram = if Stage::GradientHistogram.runs_with(&self.config) {
-                self.context.read(
-                    &self.statistics.histogram,
-                    0,
-                    self.statistics.histogram.size(),
-                )?
-            } else {
-                Vec::new()
-            };
-            GpuStages::read(
-                &self.context,
-                s,
-                &snapshots,
-                size,
-                corners,
-                (histogram, used),
-            )
-        })
-    }
-
     /// Calls `f` with buffers for a `width × height` plane: the kept ones if
     /// they fit, else new ones, grown to cover earlier sizes too when the
     /// adapter allows.
@@ -281,20 +234,15 @@ impl GpuDetector {
         f(guard.as_ref().expect("resources were just created"))
     }
 
-    fn run(
+    pub(super) fn run(
         &self,
         s: &SizedResources,
         input: &GrayInput,
         roi: Option<&Roi>,
         mode: RunMode,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed, Vec<StageTiming>), Error> {
-        if mode.poison {
-            let statistics = [&self.statistics.histogram, &self.statistics.thresholds];
-            for b in s.intermediates().into_iter().chain(statistics) {
-                self.context
-                    .queue
-                    .write_buffer(b, 0, &vec![0xFFu8; b.size() as usize]);
-            }
+        if let Some(snapshots) = mode.snapshots {
+            snapshots.poison(&self.context, s, &self.statistics);
         }
         let at = Placement::whole(input.width, input.height);
         self.upload(s, &at, input.pixels, input.scale(), roi.map(|r| r.data()));
@@ -549,7 +497,7 @@ fn write_padded(queue: &wgpu::Queue, buffer: &wgpu::Buffer, bytes: &[u8]) {
     }
 }
 
-fn check_not_empty(input: &GrayInput) -> Result<(), Error> {
+pub(super) fn check_not_empty(input: &GrayInput) -> Result<(), Error> {
     if input.width == 0 || input.height == 0 {
         return Err(Error::EmptyImage {
             width: input.width,

@@ -14,5 +14,6 @@ mod tiling;
 pub use context::{AdapterSummary, GpuContext};
 pub use detector::{GpuDetector, RunStats};
 pub use recorder::StageTiming;
+#[cfg(feature = "stage-snapshots")]
 pub use snapshot::GpuStages;
 pub use stages::Stage;

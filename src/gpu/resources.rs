@@ -217,6 +217,7 @@ impl SizedResources {
     }
 
     /// Every buffer a stage writes, for poisoning before a test run.
+    #[cfg(feature = "stage-snapshots")]
     pub fn intermediates(&self) -> [&wgpu::Buffer; 11] {
         [
             &self.image,
