@@ -1,5 +1,5 @@
 // Canny's adaptive thresholds, second half (`EdgeThresholds::Adaptive`, twin
-// `reference::thresholds::edge_thresholds`): the median and the 99th
+// `reference::edge_thresholds::edge_thresholds`): the median and the 99th
 // percentile of |g|² from the histogram, interpolated inside their bins;
 // the noise level is the median |g| over sqrt(2 ln 2); high =
 // max(NOISE_MULTIPLE · noise, CONTRAST_FRACTION · |g|₉₉), low = LOW_RATIO ·

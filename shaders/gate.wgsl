@@ -1,7 +1,7 @@
 // Paper §7 step 4 and the edge gate, over the candidates that
 // candidates.wgsl listed (threshold, border margin and region of interest
 // already passed): edge gating and gradient-angle gating (see
-// `reference::gating` for why the gate judges the window's edge pixels, not
+// `reference::gate` for why the gate judges the window's edge pixels, not
 // the candidate's own gradient). Writes the cornerness of every candidate
 // that passes into the survivors plane (which the host cleared);
 // select.wgsl then suppresses non-maxima among the survivors.
@@ -49,7 +49,7 @@ fn similar_orientation(a: vec2<f32>, b: vec2<f32>) -> bool {
     return d * d >= params.angle_cos2 * dot(a, a) * dot(b, b);
 }
 
-// The edge gate and both tests of `reference::gating`'s angle gate, over one
+// The edge gate and both tests of `reference::gate`'s angle gate, over one
 // window of radius max(EDGE_RADIUS, 1): an edge pixel within EDGE_RADIUS;
 // fewer than two edge pixels sharing the candidate's own orientation (the
 // paper's test); and edge pixels spanning two orientations (at least two turn

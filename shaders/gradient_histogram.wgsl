@@ -1,7 +1,8 @@
 // Canny's adaptive thresholds, first half: the histogram of |g|² over the
 // plane's core, keyed by the top bits of its f32 pattern (bins of equal
-// relative width, see `reference::thresholds`). Counts add up across calls
-// until the host clears them, so the tiles of one image build one histogram.
+// relative width, see `reference::gradient_histogram`). Counts add up
+// across calls until the host clears them, so the tiles of one image build
+// one histogram.
 
 const KEY_SHIFT: u32 = 16u;
 

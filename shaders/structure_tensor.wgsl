@@ -1,7 +1,7 @@
 // Corner evidence, first half (issue 9): the products of the Canny gradient,
 // (gx², gx·gy, gy²), under the normalised Gaussian window along rows, over
 // clamped pixels, into `rows`. evidence.wgsl sums them along columns.
-// Twin: `reference::evidence::structure_tensor_rows`.
+// Twin: `reference::structure_tensor::structure_tensor_rows`.
 
 // The window's radius and the pixels each invocation writes along its row
 // (the host writes both, and the window's weights: one window of loads

@@ -314,7 +314,7 @@ impl DetectorConfig {
     }
 
     /// The 1-D window of the corner evidence's structure tensor (see
-    /// [`crate::reference::evidence`]): σ
+    /// [`crate::reference::structure_tensor`]): σ
     /// [`evidence_sigma`](Self::evidence_sigma), radius
     /// [`evidence_window_radius`], weights summing to 1.
     pub fn evidence_window(&self) -> Vec<f64> {

@@ -8,7 +8,7 @@ use std::process::Output;
 mod common;
 use common::cli::{no_adapter_skip, optcorner_bin, stderr};
 use common::temp_dir::TempDir;
-use optcorner::reference::{decode, submask::max_response, ReferenceDetector};
+use optcorner::reference::{decode::decode, reduce_max::max_response, ReferenceDetector};
 use optcorner::{AsGrayInput, DetectorConfig};
 
 const SAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/data/blocks.png");

@@ -6,7 +6,10 @@ mod common;
 
 use optcorner::gpu::{GpuDetector, GpuStages, Stage};
 use optcorner::plane::Plane;
-use optcorner::reference::{self, canny, evidence, gating, refine, submask, thresholds};
+use optcorner::reference::{
+    self, candidates, canny_nms, edge_thresholds, evidence, gate, gaussian, gradient_histogram,
+    hysteresis, reduce_max, refine, select, sobel, structure_tensor, submask,
+};
 use optcorner::submask::{CombineTable, SubMaskProfiles};
 use optcorner::{AsGrayInput, DetectorConfig, EdgeThresholds, GrayInput, Roi};
 
@@ -81,7 +84,7 @@ fn check_stages_within(
     // Every stage this configuration runs is checked below, in order.
     let mut checked = Vec::new();
     // Decode: exact for u8 (integers), within rounding for the scaled types.
-    let decoded = reference::decode(input);
+    let decoded = reference::decode::decode(input);
     assert_close("decode", &scalar(&gpu.image), &scalar(&decoded), size);
     checked.push(Stage::Decode);
 
@@ -134,14 +137,14 @@ fn check_stages_within(
 
     // Canny.
     let kernel = config.gaussian_kernel();
-    let rows = canny::gaussian_pass(&image, &kernel, false);
+    let rows = gaussian::gaussian_pass(&image, &kernel, false);
     assert_close(
         "gaussian rows",
         &scalar(&gpu.smoothed_rows),
         &scalar(&rows),
         size,
     );
-    let columns = canny::gaussian_pass(&gpu.smoothed_rows.map(|v| v as f64), &kernel, true);
+    let columns = gaussian::gaussian_pass(&gpu.smoothed_rows.map(|v| v as f64), &kernel, true);
     assert_close(
         "gaussian columns",
         &scalar(&gpu.smoothed),
@@ -149,7 +152,7 @@ fn check_stages_within(
         size,
     );
     checked.push(Stage::Gaussian);
-    let gradient = canny::sobel(&gpu.smoothed.map(|v| v as f64));
+    let gradient = sobel::sobel(&gpu.smoothed.map(|v| v as f64));
     assert_close("sobel", &gpu.gradient, &gradient, size);
     checked.push(Stage::Sobel);
 
@@ -161,12 +164,12 @@ fn check_stages_within(
     let noise_level = if Stage::GradientHistogram.runs_with(&config) {
         assert_eq!(
             gpu.histogram,
-            thresholds::histogram(&gpu_gradient),
+            gradient_histogram::histogram(&gpu_gradient),
             "gradient histogram at {size:?}"
         );
         checked.push(Stage::GradientHistogram);
-        let rule = thresholds::edge_thresholds(&gpu.histogram, &config.canny.thresholds);
-        let noise = thresholds::edge_thresholds(&gpu.histogram, &EdgeThresholds::ADAPTIVE)
+        let rule = edge_thresholds::edge_thresholds(&gpu.histogram, &config.canny.thresholds);
+        let noise = edge_thresholds::edge_thresholds(&gpu.histogram, &EdgeThresholds::ADAPTIVE)
             .noise_level
             .unwrap();
         let (g, r) = (gpu.edge_thresholds, rule);
@@ -198,12 +201,12 @@ fn check_stages_within(
     // must lie between those of λ₂ ∓ 1e-5 of the tensor's trace.
     if Stage::Evidence.runs_with(&config) {
         let sigma = config.evidence_sigma;
-        let rows = evidence::structure_tensor_rows(&gpu_gradient, sigma);
+        let rows = structure_tensor::structure_tensor_rows(&gpu_gradient, sigma);
         let gpu_rows = gpu.tensor_rows.map(|v| [v[0], v[1], v[2]]);
         let largest = common::max_abs(rows.data.iter().flatten().copied());
         assert_close_scaled("structure tensor", &gpu_rows, &rows, size, largest);
         checked.push(Stage::StructureTensor);
-        let tensor = evidence::structure_tensor_columns(&f64_plane(&gpu_rows), sigma);
+        let tensor = structure_tensor::structure_tensor_columns(&f64_plane(&gpu_rows), sigma);
         let rule = evidence::ScoreRule {
             weight: config.evidence_weight,
             floor: config.evidence_noise_multiple * noise_level,
@@ -239,7 +242,7 @@ fn check_stages_within(
     let score = gpu.score.map(|v| v as f64);
 
     // Maximum: exact (max is exact in any precision).
-    let max = submask::max_response_within(&score, roi);
+    let max = reduce_max::max_response_within(&score, roi);
     assert_eq!(
         gpu.maximum.map(|m| m as f64),
         Some(max),
@@ -247,29 +250,29 @@ fn check_stages_within(
     );
     checked.push(Stage::ReduceMax);
 
-    let classes = canny::non_maximum_suppression(&gpu_gradient, used.low, used.high);
+    let classes = canny_nms::non_maximum_suppression(&gpu_gradient, used.low, used.high);
     assert_eq!(gpu.nms_classes, classes, "canny nms at {size:?}");
     checked.push(Stage::CannyNms);
     assert_eq!(
         gpu.edges,
-        canny::hysteresis(&gpu.nms_classes),
+        hysteresis::hysteresis(&gpu.nms_classes),
         "hysteresis at {size:?}"
     );
     checked.push(Stage::Hysteresis);
 
     // Gating and compaction (§7): the cheap gates' list as a set, then the
     // edge and angle gates over it.
-    let params = gating::GateParams::new(&config);
+    let params = gate::GateParams::new(&config);
     let mut listed = gpu.candidates.clone();
     listed.sort_unstable();
     let candidates: Vec<u32> =
-        gating::candidates(&score, gpu.maximum.unwrap() as f64, &params, roi)
+        candidates::candidates(&score, gpu.maximum.unwrap() as f64, &params, roi)
             .into_iter()
             .map(|(c, r)| (r * size.0 as i64 + c) as u32)
             .collect();
     assert_eq!(listed, candidates, "candidates at {size:?}");
     checked.push(Stage::Candidates);
-    let survivors = gating::gate_within(
+    let survivors = gate::gate_within(
         &score,
         gpu.maximum.unwrap() as f64,
         &gpu_gradient,
@@ -285,7 +288,7 @@ fn check_stages_within(
     checked.push(Stage::Gate);
     // Selection is exact on the GPU's survivors; refinement (sub-pixel
     // positions) agrees within f32 rounding of its window sums.
-    let mut corners = gating::select(
+    let mut corners = select::select(
         &gpu.survivors.map(|v| v as f64),
         &gpu.types,
         params.nms_radius,
@@ -317,7 +320,7 @@ fn check_stages_within(
     for (count, workgroups) in gpu.list_dispatches {
         assert_eq!(
             workgroups,
-            reference::list_dispatch(count, max_groups),
+            reference::list_dispatch::list_dispatch(count, max_groups),
             "list dispatch for {count} at {size:?}"
         );
     }
@@ -514,7 +517,7 @@ fn gpu_cornerness_is_the_maximum_of_twelve_direct_correlations() {
         let gpu = detector
             .run_stages(&input.as_gray_input())
             .expect("GPU run");
-        let image = reference::decode(&input.as_gray_input());
+        let image = reference::decode::decode(&input.as_gray_input());
         let direct: Vec<Plane<f64>> = CornerType::ALL
             .iter()
             .map(|&t| {

@@ -8,7 +8,7 @@
 mod common;
 
 use optcorner::gpu::GpuDetector;
-use optcorner::reference::{decode, ReferenceDetector};
+use optcorner::reference::{decode::decode, ReferenceDetector};
 use optcorner::{AsGrayInput, Corner, DetectorConfig, Error, Roi};
 
 fn on_masked_pixel(corners: &[Corner], mask: &image::GrayImage) -> Vec<Corner> {

@@ -5,7 +5,7 @@ mod common;
 
 use optcorner::masks::{ConeReference, CornerType, TypeMask};
 use optcorner::plane::Plane;
-use optcorner::reference::{decode, submask};
+use optcorner::reference::{decode::decode, submask};
 use optcorner::submask::{CombineTable, SubMaskProfiles};
 use optcorner::AsGrayInput;
 

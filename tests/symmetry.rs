@@ -223,7 +223,7 @@ fn edge_maps_commute_with_every_symmetry() {
         (common::random_blocks(97, 61, 11), "random blocks"),
     ] {
         let edges = |image: &image::GrayImage| {
-            let plane = reference::decode(&image.as_gray_input());
+            let plane = reference::decode::decode(&image.as_gray_input());
             let mut out = vec![reference.edges(&plane).1];
             if let Some(gpu) = &gpu {
                 out.push(gpu.run_stages(&image.as_gray_input()).unwrap().edges);

@@ -1,6 +1,7 @@
-//! Corner evidence for the score (issue 9): the
-//! smaller eigenvalue `λ₂` of the structure tensor of the Canny gradient,
-//! `M = Σ w(d) g gᵀ` under a Gaussian window `w` of σ
+//! f64 twin of `shaders/evidence.wgsl`: corner evidence for the score
+//! (issue 9): the smaller eigenvalue `λ₂` of the structure tensor of the
+//! Canny gradient ([`super::structure_tensor`]), `M = Σ w(d) g gᵀ` under a
+//! Gaussian window `w` of σ
 //! [`evidence_sigma`](crate::DetectorConfig::evidence_sigma) (truncated at
 //! `ceil(2.5 σ)`, clamped borders), and the score
 //! `S = C₊^(1−w) · √λ₂^w` with `w` =
@@ -17,54 +18,7 @@
 
 use crate::plane::Plane;
 
-pub use crate::config::evidence_window_radius as window_radius;
-
-/// The window's weights, `2r + 1` of them for radius `r`, summing to 1, so
-/// that `√λ₂` is a gradient magnitude (grey levels per pixel).
-pub fn window(sigma: f64) -> Vec<f64> {
-    crate::config::gaussian_weights(sigma, window_radius(sigma))
-}
-
-/// One direction of the window over clamped borders.
-fn window_pass(input: &Plane<[f64; 3]>, sigma: f64, along_rows: bool) -> Plane<[f64; 3]> {
-    let kernel = window(sigma);
-    let radius = (kernel.len() / 2) as i64;
-    let mut out = input.clone();
-    for (c, r) in input.coordinates().collect::<Vec<_>>() {
-        let mut sum = [0.0; 3];
-        for (k, w) in kernel.iter().enumerate() {
-            let j = k as i64 - radius;
-            let v = if along_rows {
-                input.get_clamped(c + j, r)
-            } else {
-                input.get_clamped(c, r + j)
-            };
-            for (s, v) in sum.iter_mut().zip(v) {
-                *s += w * v;
-            }
-        }
-        out.set(c, r, sum);
-    }
-    out
-}
-
-/// Twin of `shaders/structure_tensor.wgsl`: the gradient's products
-/// `(gx², gx gy, gy²)` under the window along rows.
-pub fn structure_tensor_rows(gradient: &Plane<[f64; 2]>, sigma: f64) -> Plane<[f64; 3]> {
-    let products = gradient.map(|g| [g[0] * g[0], g[0] * g[1], g[1] * g[1]]);
-    window_pass(&products, sigma, true)
-}
-
-/// The second half of the window, along columns, over the rows' sums.
-pub fn structure_tensor_columns(rows: &Plane<[f64; 3]>, sigma: f64) -> Plane<[f64; 3]> {
-    window_pass(rows, sigma, false)
-}
-
-/// The structure tensor `(Σ w gx², Σ w gx gy, Σ w gy²)` at every pixel,
-/// by two separable passes over clamped borders.
-pub fn structure_tensor(gradient: &Plane<[f64; 2]>, sigma: f64) -> Plane<[f64; 3]> {
-    structure_tensor_columns(&structure_tensor_rows(gradient, sigma), sigma)
-}
+use super::structure_tensor::{structure_tensor_columns, structure_tensor_rows};
 
 /// The eigenvalues `(λ₁, λ₂)`, `λ₁ ≥ λ₂ ≥ 0`, of the symmetric 2×2 matrix
 /// `(xx, xy, yy)`.
@@ -134,6 +88,7 @@ pub fn score(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::reference::structure_tensor::structure_tensor;
 
     /// A gradient image of a bright quadrant `x ≥ 0, y ≥ 0` (a right-angle
     /// corner at the origin), drawn at `(c0, r0)` in a 41×41 plane, with

@@ -1,14 +1,28 @@
 //! The reference backend: every GPU stage again in plain f64 on the CPU, with
 //! the same conventions (clamped borders, correlation, type numbering). It is
 //! the oracle for the GPU tests and the fallback where there is no Vulkan.
+//!
+//! Each GPU stage's twin lives in the module of the stage's name (the GPU
+//! stage's `src/gpu/stages/<name>.rs`, its `shaders/<name>.wgsl`); [`angle`]
+//! is [`refine`]'s helper, the angle half of `shaders/refine.wgsl`.
 
 pub mod angle;
-pub mod canny;
+pub mod candidates;
+pub mod canny_nms;
+pub mod decode;
+pub mod edge_thresholds;
 pub mod evidence;
-pub mod gating;
+pub mod gate;
+pub mod gaussian;
+pub mod gradient_histogram;
+pub mod hysteresis;
+pub mod list_dispatch;
+pub mod reduce_max;
 pub mod refine;
+pub mod select;
+pub mod sobel;
+pub mod structure_tensor;
 pub mod submask;
-pub mod thresholds;
 
 use crate::config::{DetectorConfig, EdgeThresholdsUsed};
 use crate::corner::{merge_and_sort, Corner};
@@ -17,24 +31,6 @@ use crate::plane::Plane;
 use crate::roi::Roi;
 use crate::submask::{CombineTable, SubMaskProfiles};
 use crate::Error;
-
-/// Twin of `shaders/decode.wgsl`: pixels on the 0–255 grey-level scale, with
-/// non-finite pixels (NaN, ±∞) as 0.
-pub fn decode(input: &GrayInput) -> Plane<f64> {
-    let scale = input.scale();
-    let data = (0..input.pixel_count())
-        .map(|i| input.raw(i))
-        .map(|v| if v.is_finite() { v * scale } else { 0.0 })
-        .collect();
-    Plane::new(input.width as usize, input.height as usize, data)
-}
-
-/// Twin of `shaders/list_dispatch.wgsl`: the workgroups, of 64
-/// invocations, that a stage walking a list of `count` entries is
-/// dispatched with, at most `max_groups` (the stage strides over the rest).
-pub fn list_dispatch(count: u32, max_groups: u32) -> [u32; 3] {
-    [count.div_ceil(64).min(max_groups), 1, 1]
-}
 
 /// The detector on the CPU in f64.
 pub struct ReferenceDetector {
@@ -105,7 +101,7 @@ impl ReferenceDetector {
         if let Some(roi) = roi {
             roi.check_size(input.width, input.height)?;
         }
-        let image = decode(input);
+        let image = decode::decode(input);
         let (cornerness, types) = self.cornerness(&image);
         let (gradient, edges, used) = self.edges(&image);
         let cornerness = if self.config.evidence_weight > 0.0 {
@@ -118,10 +114,10 @@ impl ReferenceDetector {
         } else {
             cornerness
         };
-        let max = submask::max_response_within(&cornerness, roi);
-        let params = gating::GateParams::new(&self.config);
-        let survivors = gating::gate_within(&cornerness, max, &gradient, &edges, &params, roi);
-        let mut corners = gating::select(&survivors, &types, params.nms_radius);
+        let max = reduce_max::max_response_within(&cornerness, roi);
+        let params = gate::GateParams::new(&self.config);
+        let survivors = gate::gate_within(&cornerness, max, &gradient, &edges, &params, roi);
+        let mut corners = select::select(&survivors, &types, params.nms_radius);
         refine::refine(&mut corners, &gradient, self.config.refine_radius);
         merge_and_sort(&mut corners);
         if let Some(roi) = roi {
@@ -139,8 +135,8 @@ impl ReferenceDetector {
             return 0.0;
         }
         used.noise_level.unwrap_or_else(|| {
-            thresholds::edge_thresholds(
-                &thresholds::histogram(gradient),
+            edge_thresholds::edge_thresholds(
+                &gradient_histogram::histogram(gradient),
                 &crate::config::EdgeThresholds::ADAPTIVE,
             )
             .noise_level
@@ -157,14 +153,14 @@ impl ReferenceDetector {
     /// thresholds used.
     pub fn edges(&self, image: &Plane<f64>) -> (Plane<[f64; 2]>, Plane<u32>, EdgeThresholdsUsed) {
         let kernel = self.config.gaussian_kernel();
-        let rows = canny::gaussian_pass(image, &kernel, false);
-        let smoothed = canny::gaussian_pass(&rows, &kernel, true);
-        let gradient = canny::sobel(&smoothed);
-        let used = thresholds::edge_thresholds(
-            &thresholds::histogram(&gradient),
+        let rows = gaussian::gaussian_pass(image, &kernel, false);
+        let smoothed = gaussian::gaussian_pass(&rows, &kernel, true);
+        let gradient = sobel::sobel(&smoothed);
+        let used = edge_thresholds::edge_thresholds(
+            &gradient_histogram::histogram(&gradient),
             &self.config.canny.thresholds,
         );
-        let classes = canny::non_maximum_suppression(&gradient, used.low, used.high);
-        (gradient, canny::hysteresis(&classes), used)
+        let classes = canny_nms::non_maximum_suppression(&gradient, used.low, used.high);
+        (gradient, hysteresis::hysteresis(&classes), used)
     }
 }

@@ -5,7 +5,6 @@
 
 use crate::masks::Mask;
 use crate::plane::Plane;
-use crate::roi::Roi;
 use crate::submask::{feature_reads, CombineTable, SubMaskProfiles, FEATURES, VALUES_PER_PIXEL};
 
 /// The first separable pass: over columns `−W..width` and the image rows, (sine, cosh, reversed cosh) forward sums and a centred box.
@@ -125,23 +124,6 @@ pub fn combine(responses: &Plane<[f64; 12]>) -> (Plane<f64>, Plane<u32>) {
         (rs[k], k as u32 + 1)
     });
     (best.map(|(c, _)| c), best.map(|(_, t)| t))
-}
-
-/// Twin of `shaders/reduce_max.wgsl`.
-pub fn max_response(cornerness: &Plane<f64>) -> f64 {
-    max_response_within(cornerness, None)
-}
-
-/// Twin of `shaders/reduce_max.wgsl` with a region of interest of the
-/// plane's size: the maximum over its allowed pixels (−∞ when none is).
-pub fn max_response_within(cornerness: &Plane<f64>, roi: Option<&Roi>) -> f64 {
-    cornerness
-        .data
-        .iter()
-        .enumerate()
-        .filter(|&(i, _)| roi.is_none_or(|m| m.data()[i] != 0))
-        .map(|(_, &v)| v)
-        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// The oracle: a mask correlated directly over clamped pixels,

@@ -1,7 +1,7 @@
 //! Paper §7 steps 2–3, the cheap half of the gate: threshold, border
 //! margin, region of interest. Lists the pixels that pass, and clears the
 //! survivors plane (a fill, cheaper than a store per invocation). Twin:
-//! `reference::gating::candidates`.
+//! `reference::candidates::candidates`.
 
 use super::super::context::GpuContext;
 use super::super::params::Placement;

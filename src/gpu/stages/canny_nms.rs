@@ -1,6 +1,6 @@
 //! Canny, step 3: non-maximum suppression across the edge and the double
 //! threshold, into edge classes. Twin:
-//! `reference::canny::non_maximum_suppression`.
+//! `reference::canny_nms::non_maximum_suppression`.
 
 use super::super::context::GpuContext;
 use super::super::params::Placement;

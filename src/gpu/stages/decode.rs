@@ -1,5 +1,5 @@
 //! The input's pixels, as stored (u8, u16 or f32 words), to f32 grey
-//! levels. Twin: `reference::decode`.
+//! levels. Twin: `reference::decode::decode`.
 
 use super::super::context::GpuContext;
 use super::super::params::Placement;

@@ -1,7 +1,7 @@
 //! Canny's adaptive thresholds, second half: the rule, from the histogram
 //! to `(low, high, noise level)`. With absolute thresholds the host writes
 //! low and high, and this runs only for the evidence floor's noise level.
-//! Twin: `reference::thresholds::edge_thresholds`.
+//! Twin: `reference::edge_thresholds::edge_thresholds`.
 
 use super::super::context::GpuContext;
 use super::super::recorder::StageEncoder;

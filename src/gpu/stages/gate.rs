@@ -1,6 +1,6 @@
 //! Paper §7 step 4 and the edge gate, over the candidates' list: edge
 //! gating and gradient-angle gating, into the survivors plane. Twin:
-//! `reference::gating::gate_within`.
+//! `reference::gate::gate_within`.
 
 use super::super::context::GpuContext;
 use super::super::recorder::StageEncoder;

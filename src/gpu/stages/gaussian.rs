@@ -1,5 +1,5 @@
 //! Canny, step 1: the separable Gaussian, along rows then along columns,
-//! over clamped pixels. Twin: `reference::canny::gaussian_pass`.
+//! over clamped pixels. Twin: `reference::gaussian::gaussian_pass`.
 
 use super::super::context::GpuContext;
 use super::super::params::Placement;

@@ -1,6 +1,6 @@
 //! Canny's adaptive thresholds, first half: adds the placement's core to
 //! the histogram of `|g|²` keys (which tiles add up). Twin:
-//! `reference::thresholds::histogram`.
+//! `reference::gradient_histogram::histogram`.
 
 use super::super::context::GpuContext;
 use super::super::params::Placement;

@@ -2,7 +2,7 @@
 //! lists the weak pixels; then batches of passes over that list,
 //! alternating direction, each batch run only while the one before it
 //! changed something (`go`, a copy of `changed`). Twin:
-//! `reference::canny::hysteresis`.
+//! `reference::hysteresis::hysteresis`.
 
 use super::super::context::GpuContext;
 use super::super::params::Placement;

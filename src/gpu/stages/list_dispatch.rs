@@ -1,6 +1,6 @@
 //! The workgroups of a stage that walks a list, from the list's length, on
 //! the GPU (so that no count is read back in a run). Twin:
-//! `reference::list_dispatch`.
+//! `reference::list_dispatch::list_dispatch`.
 
 use super::super::context::GpuContext;
 use super::super::recorder::StageEncoder;

@@ -1,7 +1,7 @@
 //! The GPU pipeline's stages, one file each (its pipeline, its bindings,
 //! its dispatch), and the one list of them in the order they run, which the
-//! detector, tiling and the stage tests all read. Each stage's f64 twin in
-//! [`crate::reference`] is named in its file.
+//! detector, tiling and the stage tests all read. Each stage's f64 twin is
+//! in the [`crate::reference`] module of the same name, and named in its file.
 
 mod candidates;
 mod canny_nms;

@@ -1,6 +1,6 @@
 //! Paper §7 step 2: the maximum cornerness over the placement's core (and
 //! the region of interest), for the relative threshold. Twin:
-//! `reference::submask::max_response_within`.
+//! `reference::reduce_max::max_response_within`.
 
 use super::super::context::GpuContext;
 use super::super::recorder::StageEncoder;

@@ -1,6 +1,6 @@
 //! Paper §7 step 5: non-maximum suppression among the survivors, over the
 //! candidates' list, and compaction into the corner list. Twin:
-//! `reference::gating::select`.
+//! `reference::select::select`.
 
 use super::super::context::GpuContext;
 use super::super::recorder::StageEncoder;

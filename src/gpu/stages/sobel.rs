@@ -1,5 +1,5 @@
 //! Canny, step 2: the Sobel gradient of the smoothed image. Twin:
-//! `reference::canny::sobel`.
+//! `reference::sobel::sobel`.
 
 use super::super::context::GpuContext;
 use super::super::params::Placement;

@@ -1,5 +1,5 @@
 //! Corner evidence, first half: the gradient's products under the window
-//! along rows. Twin: `reference::evidence::structure_tensor_rows`.
+//! along rows. Twin: `reference::structure_tensor::structure_tensor_rows`.
 
 use super::super::context::GpuContext;
 use super::super::params::Placement;

@@ -1,36 +1,16 @@
-//! f64 twin of `shaders/gradient_histogram.wgsl` and
-//! `shaders/edge_thresholds.wgsl`: Canny's hysteresis thresholds from the
-//! image's own gradient magnitudes ([`EdgeThresholds::Adaptive`]).
+//! f64 twin of `shaders/edge_thresholds.wgsl`: Canny's hysteresis thresholds
+//! from the image's own gradient magnitudes ([`EdgeThresholds::Adaptive`]).
 //!
-//! The quantiles come from a histogram of `|g|²` keyed by the top 16 bits
-//! of its f32 pattern (sign, exponent, 7 mantissa bits: bins 0.8% wide,
-//! relative, at every scale), interpolated linearly inside the bin. Bins of
-//! equal relative width make a scaled image's quantiles the scaled
-//! quantiles, and the histogram adds up across tiles.
+//! The quantiles come from the histogram of `|g|²` keys
+//! ([`super::gradient_histogram`]), interpolated linearly inside the bin.
 
 use crate::config::{EdgeThresholds, EdgeThresholdsUsed};
-use crate::plane::Plane;
 
-pub use crate::canny_codes::{BINS, KEY_SHIFT};
+use super::gradient_histogram::KEY_SHIFT;
+
 /// The median of the magnitude of a 2-D Gaussian vector, per unit of its
 /// components' σ: `sqrt(2 ln 2)`.
 pub const RAYLEIGH_MEDIAN: f64 = 1.177_410_022_515_474_7;
-
-/// The bin of a squared gradient magnitude (finite, ≥ 0), as the GPU
-/// computes it: in f32.
-pub fn key(gx: f32, gy: f32) -> usize {
-    ((gx * gx + gy * gy).to_bits() >> KEY_SHIFT) as usize
-}
-
-/// Twin of `gradient_histogram.wgsl`: the histogram of `|g|²` keys over
-/// the plane.
-pub fn histogram(gradient: &Plane<[f64; 2]>) -> Vec<u32> {
-    let mut bins = vec![0u32; BINS];
-    for g in &gradient.data {
-        bins[key(g[0] as f32, g[1] as f32)] += 1;
-    }
-    bins
-}
 
 /// The `|g|²` of rank `rank` (0-based, in increasing order) of the
 /// histogram, interpolated inside its bin.

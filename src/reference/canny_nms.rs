@@ -1,5 +1,6 @@
-//! f64 twins of the Canny stages (smoothing, Sobel, non-maximum suppression,
-//! hysteresis) used for edge and gradient-angle gating (paper §7).
+//! f64 twin of `shaders/canny_nms.wgsl`: Canny, step 3 (paper §7),
+//! non-maximum suppression across the edge and the double threshold, into
+//! edge classes.
 
 use crate::plane::Plane;
 use crate::symmetry::beats;
@@ -8,35 +9,6 @@ pub use crate::canny_codes::{NOT_EDGE, STRONG_EDGE, WEAK_EDGE};
 
 /// `tan(22.5°)`: the gradient direction is quantised to 4 sectors.
 pub const TAN_22_5: f64 = 0.414_213_562_373_095_1;
-
-/// Twin of `shaders/gaussian.wgsl` along rows (`vertical = false`) or columns.
-pub fn gaussian_pass(image: &Plane<f64>, kernel: &[f64], vertical: bool) -> Plane<f64> {
-    let radius = (kernel.len() / 2) as i64;
-    let mut out = image.clone();
-    for (c, r) in image.coordinates() {
-        let sum = (-radius..=radius)
-            .map(|j| {
-                let (x, y) = if vertical { (c, r + j) } else { (c + j, r) };
-                kernel[(j + radius) as usize] * image.get_clamped(x, y)
-            })
-            .sum();
-        out.set(c, r, sum);
-    }
-    out
-}
-
-/// Twin of `shaders/sobel.wgsl`: (∂/∂column, ∂/∂row) in grey levels per pixel
-/// (Sobel divided by 8), over clamped pixels.
-pub fn sobel(smoothed: &Plane<f64>) -> Plane<[f64; 2]> {
-    let mut out = Plane::filled(0, 0, smoothed.width, smoothed.height, [0.0; 2]);
-    for (c, r) in smoothed.coordinates() {
-        let p = |dc: i64, dr: i64| smoothed.get_clamped(c + dc, r + dr);
-        let gx = (p(1, -1) + 2.0 * p(1, 0) + p(1, 1)) - (p(-1, -1) + 2.0 * p(-1, 0) + p(-1, 1));
-        let gy = (p(-1, 1) + 2.0 * p(0, 1) + p(1, 1)) - (p(-1, -1) + 2.0 * p(0, -1) + p(1, -1));
-        out.set(c, r, [gx / 8.0, gy / 8.0]);
-    }
-    out
-}
 
 /// The two neighbours across the edge, the one with the lower column (or row)
 /// first: the direction of the gradient quantised to 0°, 45°, 90° or 135°.
@@ -88,28 +60,6 @@ pub fn non_maximum_suppression(gradient: &Plane<[f64; 2]>, low: f64, high: f64) 
             NOT_EDGE
         };
         out.set(c, r, class);
-    }
-    out
-}
-
-/// Twin of `shaders/hysteresis.wgsl`: every weak edge 8-connected to a strong
-/// one becomes strong. The GPU iterates to the same fixed point; this walks it.
-pub fn hysteresis(classes: &Plane<u32>) -> Plane<u32> {
-    let mut out = classes.clone();
-    let mut stack: Vec<(i64, i64)> = out
-        .coordinates()
-        .filter(|&(c, r)| out.get(c, r) == STRONG_EDGE)
-        .collect();
-    while let Some((c, r)) = stack.pop() {
-        for dr in -1..=1 {
-            for dc in -1..=1 {
-                let (x, y) = (c + dc, r + dr);
-                if out.contains(x, y) && out.get(x, y) == WEAK_EDGE {
-                    out.set(x, y, STRONG_EDGE);
-                    stack.push((x, y));
-                }
-            }
-        }
     }
     out
 }

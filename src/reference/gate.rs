@@ -1,17 +1,9 @@
-//! f64 twins of `shaders/candidates.wgsl` (threshold, border margin, region
-//! of interest: paper §7 steps 2–3), `shaders/gate.wgsl` (edge gating,
-//! gradient-angle gating: step 4) and `shaders/select.wgsl` (non-maximum
-//! suppression among the survivors and compaction: step 5).
-//!
-//! Suppression runs after the gates, among survivors only: a straight edge
-//! responds more strongly than a corner on it (a half-plane fills a
-//! two-quadrant mask), so suppressing over the raw cornerness would let the
-//! edges beside a corner, which the angle gate removes anyway, erase it.
+//! f64 twin of `shaders/gate.wgsl`: edge gating, gradient-angle gating
+//! (paper §7 step 4) of the candidates ([`super::candidates`]).
 
-use crate::corner::Corner;
-use crate::masks::CornerType;
 use crate::plane::Plane;
-use crate::reference::canny::STRONG_EDGE;
+use crate::reference::candidates::candidates;
+use crate::reference::canny_nms::STRONG_EDGE;
 use crate::roi::Roi;
 use crate::symmetry::beats;
 
@@ -39,8 +31,8 @@ pub fn gate(
 }
 
 /// [`gate`] within a region of interest of the plane's size: a masked
-/// pixel never survives, so [`select`] neither lists it nor lets it
-/// suppress an allowed neighbour.
+/// pixel never survives, so [`select`](super::select::select) neither
+/// lists it nor lets it suppress an allowed neighbour.
 pub fn gate_within(
     cornerness: &Plane<f64>,
     max_response: f64,
@@ -58,37 +50,6 @@ pub fn gate_within(
         }
     }
     survivors
-}
-
-/// The pixels that pass the threshold, the border margin and the region of
-/// interest, in row-major order: the cheap half of the gate, which the edge
-/// and angle gates then judge.
-pub fn candidates(
-    cornerness: &Plane<f64>,
-    max_response: f64,
-    params: &GateParams,
-    roi: Option<&Roi>,
-) -> Vec<(i64, i64)> {
-    let threshold = f64::max(
-        params.threshold_relative * max_response,
-        params.threshold_absolute,
-    );
-    let (width, height) = (cornerness.width as i64, cornerness.height as i64);
-    let margin = params.border_margin as i64;
-    cornerness
-        .coordinates()
-        .filter(|&(c, r)| {
-            let response = cornerness.get(c, r);
-            roi.is_none_or(|m| m.allows(c as u32, r as u32))
-                && max_response > 0.0
-                && response > 0.0
-                && response >= threshold
-                && c >= margin
-                && r >= margin
-                && c < width - margin
-                && r < height - margin
-        })
-        .collect()
 }
 
 fn near_edge(edges: &Plane<u32>, c: i64, r: i64, radius: i64) -> bool {
@@ -147,38 +108,6 @@ fn spans_two_orientations(
             turned >= 2
         });
     along_own < 2 && spans
-}
-
-/// Survivors that no other survivor within `nms_radius` beats
-/// ([`crate::symmetry::beats`]), as corners in row-major order. Equal
-/// responses do not suppress each other: any rule that picks one of them
-/// (the first in scan order, say) would depend on the scan's direction, and
-/// so on whether the image was mirrored.
-pub fn select(survivors: &Plane<f64>, types: &Plane<u32>, nms_radius: u32) -> Vec<Corner> {
-    let radius = nms_radius as i64;
-    let mut corners = Vec::new();
-    for (c, r) in survivors.coordinates() {
-        let response = survivors.get(c, r);
-        if response <= 0.0 {
-            continue;
-        }
-        let beaten = (-radius..=radius).any(|dr| {
-            (-radius..=radius).any(|dc| {
-                let (x, y) = (c + dc, r + dr);
-                survivors.contains(x, y) && beats(survivors.get(x, y), response)
-            })
-        });
-        if !beaten {
-            corners.push(Corner {
-                x: c as f32,
-                y: r as f32,
-                response: response as f32,
-                corner_type: CornerType::from_number(types.get(c, r)).expect("type 1..=12"),
-                angle: None,
-            });
-        }
-    }
-    corners
 }
 
 #[cfg(test)]
