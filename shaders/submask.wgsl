@@ -10,9 +10,10 @@
 // reads), then one row of the vertical pass (ring of the W + 1 rows the
 // combination reads), then writes one pixel. No intermediate plane reaches
 // memory: on lavapipe the loads were the cost of the three-pass version (its
-// horizontal, vertical and combine passes took 4 times as long at 1080p),
+// horizontal, vertical and combine passes took 3.4 times as long at 1080p),
 // and the rings live in registers, since every index into them is a
-// constant once the short loops unroll.
+// constant once the short loops unroll (on lavapipe up to n = 6; see
+// config::MAX_HALF_SIZE).
 //
 // The sums are those of `reference::submask::{horizontal_pass,
 // vertical_pass, type_responses}` in the same order: pixels outside the

@@ -2,11 +2,16 @@
 
 use crate::masks::{ConeReference, PAPER_HALF_SIZE, PAPER_Z};
 
-/// The largest mask half-size the GPU shaders accept (a 17×17 mask): the
-/// sub-mask stage keeps 3n + 3 rows of sums per column in registers, which
-/// lavapipe compiles and runs well up to n = 6, 3 times slower than the
-/// three-pass version at n = 8, and at n = 32 (the limit before) took 12 s to
-/// compile and lost a corner the reference found.
+/// The largest mask half-size the GPU shaders accept (a 17×17 mask). The
+/// sub-mask stage keeps 3n + 3 rows of sums a column in private arrays:
+/// lavapipe keeps them in registers up to n = 6; at n = 8 its loops no
+/// longer unroll and the stage is slower than the three passes it replaced
+/// (one 1080p image: 1.72 s against 0.59 s, single runs); at n = 16 the
+/// detector took 12.7 s to compile, and at n = 32 (the limit before) rows
+/// past about 155 steps of a strip's walk came out wrong (2.5–3 times too
+/// large, some infinite), with no index out of bounds: a compiler failure
+/// on large private arrays, cause unknown. n = 8 agreed with the twin even
+/// with strips of 512 rows.
 pub const MAX_HALF_SIZE: usize = 8;
 /// The largest radius of any neighbourhood search (NMS, edge gating).
 pub const MAX_RADIUS: u32 = 16;
@@ -228,7 +233,7 @@ pub struct DetectorConfig {
     /// side (plus an apron wide enough for every filter), with the same
     /// result as in one piece. Default `None`: tiles only for images larger
     /// than the adapter can bind (128 MiB a buffer on lavapipe: about
-    /// 2800×2800).
+    /// 2900×2900).
     pub tile_size: Option<u32>,
 }
 

@@ -5,7 +5,6 @@ use std::fmt::Write;
 use std::process::ExitCode;
 
 use clap::{ArgGroup, Args};
-use optcorner::config::MAX_HALF_SIZE;
 use optcorner::masks::{symmetric_model_mask, CornerType, Mask, TypeMask};
 
 use super::emit;
@@ -114,11 +113,15 @@ pub fn format_mask(mask: &Mask, scale: Option<f64>) -> String {
     text
 }
 
+/// The largest mask printed: masks are built on the CPU, so the GPU's
+/// limit on the half-size (`config::MAX_HALF_SIZE`) does not apply.
+const MAX_SIDE: usize = 65;
+
 fn parse_size(s: &str) -> Result<usize, String> {
     let side: usize = s
         .parse()
         .map_err(|_| format!("`{s}` is not a whole number"))?;
-    let max = 2 * MAX_HALF_SIZE + 1;
+    let max = MAX_SIDE;
     if side < 3 || side.is_multiple_of(2) || side > max {
         return Err(format!(
             "mask side must be odd and between 3 and {max} (2n+1), got {side}"

@@ -1,8 +1,8 @@
 //! The GPU detector: a run records the stages of [`Stage::ORDER`] (decode →
-//! sub-mask passes and their combination (§6–7) → Canny → corner evidence →
-//! maximum → candidates,
-//! gating, selection (§7) → refinement) into one submit and reads its
-//! results back once.
+//! sub-mask passes and their combination (§6–7) → Canny's gradient and
+//! thresholds → corner evidence → maximum → Canny's suppression and
+//! hysteresis → candidates, gating, selection (§7) → refinement) into one
+//! submit and reads its results back once.
 //!
 //! A run covers one plane: the whole image, or a tile of it (see
 //! [`super::tiling`], which records the same stages in phases).
@@ -101,8 +101,7 @@ impl GpuDetector {
     /// Whether a `width × height` image runs in tiles: when `tile_size` is
     /// set, or when its planes exceed what the adapter binds.
     pub fn runs_in_tiles(&self, width: u32, height: u32) -> bool {
-        self.config.tile_size.is_some()
-            || too_large(&self.context, &self.config, width, height).is_some()
+        self.config.tile_size.is_some() || too_large(&self.context, width, height).is_some()
     }
 
     /// Like [`detect`](Self::detect), also saying how the image was laid out.
@@ -202,7 +201,7 @@ impl GpuDetector {
         height: u32,
         f: impl FnOnce(&SizedResources) -> Result<T, Error>,
     ) -> Result<T, Error> {
-        if let Some(reason) = too_large(&self.context, &self.config, width, height) {
+        if let Some(reason) = too_large(&self.context, width, height) {
             return Err(Error::ImageTooLarge {
                 width,
                 height,
@@ -217,7 +216,7 @@ impl GpuDetector {
                     old.capacity_width.max(width),
                     old.capacity_height.max(height),
                 );
-                if too_large(&self.context, &self.config, gw, gh).is_none() {
+                if too_large(&self.context, gw, gh).is_none() {
                     (w, h) = (gw, gh);
                 }
             }

@@ -111,31 +111,24 @@ impl std::ops::Deref for SizedResources {
     }
 }
 
-/// The largest buffer a plane of this size needs, in bytes.
-pub(super) fn largest_buffer(config: &DetectorConfig, width: u32, height: u32) -> u64 {
-    let w = config.half_size as u64 + 1;
-    (width as u64 + w) * (height as u64 + w) * 16
+/// The largest buffer a plane of this size needs, in bytes: the structure
+/// tensor's rows, a vec4 a pixel.
+pub(super) fn largest_buffer(width: u32, height: u32) -> u64 {
+    width as u64 * height as u64 * 16
 }
 
 /// Why a plane of this size cannot run on this adapter in one piece, if so.
-pub(super) fn too_large(
-    context: &GpuContext,
-    config: &DetectorConfig,
-    width: u32,
-    height: u32,
-) -> Option<String> {
+pub(super) fn too_large(context: &GpuContext, width: u32, height: u32) -> Option<String> {
     let s = &context.summary;
-    let largest = largest_buffer(config, width, height);
+    let largest = largest_buffer(width, height);
     let limit = s.max_storage_buffer_binding_size.min(s.max_buffer_size);
     if largest > limit {
         return Some(format!(
             "its largest plane needs {largest} bytes, the adapter binds at most {limit}"
         ));
     }
-    let w = config.half_size as u32 + 1;
     let max_groups = s.max_compute_workgroups_per_dimension;
-    if groups(width.saturating_add(w)) > max_groups || groups(height.saturating_add(w)) > max_groups
-    {
+    if groups(width) > max_groups || groups(height) > max_groups {
         return Some(format!("more than {max_groups} workgroups per dimension"));
     }
     None

@@ -167,10 +167,10 @@ impl GpuDetector {
         let s = &self.context.summary;
         let limit = s.max_storage_buffer_binding_size.min(s.max_buffer_size);
         let mut core = (((limit / 16) as f64).sqrt() as u32).min(MAX_AUTO_CORE + 2 * apron);
-        core = core.saturating_sub(2 * apron + self.config.half_size as u32 + 1);
+        core = core.saturating_sub(2 * apron);
         while core > 16 {
             let side = core + 2 * apron;
-            if too_large(&self.context, &self.config, side, side).is_none() {
+            if too_large(&self.context, side, side).is_none() {
                 return Ok(core);
             }
             core -= 16;
@@ -180,7 +180,7 @@ impl GpuDetector {
             height: 0,
             reason: format!(
                 "the adapter cannot bind even a small tile ({} bytes)",
-                largest_buffer(&self.config, 16 + 2 * apron, 16 + 2 * apron)
+                largest_buffer(16 + 2 * apron, 16 + 2 * apron)
             ),
         })
     }
