@@ -89,8 +89,9 @@ fn check_stages_within(
     checked.push(Stage::Decode);
 
     // The sub-mask stage (§6–7), both passes and the combination, against
-    // its twin: the cornerness closely; the type wherever the best two
-    // responses (from the twin's steps) are further apart than f32 rounding.
+    // its twin's steps (`reference::submask::submask` is these three): the
+    // cornerness closely; the type wherever the best two responses are
+    // further apart than f32 rounding.
     let image = gpu.image.map(|v| v as f64);
     let profiles = SubMaskProfiles::new(config.half_size, config.z);
     let table = CombineTable::new(
@@ -102,7 +103,7 @@ fn check_stages_within(
     let horizontal = submask::horizontal_pass(&image, &profiles);
     let (a, b) = submask::vertical_pass(&horizontal, &image, &profiles);
     let responses = submask::type_responses(&a, &b, &table, image.width, image.height);
-    let (cornerness, types) = submask::submask(&image, &profiles, &table);
+    let (cornerness, types) = submask::combine(&responses);
     // Zero-mean responses cancel large terms: judge them by the terms' size.
     let largest_value = common::max_abs(a.data.iter().chain(&b.data).flatten().copied());
     let largest_weight = table

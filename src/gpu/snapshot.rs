@@ -20,7 +20,6 @@ mod without_snapshots {
     use crate::Error;
 
     /// No value: a production run has no snapshots.
-    #[derive(Clone, Copy)]
     pub enum Snapshots {}
 
     impl Snapshots {
@@ -68,8 +67,7 @@ mod with_snapshots {
         pub fn new(c: &GpuContext, s: &SizedResources) -> Snapshots {
             let snapshot = |label: &str, of: &wgpu::Buffer| {
                 let b = c.storage(label, of.size());
-                c.queue
-                    .write_buffer(&b, 0, &vec![0xFFu8; of.size() as usize]);
+                poison(c, &b);
                 b
             };
             Snapshots {
@@ -83,7 +81,7 @@ mod with_snapshots {
         pub fn poison(&self, c: &GpuContext, s: &SizedResources, statistics: &EdgeStatistics) {
             let statistics = [&statistics.histogram, &statistics.thresholds];
             for b in s.intermediates().into_iter().chain(statistics) {
-                c.queue.write_buffer(b, 0, &vec![0xFFu8; b.size() as usize]);
+                poison(c, b);
             }
         }
 
@@ -105,6 +103,11 @@ mod with_snapshots {
                 e.encoder.copy_buffer_to_buffer(from, 0, to, 0, bytes)
             })
         }
+    }
+
+    /// Fills `b` with `0xFFFFFFFF` words (NaN as f32).
+    fn poison(c: &GpuContext, b: &wgpu::Buffer) {
+        c.queue.write_buffer(b, 0, &vec![0xFFu8; b.size() as usize]);
     }
 
     /// Every intermediate plane of one GPU run.

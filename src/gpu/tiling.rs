@@ -166,7 +166,9 @@ impl GpuDetector {
         }
         let s = &self.context.summary;
         let limit = s.max_storage_buffer_binding_size.min(s.max_buffer_size);
-        let mut core = (((limit / 16) as f64).sqrt() as u32).min(MAX_AUTO_CORE + 2 * apron);
+        let bytes_a_pixel = largest_buffer(1, 1);
+        let mut core =
+            (((limit / bytes_a_pixel) as f64).sqrt() as u32).min(MAX_AUTO_CORE + 2 * apron);
         core = core.saturating_sub(2 * apron);
         while core > 16 {
             let side = core + 2 * apron;

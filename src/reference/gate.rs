@@ -18,8 +18,8 @@ pub fn similar_orientation(a: [f64; 2], b: [f64; 2], angle_cos2: f64) -> bool {
 }
 
 /// The cornerness (or score) where a pixel passes the threshold, the border
-/// margin, the edge gate and the angle gate (each where switched on); 0 elsewhere (every survivor has a positive
-/// response).
+/// margin, the edge gate and the angle gate (each where switched on); 0
+/// elsewhere (every survivor has a positive response).
 pub fn gate(
     cornerness: &Plane<f64>,
     max_response: f64,

@@ -7,7 +7,8 @@ use crate::masks::Mask;
 use crate::plane::Plane;
 use crate::submask::{feature_reads, CombineTable, SubMaskProfiles, FEATURES, VALUES_PER_PIXEL};
 
-/// The first separable pass: over columns `−W..width` and the image rows, (sine, cosh, reversed cosh) forward sums and a centred box.
+/// The first separable pass: over columns `−W..width` and the image rows,
+/// (sine, cosh, reversed cosh) forward sums and a centred box.
 pub fn horizontal_pass(image: &Plane<f64>, profiles: &SubMaskProfiles) -> Plane<[f64; 4]> {
     let n = profiles.half_size as i64;
     let w = n + 1;
