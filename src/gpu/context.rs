@@ -223,18 +223,30 @@ impl GpuContext {
 
     /// A pipeline for the shader's `main`, with its `override` constants set.
     /// Loop bounds are overrides so that the driver can unroll them.
-    pub fn compute_pipeline(
+    ///
+    /// The shaders are this crate's own (`source` is one of
+    /// [`super::shaders`], with constants the host writes from a validated
+    /// configuration), so wgpu's loop bounding is off: on lavapipe its
+    /// counters in every loop doubled the time to build the pipelines
+    /// (BENCHMARKS.md, Speed). Bounds checks stay on.
+    pub(super) fn compute_pipeline(
         &self,
         label: &str,
         source: &str,
         constants: &[(&str, f64)],
     ) -> wgpu::ComputePipeline {
-        let module = self
-            .device
-            .create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(label),
-                source: wgpu::ShaderSource::Wgsl(source.into()),
-            });
+        let mut checks = wgpu::ShaderRuntimeChecks::checked();
+        checks.force_loop_bounding = false;
+        let descriptor = wgpu::ShaderModuleDescriptor {
+            label: Some(label),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
+        };
+        // SAFETY: every loop in `shaders/` ends. Each runs to a constant, to
+        // a radius of at most `config::MAX_RADIUS`, over a strip of the plane, or
+        // up a list's count by a stride of at least one (its workgroups
+        // times their size). That is all that unbounded loops need; the
+        // other checks (bounds) stay on.
+        let module = unsafe { self.device.create_shader_module_trusted(descriptor, checks) };
         self.device
             .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                 label: Some(label),
