@@ -90,6 +90,17 @@ override TIE_TOLERANCE: f32;
 // Which edge (cluster centres u1, u2, unit) the doubled gradient v belongs
 // to: 0, 1, or 2 where it lies as close to both (a pixel on a symmetric
 // corner's bisector), which then counts for neither.
+// The direction along an edge whose doubled gradients sum to `orientation`,
+// pointing the way of `toward`.
+fn along_edge(orientation: vec2<f32>, toward: vec2<f32>) -> vec2<f32> {
+    let normal = 0.5 * atan2(orientation.y, orientation.x);
+    let along = vec2<f32>(-sin(normal), cos(normal));
+    if dot(along, toward) >= 0.0 {
+        return along;
+    }
+    return -along;
+}
+
 fn edge_of(v: vec2<f32>, u1: vec2<f32>, u2: vec2<f32>) -> u32 {
     let to_first = dot(v, u1);
     let to_second = dot(v, u2);
@@ -208,30 +219,43 @@ fn corner_angle(column: i32, row: i32, apex: vec2<f32>) -> vec2<f32> {
     }
     let n1 = unit(gradients[0]);
     let n2 = unit(gradients[1]);
-    // Rays from the apex through each edge's weighted centroid, counting only
-    // the pixels ahead of a first estimate (the tip's pixels behind the apex
-    // pull a centroid off its edge).
+    // Rays from the apex along each edge's orientation (its doubled
+    // gradients weighted by |g|⁶), the way of its weighted centroid, counting
+    // only the pixels ahead of a first estimate (the tip's pixels behind the
+    // apex pull a centroid off its edge).
     let first_ray1 = unit(sides[0]);
     let first_ray2 = unit(sides[1]);
     var ahead1 = vec2<f32>(0.0);
     var ahead2 = vec2<f32>(0.0);
+    var orientation1 = vec2<f32>(0.0);
+    var orientation2 = vec2<f32>(0.0);
     for (var dy = -r; dy <= r; dy++) {
         for (var dx = -r; dx <= r; dx++) {
             let g = gradient_at(column + dx, row + dy);
             let m = dot(g, g);
             let from_apex = vec2<f32>(f32(dx), f32(dy)) - apex;
             if m > 0.0 && dot(from_apex, from_apex) > APEX_ZONE * APEX_ZONE {
-                let edge = edge_of(doubled(g), u1, u2);
-                if edge == 0u && dot(from_apex, first_ray1) > 0.0 {
-                    ahead1 += m * from_apex;
-                } else if edge == 1u && dot(from_apex, first_ray2) > 0.0 {
-                    ahead2 += m * from_apex;
+                let v = doubled(g);
+                let edge = edge_of(v, u1, u2);
+                // |g|⁶ as shares of the window's |g|², which stay in range.
+                let share = m / total;
+                let w = share * share / total;
+                if edge == 0u {
+                    orientation1 += w * v;
+                    if dot(from_apex, first_ray1) > 0.0 {
+                        ahead1 += m * from_apex;
+                    }
+                } else if edge == 1u {
+                    orientation2 += w * v;
+                    if dot(from_apex, first_ray2) > 0.0 {
+                        ahead2 += m * from_apex;
+                    }
                 }
             }
         }
     }
-    let ray1 = unit(ahead1);
-    let ray2 = unit(ahead2);
+    let ray1 = along_edge(orientation1, unit(ahead1));
+    let ray2 = along_edge(orientation2, unit(ahead2));
     let between = acos(clamp(dot(ray1, ray2), -1.0, 1.0)) * DEGREES;
     let sum = ray1 + ray2;
     if dot(sum, sum) < 1e-12 {

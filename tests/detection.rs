@@ -375,10 +375,11 @@ fn opening_angle_and_bisector_are_measured_from_the_edges() {
                     .angle
                     .unwrap_or_else(|| panic!("{what}: no angle for {c:?}"));
                 let turn = (a.bisector_degrees as f64 - want_bisector).abs();
-                // Measured: openings within 2–8° (the narrower the corner,
-                // the wider it reads), bisectors within 1.5°.
+                // Measured: openings within 0.5–4.0° on both backends (with
+                // rays through the edges' centroids instead of along their
+                // orientations: 1.5–7.7°), bisectors within 1.1°.
                 assert!(
-                    (a.opening_degrees as f64 - want_opening).abs() <= 8.0,
+                    (a.opening_degrees as f64 - want_opening).abs() <= 5.0,
                     "{what}: {a:?}"
                 );
                 assert!(turn.min(360.0 - turn) <= 2.0, "{what}: {a:?}");

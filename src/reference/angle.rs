@@ -5,8 +5,11 @@
 //! that both sides of an edge agree and the weight is |g|²), split into two
 //! clusters by 2-means, started from their split along the axis of largest
 //! spread: the two edges. Each edge's mean gradient `n` points
-//! to its bright side; its ray runs from the apex through the edge pixels'
-//! weighted centroid. The opening is the angle between the rays,
+//! to its bright side; its ray runs from the apex along the edge's
+//! orientation, the mean of its doubled gradients weighted by |g|⁶ (its
+//! strongest pixels, on the edge's line, outweigh the blurred ones near
+//! the apex), the way of the edge pixels' weighted centroid. The opening
+//! is the angle between the rays,
 //! measured through the bright side (over 180° for a reflex corner, a dark
 //! object's corner), and the bisector points into the bright side. Angles are
 //! in degrees, counter-clockwise from +x with y up, as the masks are.
@@ -48,6 +51,19 @@ fn normalized(v: [f64; 2]) -> [f64; 2] {
 
 fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
     a[0] * b[0] + a[1] * b[1]
+}
+
+/// The direction along an edge whose doubled gradients sum to `orientation`
+/// (the line across the mean gradient direction), pointing the way of
+/// `toward`.
+fn along_edge(orientation: [f64; 2], toward: [f64; 2]) -> [f64; 2] {
+    let normal = 0.5 * orientation[1].atan2(orientation[0]);
+    let along = [-normal.sin(), normal.cos()];
+    if dot(along, toward) >= 0.0 {
+        along
+    } else {
+        [-along[0], -along[1]]
+    }
 }
 
 /// 2-means' start: the window's doubled gradients (as unit vectors weighted
@@ -170,14 +186,14 @@ pub fn corner_angle(
     }
     let (n1, n2) = (normalized(gradients[0]), normalized(gradients[1]));
     // Each edge's pixels straddle its line, so their |g|²-weighted centroid
-    // lies on it: the ray runs from the apex through that centroid. (The
-    // mean gradient would do too, but the blurred pixels at the apex, where
-    // the two edges' gradients blend, bias it towards the other edge.)
-    // Pixels behind the apex (at the tip of a narrow corner, where the
-    // blurred gradients of both edges meet) pull a centroid off its edge:
-    // recompute each centroid from the pixels ahead of its first estimate.
+    // lies on it, and says which way from the apex the edge runs. Pixels
+    // behind the apex (at the tip of a narrow corner, where the blurred
+    // gradients of both edges meet) pull a centroid off its edge: recompute
+    // each centroid from the pixels ahead of its first estimate. The ray's
+    // direction is the edge's orientation, not the line to the centroid,
+    // which moves with every error of the apex.
     let first_rays = [normalized(sides[0]), normalized(sides[1])];
-    let mut ahead = [[0.0; 2]; 2];
+    let (mut ahead, mut orientations) = ([[0.0; 2]; 2], [[0.0; 2]; 2]);
     for p in pixels
         .iter()
         .filter(|p| dot(p.offset, p.offset) > APEX_ZONE * APEX_ZONE)
@@ -185,6 +201,13 @@ pub fn corner_angle(
         let Some(k) = edge_of(p.doubled, first, second) else {
             continue;
         };
+        // |g|⁶ as shares of the window's |g|², which stay in f32's range.
+        let share = p.weight / total;
+        let w = share * share / total;
+        orientations[k] = [
+            orientations[k][0] + w * p.doubled[0],
+            orientations[k][1] + w * p.doubled[1],
+        ];
         if dot(p.offset, first_rays[k]) > 0.0 {
             ahead[k] = [
                 ahead[k][0] + p.weight * p.offset[0],
@@ -192,7 +215,8 @@ pub fn corner_angle(
             ];
         }
     }
-    let (u1, u2) = (normalized(ahead[0]), normalized(ahead[1]));
+    let u1 = along_edge(orientations[0], normalized(ahead[0]));
+    let u2 = along_edge(orientations[1], normalized(ahead[1]));
     let between = dot(u1, u2).clamp(-1.0, 1.0).acos().to_degrees();
     let sum = [u1[0] + u2[0], u1[1] + u2[1]];
     if dot(sum, sum) < 1e-12 {
