@@ -237,21 +237,43 @@ impl GpuContext {
     ) -> wgpu::ComputePipeline {
         let mut checks = wgpu::ShaderRuntimeChecks::checked();
         checks.force_loop_bounding = false;
-        let descriptor = wgpu::ShaderModuleDescriptor {
-            label: Some(label),
-            source: wgpu::ShaderSource::Wgsl(source.into()),
-        };
+        let descriptor = shader_descriptor(label, source);
         // SAFETY: every loop in `shaders/` ends. Each runs to a constant, to
         // a radius of at most `config::MAX_RADIUS`, over a strip of the plane, or
         // up a list's count by a stride of at least one (its workgroups
         // times their size). That is all that unbounded loops need; the
         // other checks (bounds) stay on.
         let module = unsafe { self.device.create_shader_module_trusted(descriptor, checks) };
+        self.pipeline_for(label, &module, constants)
+    }
+
+    /// [`compute_pipeline`](Self::compute_pipeline) with wgpu's loop
+    /// bounding on, for the one shader that runs faster with it (the
+    /// sub-mask stage's strip walk: 12 % on lavapipe, BENCHMARKS.md, Speed),
+    /// at the cost of a longer build.
+    pub(super) fn compute_pipeline_loop_bounded(
+        &self,
+        label: &str,
+        source: &str,
+        constants: &[(&str, f64)],
+    ) -> wgpu::ComputePipeline {
+        let module = self
+            .device
+            .create_shader_module(shader_descriptor(label, source));
+        self.pipeline_for(label, &module, constants)
+    }
+
+    fn pipeline_for(
+        &self,
+        label: &str,
+        module: &wgpu::ShaderModule,
+        constants: &[(&str, f64)],
+    ) -> wgpu::ComputePipeline {
         self.device
             .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                 label: Some(label),
                 layout: None,
-                module: &module,
+                module,
                 entry_point: Some("main"),
                 compilation_options: wgpu::PipelineCompilationOptions {
                     constants,
@@ -443,5 +465,12 @@ impl GpuContext {
     /// The whole of `buffer`.
     pub fn read_all<T: Pod>(&self, buffer: &wgpu::Buffer) -> Result<Vec<T>, Error> {
         self.read(buffer, 0, buffer.size())
+    }
+}
+
+fn shader_descriptor<'a>(label: &'a str, source: &'a str) -> wgpu::ShaderModuleDescriptor<'a> {
+    wgpu::ShaderModuleDescriptor {
+        label: Some(label),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
     }
 }

@@ -37,7 +37,7 @@ impl Submask {
         let source = shaders::with_const_u32(&source, "STRIP", STRIP_ROWS);
         let source = shaders::with_const_array(&source, "WEIGHTS", "vec4<f32>", &weights);
         Submask {
-            pipeline: c.compute_pipeline("submask", &source, &[]),
+            pipeline: c.compute_pipeline_loop_bounded("submask", &source, &[]),
         }
     }
 
