@@ -376,13 +376,23 @@ fn every_stage_matches_its_f64_twin_on_awkward_sizes() {
     };
     let mut corners_seen = 0;
     let mut edges_seen = 0;
+    let mut wins = [0usize; 13];
     for (i, &(w, h)) in common::AWKWARD_SIZES.iter().enumerate() {
         let image = awkward_image(i, w, h);
         let stages = check_stages(&detector, &image.as_gray_input(), (w, h));
         corners_seen += stages.corners.len();
         edges_seen += stages.edges.data.iter().filter(|&&e| e == 2).count();
+        for &t in &stages.types.data {
+            wins[t as usize] += 1;
+        }
     }
-    eprintln!("corners {corners_seen}, edge pixels {edges_seen}");
+    eprintln!("corners {corners_seen}, edge pixels {edges_seen}, wins by type {wins:?}");
+    // The sub-mask stage is compared through the winning type and its
+    // response: each type must win somewhere for its sub-mask sums to be
+    // checked at all (measured: each wins at 19 800 to 45 100 pixels).
+    for (t, &n) in wins.iter().enumerate().skip(1) {
+        assert!(n >= 1000, "type {t} wins at only {n} pixels: {wins:?}");
+    }
     // The gating comparisons mean something only if something got through.
     assert!(
         corners_seen > 10,
@@ -500,9 +510,22 @@ fn stages_match_for_u16_and_f32_inputs_and_other_mask_sizes() {
         }) else {
             return;
         };
-        check_stages(&detector, &blocks.as_gray_input(), (97, 61));
+        let mut wins = [0usize; 13];
+        let wide = check_stages(&detector, &blocks.as_gray_input(), (97, 61));
         let tall = common::random_blocks(13, 150, 4);
-        check_stages(&detector, &tall.as_gray_input(), (13, 150));
+        let tall = check_stages(&detector, &tall.as_gray_input(), (13, 150));
+        for &t in wide.types.data.iter().chain(&tall.types.data) {
+            wins[t as usize] += 1;
+        }
+        eprintln!("n = {half_size}: wins by type {wins:?}");
+        // Each type's sums are compared only where it wins (measured: each
+        // wins at 316 pixels or more).
+        for (t, &n) in wins.iter().enumerate().skip(1) {
+            assert!(
+                n >= 50,
+                "n = {half_size}: type {t} wins at only {n} pixels: {wins:?}"
+            );
+        }
     }
 }
 
