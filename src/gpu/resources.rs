@@ -7,7 +7,7 @@ use bytemuck::{Pod, Zeroable};
 
 use super::context::GpuContext;
 use super::params::Params;
-use super::stages::{StageGroups, Stages};
+use super::stages::{Stage, StageGroups, Stages};
 use crate::canny_codes::BINS;
 use crate::config::DetectorConfig;
 use crate::Error;
@@ -60,7 +60,8 @@ pub(super) struct Buffers {
     pub params: wgpu::Buffer,
     pub words: wgpu::Buffer,
     pub image: wgpu::Buffer,
-    /// The structure tensor's sums along rows (the evidence stages).
+    /// The structure tensor's sums along rows (the evidence stages; a
+    /// placeholder where they do not run).
     pub tensor_rows: wgpu::Buffer,
     pub cornerness: wgpu::Buffer,
     pub types: wgpu::Buffer,
@@ -112,7 +113,8 @@ impl std::ops::Deref for SizedResources {
 }
 
 /// The largest buffer a plane of this size needs, in bytes: the structure
-/// tensor's rows, a vec4 a pixel.
+/// tensor's rows, a vec4 a pixel (where the evidence stages run; the bound
+/// holds for every configuration).
 pub(super) fn largest_buffer(width: u32, height: u32) -> u64 {
     width as u64 * height as u64 * 16
 }
@@ -157,7 +159,14 @@ impl SizedResources {
             }),
             words: c.storage("input words", pixels * 4),
             image: c.storage("image", pixels * 4),
-            tensor_rows: c.storage("structure tensor rows", pixels * 16),
+            tensor_rows: c.storage(
+                "structure tensor rows",
+                if Stage::StructureTensor.runs_with(config) {
+                    pixels * 16
+                } else {
+                    4
+                },
+            ),
             cornerness: c.storage("cornerness", pixels * 4),
             types: c.storage("types", pixels * 4),
             maximum: c.storage("maximum", 4),

@@ -116,8 +116,8 @@ mod with_snapshots {
         /// The sub-mask stage's cornerness.
         pub cornerness: Plane<f32>,
         pub types: Plane<u32>,
-        /// The structure tensor's sums along rows, `(xx, xy, yy, 0)` (only where
-        /// the evidence stages ran).
+        /// The structure tensor's sums along rows, `(xx, xy, yy, 0)` (where
+        /// the evidence stages ran; else empty).
         pub tensor_rows: Plane<[f32; 4]>,
         /// What the maximum, the gates and the suppression rank: the evidence
         /// score where the evidence stages ran, else the cornerness.
@@ -164,6 +164,7 @@ mod with_snapshots {
             (width, height): (usize, usize),
             corners: Vec<Corner>,
             (histogram, edge_thresholds): (Vec<u32>, EdgeThresholdsUsed),
+            evidence: bool,
         ) -> Result<GpuStages, Error> {
             let pixels = (width * height) as u64;
             let read = |b: &wgpu::Buffer, elements: u64, size: u64| -> Result<Vec<f32>, Error> {
@@ -192,7 +193,11 @@ mod with_snapshots {
                 image: Plane::new(width, height, read(&s.image, pixels, 4)?),
                 cornerness: Plane::new(width, height, read(&snapshots.cornerness, pixels, 4)?),
                 types: Plane::new(width, height, read_u32(&s.types)?),
-                tensor_rows: Plane::new(width, height, vec4(read(&s.tensor_rows, pixels, 16)?)),
+                tensor_rows: if evidence {
+                    Plane::new(width, height, vec4(read(&s.tensor_rows, pixels, 16)?))
+                } else {
+                    Plane::new(0, 0, Vec::new())
+                },
                 score: Plane::new(width, height, read(&s.cornerness, pixels, 4)?),
                 maximum: decode_ordered(maximum[0]),
                 smoothed_rows: Plane::new(width, height, read(&s.smoothed_rows, pixels, 4)?),
@@ -262,6 +267,7 @@ mod with_snapshots {
                     size,
                     corners,
                     (histogram, used),
+                    Stage::StructureTensor.runs_with(&self.config),
                 )
             })
         }
