@@ -87,9 +87,6 @@ fn refined_offset(column: i32, row: i32) -> vec2<f32> {
 // The tie tolerance of `symmetry::TIE_TOLERANCE`.
 override TIE_TOLERANCE: f32;
 
-// Which edge (cluster centres u1, u2, unit) the doubled gradient v belongs
-// to: 0, 1, or 2 where it lies as close to both (a pixel on a symmetric
-// corner's bisector), which then counts for neither.
 // The direction along an edge whose doubled gradients sum to `orientation`,
 // pointing the way of `toward`.
 fn along_edge(orientation: vec2<f32>, toward: vec2<f32>) -> vec2<f32> {
@@ -101,6 +98,9 @@ fn along_edge(orientation: vec2<f32>, toward: vec2<f32>) -> vec2<f32> {
     return -along;
 }
 
+// Which edge (cluster centres u1, u2, unit) the doubled gradient v belongs
+// to: 0, 1, or 2 where it lies as close to both (a pixel on a symmetric
+// corner's bisector), which then counts for neither.
 fn edge_of(v: vec2<f32>, u1: vec2<f32>, u2: vec2<f32>) -> u32 {
     let to_first = dot(v, u1);
     let to_second = dot(v, u2);

@@ -361,6 +361,13 @@ fn check_stages_within(
 /// The `i`-th test image at an awkward size: flat blocks and pure noise in
 /// turn (low-contrast images put Sobel's f32 rounding near its tolerance,
 /// which judges by the output's size).
+/// Adds up the pixels each type (1–12, which `check_stages` asserts) wins.
+fn count_wins(wins: &mut [usize; 13], stages: &GpuStages) {
+    for &t in &stages.types.data {
+        wins[t as usize] += 1;
+    }
+}
+
 fn awkward_image(i: usize, w: u32, h: u32) -> image::GrayImage {
     if i.is_multiple_of(2) {
         common::random_blocks(w, h, 7 + i as u64)
@@ -382,9 +389,7 @@ fn every_stage_matches_its_f64_twin_on_awkward_sizes() {
         let stages = check_stages(&detector, &image.as_gray_input(), (w, h));
         corners_seen += stages.corners.len();
         edges_seen += stages.edges.data.iter().filter(|&&e| e == 2).count();
-        for &t in &stages.types.data {
-            wins[t as usize] += 1;
-        }
+        count_wins(&mut wins, &stages);
     }
     eprintln!("corners {corners_seen}, edge pixels {edges_seen}, wins by type {wins:?}");
     // The sub-mask stage is compared through the winning type and its
@@ -514,9 +519,8 @@ fn stages_match_for_u16_and_f32_inputs_and_other_mask_sizes() {
         let wide = check_stages(&detector, &blocks.as_gray_input(), (97, 61));
         let tall = common::random_blocks(13, 150, 4);
         let tall = check_stages(&detector, &tall.as_gray_input(), (13, 150));
-        for &t in wide.types.data.iter().chain(&tall.types.data) {
-            wins[t as usize] += 1;
-        }
+        count_wins(&mut wins, &wide);
+        count_wins(&mut wins, &tall);
         eprintln!("n = {half_size}: wins by type {wins:?}");
         // Each type's sums are compared only where it wins (measured: each
         // wins at 316 pixels or more).

@@ -121,10 +121,9 @@ fn parse_size(s: &str) -> Result<usize, String> {
     let side: usize = s
         .parse()
         .map_err(|_| format!("`{s}` is not a whole number"))?;
-    let max = MAX_SIDE;
-    if side < 3 || side.is_multiple_of(2) || side > max {
+    if side < 3 || side.is_multiple_of(2) || side > MAX_SIDE {
         return Err(format!(
-            "mask side must be odd and between 3 and {max} (2n+1), got {side}"
+            "mask side must be odd and between 3 and {MAX_SIDE} (2n+1), got {side}"
         ));
     }
     Ok(side)

@@ -1,5 +1,4 @@
-//! f64 twin of `shaders/decode.wgsl`: the input's pixels to grey levels on
-//! the 0–255 scale, with non-finite pixels (NaN, ±∞) as 0.
+//! f64 twin of `shaders/decode.wgsl`.
 
 use crate::input::GrayInput;
 use crate::plane::Plane;
