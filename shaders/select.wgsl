@@ -1,6 +1,6 @@
 // Paper §7 step 5 and what every user expects beyond it: non-maximum
 // suppression among the gate's survivors (which are all on the candidate list
-// of candidates.wgsl, the list this stage walks) over a square radius (a survivor
+// of candidates.wgsl, the list this stage walks) over a disc (a survivor
 // falls only to one that beats it: equal responses do not suppress each
 // other, so no tie depends on the scan's direction), then compaction into a list with an atomic counter. The list's
 // order depends on scheduling; the host sorts it. On a tile, only the core is
@@ -37,7 +37,8 @@ fn is_local_maximum(p: vec2<i32>, response: f32) -> bool {
     for (var dy = -radius; dy <= radius; dy++) {
         for (var dx = -radius; dx <= radius; dx++) {
             let q = p + vec2<i32>(dx, dy);
-            if q.x >= 0 && q.y >= 0 && q.x < i32(params.width) && q.y < i32(params.height) {
+            let within = dx * dx + dy * dy <= radius * radius;
+            if within && q.x >= 0 && q.y >= 0 && q.x < i32(params.width) && q.y < i32(params.height) {
                 let other = survivors[u32(q.y) * params.width + u32(q.x)];
                 if beats(other, response) {
                     return false;

@@ -205,8 +205,11 @@ pub struct DetectorConfig {
     /// image, about 0.09 at a 165° corner and 0.64 at a right angle.
     /// Default 0.05 (0: off).
     pub evidence_min_ratio: f64,
-    /// Non-maximum suppression of the cornerness over a square of this radius,
-    /// in pixels (0: none, as in the paper). Default 3.
+    /// Non-maximum suppression of the cornerness over a disc of this radius,
+    /// in pixels (0: none, as in the paper), and the spacing of the list: a
+    /// corner that refinement brought within this distance of a stronger
+    /// one is dropped, so no two listed corners are closer unless their
+    /// responses tie. Default 3.
     pub nms_radius: u32,
     /// Corners closer than this many pixels to the image border are dropped.
     /// Filters read replicated border pixels, so an edge that leaves the

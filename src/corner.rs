@@ -2,6 +2,7 @@
 
 use crate::config::DetectorConfig;
 use crate::masks::CornerType;
+use crate::symmetry::beats;
 
 /// A detected corner. Coordinates are pixel centres: `x` is the column, `y`
 /// the row (rows grow downward), both from 0 at the top-left pixel.
@@ -66,10 +67,12 @@ pub(crate) fn merge_and_sort(corners: &mut Vec<Corner>) {
 }
 
 /// The last cut of every backend, on a list sorted strongest first: the
+/// spacing of [`space_out`] at [`DetectorConfig::nms_radius`], then the
 /// spread over the grid of [`DetectorConfig::cell_size`], then
 /// [`DetectorConfig::max_corners`]. A corner's cell is the one holding its
 /// pixel (pixel `i` spans `[i − ½, i + ½)`).
 pub(crate) fn keep_strongest(corners: &mut Vec<Corner>, config: &DetectorConfig) {
+    space_out(corners, config.nms_radius);
     if let Some(size) = config.cell_size {
         let cell = |v: f32| ((f64::from(v) + 0.5) / f64::from(size)).floor() as i64;
         let mut kept = std::collections::HashMap::<(i64, i64), u32>::new();
@@ -82,6 +85,48 @@ pub(crate) fn keep_strongest(corners: &mut Vec<Corner>, config: &DetectorConfig)
     if let Some(k) = config.max_corners {
         corners.truncate(k);
     }
+}
+
+/// Drops every corner of a list sorted strongest first that a stronger
+/// corner still listed ([`beats`]) lies within `radius` of, at the refined
+/// positions. Suppression keeps each pixel that no stronger one within the
+/// radius beats, but refinement moves them: at a junction the several
+/// maxima of the evidence's ridges, a little over the radius apart, move to
+/// the one apex and would all be listed (issue 9: `junctions` AP at σ = 0
+/// 0.985 → 1.000). A corner is judged only by corners that beat it, which
+/// come before it in the list, so the result does not depend on how ties
+/// are ordered.
+fn space_out(corners: &mut Vec<Corner>, radius: u32) {
+    use std::collections::HashMap;
+    if radius == 0 {
+        return;
+    }
+    let r = f64::from(radius);
+    let cell = |c: &Corner| {
+        (
+            (f64::from(c.x) / r).floor() as i64,
+            (f64::from(c.y) / r).floor() as i64,
+        )
+    };
+    let mut listed: HashMap<(i64, i64), Vec<Corner>> = HashMap::new();
+    corners.retain(|c| {
+        let (cx, cy) = cell(c);
+        let crowded = (-1..=1).any(|dy| {
+            (-1..=1).any(|dx| {
+                listed.get(&(cx + dx, cy + dy)).is_some_and(|near| {
+                    near.iter().any(|k| {
+                        let d2 = (f64::from(k.x) - f64::from(c.x)).powi(2)
+                            + (f64::from(k.y) - f64::from(c.y)).powi(2);
+                        d2 <= r * r && beats(f64::from(k.response), f64::from(c.response))
+                    })
+                })
+            })
+        });
+        if !crowded {
+            listed.entry((cx, cy)).or_default().push(*c);
+        }
+        !crowded
+    });
 }
 
 /// The corners in groups of one type whose members lie within
@@ -170,5 +215,55 @@ fn mean_of(group: &[Corner]) -> Corner {
         response: group.iter().map(|c| c.response).fold(f32::MIN, f32::max),
         corner_type: group[0].corner_type,
         angle,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn corner(x: f32, y: f32, response: f32) -> Corner {
+        Corner {
+            x,
+            y,
+            response,
+            corner_type: CornerType::QuadrantI,
+            angle: None,
+        }
+    }
+
+    fn spaced(list: &[Corner]) -> Vec<(f32, f32)> {
+        let mut list = list.to_vec();
+        space_out(&mut list, 3);
+        list.iter().map(|c| (c.x, c.y)).collect()
+    }
+
+    #[test]
+    fn spacing_drops_what_a_stronger_listed_corner_crowds() {
+        let list = [
+            corner(0.0, 0.0, 10.0),
+            corner(10.0, 10.0, 9.0),
+            // Ties the one before within the tolerance, 2 px from it: both
+            // stay.
+            corner(12.0, 10.0, 9.0 * (1.0 - 5e-5)),
+            // 2.9 px from the strongest, across a cell boundary.
+            corner(2.05, -2.05, 8.0),
+            // 2.9 px from the one just dropped, 4.1 from the strongest: a
+            // dropped corner crowds nothing.
+            corner(4.1, 0.0, 7.0),
+        ];
+        assert_eq!(
+            spaced(&list),
+            vec![(0.0, 0.0), (10.0, 10.0), (12.0, 10.0), (4.1, 0.0)]
+        );
+        // The order of tied corners decides nothing.
+        let mut swapped = list;
+        swapped.swap(1, 2);
+        let mut got = spaced(&swapped);
+        got.sort_by(|a, b| a.0.total_cmp(&b.0));
+        assert_eq!(
+            got,
+            vec![(0.0, 0.0), (4.1, 0.0), (10.0, 10.0), (12.0, 10.0)]
+        );
     }
 }

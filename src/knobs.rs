@@ -467,7 +467,8 @@ pub static KNOBS: &[Knob] = &[
         aliases: &[],
         value_name: "PX",
         unit: "px",
-        doc: "Non-maximum suppression radius among survivors (0: none).",
+        doc: "Non-maximum suppression radius among survivors, a disc, and the list's spacing \
+              after refinement (0: none).",
         kind: RADIUS,
         unset: None,
         get: |c| KnobValue::Whole(c.nms_radius.into()),

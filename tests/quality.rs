@@ -8,6 +8,9 @@
 mod common;
 
 #[allow(dead_code)]
+#[path = "../examples/bench/families.rs"]
+mod families;
+#[allow(dead_code)]
 #[path = "../examples/bench/metrics.rs"]
 mod metrics;
 #[allow(dead_code)]
@@ -339,4 +342,48 @@ fn corners_repeat_under_rotation_and_resampling() {
         rates[0],
         rates[1]
     );
+}
+
+/// Issue 9: a junction is listed once. The evidence's ridges at a T, Y or X
+/// junction hold several maxima a little over the suppression radius
+/// apart, and refinement brings them to the one apex; the list's spacing
+/// (`nms_radius` among the refined positions) keeps the strongest. Without
+/// it, the `junctions` family's AP at σ = 0 was 0.985 and duplicates were
+/// its false corners.
+#[test]
+fn junctions_are_listed_once() {
+    let config = DetectorConfig::default();
+    let detector = Detector::new(config, Backend::Reference).unwrap();
+    let (mut junctions, mut repeated, mut crowded) = (0, 0, 0);
+    for k in 0..4u64 {
+        // Seeds the benchmark's splits do not use.
+        let scene = families::family_scene("junctions", 7000 + k, 256, k % 2 == 0);
+        let image = image::GrayImage::from_fn(256, 256, |c, r| {
+            image::Luma([scene.levels[(r * 256 + c) as usize].round() as u8])
+        });
+        let corners = detector.detect(&image).unwrap();
+        for point in scene.truth.iter().filter(|t| t.junction) {
+            junctions += 1;
+            let near = corners
+                .iter()
+                .filter(|c| (c.x as f64 - point.corner.x).hypot(c.y as f64 - point.corner.y) <= 2.0)
+                .count();
+            repeated += usize::from(near > 1);
+        }
+        for (i, a) in corners.iter().enumerate() {
+            for b in &corners[i + 1..] {
+                let close = (a.x - b.x).hypot(a.y - b.y) <= config.nms_radius as f32;
+                let tie = !optcorner::symmetry::beats(a.response as f64, b.response as f64)
+                    && !optcorner::symmetry::beats(b.response as f64, a.response as f64);
+                crowded += usize::from(close && !tie);
+            }
+        }
+    }
+    eprintln!("{junctions} junctions, {repeated} listed more than once, {crowded} crowded pairs");
+    assert!(junctions >= 30, "only {junctions} junctions");
+    assert_eq!(
+        crowded, 0,
+        "corners closer than nms_radius to a stronger one"
+    );
+    assert_eq!(repeated, 0, "junctions with two corners within 2 px");
 }

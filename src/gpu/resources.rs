@@ -146,9 +146,9 @@ impl SizedResources {
         capacity_height: u32,
     ) -> Result<SizedResources, Error> {
         let pixels = capacity_width as u64 * capacity_height as u64;
-        let r = config.nms_radius + 1;
-        let corner_capacity = (capacity_width.div_ceil(r) as u64
-            * capacity_height.div_ceil(r) as u64)
+        let side = maximum_block(config.nms_radius);
+        let corner_capacity = (capacity_width.div_ceil(side) as u64
+            * capacity_height.div_ceil(side) as u64)
             .min(pixels) as u32;
         let buffers = Buffers {
             params: c.device.create_buffer(&wgpu::BufferDescriptor {
@@ -251,4 +251,17 @@ impl ReadBackLayout {
     pub fn angles(corner_capacity: u32) -> u64 {
         Self::CORNERS + corner_capacity as u64 * 16
     }
+}
+
+/// The side of the squares that hold at most one corner each when
+/// suppression runs over a disc of `radius`: any two pixels of a square of
+/// side `k + 1` with `2k² ≤ radius²` lie within the disc of each other, so
+/// one beats the other (equal responses, which suppress nothing, can exceed
+/// it, as they could with any shape).
+fn maximum_block(radius: u32) -> u32 {
+    let mut k = 0;
+    while 2 * (k + 1) * (k + 1) <= radius * radius {
+        k += 1;
+    }
+    k + 1
 }
