@@ -1,8 +1,8 @@
 // Sub-pixel corner positions and corner angles (see `reference::refine` and
 // `reference::angle` for the why). Positions: the
 // least-squares meeting point of the lines g · (x − q) = 0 through every
-// pixel q of a window around the detection, each perpendicular to its
-// gradient g. Ill-conditioned windows (one edge direction) and points beyond
+// pixel q of a round window around the detection (within radius + ½), each
+// perpendicular to its gradient g. Ill-conditioned windows (one edge direction) and points beyond
 // twice the window's radius keep the detection. One invocation a listed corner.
 
 struct Corner {
@@ -58,6 +58,9 @@ fn refined_offset(column: i32, row: i32) -> vec2<f32> {
     var b1 = 0.0;
     for (var dy = -r; dy <= r; dy++) {
         for (var dx = -r; dx <= r; dx++) {
+            if dx * dx + dy * dy > r * r + r {
+                continue;
+            }
             let g = gradient_at(column + dx, row + dy);
             let xx = g.x * g.x;
             let xy = g.x * g.y;

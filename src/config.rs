@@ -217,10 +217,12 @@ pub struct DetectorConfig {
     /// everything, as in the paper.
     pub border_margin: u32,
     /// Sub-pixel refinement: each corner moves to where the edges in a
-    /// window of this radius (pixels) meet, in least squares (see
-    /// [`crate::reference::refine`]). 0 keeps whole-pixel maxima, as in the
-    /// paper. Default 4: wider than the paper's mask half-size, since acute
-    /// corners peak up to that far inside their apex.
+    /// round window of this radius (pixels, the pixels within radius + ½)
+    /// meet, in least squares (see [`crate::reference::refine`]); the
+    /// opening angle reads the square of this radius. 0 keeps whole-pixel
+    /// maxima, as in the paper. Default 5: wider than the paper's mask
+    /// half-size, since acute corners peak up to that far inside their
+    /// apex, and blurred ones farther.
     pub refine_radius: u32,
     /// Spread: divide the image into square cells of this many pixels a
     /// side (from the top-left corner) and keep at most
@@ -260,7 +262,7 @@ impl Default for DetectorConfig {
             evidence_min_ratio: 0.05,
             nms_radius: 3,
             border_margin: 4,
-            refine_radius: 4,
+            refine_radius: 5,
             cell_size: None,
             max_per_cell: 1,
             max_corners: None,

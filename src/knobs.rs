@@ -493,7 +493,7 @@ pub static KNOBS: &[Knob] = &[
         aliases: &[],
         value_name: "PX",
         unit: "px",
-        doc: "Sub-pixel refinement window radius (0: whole-pixel maxima).",
+        doc: "Sub-pixel refinement window radius, a disc (0: whole-pixel maxima).",
         kind: RADIUS,
         unset: None,
         get: |c| KnobValue::Whole(c.refine_radius.into()),

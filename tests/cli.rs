@@ -405,7 +405,7 @@ fn help_shows_defaults() {
         ("--evidence-noise-multiple", "2", "0"),
         ("--nms-radius", "3", "0"),
         ("--border-margin", "4", "0"),
-        ("--refine-radius", "4", "0"),
+        ("--refine-radius", "5", "0"),
         ("--cell-size", "none", "none"),
         ("--max-per-cell", "1", "1"),
         ("--max-corners", "all", "all"),

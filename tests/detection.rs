@@ -323,10 +323,22 @@ fn non_finite_float_pixels_count_as_zero() {
     }
 }
 
+/// Within 0.5 px of the apex, and 0.75 px for a 40° corner at any
+/// orientation: its maximum lies farthest inside. Measured with the round
+/// window of radius 5: 0.62–0.70 px at 40° (bisector 0°, 45°, 130°), 0.31
+/// at 60°, 0.21 at 90°, 0.10 at 120°. The square window of radius 4 before
+/// it gave 0.48 at 40° along an axis but 0.82–0.84 between the axes.
 #[test]
 fn refined_positions_sit_on_the_apex_for_acute_and_obtuse_corners() {
     for detector in detectors() {
-        for (angle, bisector) in [(40.0, 0.0), (60.0, 100.0), (90.0, 200.0), (120.0, 300.0)] {
+        for (angle, bisector) in [
+            (40.0, 0.0),
+            (40.0, 45.0),
+            (40.0, 130.0),
+            (60.0, 100.0),
+            (90.0, 200.0),
+            (120.0, 300.0),
+        ] {
             let (ax, ay) = (32.3, 31.6);
             let image = scene(50.0, 170.0, 0.0, 9, wedge(ax, ay, bisector, angle));
             let corners = detector.detect(&image).unwrap();
@@ -335,8 +347,9 @@ fn refined_positions_sit_on_the_apex_for_acute_and_obtuse_corners() {
                 .iter()
                 .map(|c| ((c.x as f64 - ax).powi(2) + (c.y as f64 - ay).powi(2)).sqrt())
                 .fold(f64::INFINITY, f64::min);
+            let bound = if angle < 45.0 { 0.75 } else { 0.5 };
             assert!(
-                best <= 0.5,
+                best <= bound,
                 "{what}: nearest corner {best:.2} px from the apex in {corners:?}"
             );
         }

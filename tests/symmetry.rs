@@ -248,6 +248,10 @@ fn edge_maps_commute_with_every_symmetry() {
 /// the list holds it once per type, and that under every symmetry.
 #[test]
 fn an_x_junction_is_one_corner_of_each_diagonal_type() {
+    // The junctions lie between pixels, and the round refinement window
+    // about a pixel beside one is not symmetric about it: measured 0.003–0.004
+    // px off (the square window gave them within 1e-3).
+    const JUNCTION_TOLERANCE: f32 = 0.01;
     let (width, height, cell_x, cell_y) = (150u32, 97u32, 23u32, 19u32);
     let board = image::GrayImage::from_fn(width, height, |x, y| {
         image::Luma([if (x / cell_x + y / cell_y) % 2 == 0 {
@@ -269,7 +273,7 @@ fn an_x_junction_is_one_corner_of_each_diagonal_type() {
         let (inner, cut): (Vec<&Corner>, Vec<&Corner>) = corners.iter().partition(|c| {
             junctions
                 .iter()
-                .any(|&(x, y)| distance(c, x, y) <= POSITION_TOLERANCE)
+                .any(|&(x, y)| distance(c, x, y) <= JUNCTION_TOLERANCE)
         });
         let last_row = (height / cell_y * cell_y) as f32 - 0.5;
         assert_eq!(inner.len(), 2 * junctions.len(), "{:?}", detector.backend());
@@ -281,7 +285,7 @@ fn an_x_junction_is_one_corner_of_each_diagonal_type() {
         for &(x, y) in &junctions {
             let mut types: Vec<u32> = corners
                 .iter()
-                .filter(|c| distance(c, x, y) <= POSITION_TOLERANCE)
+                .filter(|c| distance(c, x, y) <= JUNCTION_TOLERANCE)
                 .map(|c| c.corner_type.number())
                 .collect();
             types.sort();

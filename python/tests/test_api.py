@@ -118,7 +118,7 @@ def test_config_is_the_cli_parameters_object():
         "edge_radius": 2, "angle_tolerance_degrees": 10.0, "edge_gate": False,
         "angle_gate": False, "evidence_weight": 0.9, "evidence_sigma": 1.5,
         "evidence_noise_multiple": 2.0, "evidence_min_ratio": 0.05, "nms_radius": 3,
-        "border_margin": 4, "refine_radius": 4, "cell_size": None, "max_per_cell": 1,
+        "border_margin": 4, "refine_radius": 5, "cell_size": None, "max_per_cell": 1,
         "max_corners": None, "tile_size": None,
     }  # fmt: skip
 
