@@ -265,3 +265,25 @@ fn maximum_block(radius: u32) -> u32 {
     }
     k + 1
 }
+
+#[cfg(test)]
+mod tests {
+    use super::maximum_block;
+
+    #[test]
+    fn a_block_of_that_side_lies_within_the_disc_and_a_larger_one_does_not() {
+        for radius in 0..=16i64 {
+            let side = maximum_block(radius as u32) as i64;
+            let reach = |s: i64| 2 * (s - 1) * (s - 1);
+            // The farthest two pixels of the block, its diagonal.
+            assert!(
+                reach(side) <= radius * radius,
+                "radius {radius}, side {side}"
+            );
+            assert!(
+                reach(side + 1) > radius * radius,
+                "radius {radius}, side {side}"
+            );
+        }
+    }
+}
