@@ -251,6 +251,8 @@ mod tests {
             // 2.9 px from the one just dropped, 4.1 from the strongest: a
             // dropped corner crowds nothing.
             corner(4.1, 0.0, 7.0),
+            // Exactly the radius from the strongest: within it.
+            corner(0.0, 3.0, 6.0),
         ];
         assert_eq!(
             spaced(&list),

@@ -493,7 +493,8 @@ pub static KNOBS: &[Knob] = &[
         aliases: &[],
         value_name: "PX",
         unit: "px",
-        doc: "Sub-pixel refinement window radius, a disc (0: whole-pixel maxima).",
+        doc: "Sub-pixel refinement: the window's radius, the pixels within radius + ½ (the \
+              opening angle reads the square of this radius; 0: whole-pixel maxima).",
         kind: RADIUS,
         unset: None,
         get: |c| KnobValue::Whole(c.refine_radius.into()),

@@ -244,14 +244,17 @@ fn edge_maps_commute_with_every_symmetry() {
 }
 
 /// At an X-junction of a noise-free checkerboard four pixels tie for the
-/// score, two of each of a diagonal's types, and all four refine to the junction:
-/// the list holds it once per type, and that under every symmetry.
+/// score, two of each of a diagonal's types, and all four refine to the
+/// junction, or close to it: the list holds it once per type, at every
+/// refinement radius, and that under every symmetry.
 #[test]
 fn an_x_junction_is_one_corner_of_each_diagonal_type() {
     // The junctions lie between pixels, and the round refinement window
-    // about a pixel beside one is not symmetric about it: measured 0.003–0.004
-    // px off (the square window gave them within 1e-3).
-    const JUNCTION_TOLERANCE: f32 = 0.01;
+    // about a pixel beside one is not symmetric about it, so the two types'
+    // corners refine to either side of it: measured 0.115 px off at
+    // refine_radius 3, 0.003–0.004 at 4 and 5 (the square window gave them
+    // within 1e-3).
+    let tolerance = |refine_radius: u32| if refine_radius >= 4 { 0.01 } else { 0.2 };
     let (width, height, cell_x, cell_y) = (150u32, 97u32, 23u32, 19u32);
     let board = image::GrayImage::from_fn(width, height, |x, y| {
         image::Luma([if (x / cell_x + y / cell_y) % 2 == 0 {
@@ -266,26 +269,35 @@ fn an_x_junction_is_one_corner_of_each_diagonal_type() {
         .map(|(i, j)| ((i * cell_x) as f32 - 0.5, (j * cell_y) as f32 - 0.5))
         .filter(|&(x, y)| x < width as f32 - margin && y < height as f32 - margin)
         .collect();
-    for detector in detectors(DetectorConfig::default()) {
+    for (refine_radius, detector) in (3..=6).flat_map(|refine_radius| {
+        let config = DetectorConfig {
+            refine_radius,
+            ..DetectorConfig::default()
+        };
+        detectors(config)
+            .into_iter()
+            .map(move |d| (refine_radius, d))
+    }) {
+        let what = format!("{:?}, refine_radius {refine_radius}", detector.backend());
+        let junction_tolerance = tolerance(refine_radius);
         let corners = detector.detect(&board).unwrap();
         // The board's last, partial row of cells (2 px tall) meets the
         // others in junctions cut by the border, which count as well.
         let (inner, cut): (Vec<&Corner>, Vec<&Corner>) = corners.iter().partition(|c| {
             junctions
                 .iter()
-                .any(|&(x, y)| distance(c, x, y) <= JUNCTION_TOLERANCE)
+                .any(|&(x, y)| distance(c, x, y) <= junction_tolerance)
         });
         let last_row = (height / cell_y * cell_y) as f32 - 0.5;
-        assert_eq!(inner.len(), 2 * junctions.len(), "{:?}", detector.backend());
+        assert_eq!(inner.len(), 2 * junctions.len(), "{what}");
         assert!(
             cut.iter().all(|c| (c.y - last_row).abs() <= 1.0),
-            "{:?}: {cut:?}",
-            detector.backend()
+            "{what}: {cut:?}"
         );
         for &(x, y) in &junctions {
             let mut types: Vec<u32> = corners
                 .iter()
-                .filter(|c| distance(c, x, y) <= JUNCTION_TOLERANCE)
+                .filter(|c| distance(c, x, y) <= junction_tolerance)
                 .map(|c| c.corner_type.number())
                 .collect();
             types.sort();
@@ -296,8 +308,7 @@ fn an_x_junction_is_one_corner_of_each_diagonal_type() {
             assert!(
                 types.len() == 2
                     && [[1, 3], [2, 4], [9, 11], [10, 12]].contains(&[types[0], types[1]]),
-                "{:?}: types {types:?} at ({x}, {y})",
-                detector.backend()
+                "{what}: types {types:?} at ({x}, {y})"
             );
         }
         assert_commutes(&detector, &board, "checkerboard");

@@ -175,7 +175,9 @@ impl GpuDetector {
     }
 
     /// Like [`detect`](Self::detect) on an image that fits in one piece, with
-    /// each stage submitted on its own and timed.
+    /// each stage submitted on its own and timed; the corners come before the
+    /// list's last cut (`corner::keep_strongest`: the spacing, the grid,
+    /// `max_corners`).
     pub fn detect_profiled(
         &self,
         input: &GrayInput,

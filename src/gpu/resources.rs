@@ -269,6 +269,43 @@ fn maximum_block(radius: u32) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::maximum_block;
+    use crate::plane::Plane;
+    use crate::reference::select::select;
+
+    /// What the capacity relies on, through the suppression itself: on
+    /// planes of random responses no two of which tie (each a distinct
+    /// power of 1.001, farther apart than the tie tolerance), no block of
+    /// that side holds two corners, at every radius.
+    #[test]
+    fn suppression_leaves_at_most_one_corner_a_block() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for radius in 0..=8u32 {
+            let (w, h) = (37, 29);
+            let mut order: Vec<usize> = (0..w * h).collect();
+            for i in (1..order.len()).rev() {
+                order.swap(i, (next() % (i as u64 + 1)) as usize);
+            }
+            let responses = order.iter().map(|&k| 1.001f64.powi(k as i32)).collect();
+            let survivors = Plane::new(w, h, responses);
+            let types = Plane::new(w, h, vec![1; w * h]);
+            let side = maximum_block(radius) as usize;
+            let mut per_block = std::collections::HashMap::new();
+            for c in select(&survivors, &types, radius) {
+                let block = (c.x as usize / side, c.y as usize / side);
+                *per_block.entry(block).or_insert(0) += 1;
+            }
+            assert!(
+                per_block.values().all(|&n| n == 1),
+                "radius {radius}, side {side}: {per_block:?}"
+            );
+        }
+    }
 
     #[test]
     fn a_block_of_that_side_lies_within_the_disc_and_a_larger_one_does_not() {

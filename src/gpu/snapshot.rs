@@ -143,7 +143,8 @@ mod with_snapshots {
         pub histogram: Vec<u32>,
         /// The Canny thresholds the run used.
         pub edge_thresholds: EdgeThresholdsUsed,
-        /// The gated corners, sorted, before `max_corners`.
+        /// The gated corners, sorted, before the list's last cut
+        /// (`corner::keep_strongest`: the spacing, the grid, `max_corners`).
         pub corners: Vec<Corner>,
     }
 

@@ -16,7 +16,9 @@
 //!
 //! A region of interest is cropped with the pixels: the maximum of step 1
 //! is over each core's allowed pixels, step 3 gates with it, and the
-//! refined corners it forbids are dropped from the merged list.
+//! refined corners it forbids are dropped from the merged list. The list's
+//! spacing after refinement (`corner::keep_strongest`) is global too, and
+//! runs on the host over the merged list, as it does over an untiled one.
 //!
 //! [`DetectorConfig::reach`]: crate::DetectorConfig::reach
 
