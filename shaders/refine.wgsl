@@ -2,8 +2,9 @@
 // `reference::angle` for the why). Positions: the
 // least-squares meeting point of the lines g · (x − q) = 0 through every
 // pixel q of a round window around the detection (within radius + ½), each
-// perpendicular to its gradient g. Ill-conditioned windows (one edge direction) and points beyond
-// twice the window's radius keep the detection. One invocation a listed corner.
+// perpendicular to its gradient g. Ill-conditioned windows (one edge
+// direction) and points beyond twice the window's radius keep the detection.
+// One invocation a listed corner.
 
 struct Corner {
     x: f32,

@@ -93,7 +93,7 @@ pub(crate) fn keep_strongest(corners: &mut Vec<Corner>, config: &DetectorConfig)
 /// radius beats, but refinement moves them: at a junction the several
 /// maxima of the evidence's ridges, a little over the radius apart, move to
 /// the one apex and would all be listed (issue 9: `junctions` AP at σ = 0
-/// 0.985 → 1.000). A corner is judged only by corners that beat it, which
+/// 0.985 → 0.999). A corner is judged only by corners that beat it, which
 /// come before it in the list, so the result does not depend on how ties
 /// are ordered.
 fn space_out(corners: &mut Vec<Corner>, radius: u32) {

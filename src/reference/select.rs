@@ -10,8 +10,8 @@
 //! 4.2 px along its diagonals, so it erased corners that a shrink or a
 //! rotation brought within that distance of a stronger one, and which way
 //! the square faced decided which (issue 9: repeatability on the photos
-//! 0.863 → 0.871 with the disc, together with the spacing of
-//! `corner::keep_strongest`).
+//! 0.863 → 0.871 with the disc alone, 0.868 with the spacing of
+//! `corner::keep_strongest` too, which the junctions need).
 
 use crate::corner::Corner;
 use crate::masks::CornerType;
