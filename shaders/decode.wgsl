@@ -3,16 +3,16 @@
 // every filter response around it, and the global maximum, into NaN.
 // The host uploads the image's bytes as they are, so no per-pixel work runs on
 // the CPU; u8 and u16 pixels are unpacked from little-endian u32 words.
+//
+// The image is laid out four pixels to a vec4, rows `padded_width` long; each
+// invocation writes one vec4. Pixels past the row's end repeat its last
+// pixel, so that passes reading whole vec4s see the clamped border there.
 
 @group(0) @binding(1) var<storage, read> words: array<u32>;
-@group(0) @binding(2) var<storage, read_write> image: array<f32>;
+@group(0) @binding(2) var<storage, read_write> image: array<vec4<f32>>;
 
-@compute @workgroup_size(16, 16)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    if id.x >= params.width || id.y >= params.height {
-        return;
-    }
-    let i = id.y * params.width + id.x;
+// Pixel `i` of the input, row-major without padding.
+fn grey_level(i: u32) -> f32 {
     var value: f32;
     switch params.format {
         case 0u: {
@@ -32,5 +32,22 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             }
         }
     }
-    image[i] = value * params.scale;
+    return value * params.scale;
+}
+
+@compute @workgroup_size(16, 16)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let quads = params.padded_width / 4u;
+    if id.x >= quads || id.y >= params.height {
+        return;
+    }
+    let row = id.y * params.width;
+    let x0 = id.x * 4u;
+    let last = params.width - 1u;
+    image[id.y * quads + id.x] = vec4<f32>(
+        grey_level(row + x0),
+        grey_level(row + min(x0 + 1u, last)),
+        grey_level(row + min(x0 + 2u, last)),
+        grey_level(row + min(x0 + 3u, last)),
+    );
 }

@@ -41,7 +41,12 @@ struct Params {
     // shader compilation (80 ms on lavapipe), for a stage over a few hundred
     // corners.
     refine_radius: u32,
-    _pad0: u32,
+    // The row length of the planes laid out four pixels to a vec4 (the
+    // image, and Gaussian's and Sobel's inputs): `width` rounded up to a
+    // multiple of 4. On CPU drivers a pass costs its invocations and its
+    // loads and stores, each lane by lane, so a vec4 of 4 pixels costs
+    // about what one pixel did.
+    padded_width: u32,
     _pad1: u32,
     _pad2: u32,
     _pad3: u32,

@@ -59,7 +59,7 @@ struct ColumnSums {
 
 fn image_at(column: i32, row: u32) -> f32 {
     let c = clamp(column, 0, i32(params.width) - 1);
-    return image[row * params.width + u32(c)];
+    return image[row * params.padded_width + u32(c)];
 }
 
 // Paper §6, first pass: the sums along `row` forward of `column`.

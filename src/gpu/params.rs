@@ -29,7 +29,8 @@ pub(super) struct Params {
     pub angle_cos2: f32,
     pub corner_capacity: u32,
     pub refine_radius: u32,
-    pub _pad: [u32; 5],
+    pub padded_width: u32,
+    pub _pad: [u32; 4],
 }
 
 /// Where a run's plane lies in the whole image, and which part of it (the
@@ -69,6 +70,12 @@ pub(super) struct InputFormat {
     pub scale: f32,
 }
 
+/// `width` rounded up to a multiple of 4: the row length of the planes laid
+/// out four pixels to a vec4 (`padded_width` in `shaders/params.wgsl`).
+pub(super) fn padded_width(width: u32) -> u32 {
+    width.div_ceil(4) * 4
+}
+
 impl Params {
     pub fn new(
         config: &DetectorConfig,
@@ -99,7 +106,8 @@ impl Params {
             angle_cos2: gate.angle_cos2 as f32,
             corner_capacity,
             refine_radius: config.refine_radius,
-            _pad: [0; 5],
+            padded_width: padded_width(at.width),
+            _pad: [0; 4],
         }
     }
 }
@@ -134,15 +142,11 @@ mod tests {
             threshold_absolute,
             angle_cos2,
             corner_capacity,
-            refine_radius
+            refine_radius,
+            padded_width
         );
         let pad = std::mem::offset_of!(Params, _pad);
-        fields.extend((0..5).map(|i| {
-            (
-                ["_pad0", "_pad1", "_pad2", "_pad3", "_pad4"][i],
-                pad + 4 * i,
-            )
-        }));
+        fields.extend((0..4).map(|i| (["_pad1", "_pad2", "_pad3", "_pad4"][i], pad + 4 * i)));
         fields
     }
 

@@ -6,7 +6,7 @@
 use bytemuck::{Pod, Zeroable};
 
 use super::context::GpuContext;
-use super::params::Params;
+use super::params::{padded_width, Params};
 use super::stages::{Stage, StageGroups, Stages};
 use crate::canny_codes::BINS;
 use crate::config::DetectorConfig;
@@ -146,6 +146,8 @@ impl SizedResources {
         capacity_height: u32,
     ) -> Result<SizedResources, Error> {
         let pixels = capacity_width as u64 * capacity_height as u64;
+        // The planes laid out four pixels to a vec4.
+        let padded_pixels = padded_width(capacity_width) as u64 * capacity_height as u64;
         let side = maximum_block(config.nms_radius);
         let corner_capacity = (capacity_width.div_ceil(side) as u64
             * capacity_height.div_ceil(side) as u64)
@@ -158,7 +160,7 @@ impl SizedResources {
                 mapped_at_creation: false,
             }),
             words: c.storage("input words", pixels * 4),
-            image: c.storage("image", pixels * 4),
+            image: c.storage("image", padded_pixels * 4),
             tensor_rows: c.storage(
                 "structure tensor rows",
                 if Stage::StructureTensor.runs_with(config) {
@@ -170,8 +172,8 @@ impl SizedResources {
             cornerness: c.storage("cornerness", pixels * 4),
             types: c.storage("types", pixels * 4),
             maximum: c.storage("maximum", 4),
-            smoothed_rows: c.storage("smoothed rows", pixels * 4),
-            smoothed: c.storage("smoothed", pixels * 4),
+            smoothed_rows: c.storage("smoothed rows", padded_pixels * 4),
+            smoothed: c.storage("smoothed", padded_pixels * 4),
             gradient: c.storage("gradient", pixels * 8),
             edges: c.storage("edges", pixels * 4),
             survivors: c.storage("survivors", pixels * 4),

@@ -43,7 +43,7 @@ mod without_snapshots {
 mod with_snapshots {
     use super::super::context::GpuContext;
     use super::super::detector::{check_not_empty, GpuDetector, RunMode};
-    use super::super::params::Placement;
+    use super::super::params::{padded_width, Placement};
     use super::super::recorder::Recorder;
     use super::super::resources::{EdgeStatistics, SizedResources};
     use super::super::stages::Stage;
@@ -190,8 +190,15 @@ mod with_snapshots {
                 dispatch(&s.count, &s.dispatches.corners)?,
             ];
             let gradient = read(&s.gradient, pixels, 8)?;
+            // A plane laid out four pixels to a vec4, without its padding.
+            let padded = |b: &wgpu::Buffer| -> Result<Plane<f32>, Error> {
+                let stride = padded_width(width as u32) as usize;
+                let raw = read(b, (stride * height) as u64, 4)?;
+                let rows = raw.chunks(stride).flat_map(|row| &row[..width]);
+                Ok(Plane::new(width, height, rows.copied().collect()))
+            };
             Ok(GpuStages {
-                image: Plane::new(width, height, read(&s.image, pixels, 4)?),
+                image: padded(&s.image)?,
                 cornerness: Plane::new(width, height, read(&snapshots.cornerness, pixels, 4)?),
                 types: Plane::new(width, height, read_u32(&s.types)?),
                 tensor_rows: if evidence {
@@ -201,8 +208,8 @@ mod with_snapshots {
                 },
                 score: Plane::new(width, height, read(&s.cornerness, pixels, 4)?),
                 maximum: decode_ordered(maximum[0]),
-                smoothed_rows: Plane::new(width, height, read(&s.smoothed_rows, pixels, 4)?),
-                smoothed: Plane::new(width, height, read(&s.smoothed, pixels, 4)?),
+                smoothed_rows: padded(&s.smoothed_rows)?,
+                smoothed: padded(&s.smoothed)?,
                 gradient: Plane::new(
                     width,
                     height,

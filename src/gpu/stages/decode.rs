@@ -1,8 +1,9 @@
 //! The input's pixels, as stored (u8, u16 or f32 words), to f32 grey
-//! levels. Twin: `reference::decode::decode`.
+//! levels, four pixels to a vec4 (`shaders/decode.wgsl`). Twin:
+//! `reference::decode::decode`.
 
 use super::super::context::GpuContext;
-use super::super::params::Placement;
+use super::super::params::{padded_width, Placement};
 use super::super::recorder::StageEncoder;
 use super::super::resources::{groups, Buffers};
 use super::super::shaders;
@@ -23,6 +24,7 @@ impl Decode {
     }
 
     pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {
-        e.dispatch(&self.pipeline, group, groups(at.width), groups(at.height));
+        let quads = padded_width(at.width) / 4;
+        e.dispatch(&self.pipeline, group, groups(quads), groups(at.height));
     }
 }

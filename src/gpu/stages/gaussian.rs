@@ -1,14 +1,16 @@
 //! Canny, step 1: the separable Gaussian, along rows then along columns,
-//! over clamped pixels. Twin: `reference::gaussian::gaussian_pass`.
+//! over clamped pixels, four pixels to a vec4 (`shaders/gaussian.wgsl`).
+//! Twin: `reference::gaussian::gaussian_pass`.
 
 use super::super::context::GpuContext;
-use super::super::params::Placement;
+use super::super::params::{padded_width, Placement};
 use super::super::recorder::StageEncoder;
 use super::super::resources::{groups, Buffers};
 use super::super::shaders;
 use crate::config::DetectorConfig;
 
-/// Pixels each invocation writes along its pass (`OUTPUTS` in the shader).
+/// Rows of vec4s each invocation writes along columns (`OUTPUTS` in the
+/// shader; along rows it writes one vec4).
 const OUTPUTS: u32 = 4;
 
 pub(in crate::gpu) struct Gaussian {
@@ -43,19 +45,14 @@ impl Gaussian {
     }
 
     pub fn record(&self, e: &mut StageEncoder, bound: &[wgpu::BindGroup; 2], at: &Placement) {
-        let (width, height) = (at.width, at.height);
+        let quads = padded_width(at.width) / 4;
         let [rows, columns] = &self.pipelines;
-        e.dispatch(
-            rows,
-            &bound[0],
-            groups(width.div_ceil(OUTPUTS)),
-            groups(height),
-        );
+        e.dispatch(rows, &bound[0], groups(quads), groups(at.height));
         e.dispatch(
             columns,
             &bound[1],
-            groups(width),
-            groups(height.div_ceil(OUTPUTS)),
+            groups(quads),
+            groups(at.height.div_ceil(OUTPUTS)),
         );
     }
 }
