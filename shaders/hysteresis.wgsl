@@ -1,7 +1,7 @@
 // Canny, step 4: hysteresis. A weak edge pixel (1) next to a strong one (2)
 // becomes strong, in place, and the invocation that promoted it walks on
 // along the chain of weak pixels, so one pass carries strength far. The host repeats passes over the weak pixels listed
-// by hysteresis_seed.wgsl, alternating the direction through the list, in
+// by canny_nms.wgsl, alternating the direction through the list, in
 // batches recorded ahead, all in one submit: a batch runs only if the one
 // before it changed something (`go`, copied from `changed` before the batch),
 // and the host adds batches only when the last one still changed something.

@@ -10,7 +10,7 @@
 //! | §4–5 masks, 12 types | [`masks`] | — |
 //! | §6 sub-mask passes | [`submask`] | `submask.wgsl` (both passes and the combination, in one) |
 //! | §6–7 combine, maximum | [`submask::CombineTable`], [`reference::reduce_max`] | `submask.wgsl`, `reduce_max.wgsl` |
-//! | §7 Canny | [`reference::gaussian`], [`reference::sobel`], [`reference::canny_nms`], [`reference::hysteresis`] | `gaussian`, `sobel`, `canny_nms`, `hysteresis_seed`, `hysteresis.wgsl` |
+//! | §7 Canny | [`reference::gaussian`], [`reference::sobel`], [`reference::canny_nms`], [`reference::hysteresis`] | `gaussian`, `sobel`, `canny_nms`, `hysteresis.wgsl` |
 //! | §7 gating, selection | [`reference::candidates`], [`reference::gate`], [`reference::select`] | `candidates.wgsl`, `gate.wgsl`, `select.wgsl` |
 //! | beyond: sub-pixel position, angle | [`reference::refine`], [`reference::angle`] | `refine.wgsl` |
 //! | beyond: mirrors and rotations | [`symmetry`] | — |

@@ -358,14 +358,15 @@ impl GpuDetector {
     /// Hysteresis to its fixed point, a batch at a time, reading the
     /// `changed` flag after each: for tiles, and for a run whose batches
     /// recorded ahead did not reach it. It lists the weak pixels again
-    /// first, since the candidates may have taken their list's place.
+    /// first: a tile's classes come from the host, and in a run the
+    /// candidates have taken their list's place.
     pub(super) fn hysteresis_to_fixed_point(
         &self,
         rec: &mut Recorder,
         s: &SizedResources,
         at: &Placement,
     ) -> Result<(), Error> {
-        self.stages.record(Stage::Hysteresis, rec, s, at, 1)?;
+        self.stages.record_hysteresis_from_edges(rec, s, at)?;
         loop {
             rec.flush()?;
             let changed: Vec<u32> = self.context.read(&s.changed, 0, 4)?;

@@ -1,5 +1,5 @@
-//! f64 twin of `shaders/hysteresis.wgsl` (with `shaders/hysteresis_seed.wgsl`,
-//! which lists the weak pixels it walks): Canny, step 4 (paper §7).
+//! f64 twin of `shaders/hysteresis.wgsl` (over the weak pixels that
+//! `shaders/canny_nms.wgsl` lists): Canny, step 4 (paper §7).
 
 use crate::canny_codes::{STRONG_EDGE, WEAK_EDGE};
 use crate::plane::Plane;

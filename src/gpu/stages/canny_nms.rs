@@ -1,6 +1,6 @@
 //! Canny, step 3: non-maximum suppression across the edge and the double
-//! threshold, into edge classes. Twin:
-//! `reference::canny_nms::non_maximum_suppression`.
+//! threshold, into edge classes, listing the weak pixels for hysteresis.
+//! Twin: `reference::canny_nms::non_maximum_suppression`.
 
 use super::super::context::GpuContext;
 use super::super::params::Placement;
@@ -26,11 +26,27 @@ impl CannyNms {
         b: &Buffers,
         statistics: &EdgeStatistics,
     ) -> wgpu::BindGroup {
-        let planes = [&b.params, &b.gradient, &b.edges, &statistics.thresholds];
+        let planes = [
+            &b.params,
+            &b.gradient,
+            &b.edges,
+            &statistics.thresholds,
+            &b.weak_count,
+            &b.pixel_list,
+        ];
         c.bind_group(&self.pipeline, &planes)
     }
 
-    pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {
-        e.dispatch(&self.pipeline, group, groups(at.width), groups(at.height));
+    pub fn record(
+        &self,
+        e: &mut StageEncoder,
+        group: &wgpu::BindGroup,
+        b: &Buffers,
+        at: &Placement,
+    ) {
+        e.encoder.clear_buffer(&b.weak_count, 0, None);
+        // Four pixels of a row an invocation.
+        let quads = at.width.div_ceil(4);
+        e.dispatch(&self.pipeline, group, groups(quads), groups(at.height));
     }
 }

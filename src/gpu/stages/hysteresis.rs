@@ -1,5 +1,6 @@
-//! Canny, step 4: hysteresis, in place on the edge classes. The seed pass
-//! lists the weak pixels; then batches of passes over that list,
+//! Canny, step 4: hysteresis, in place on the edge classes: batches of
+//! passes over the list of weak pixels (which `canny_nms` writes in a whole
+//! run, and the seed pass where the classes come from elsewhere),
 //! alternating direction, each batch run only while the one before it
 //! changed something (`go`, a copy of `changed`). Twin:
 //! `reference::hysteresis::hysteresis`.
@@ -55,7 +56,19 @@ impl Hysteresis {
         }
     }
 
-    /// Lists the weak pixels.
+    /// The passes' workgroup count, from the weak pixels' count.
+    pub fn record_workgroups(
+        &self,
+        e: &mut StageEncoder,
+        g: &HysteresisGroups,
+        lists: &ListDispatch,
+    ) {
+        lists.record(e, &g.workgroups);
+    }
+
+    /// Lists the weak pixels of the edge classes as they are (for tiles,
+    /// whose classes the host writes, and for runs that go on from the
+    /// host, where the candidates have taken the list's place).
     pub fn record_seed(
         &self,
         e: &mut StageEncoder,
@@ -65,8 +78,10 @@ impl Hysteresis {
         at: &Placement,
     ) {
         e.encoder.clear_buffer(&b.weak_count, 0, None);
-        e.dispatch(&self.seed, &g.seed, groups(at.width), groups(at.height));
-        lists.record(e, &g.workgroups);
+        // Four pixels of a row an invocation.
+        let quads = at.width.div_ceil(4);
+        e.dispatch(&self.seed, &g.seed, groups(quads), groups(at.height));
+        self.record_workgroups(e, g, lists);
     }
 
     pub fn record_batches(

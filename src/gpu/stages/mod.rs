@@ -258,9 +258,9 @@ impl Stages {
                 }
             }
             Stage::ReduceMax => self.reduce_max.record(e, &g.reduce_max, b, capacity),
-            Stage::CannyNms => self.canny_nms.record(e, &g.canny_nms, at),
+            Stage::CannyNms => self.canny_nms.record(e, &g.canny_nms, b, at),
             Stage::Hysteresis => {
-                self.hysteresis.record_seed(e, &g.hysteresis, b, lists, at);
+                self.hysteresis.record_workgroups(e, &g.hysteresis, lists);
                 self.hysteresis
                     .record_batches(e, &g.hysteresis, b, hysteresis_batches);
             }
@@ -272,6 +272,22 @@ impl Stages {
                     k.record(e, g, b, lists)
                 }
             }
+        })
+    }
+
+    /// Hysteresis over the edge classes as they are: lists their weak pixels
+    /// again, then runs one batch of passes.
+    pub fn record_hysteresis_from_edges(
+        &self,
+        rec: &mut Recorder,
+        s: &SizedResources,
+        at: &Placement,
+    ) -> Result<(), Error> {
+        let (g, b) = (&s.groups.hysteresis, &s.buffers);
+        rec.stage(Stage::Hysteresis.name(), |e| {
+            self.hysteresis
+                .record_seed(e, g, b, &self.list_dispatch, at);
+            self.hysteresis.record_batches(e, g, b, 1);
         })
     }
 
