@@ -37,10 +37,8 @@ const SINE = array<f32, 4>(0.58778524, 0.95105654, 0.95105654, 0.58778524);
 const CONE = array<f32, 4>(1.0460278, 0.9240165, 0.71523083, 0.41129138);
 const CONE_REVERSED = array<f32, 4>(0.41129138, 0.71523083, 0.9240165, 1.0460278);
 
-// For feature f, WEIGHTS[3f + k] holds types 4k+1 ..= 4k+4. Here the paper's
-// configuration's table; the host writes the configuration's
-// (CombineTable::to_gpu through gpu::shaders::with_const_array).
-const WEIGHTS = array<vec4<f32>, 51>(vec4<f32>(0.0, 1.0, 1.0, 1.0), vec4<f32>(0.0, 1.0, 1.0, 0.0), vec4<f32>(0.0, 1.0, 0.0, 0.0), vec4<f32>(1.0, 0.0, 1.0, 1.0), vec4<f32>(0.0, 0.0, 1.0, 1.0), vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(1.0, 1.0, 0.0, 1.0), vec4<f32>(1.0, 0.0, 0.0, 1.0), vec4<f32>(0.0, 0.0, 0.0, 1.0), vec4<f32>(1.0, 1.0, 1.0, 0.0), vec4<f32>(1.0, 1.0, 0.0, 0.0), vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0), vec4<f32>(0.0, 0.0, 1.0, 0.5), vec4<f32>(0.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 1.0, 0.0, 0.0), vec4<f32>(0.5, 1.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(0.0, 1.0, 0.0, 0.0), vec4<f32>(1.0, 0.5, 0.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0), vec4<f32>(0.0, 0.0, 0.5, 1.0), vec4<f32>(0.0, 0.0, 0.0, 0.0), vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(1.0, 0.0, 0.0, 0.5), vec4<f32>(0.0, 1.0, 0.0, 0.0), vec4<f32>(1.0, 0.0, 0.0, 0.0), vec4<f32>(0.5, 0.0, 0.0, 1.0), vec4<f32>(0.0, 0.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(0.0, 0.5, 1.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0), vec4<f32>(0.0, 0.0, 1.0, 0.0), vec4<f32>(0.0, 1.0, 0.5, 0.0), vec4<f32>(1.0861613, 0.0, 0.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0861613), vec4<f32>(0.0, 0.0, 1.0861613, 1.0861613), vec4<f32>(0.0, 1.0861613, 0.0, 0.0), vec4<f32>(1.0861613, 0.0, 0.0, 0.0), vec4<f32>(1.0861613, 0.0, 0.0, 1.0861613), vec4<f32>(0.0, 0.0, 1.0861613, 0.0), vec4<f32>(0.0, 1.0861613, 0.0, 0.0), vec4<f32>(1.0861613, 1.0861613, 0.0, 0.0), vec4<f32>(0.0, 0.0, 0.0, 1.0861613), vec4<f32>(0.0, 0.0, 1.0861613, 0.0), vec4<f32>(0.0, 1.0861613, 1.0861613, 0.0), vec4<f32>(0.19189253, 0.19189253, 0.19189253, 0.19189253), vec4<f32>(-0.042704843, -0.042704843, -0.042704843, -0.042704843), vec4<f32>(-0.3185721, -0.3185721, -0.3185721, -0.3185721));
+// The features a pixel's combination reads (CombineTable's order).
+const FEATURES: u32 = 17u;
 
 // One column's running sums, oldest row first.
 struct ColumnSums {
@@ -119,13 +117,34 @@ struct Responses {
     types_9_12: vec4<f32>,
 }
 
-// The weights come as constant indices into WEIGHTS, which WGSL folds into
-// literals: indexed by a variable, the array was copied into a local for
-// each feature, and compiling that took 80-110 ms on lavapipe.
-fn add(r: ptr<function, Responses>, value: f32, types_1_4: vec4<f32>, types_5_8: vec4<f32>, types_9_12: vec4<f32>) {
-    (*r).types_1_4 += value * types_1_4;
-    (*r).types_5_8 += value * types_5_8;
-    (*r).types_9_12 += value * types_9_12;
+// Paper §7: the twelve type responses from a pixel's features, each the
+// sum of its table's non-zero weights times their features, in feature
+// order. The host writes the configuration's table in as this code
+// (gpu::stages::submask::responses_function); here the paper's. Weights of
+// 0 are left out and weights of ±1 are additions: on CPU drivers a multiply
+// by 0 costs what any other does, since no float optimisation may assume it
+// away, and two thirds of the table's weights are 0.
+fn responses(f: array<f32, FEATURES>) -> Responses {
+    return Responses(
+        vec4<f32>(
+            f[1] + f[2] + f[3] + f[4] + 1.0861613 * f[12],
+            f[0] + f[2] + f[3] + f[9] + 1.0861613 * f[13],
+            f[0] + f[1] + f[3] + f[6] + 1.0861613 * f[14],
+            f[0] + f[1] + f[2] + f[11] + 1.0861613 * f[15],
+        ),
+        vec4<f32>(
+            f[2] + f[3] + f[8] + f[9] + 1.0861613 * f[13],
+            f[0] + f[3] + f[5] + f[6] + 1.0861613 * f[14],
+            f[0] + f[1] + f[10] + f[11] + 1.0861613 * f[15],
+            f[1] + f[2] + f[4] + f[7] + 1.0861613 * f[12],
+        ),
+        vec4<f32>(
+            f[3] + 0.5 * f[5] + f[6] + f[8] + 0.5 * f[9] + 1.0861613 * f[13] + 1.0861613 * f[14],
+            f[0] + f[5] + 0.5 * f[6] + 0.5 * f[10] + f[11] + 1.0861613 * f[14] + 1.0861613 * f[15],
+            f[1] + f[4] + 0.5 * f[7] + f[10] + 0.5 * f[11] + 1.0861613 * f[12] + 1.0861613 * f[15],
+            f[2] + 0.5 * f[4] + f[7] + 0.5 * f[8] + f[9] + 1.0861613 * f[12] + 1.0861613 * f[13],
+        ),
+    );
 }
 
 struct Best {
@@ -178,29 +197,18 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         let a_up_left = left.plane_a[0];
         let b_up_left = left.plane_b[0];
 
-        var r = Responses(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
-        // Non-cone blocks: −(sine ⊗ sine).
-        add(&r, -a_up.x, WEIGHTS[0], WEIGHTS[1], WEIGHTS[2]);
-        add(&r, -a_up_left.x, WEIGHTS[3], WEIGHTS[4], WEIGHTS[5]);
-        add(&r, -a_left.x, WEIGHTS[6], WEIGHTS[7], WEIGHTS[8]);
-        add(&r, -a_here.x, WEIGHTS[9], WEIGHTS[10], WEIGHTS[11]);
-        // Cone blocks along x: sine along x, cosh along y (reversed looking up).
-        add(&r, a_up.z, WEIGHTS[12], WEIGHTS[13], WEIGHTS[14]);
-        add(&r, a_up_left.z, WEIGHTS[15], WEIGHTS[16], WEIGHTS[17]);
-        add(&r, a_left.y, WEIGHTS[18], WEIGHTS[19], WEIGHTS[20]);
-        add(&r, a_here.y, WEIGHTS[21], WEIGHTS[22], WEIGHTS[23]);
-        // Cone blocks along y: cosh along x (reversed looking left), sine along y.
-        add(&r, a_up.w, WEIGHTS[24], WEIGHTS[25], WEIGHTS[26]);
-        add(&r, b_up_left.x, WEIGHTS[27], WEIGHTS[28], WEIGHTS[29]);
-        add(&r, b_left.x, WEIGHTS[30], WEIGHTS[31], WEIGHTS[32]);
-        add(&r, a_here.w, WEIGHTS[33], WEIGHTS[34], WEIGHTS[35]);
-        // Rays +x, +y, −x, −y.
-        add(&r, b_here.z, WEIGHTS[36], WEIGHTS[37], WEIGHTS[38]);
-        add(&r, b_up.y, WEIGHTS[39], WEIGHTS[40], WEIGHTS[41]);
-        add(&r, b_left.z, WEIGHTS[42], WEIGHTS[43], WEIGHTS[44]);
-        add(&r, b_here.y, WEIGHTS[45], WEIGHTS[46], WEIGHTS[47]);
-        // Box sum (zero-mean correction).
-        add(&r, b_here.w, WEIGHTS[48], WEIGHTS[49], WEIGHTS[50]);
+        let r = responses(array<f32, FEATURES>(
+            // Non-cone blocks: −(sine ⊗ sine).
+            -a_up.x, -a_up_left.x, -a_left.x, -a_here.x,
+            // Cone blocks along x: sine along x, cosh along y (reversed looking up).
+            a_up.z, a_up_left.z, a_left.y, a_here.y,
+            // Cone blocks along y: cosh along x (reversed looking left), sine along y.
+            a_up.w, b_up_left.x, b_left.x, a_here.w,
+            // Rays +x, +y, −x, −y.
+            b_here.z, b_up.y, b_left.z, b_here.y,
+            // Box sum (zero-mean correction).
+            b_here.w,
+        ));
 
         var best = Best(r.types_1_4.x, 1u);
         keep_best(&best, r.types_1_4, 1u);

@@ -72,6 +72,26 @@ fn with_declaration(source: &str, name: &str, declaration: &str) -> String {
     source.replacen(line, declaration, 1)
 }
 
+/// Replaces the function `fn NAME(` … its closing `}` at the start of a line
+/// in `source` by `function`: for code the host writes from the
+/// configuration.
+///
+/// # Panics
+/// If `source` has no such function: a mismatch between a shader and the
+/// host, which the stage tests catch.
+pub fn with_function(source: &str, name: &str, function: &str) -> String {
+    let start = source
+        .find(&format!("\nfn {name}("))
+        .unwrap_or_else(|| panic!("shader has no `fn {name}`"))
+        + 1;
+    let end = start
+        + source[start..]
+            .find("\n}")
+            .unwrap_or_else(|| panic!("`fn {name}` has no closing brace"))
+        + 2;
+    format!("{}{function}{}", &source[..start], &source[end..])
+}
+
 /// A float as a WGSL literal that round-trips exactly.
 pub fn float(v: f32) -> String {
     format!("{v:?}")

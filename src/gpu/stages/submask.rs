@@ -31,11 +31,10 @@ impl Submask {
             config.cone_reference,
             config.zero_mean,
         );
-        let weights: Vec<String> = table.to_gpu().into_iter().map(shaders::vec4).collect();
         let source = with_profiles(shaders::SUBMASK, config);
         let source = shaders::with_const_u32(&source, "HALF_SIZE", config.half_size as u32);
         let source = shaders::with_const_u32(&source, "STRIP", STRIP_ROWS);
-        let source = shaders::with_const_array(&source, "WEIGHTS", "vec4<f32>", &weights);
+        let source = shaders::with_function(&source, "responses", &responses_function(&table));
         Submask {
             pipeline: c.compute_pipeline_loop_bounded("submask", &source, &[]),
         }
@@ -61,4 +60,72 @@ fn with_profiles(source: &str, config: &DetectorConfig) -> String {
     let s = shaders::with_const_array(source, "SINE", "f32", &floats(&profiles.sine));
     let s = shaders::with_const_array(&s, "CONE", "f32", &floats(&profiles.cone));
     shaders::with_const_array(&s, "CONE_REVERSED", "f32", &floats(&profiles.cone_reversed))
+}
+
+/// `fn responses` of `shaders/submask.wgsl` for `table`: each type's response
+/// as the sum of its non-zero weights times their features, in feature order
+/// (the order the reference adds them in), with weights of ±1 as additions
+/// and subtractions. Leaving out a weight of 0 changes no sum of finite
+/// features: it added a zero.
+fn responses_function(table: &CombineTable) -> String {
+    let weights = table.to_gpu();
+    let features = weights.len() / 3;
+    let response = |t: usize| -> String {
+        let mut sum = String::new();
+        for f in 0..features {
+            let w = weights[3 * f + t / 4][t % 4];
+            let term = match w {
+                0.0 => continue,
+                1.0 => format!("f[{f}]"),
+                -1.0 => format!("-f[{f}]"),
+                w => format!("{} * f[{f}]", shaders::float(w)),
+            };
+            match (sum.is_empty(), term.strip_prefix('-')) {
+                (true, _) => sum = term,
+                (false, Some(negated)) if w == -1.0 => sum += &format!(" - {negated}"),
+                (false, _) => sum += &format!(" + {term}"),
+            }
+        }
+        if sum.is_empty() {
+            "0.0".to_string()
+        } else {
+            sum
+        }
+    };
+    let vec4 = |first: usize| -> String {
+        let parts: Vec<String> = (first..first + 4).map(response).collect();
+        format!(
+            "        vec4<f32>(\n            {},\n        ),\n",
+            parts.join(",\n            ")
+        )
+    };
+    format!(
+        "fn responses(f: array<f32, FEATURES>) -> Responses {{\n    return Responses(\n{}{}{}    );\n}}",
+        vec4(0),
+        vec4(4),
+        vec4(8)
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The shader file carries the paper's table as the host writes it, so
+    /// that it validates alone and reads as what runs.
+    #[test]
+    fn the_shader_file_holds_the_papers_responses() {
+        let paper = DetectorConfig::paper();
+        let table = CombineTable::new(
+            paper.half_size,
+            paper.z,
+            paper.cone_reference,
+            paper.zero_mean,
+        );
+        let function = responses_function(&table);
+        assert!(
+            shaders::SUBMASK.contains(&function),
+            "shaders/submask.wgsl should hold:\n{function}"
+        );
+    }
 }
