@@ -7,7 +7,10 @@
 // The costly edge and angle gates run over this list, not over the plane:
 // CPU drivers such as lavapipe run both sides of a branch under a lane mask,
 // so a dense gate paid for its windows at every pixel. The list's order
-// follows scheduling; no later stage depends on it.
+// follows scheduling; no later stage depends on it. Each invocation judges 4
+// pixels of a row and takes their places in the list with one atomic: on
+// CPU drivers a pass costs its invocations and its atomics, lane by lane, and
+// one counter for the whole plane is contended by every core.
 
 @group(0) @binding(1) var<storage, read> cornerness: array<f32>;
 // The order-preserving encoding written by reduce_max.wgsl.
@@ -28,17 +31,13 @@ fn decode_ordered(encoded: u32) -> f32 {
     return bitcast<f32>(~encoded);
 }
 
-fn is_candidate(p: vec2<u32>, i: u32) -> bool {
+// Whether pixel `p` (index `i`) passes, given the strongest response and
+// the threshold that follows from it.
+fn is_candidate(p: vec2<u32>, i: u32, max_response: f32, threshold: f32) -> bool {
     if params.masked != 0u && !allowed(i) {
         return false;
     }
-    let encoded = maximum[0];
-    if encoded == 0u {
-        return false;
-    }
-    let max_response = decode_ordered(encoded);
     let response = cornerness[i];
-    let threshold = max(params.threshold_relative * max_response, params.threshold_absolute);
     if !(max_response > 0.0 && response > 0.0 && response >= threshold) {
         return false;
     }
@@ -50,11 +49,32 @@ fn is_candidate(p: vec2<u32>, i: u32) -> bool {
 
 @compute @workgroup_size(16, 16)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    if id.x >= params.width || id.y >= params.height {
+    let x0 = 4u * id.x;
+    if x0 >= params.width || id.y >= params.height {
         return;
     }
-    let i = id.y * params.width + id.x;
-    if is_candidate(id.xy, i) {
-        candidates[atomicAdd(&candidate_count, 1u)] = i;
+    // 0: the reduction saw no pixel.
+    let encoded = maximum[0];
+    if encoded == 0u {
+        return;
+    }
+    let max_response = decode_ordered(encoded);
+    let threshold = max(params.threshold_relative * max_response, params.threshold_absolute);
+    let first = id.y * params.width + x0;
+    let pixels = min(params.width - x0, 4u);
+    var listed = vec4<bool>(false);
+    for (var k = 0u; k < pixels; k++) {
+        listed[k] = is_candidate(vec2<u32>(x0 + k, id.y), first + k, max_response, threshold);
+    }
+    let count = dot(select(vec4<u32>(0u), vec4<u32>(1u), listed), vec4<u32>(1u));
+    if count == 0u {
+        return;
+    }
+    var at = atomicAdd(&candidate_count, count);
+    for (var k = 0u; k < 4u; k++) {
+        if listed[k] {
+            candidates[at] = first + k;
+            at++;
+        }
     }
 }
