@@ -5,10 +5,6 @@
 // √λ₂ ≤ the floor (FLOOR_MULTIPLE times the gradient's noise level, which
 // edge_thresholds.wgsl wrote) or √(λ₂/λ₁) < MIN_RATIO. The maximum, the threshold, the suppression
 // and the refinement then run on S. Twin: `reference::evidence::evidence`.
-//
-// The rows' sums come four pixels to a group of three vec4s (see
-// structure_tensor.wgsl); each invocation reads one group a row and writes
-// the scores of those 4 pixels down OUTPUTS rows.
 
 const RADIUS: u32 = 4u;
 const OUTPUTS: u32 = 4u;
@@ -26,34 +22,17 @@ override MIN_RATIO: f32;
 @group(0) @binding(2) var<storage, read> thresholds: vec4<f32>;
 @group(0) @binding(3) var<storage, read_write> cornerness: array<f32>;
 
-// The tensor of 4 pixels, xx, xy and yy each a vec4.
-struct Tensors {
-    xx: vec4<f32>,
-    xy: vec4<f32>,
-    yy: vec4<f32>,
-}
-
-// The score of one pixel from its tensor (xx, xy, yy).
-fn score(m: vec3<f32>, response: f32, floor_squared: f32) -> f32 {
-    // (λ₁, λ₂), λ₁ ≥ λ₂ ≥ 0.
+// (λ₁, λ₂), λ₁ ≥ λ₂ ≥ 0.
+fn eigenvalues(m: vec3<f32>) -> vec2<f32> {
     let half_trace = 0.5 * (m.x + m.z);
     let spread = sqrt(0.25 * (m.x - m.z) * (m.x - m.z) + m.y * m.y);
-    let lambda = vec2<f32>(half_trace + spread, max(half_trace - spread, 0.0));
-    let both_directions = lambda.y >= MIN_RATIO * MIN_RATIO * lambda.x;
-    if response > 0.0 && lambda.y > 0.0 && lambda.y > floor_squared && both_directions {
-        // C^(1−w) · (√λ₂)^w as one exp2: the pass's cost on CPU
-        // drivers is its transcendental calls.
-        return exp2((1.0 - WEIGHT) * log2(response) + 0.5 * WEIGHT * log2(lambda.y));
-    }
-    return 0.0;
+    return vec2<f32>(half_trace + spread, max(half_trace - spread, 0.0));
 }
 
 @compute @workgroup_size(16, 16)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let quads = params.padded_width / 4u;
-    let x0 = 4u * id.x;
     let first = id.y * OUTPUTS;
-    if id.x >= quads || first >= params.height {
+    if id.x >= params.width || first >= params.height {
         return;
     }
     // With no floor the noise level is never read: absolute Canny
@@ -64,27 +43,28 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     // √λ₂ > floor, compared squared (the floor is ≥ 0).
     let floor_squared = noise_floor * noise_floor;
-    var column: array<Tensors, SPAN>;
+    var column: array<vec3<f32>, SPAN>;
     for (var k = 0u; k < SPAN; k++) {
         let y = u32(clamp(i32(first + k) - i32(RADIUS), 0, i32(params.height) - 1));
-        let group = 3u * (y * quads + id.x);
-        column[k] = Tensors(rows[group], rows[group + 1u], rows[group + 2u]);
+        column[k] = rows[y * params.width + id.x].xyz;
     }
-    let pixels = min(params.width - x0, 4u);
     for (var o = 0u; o < OUTPUTS; o++) {
         if first + o < params.height {
-            var m = Tensors(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
+            var m = vec3<f32>(0.0);
             for (var j = 0u; j <= 2u * RADIUS; j++) {
-                let t = column[o + j];
-                m.xx += WINDOW[j] * t.xx;
-                m.xy += WINDOW[j] * t.xy;
-                m.yy += WINDOW[j] * t.yy;
+                m += WINDOW[j] * column[o + j];
             }
-            let i = (first + o) * params.width + x0;
-            for (var k = 0u; k < pixels; k++) {
-                let tensor = vec3<f32>(m.xx[k], m.xy[k], m.yy[k]);
-                cornerness[i + k] = score(tensor, cornerness[i + k], floor_squared);
+            let lambda = eigenvalues(m);
+            let both_directions = lambda.y >= MIN_RATIO * MIN_RATIO * lambda.x;
+            let i = (first + o) * params.width + id.x;
+            let response = cornerness[i];
+            var score = 0.0;
+            if response > 0.0 && lambda.y > 0.0 && lambda.y > floor_squared && both_directions {
+                // C^(1−w) · (√λ₂)^w as one exp2: the pass's cost on CPU
+                // drivers is its transcendental calls.
+                score = exp2((1.0 - WEIGHT) * log2(response) + 0.5 * WEIGHT * log2(lambda.y));
             }
+            cornerness[i] = score;
         }
     }
 }

@@ -112,12 +112,11 @@ impl std::ops::Deref for SizedResources {
     }
 }
 
-/// A bound on the largest buffer a plane of this size needs, in bytes: 16 a
-/// pixel of rows padded to a multiple of 4. The largest are the structure
-/// tensor's rows, 12 bytes a padded pixel (where the evidence stages run),
-/// and the gradient, 8 a pixel.
+/// The largest buffer a plane of this size needs, in bytes: the structure
+/// tensor's rows, a vec4 a pixel (where the evidence stages run; the bound
+/// holds for every configuration).
 pub(super) fn largest_buffer(width: u32, height: u32) -> u64 {
-    padded_width(width) as u64 * height as u64 * 16
+    width as u64 * height as u64 * 16
 }
 
 /// Why a plane of this size cannot run on this adapter in one piece, if so.
@@ -165,7 +164,7 @@ impl SizedResources {
             tensor_rows: c.storage(
                 "structure tensor rows",
                 if Stage::StructureTensor.runs_with(config) {
-                    padded_pixels * 12
+                    pixels * 16
                 } else {
                     4
                 },

@@ -173,6 +173,9 @@ mod with_snapshots {
             };
             let read_u32 =
                 |b: &wgpu::Buffer| -> Result<Vec<u32>, Error> { c.read(b, 0, pixels * 4) };
+            let vec4 = |raw: Vec<f32>| -> Vec<[f32; 4]> {
+                raw.chunks(4).map(|v| [v[0], v[1], v[2], v[3]]).collect()
+            };
             let maximum: Vec<u32> = c.read(&s.maximum, 0, 4)?;
             let candidate_count: Vec<u32> = c.read(&s.candidate_count, 0, 4)?;
             let candidates = c.read(&s.pixel_list, 0, candidate_count[0] as u64 * 4)?;
@@ -187,21 +190,9 @@ mod with_snapshots {
                 dispatch(&s.count, &s.dispatches.corners)?,
             ];
             let gradient = read(&s.gradient, pixels, 8)?;
-            let stride = padded_width(width as u32) as usize;
-            // The structure tensor's rows, four pixels to three vec4s
-            // (xx, xy, yy), without their padding, as (xx, xy, yy, 0).
-            let tensor_rows = |raw: Vec<f32>| -> Plane<[f32; 4]> {
-                let at = |x: usize, y: usize, c: usize| {
-                    raw[3 * (y * stride + x / 4 * 4) + 4 * c + x % 4]
-                };
-                let data = (0..height)
-                    .flat_map(|y| (0..width).map(move |x| (x, y)))
-                    .map(|(x, y)| [at(x, y, 0), at(x, y, 1), at(x, y, 2), 0.0])
-                    .collect();
-                Plane::new(width, height, data)
-            };
             // A plane laid out four pixels to a vec4, without its padding.
             let padded = |b: &wgpu::Buffer| -> Result<Plane<f32>, Error> {
+                let stride = padded_width(width as u32) as usize;
                 let raw = read(b, (stride * height) as u64, 4)?;
                 let rows = raw.chunks(stride).flat_map(|row| &row[..width]);
                 Ok(Plane::new(width, height, rows.copied().collect()))
@@ -211,7 +202,7 @@ mod with_snapshots {
                 cornerness: Plane::new(width, height, read(&snapshots.cornerness, pixels, 4)?),
                 types: Plane::new(width, height, read_u32(&s.types)?),
                 tensor_rows: if evidence {
-                    tensor_rows(read(&s.tensor_rows, (stride * height) as u64 * 3, 4)?)
+                    Plane::new(width, height, vec4(read(&s.tensor_rows, pixels, 16)?))
                 } else {
                     Plane::new(0, 0, Vec::new())
                 },

@@ -168,8 +168,7 @@ impl GpuDetector {
         }
         let s = &self.context.summary;
         let limit = s.max_storage_buffer_binding_size.min(s.max_buffer_size);
-        // Per pixel of a wide plane, where the padding is negligible.
-        let bytes_a_pixel = largest_buffer(4, 1) / 4;
+        let bytes_a_pixel = largest_buffer(1, 1);
         let mut core =
             (((limit / bytes_a_pixel) as f64).sqrt() as u32).min(MAX_AUTO_CORE + 2 * apron);
         core = core.saturating_sub(2 * apron);

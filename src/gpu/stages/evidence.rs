@@ -3,7 +3,7 @@
 //! cornerness. Twin: `reference::evidence::evidence`.
 
 use super::super::context::GpuContext;
-use super::super::params::{padded_width, Placement};
+use super::super::params::Placement;
 use super::super::recorder::StageEncoder;
 use super::super::resources::{groups, Buffers, EdgeStatistics};
 use super::super::shaders;
@@ -19,8 +19,7 @@ pub(in crate::gpu) struct Evidence {
 
 impl Evidence {
     pub fn new(c: &GpuContext, config: &DetectorConfig) -> Evidence {
-        let source = with_window(shaders::EVIDENCE, config);
-        let source = shaders::with_const_u32(&source, "OUTPUTS", OUTPUTS);
+        let source = with_window(shaders::EVIDENCE, config, OUTPUTS);
         let constants = [
             ("WEIGHT", config.evidence_weight),
             ("FLOOR_MULTIPLE", config.evidence_noise_multiple),
@@ -47,11 +46,10 @@ impl Evidence {
     }
 
     pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {
-        let quads = padded_width(at.width) / 4;
         e.dispatch(
             &self.pipeline,
             group,
-            groups(quads),
+            groups(at.width),
             groups(at.height.div_ceil(OUTPUTS)),
         );
     }
