@@ -1,10 +1,11 @@
 // Canny, step 4: hysteresis. A weak edge pixel (1) next to a strong one (2)
 // becomes strong, in place, and the invocation that promoted it walks on
-// along the chain of weak pixels, so one pass carries strength far. The host repeats passes over the weak pixels listed
-// by canny_nms.wgsl, alternating the direction through the list, in
-// batches recorded ahead, all in one submit: a batch runs only if the one
-// before it changed something (`go`, copied from `changed` before the batch),
-// and the host adds batches only when the last one still changed something.
+// along the chain of weak pixels, so one pass carries strength far. The
+// host repeats passes over the weak pixels listed by canny_nms.wgsl (or
+// hysteresis_seed.wgsl), alternating the direction through the list,
+// recorded ahead, all in one submit: a pass runs only if the one before it
+// changed something (`go`, copied from `changed` before the pass), and the
+// host adds passes only when the last one still changed something.
 // The result is the unique fixed point whatever the order, so there is no
 // iteration cap.
 //
@@ -29,7 +30,7 @@ const NEIGHBOURS = array<vec2<i32>, 8>(
 @group(0) @binding(2) var<storage, read> weak_count: array<u32>;
 @group(0) @binding(3) var<storage, read> weak_pixels: array<u32>;
 @group(0) @binding(4) var<storage, read_write> changed: atomic<u32>;
-// Whether the batch before this pass's changed anything (else: converged).
+// Whether the pass before this one changed anything (else: converged).
 @group(0) @binding(5) var<storage, read> go: array<u32>;
 
 fn is_strong(x: i32, y: i32) -> bool {

@@ -22,12 +22,12 @@ use crate::masks::CornerType;
 use crate::roi::Roi;
 use crate::Error;
 
-/// Hysteresis batches recorded ahead in a run's one submit. A run whose last
-/// batch still changed something goes on from the host (and repeats the
-/// stages after hysteresis). Three suffice for the 63 photographs of the
-/// repeatability benchmark and the bundled sample, with either preset; two
-/// left 4 of 64 to the host.
-const HYSTERESIS_BATCHES_AHEAD: usize = 3;
+/// Hysteresis passes recorded ahead in a run's one submit; those after the
+/// fixed point do next to nothing. A run whose last pass still changed
+/// something goes on from the host (and repeats the stages after
+/// hysteresis). The 1920×1080 astronaut, brick and camera photographs
+/// reach it in 3 passes and a fourth that changes nothing.
+const HYSTERESIS_PASSES_AHEAD: usize = 12;
 
 /// The detector on a GPU. Pipelines are built once; buffers are kept and
 /// reused for every image (or tile) that fits them.
@@ -251,14 +251,14 @@ impl GpuDetector {
         self.start_edge_statistics(&mut rec)?;
         for stage in self.stages_where(|_| true) {
             self.stages
-                .record(stage, &mut rec, s, &at, HYSTERESIS_BATCHES_AHEAD)?;
+                .record(stage, &mut rec, s, &at, HYSTERESIS_PASSES_AHEAD)?;
             if let Some(snapshots) = mode.snapshots {
                 snapshots.keep_after(stage, &mut rec, s, &at)?;
             }
         }
         let mut results = self.read_results(&mut rec, s)?;
         if results.hysteresis_changed {
-            // Hysteresis needed more batches than were recorded: finish it,
+            // Hysteresis needed more passes than were recorded: finish it,
             // then run again what comes after it.
             self.hysteresis_to_fixed_point(&mut rec, s, &at)?;
             for stage in self.stages_where(|s| s.after(Stage::Hysteresis)) {
@@ -355,8 +355,8 @@ impl GpuDetector {
         Ok(())
     }
 
-    /// Hysteresis to its fixed point, a batch at a time, reading the
-    /// `changed` flag after each: for tiles, and for a run whose batches
+    /// Hysteresis to its fixed point, a few passes at a time, reading the
+    /// `changed` flag after each few: for tiles, and for a run whose passes
     /// recorded ahead did not reach it. It lists the weak pixels again
     /// first: a tile's classes come from the host, and in a run the
     /// candidates have taken their list's place.
@@ -373,7 +373,7 @@ impl GpuDetector {
             if changed[0] == 0 {
                 return Ok(());
             }
-            self.stages.record_hysteresis_batch(rec, s)?;
+            self.stages.record_hysteresis_passes(rec, s)?;
         }
     }
 
@@ -481,7 +481,7 @@ pub(super) struct RunResults {
     /// The compacted corner list, unsorted.
     pub corners: Vec<Corner>,
     pub thresholds: EdgeThresholdsUsed,
-    /// Whether hysteresis's last batch still changed something.
+    /// Whether hysteresis's last pass still changed something.
     pub hysteresis_changed: bool,
 }
 

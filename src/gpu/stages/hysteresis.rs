@@ -1,8 +1,8 @@
-//! Canny, step 4: hysteresis, in place on the edge classes: batches of
-//! passes over the list of weak pixels (which `canny_nms` writes in a whole
-//! run, and the seed pass where the classes come from elsewhere),
-//! alternating direction, each batch run only while the one before it
-//! changed something (`go`, a copy of `changed`). Twin:
+//! Canny, step 4: hysteresis, in place on the edge classes: passes over
+//! the list of weak pixels (which `canny_nms` writes in a whole run, and
+//! the seed pass where the classes come from elsewhere), alternating
+//! direction, each run only while the one before it changed something
+//! (`go`, a copy of `changed`). Twin:
 //! `reference::hysteresis::hysteresis`.
 
 use super::super::context::GpuContext;
@@ -11,9 +11,6 @@ use super::super::recorder::StageEncoder;
 use super::super::resources::{groups, Buffers};
 use super::super::shaders;
 use super::list_dispatch::ListDispatch;
-
-/// Passes per batch: one copy of the `changed` flag each.
-const PASSES_PER_BATCH: usize = 4;
 
 pub(in crate::gpu) struct Hysteresis {
     seed: wgpu::ComputePipeline,
@@ -84,21 +81,24 @@ impl Hysteresis {
         self.record_workgroups(e, g, lists);
     }
 
-    pub fn record_batches(
+    /// `passes` passes, forward and backward in turn, each after a copy of
+    /// `changed` into `go`: a pass runs only if the one before it changed
+    /// something, so the passes after the fixed point cost next to
+    /// nothing (one pass with no change is the fixed point: every weak
+    /// pixel was judged against its neighbours as they stand).
+    pub fn record_passes(
         &self,
         e: &mut StageEncoder,
         g: &HysteresisGroups,
         b: &Buffers,
-        batches: usize,
+        passes: usize,
     ) {
-        for _ in 0..batches {
+        for i in 0..passes {
             e.encoder.copy_buffer_to_buffer(&b.changed, 0, &b.go, 0, 4);
             e.encoder.clear_buffer(&b.changed, 0, None);
-            for i in 0..PASSES_PER_BATCH {
-                let direction = i % 2;
-                let (pipeline, group) = (&self.passes[direction], &g.passes[direction]);
-                e.dispatch_indirect(pipeline, group, &b.dispatches.weak);
-            }
+            let direction = i % 2;
+            let (pipeline, group) = (&self.passes[direction], &g.passes[direction]);
+            e.dispatch_indirect(pipeline, group, &b.dispatches.weak);
         }
     }
 }

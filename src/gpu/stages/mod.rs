@@ -44,6 +44,10 @@ use sobel::Sobel;
 use structure_tensor::StructureTensor;
 use submask::Submask;
 
+/// Hysteresis passes recorded between two reads of its `changed` flag where
+/// the host drives it (tiles, and runs that go on from the host).
+const HOST_PASSES: usize = 4;
+
 /// A stage of the GPU pipeline.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
@@ -220,14 +224,14 @@ impl Stages {
 
     /// Records `stage` for a run over the plane `at` describes (a stage
     /// this configuration does not run records nothing).
-    /// `hysteresis_batches`: how many batches of hysteresis to record ahead.
+    /// `hysteresis_passes`: how many passes of hysteresis to record ahead.
     pub fn record(
         &self,
         stage: Stage,
         rec: &mut Recorder,
         s: &SizedResources,
         at: &Placement,
-        hysteresis_batches: usize,
+        hysteresis_passes: usize,
     ) -> Result<(), Error> {
         let (g, b) = (&s.groups, &s.buffers);
         let lists = &self.list_dispatch;
@@ -262,7 +266,7 @@ impl Stages {
             Stage::Hysteresis => {
                 self.hysteresis.record_workgroups(e, &g.hysteresis, lists);
                 self.hysteresis
-                    .record_batches(e, &g.hysteresis, b, hysteresis_batches);
+                    .record_passes(e, &g.hysteresis, b, hysteresis_passes);
             }
             Stage::Candidates => self.candidates.record(e, &g.candidates, b, lists, at),
             Stage::Gate => self.gate.record(e, &g.gate, b),
@@ -276,7 +280,7 @@ impl Stages {
     }
 
     /// Hysteresis over the edge classes as they are: lists their weak pixels
-    /// again, then runs one batch of passes.
+    /// again, then runs [`HOST_PASSES`] passes.
     pub fn record_hysteresis_from_edges(
         &self,
         rec: &mut Recorder,
@@ -287,19 +291,19 @@ impl Stages {
         rec.stage(Stage::Hysteresis.name(), |e| {
             self.hysteresis
                 .record_seed(e, g, b, &self.list_dispatch, at);
-            self.hysteresis.record_batches(e, g, b, 1);
+            self.hysteresis.record_passes(e, g, b, HOST_PASSES);
         })
     }
 
-    /// One more batch of hysteresis passes over the weak pixels listed.
-    pub fn record_hysteresis_batch(
+    /// [`HOST_PASSES`] more hysteresis passes over the weak pixels listed.
+    pub fn record_hysteresis_passes(
         &self,
         rec: &mut Recorder,
         s: &SizedResources,
     ) -> Result<(), Error> {
         rec.stage(Stage::Hysteresis.name(), |e| {
             self.hysteresis
-                .record_batches(e, &s.groups.hysteresis, &s.buffers, 1)
+                .record_passes(e, &s.groups.hysteresis, &s.buffers, HOST_PASSES)
         })
     }
 }
