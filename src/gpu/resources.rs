@@ -75,7 +75,7 @@ pub(super) struct Buffers {
     /// when the uniform says the run is masked).
     pub roi: wgpu::Buffer,
     pub changed: wgpu::Buffer,
-    /// A copy of `changed` taken before each hysteresis batch.
+    /// A copy of `changed` taken before each hysteresis pass.
     pub go: wgpu::Buffer,
     pub weak_count: wgpu::Buffer,
     /// Hysteresis's weak pixels, then the gate's candidates: one list of
