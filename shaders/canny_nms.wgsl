@@ -9,7 +9,14 @@
 // any order). Each invocation judges 4 pixels of a row and takes their places
 // in the list with one atomic: on CPU drivers a pass costs its invocations
 // and its atomics, lane by lane, and one counter for the whole plane is
-// contended by every core.
+// contended by every core. With CLASSIFY false it only lists the weak pixels
+// of the classes as they are: for tiles, whose classes the host writes, and
+// for runs that go on from the host, where the candidates have taken the
+// list's place.
+
+// true: classify, then list; false: list the classes as they are (a
+// pipeline each).
+override CLASSIFY: bool;
 
 const TAN_22_5: f32 = 0.41421356237;
 
@@ -79,8 +86,13 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let pixels = min(params.width - x0, 4u);
     var weak = vec4<bool>(false);
     for (var k = 0u; k < pixels; k++) {
-        let found = edge_class(vec2<i32>(i32(x0 + k), i32(id.y)));
-        classes[first + k] = found;
+        var found: u32;
+        if CLASSIFY {
+            found = edge_class(vec2<i32>(i32(x0 + k), i32(id.y)));
+            classes[first + k] = found;
+        } else {
+            found = classes[first + k];
+        }
         weak[k] = found == WEAK;
     }
     let count = dot(select(vec4<u32>(0u), vec4<u32>(1u), weak), vec4<u32>(1u));

@@ -24,7 +24,6 @@ pub const EDGE_THRESHOLDS: &str = stage_source!("edge_thresholds.wgsl");
 pub const STRUCTURE_TENSOR: &str = stage_source!("structure_tensor.wgsl");
 pub const EVIDENCE: &str = stage_source!("evidence.wgsl");
 pub const CANNY_NMS: &str = stage_source!("canny_nms.wgsl");
-pub const HYSTERESIS_SEED: &str = stage_source!("hysteresis_seed.wgsl");
 pub const HYSTERESIS: &str = stage_source!("hysteresis.wgsl");
 pub const CANDIDATES: &str = stage_source!("candidates.wgsl");
 pub const GATE: &str = stage_source!("gate.wgsl");
@@ -109,7 +108,7 @@ pub fn vec4(v: [f32; 4]) -> String {
 }
 
 /// Every shader with its file name, for validation.
-pub const ALL: [(&str, &str); 17] = [
+pub const ALL: [(&str, &str); 16] = [
     ("decode.wgsl", DECODE),
     ("submask.wgsl", SUBMASK),
     ("reduce_max.wgsl", REDUCE_MAX),
@@ -120,7 +119,6 @@ pub const ALL: [(&str, &str); 17] = [
     ("structure_tensor.wgsl", STRUCTURE_TENSOR),
     ("evidence.wgsl", EVIDENCE),
     ("canny_nms.wgsl", CANNY_NMS),
-    ("hysteresis_seed.wgsl", HYSTERESIS_SEED),
     ("hysteresis.wgsl", HYSTERESIS),
     ("candidates.wgsl", CANDIDATES),
     ("gate.wgsl", GATE),

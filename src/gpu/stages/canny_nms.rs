@@ -9,23 +9,33 @@ use super::super::resources::{groups, Buffers, EdgeStatistics};
 use super::super::shaders;
 
 pub(in crate::gpu) struct CannyNms {
-    pipeline: wgpu::ComputePipeline,
+    /// Classify, then list the weak pixels.
+    classify: wgpu::ComputePipeline,
+    /// List the weak pixels of the classes as they are.
+    list: wgpu::ComputePipeline,
+}
+
+pub(in crate::gpu) struct CannyNmsGroups {
+    classify: wgpu::BindGroup,
+    list: wgpu::BindGroup,
 }
 
 impl CannyNms {
     pub fn new(c: &GpuContext) -> CannyNms {
-        let tie = [("TIE_TOLERANCE", crate::symmetry::TIE_TOLERANCE)];
+        let pass = |classify: bool| {
+            let constants = [
+                ("TIE_TOLERANCE", crate::symmetry::TIE_TOLERANCE),
+                ("CLASSIFY", classify as u8 as f64),
+            ];
+            c.compute_pipeline("canny_nms", shaders::CANNY_NMS, &constants)
+        };
         CannyNms {
-            pipeline: c.compute_pipeline("canny_nms", shaders::CANNY_NMS, &tie),
+            classify: pass(true),
+            list: pass(false),
         }
     }
 
-    pub fn bind(
-        &self,
-        c: &GpuContext,
-        b: &Buffers,
-        statistics: &EdgeStatistics,
-    ) -> wgpu::BindGroup {
+    pub fn bind(&self, c: &GpuContext, b: &Buffers, statistics: &EdgeStatistics) -> CannyNmsGroups {
         let planes = [
             &b.params,
             &b.gradient,
@@ -34,12 +44,34 @@ impl CannyNms {
             &b.weak_count,
             &b.pixel_list,
         ];
-        c.bind_group(&self.pipeline, &planes)
+        CannyNmsGroups {
+            classify: c.bind_group(&self.classify, &planes),
+            list: c.bind_group(&self.list, &planes),
+        }
     }
 
-    pub fn record(
+    /// Classifies the pixels and lists the weak ones.
+    pub fn record(&self, e: &mut StageEncoder, g: &CannyNmsGroups, b: &Buffers, at: &Placement) {
+        self.record_pass(e, &self.classify, &g.classify, b, at);
+    }
+
+    /// Lists the weak pixels of the classes as they are (for tiles, whose
+    /// classes the host writes, and for runs that go on from the host,
+    /// where the candidates have taken the list's place).
+    pub fn record_weak_list(
         &self,
         e: &mut StageEncoder,
+        g: &CannyNmsGroups,
+        b: &Buffers,
+        at: &Placement,
+    ) {
+        self.record_pass(e, &self.list, &g.list, b, at);
+    }
+
+    fn record_pass(
+        &self,
+        e: &mut StageEncoder,
+        pipeline: &wgpu::ComputePipeline,
         group: &wgpu::BindGroup,
         b: &Buffers,
         at: &Placement,
@@ -47,6 +79,6 @@ impl CannyNms {
         e.encoder.clear_buffer(&b.weak_count, 0, None);
         // Four pixels of a row an invocation.
         let quads = at.width.div_ceil(4);
-        e.dispatch(&self.pipeline, group, groups(quads), groups(at.height));
+        e.dispatch(pipeline, group, groups(quads), groups(at.height));
     }
 }

@@ -1,25 +1,21 @@
 //! Canny, step 4: hysteresis, in place on the edge classes: passes over
-//! the list of weak pixels (which `canny_nms` writes in a whole run, and
-//! the seed pass where the classes come from elsewhere), alternating
+//! the list of weak pixels that `canny_nms` writes, alternating
 //! direction, each run only while the one before it changed something
 //! (`go`, a copy of `changed`). Twin:
 //! `reference::hysteresis::hysteresis`.
 
 use super::super::context::GpuContext;
-use super::super::params::Placement;
 use super::super::recorder::StageEncoder;
-use super::super::resources::{groups, Buffers};
+use super::super::resources::Buffers;
 use super::super::shaders;
 use super::list_dispatch::ListDispatch;
 
 pub(in crate::gpu) struct Hysteresis {
-    seed: wgpu::ComputePipeline,
     /// Forward and backward through the list.
     passes: [wgpu::ComputePipeline; 2],
 }
 
 pub(in crate::gpu) struct HysteresisGroups {
-    seed: wgpu::BindGroup,
     workgroups: wgpu::BindGroup,
     passes: [wgpu::BindGroup; 2],
 }
@@ -31,13 +27,11 @@ impl Hysteresis {
             c.compute_pipeline("hysteresis", shaders::HYSTERESIS, &constants)
         };
         Hysteresis {
-            seed: c.compute_pipeline("hysteresis_seed", shaders::HYSTERESIS_SEED, &[]),
             passes: [pass(false), pass(true)],
         }
     }
 
     pub fn bind(&self, c: &GpuContext, b: &Buffers, lists: &ListDispatch) -> HysteresisGroups {
-        let seed = [&b.params, &b.edges, &b.weak_count, &b.pixel_list];
         let pass = [
             &b.params,
             &b.edges,
@@ -47,7 +41,6 @@ impl Hysteresis {
             &b.go,
         ];
         HysteresisGroups {
-            seed: c.bind_group(&self.seed, &seed),
             workgroups: lists.bind(c, &b.weak_count, &b.dispatches.weak),
             passes: self.passes.each_ref().map(|p| c.bind_group(p, &pass)),
         }
@@ -61,24 +54,6 @@ impl Hysteresis {
         lists: &ListDispatch,
     ) {
         lists.record(e, &g.workgroups);
-    }
-
-    /// Lists the weak pixels of the edge classes as they are (for tiles,
-    /// whose classes the host writes, and for runs that go on from the
-    /// host, where the candidates have taken the list's place).
-    pub fn record_seed(
-        &self,
-        e: &mut StageEncoder,
-        g: &HysteresisGroups,
-        b: &Buffers,
-        lists: &ListDispatch,
-        at: &Placement,
-    ) {
-        e.encoder.clear_buffer(&b.weak_count, 0, None);
-        // Four pixels of a row an invocation.
-        let quads = at.width.div_ceil(4);
-        e.dispatch(&self.seed, &g.seed, groups(quads), groups(at.height));
-        self.record_workgroups(e, g, lists);
     }
 
     /// `passes` passes, forward and backward in turn, each after a copy of

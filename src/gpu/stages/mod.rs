@@ -28,7 +28,7 @@ use crate::config::{DetectorConfig, EdgeThresholds};
 use crate::Error;
 
 use candidates::{CandidateGroups, Candidates};
-use canny_nms::CannyNms;
+use canny_nms::{CannyNms, CannyNmsGroups};
 use decode::Decode;
 use edge_thresholds::EdgeThresholdRule;
 use evidence::Evidence;
@@ -165,7 +165,7 @@ pub(super) struct StageGroups {
     structure_tensor: Option<wgpu::BindGroup>,
     evidence: Option<wgpu::BindGroup>,
     reduce_max: wgpu::BindGroup,
-    canny_nms: wgpu::BindGroup,
+    canny_nms: CannyNmsGroups,
     hysteresis: HysteresisGroups,
     candidates: CandidateGroups,
     gate: wgpu::BindGroup,
@@ -289,8 +289,9 @@ impl Stages {
     ) -> Result<(), Error> {
         let (g, b) = (&s.groups.hysteresis, &s.buffers);
         rec.stage(Stage::Hysteresis.name(), |e| {
-            self.hysteresis
-                .record_seed(e, g, b, &self.list_dispatch, at);
+            self.canny_nms
+                .record_weak_list(e, &s.groups.canny_nms, b, at);
+            self.hysteresis.record_workgroups(e, g, &self.list_dispatch);
             self.hysteresis.record_passes(e, g, b, HOST_PASSES);
         })
     }
