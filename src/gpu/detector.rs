@@ -25,8 +25,9 @@ use crate::Error;
 /// Hysteresis passes recorded ahead in a run's one submit; those after the
 /// fixed point do next to nothing. A run whose last pass still changed
 /// something goes on from the host (and repeats the stages after
-/// hysteresis). The 1920×1080 astronaut, brick and camera photographs
-/// reach it in 3 passes and a fourth that changes nothing.
+/// hysteresis). The astronaut and brick photographs at 1920×1080, and the
+/// camera at 512×512, reach it in 3 passes and a fourth that changes
+/// nothing; 12 is what three batches of four passes were before.
 const HYSTERESIS_PASSES_AHEAD: usize = 12;
 
 /// The detector on a GPU. Pipelines are built once; buffers are kept and
