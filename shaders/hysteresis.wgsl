@@ -2,10 +2,10 @@
 // becomes strong, in place, and the invocation that promoted it walks on
 // along the chain of weak pixels, so one pass carries strength far. The
 // host repeats passes over the weak pixels listed by canny_nms.wgsl,
-// alternating the direction through the list,
-// recorded ahead, all in one submit: a pass runs only if the one before it
-// changed something (`go`, copied from `changed` before the pass), and the
-// host adds passes only when the last one still changed something.
+// alternating the direction through the list, recorded ahead, all in one
+// submit: a pass runs only if the one before it changed something (`go`,
+// copied from `changed` before the pass), and the host adds passes only when
+// the last one still changed something.
 // The result is the unique fixed point whatever the order, so there is no
 // iteration cap.
 //

@@ -48,6 +48,12 @@ pub(super) struct Placement {
 }
 
 impl Placement {
+    /// The groups of four pixels in a row of the plane: one invocation each
+    /// along rows in the stages that take four pixels at a time.
+    pub fn quads(&self) -> u32 {
+        padded_width(self.width) / 4
+    }
+
     /// The whole image as one plane.
     pub fn whole(width: u32, height: u32) -> Placement {
         Placement {

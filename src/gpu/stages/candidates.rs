@@ -51,9 +51,12 @@ impl Candidates {
     ) {
         e.encoder.clear_buffer(&b.candidate_count, 0, None);
         e.encoder.clear_buffer(&b.survivors, 0, None);
-        // Four pixels of a row an invocation.
-        let quads = at.width.div_ceil(4);
-        e.dispatch(&self.pipeline, &g.list, groups(quads), groups(at.height));
+        e.dispatch(
+            &self.pipeline,
+            &g.list,
+            groups(at.quads()),
+            groups(at.height),
+        );
         lists.record(e, &g.workgroups);
     }
 }

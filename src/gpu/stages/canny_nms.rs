@@ -77,8 +77,6 @@ impl CannyNms {
         at: &Placement,
     ) {
         e.encoder.clear_buffer(&b.weak_count, 0, None);
-        // Four pixels of a row an invocation.
-        let quads = at.width.div_ceil(4);
-        e.dispatch(pipeline, group, groups(quads), groups(at.height));
+        e.dispatch(pipeline, group, groups(at.quads()), groups(at.height));
     }
 }

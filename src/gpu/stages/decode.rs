@@ -3,7 +3,7 @@
 //! `reference::decode::decode`.
 
 use super::super::context::GpuContext;
-use super::super::params::{padded_width, Placement};
+use super::super::params::Placement;
 use super::super::recorder::StageEncoder;
 use super::super::resources::{groups, Buffers};
 use super::super::shaders;
@@ -24,7 +24,6 @@ impl Decode {
     }
 
     pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {
-        let quads = padded_width(at.width) / 4;
-        e.dispatch(&self.pipeline, group, groups(quads), groups(at.height));
+        e.dispatch(&self.pipeline, group, groups(at.quads()), groups(at.height));
     }
 }

@@ -3,7 +3,7 @@
 //! Twin: `reference::gaussian::gaussian_pass`.
 
 use super::super::context::GpuContext;
-use super::super::params::{padded_width, Placement};
+use super::super::params::Placement;
 use super::super::recorder::StageEncoder;
 use super::super::resources::{groups, Buffers};
 use super::super::shaders;
@@ -45,13 +45,12 @@ impl Gaussian {
     }
 
     pub fn record(&self, e: &mut StageEncoder, bound: &[wgpu::BindGroup; 2], at: &Placement) {
-        let quads = padded_width(at.width) / 4;
         let [rows, columns] = &self.pipelines;
-        e.dispatch(rows, &bound[0], groups(quads), groups(at.height));
+        e.dispatch(rows, &bound[0], groups(at.quads()), groups(at.height));
         e.dispatch(
             columns,
             &bound[1],
-            groups(quads),
+            groups(at.quads()),
             groups(at.height.div_ceil(OUTPUTS)),
         );
     }

@@ -2,7 +2,7 @@
 //! `reference::sobel::sobel`.
 
 use super::super::context::GpuContext;
-use super::super::params::{padded_width, Placement};
+use super::super::params::Placement;
 use super::super::recorder::StageEncoder;
 use super::super::resources::{groups, Buffers};
 use super::super::shaders;
@@ -30,12 +30,11 @@ impl Sobel {
     }
 
     pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {
-        let quads = padded_width(at.width) / 4;
         let invocation_rows = at.height.div_ceil(OUTPUTS);
         e.dispatch(
             &self.pipeline,
             group,
-            groups(quads),
+            groups(at.quads()),
             groups(invocation_rows),
         );
     }
