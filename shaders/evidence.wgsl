@@ -1,15 +1,30 @@
-// Corner evidence, second half (issue 9): the window along columns over the
-// rows' sums gives the structure tensor M; its smaller eigenvalue λ₂ is the
-// evidence, √λ₂ in grey levels per pixel; the score
+// Corner evidence (issue 9): the structure tensor M of the Canny gradient,
+// the products (gx², gx·gy, gy²) under the normalised Gaussian window along
+// rows and then along columns (clamped pixels); its smaller eigenvalue λ₂ is
+// the evidence, √λ₂ in grey levels per pixel; the score
 // S = C₊^(1−w) · √λ₂^w replaces the cornerness in place, 0 where C ≤ 0 or
 // √λ₂ ≤ the floor (FLOOR_MULTIPLE times the gradient's noise level, which
-// edge_thresholds.wgsl wrote) or √(λ₂/λ₁) < MIN_RATIO. The maximum, the threshold, the suppression
-// and the refinement then run on S. Twin: `reference::evidence::evidence`.
+// edge_thresholds.wgsl wrote) or √(λ₂/λ₁) < MIN_RATIO. The maximum, the
+// threshold, the suppression and the refinement then run on S.
+// Twin: `reference::evidence::evidence_from_gradient`.
+//
+// Each invocation walks down a strip of STRIP rows, four columns wide. At
+// each row it adds the row's sums along rows to a ring of the last 2r + 1
+// (r the window's radius), then sums the ring down the columns for the row
+// r above, so the rows' sums never reach memory: on lavapipe the pass that
+// wrote them and the pass that read them back took 1.7 times as long
+// (BENCHMARKS.md, Speed). Every sum is added in the order of the twin's two
+// passes.
 
+// The window's radius and weights, and the rows of the strip an invocation
+// walks: the host writes all three.
 const RADIUS: u32 = 4u;
-const OUTPUTS: u32 = 4u;
-const SPAN: u32 = OUTPUTS + 2u * RADIUS;
 const WINDOW = array<f32, 9>(0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0);
+const STRIP: u32 = 64u;
+
+const TAPS: u32 = 2u * RADIUS + 1u;
+// The gradient a row's four sums read: four pixels and the radius each side.
+const SPAN: u32 = 4u + 2u * RADIUS;
 
 // `evidence_weight` and `evidence_noise_multiple`.
 override WEIGHT: f32;
@@ -17,22 +32,57 @@ override FLOOR_MULTIPLE: f32;
 // `evidence_min_ratio`.
 override MIN_RATIO: f32;
 
-@group(0) @binding(1) var<storage, read> rows: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read> gradient: array<vec2<f32>>;
 // (low, high, noise level, 0)
 @group(0) @binding(2) var<storage, read> thresholds: vec4<f32>;
 @group(0) @binding(3) var<storage, read_write> cornerness: array<f32>;
 
-// (λ₁, λ₂), λ₁ ≥ λ₂ ≥ 0.
-fn eigenvalues(m: vec3<f32>) -> vec2<f32> {
-    let half_trace = 0.5 * (m.x + m.z);
-    let spread = sqrt(0.25 * (m.x - m.z) * (m.x - m.z) + m.y * m.y);
-    return vec2<f32>(half_trace + spread, max(half_trace - spread, 0.0));
+// The rows' sums of the last TAPS rows, oldest first, one component of the
+// tensor for the four columns in each vec4.
+struct Ring {
+    xx: array<vec4<f32>, TAPS>,
+    xy: array<vec4<f32>, TAPS>,
+    yy: array<vec4<f32>, TAPS>,
 }
 
-@compute @workgroup_size(16, 16)
+// The window along `row` for the four columns from `first`.
+fn add_row(ring: ptr<function, Ring>, first: u32, row: u32) {
+    for (var k = 0u; k + 1u < TAPS; k++) {
+        (*ring).xx[k] = (*ring).xx[k + 1u];
+        (*ring).xy[k] = (*ring).xy[k + 1u];
+        (*ring).yy[k] = (*ring).yy[k + 1u];
+    }
+    let start = row * params.width;
+    var xx: array<f32, SPAN>;
+    var xy: array<f32, SPAN>;
+    var yy: array<f32, SPAN>;
+    for (var k = 0u; k < SPAN; k++) {
+        let x = u32(clamp(i32(first + k) - i32(RADIUS), 0, i32(params.width) - 1));
+        let g = gradient[start + x];
+        xx[k] = g.x * g.x;
+        xy[k] = g.x * g.y;
+        yy[k] = g.y * g.y;
+    }
+    var sum_xx = vec4<f32>(0.0);
+    var sum_xy = vec4<f32>(0.0);
+    var sum_yy = vec4<f32>(0.0);
+    for (var j = 0u; j < TAPS; j++) {
+        let w = WINDOW[j];
+        sum_xx += w * vec4<f32>(xx[j], xx[j + 1u], xx[j + 2u], xx[j + 3u]);
+        sum_xy += w * vec4<f32>(xy[j], xy[j + 1u], xy[j + 2u], xy[j + 3u]);
+        sum_yy += w * vec4<f32>(yy[j], yy[j + 1u], yy[j + 2u], yy[j + 3u]);
+    }
+    (*ring).xx[TAPS - 1u] = sum_xx;
+    (*ring).xy[TAPS - 1u] = sum_xy;
+    (*ring).yy[TAPS - 1u] = sum_yy;
+}
+
+@compute @workgroup_size(64, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let first = id.y * OUTPUTS;
-    if id.x >= params.width || first >= params.height {
+    let first = id.x * 4u;
+    let first_row = i32(id.y * STRIP);
+    let end_row = min(first_row + i32(STRIP), i32(params.height));
+    if first >= params.width || first_row >= end_row {
         return;
     }
     // With no floor the noise level is never read: absolute Canny
@@ -43,28 +93,42 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     // √λ₂ > floor, compared squared (the floor is ≥ 0).
     let floor_squared = noise_floor * noise_floor;
-    var column: array<vec3<f32>, SPAN>;
-    for (var k = 0u; k < SPAN; k++) {
-        let y = u32(clamp(i32(first + k) - i32(RADIUS), 0, i32(params.height) - 1));
-        column[k] = rows[y * params.width + id.x].xyz;
-    }
-    for (var o = 0u; o < OUTPUTS; o++) {
-        if first + o < params.height {
-            var m = vec3<f32>(0.0);
-            for (var j = 0u; j <= 2u * RADIUS; j++) {
-                m += WINDOW[j] * column[o + j];
+    let r = i32(RADIUS);
+    var ring: Ring;
+    for (var t = first_row - r; t < end_row + r; t++) {
+        add_row(&ring, first, u32(clamp(t, 0, i32(params.height) - 1)));
+        let y = t - r;
+        if y < first_row {
+            continue;
+        }
+        var m_xx = vec4<f32>(0.0);
+        var m_xy = vec4<f32>(0.0);
+        var m_yy = vec4<f32>(0.0);
+        for (var j = 0u; j < TAPS; j++) {
+            let w = WINDOW[j];
+            m_xx += w * ring.xx[j];
+            m_xy += w * ring.xy[j];
+            m_yy += w * ring.yy[j];
+        }
+        // (λ₁, λ₂) of the four pixels, λ₁ ≥ λ₂ ≥ 0.
+        let half_trace = 0.5 * (m_xx + m_yy);
+        let spread = sqrt(0.25 * (m_xx - m_yy) * (m_xx - m_yy) + m_xy * m_xy);
+        let large = half_trace + spread;
+        let small = max(half_trace - spread, vec4<f32>(0.0));
+        let row = u32(y) * params.width;
+        for (var o = 0u; o < 4u; o++) {
+            if first + o < params.width {
+                let i = row + first + o;
+                let response = cornerness[i];
+                let both_directions = small[o] >= MIN_RATIO * MIN_RATIO * large[o];
+                var score = 0.0;
+                if response > 0.0 && small[o] > 0.0 && small[o] > floor_squared && both_directions {
+                    // C^(1−w) · (√λ₂)^w as one exp2: the pass's cost on CPU
+                    // drivers is its transcendental calls.
+                    score = exp2((1.0 - WEIGHT) * log2(response) + 0.5 * WEIGHT * log2(small[o]));
+                }
+                cornerness[i] = score;
             }
-            let lambda = eigenvalues(m);
-            let both_directions = lambda.y >= MIN_RATIO * MIN_RATIO * lambda.x;
-            let i = (first + o) * params.width + id.x;
-            let response = cornerness[i];
-            var score = 0.0;
-            if response > 0.0 && lambda.y > 0.0 && lambda.y > floor_squared && both_directions {
-                // C^(1−w) · (√λ₂)^w as one exp2: the pass's cost on CPU
-                // drivers is its transcendental calls.
-                score = exp2((1.0 - WEIGHT) * log2(response) + 0.5 * WEIGHT * log2(lambda.y));
-            }
-            cornerness[i] = score;
         }
     }
 }

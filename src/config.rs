@@ -238,7 +238,7 @@ pub struct DetectorConfig {
     /// side (plus an apron wide enough for every filter), with the same
     /// result as in one piece. Default `None`: tiles only for images larger
     /// than the adapter can bind (128 MiB a buffer on lavapipe: about
-    /// 2900×2900).
+    /// 4000×4000).
     pub tile_size: Option<u32>,
 }
 

@@ -197,17 +197,11 @@ fn check_stages_within(
         );
     }
 
-    // Corner evidence: the rows' sums closely; the score within the f32
-    // rounding of the smaller eigenvalue, which cancels: each pixel's score
+    // Corner evidence: the score within the f32 rounding of the tensor's
+    // sums and of the smaller eigenvalue, which cancels: each pixel's score
     // must lie between those of λ₂ ∓ 1e-5 of the tensor's trace.
     if Stage::Evidence.runs_with(&config) {
-        let sigma = config.evidence_sigma;
-        let rows = structure_tensor::structure_tensor_rows(&gpu_gradient, sigma);
-        let gpu_rows = gpu.tensor_rows.map(|v| [v[0], v[1], v[2]]);
-        let largest = common::max_abs(rows.data.iter().flatten().copied());
-        assert_close_scaled("structure tensor", &gpu_rows, &rows, size, largest);
-        checked.push(Stage::StructureTensor);
-        let tensor = structure_tensor::structure_tensor_columns(&f64_plane(&gpu_rows), sigma);
+        let tensor = structure_tensor::structure_tensor(&gpu_gradient, config.evidence_sigma);
         let rule = evidence::ScoreRule {
             weight: config.evidence_weight,
             floor: config.evidence_noise_multiple * noise_level,

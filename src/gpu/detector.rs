@@ -102,7 +102,8 @@ impl GpuDetector {
     /// Whether a `width × height` image runs in tiles: when `tile_size` is
     /// set, or when its planes exceed what the adapter binds.
     pub fn runs_in_tiles(&self, width: u32, height: u32) -> bool {
-        self.config.tile_size.is_some() || too_large(&self.context, width, height).is_some()
+        self.config.tile_size.is_some()
+            || too_large(&self.context, &self.config, width, height).is_some()
     }
 
     /// Like [`detect`](Self::detect), also saying how the image was laid out.
@@ -204,7 +205,7 @@ impl GpuDetector {
         height: u32,
         f: impl FnOnce(&SizedResources) -> Result<T, Error>,
     ) -> Result<T, Error> {
-        if let Some(reason) = too_large(&self.context, width, height) {
+        if let Some(reason) = too_large(&self.context, &self.config, width, height) {
             return Err(Error::ImageTooLarge {
                 width,
                 height,
@@ -219,7 +220,7 @@ impl GpuDetector {
                     old.capacity_width.max(width),
                     old.capacity_height.max(height),
                 );
-                if too_large(&self.context, gw, gh).is_none() {
+                if too_large(&self.context, &self.config, gw, gh).is_none() {
                     (w, h) = (gw, gh);
                 }
             }

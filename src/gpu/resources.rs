@@ -7,7 +7,7 @@ use bytemuck::{Pod, Zeroable};
 
 use super::context::GpuContext;
 use super::params::{padded_width, Params};
-use super::stages::{Stage, StageGroups, Stages};
+use super::stages::{StageGroups, Stages};
 use crate::canny_codes::BINS;
 use crate::config::DetectorConfig;
 use crate::Error;
@@ -60,9 +60,6 @@ pub(super) struct Buffers {
     pub params: wgpu::Buffer,
     pub words: wgpu::Buffer,
     pub image: wgpu::Buffer,
-    /// The structure tensor's sums along rows (the evidence stages; a
-    /// placeholder where they do not run).
-    pub tensor_rows: wgpu::Buffer,
     pub cornerness: wgpu::Buffer,
     pub types: wgpu::Buffer,
     pub maximum: wgpu::Buffer,
@@ -112,17 +109,36 @@ impl std::ops::Deref for SizedResources {
     }
 }
 
-/// The largest buffer a plane of this size needs, in bytes: the structure
-/// tensor's rows, a vec4 a pixel (where the evidence stages run; the bound
-/// holds for every configuration).
-pub(super) fn largest_buffer(width: u32, height: u32) -> u64 {
-    width as u64 * height as u64 * 16
+/// The entries of the corner list for a plane of this size: one per square
+/// that holds at most one corner (see [`maximum_block`]).
+fn corner_capacity(width: u32, height: u32, nms_radius: u32) -> u32 {
+    let side = maximum_block(nms_radius);
+    (width.div_ceil(side) as u64 * height.div_ceil(side) as u64).min(width as u64 * height as u64)
+        as u32
+}
+
+/// The bytes of the read-back buffer for this many corners.
+fn read_back_size(corner_capacity: u32) -> u64 {
+    ReadBackLayout::angles(corner_capacity) + corner_capacity as u64 * 8
+}
+
+/// The largest buffer a plane of this size needs, in bytes: the gradient,
+/// two floats a pixel, or, where suppression leaves up to a corner a pixel
+/// (`nms_radius` 0 or 1), the read-back of the corner list.
+pub(super) fn largest_buffer(width: u32, height: u32, nms_radius: u32) -> u64 {
+    let gradient = width as u64 * height as u64 * 8;
+    gradient.max(read_back_size(corner_capacity(width, height, nms_radius)))
 }
 
 /// Why a plane of this size cannot run on this adapter in one piece, if so.
-pub(super) fn too_large(context: &GpuContext, width: u32, height: u32) -> Option<String> {
+pub(super) fn too_large(
+    context: &GpuContext,
+    config: &DetectorConfig,
+    width: u32,
+    height: u32,
+) -> Option<String> {
     let s = &context.summary;
-    let largest = largest_buffer(width, height);
+    let largest = largest_buffer(width, height, config.nms_radius);
     let limit = s.max_storage_buffer_binding_size.min(s.max_buffer_size);
     if largest > limit {
         return Some(format!(
@@ -148,10 +164,7 @@ impl SizedResources {
         let pixels = capacity_width as u64 * capacity_height as u64;
         // The planes laid out four pixels to a vec4.
         let padded_pixels = padded_width(capacity_width) as u64 * capacity_height as u64;
-        let side = maximum_block(config.nms_radius);
-        let corner_capacity = (capacity_width.div_ceil(side) as u64
-            * capacity_height.div_ceil(side) as u64)
-            .min(pixels) as u32;
+        let corner_capacity = corner_capacity(capacity_width, capacity_height, config.nms_radius);
         let buffers = Buffers {
             params: c.device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("params"),
@@ -161,14 +174,6 @@ impl SizedResources {
             }),
             words: c.storage("input words", pixels * 4),
             image: c.storage("image", padded_pixels * 4),
-            tensor_rows: c.storage(
-                "structure tensor rows",
-                if Stage::StructureTensor.runs_with(config) {
-                    pixels * 16
-                } else {
-                    4
-                },
-            ),
             cornerness: c.storage("cornerness", pixels * 4),
             types: c.storage("types", pixels * 4),
             maximum: c.storage("maximum", 4),
@@ -193,7 +198,7 @@ impl SizedResources {
             angles: c.storage("corner angles", corner_capacity as u64 * 8),
             read_back: c.device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("read-back"),
-                size: ReadBackLayout::angles(corner_capacity) + corner_capacity as u64 * 8,
+                size: read_back_size(corner_capacity),
                 usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             }),
@@ -222,10 +227,9 @@ impl SizedResources {
 
     /// Every buffer a stage writes, for poisoning before a test run.
     #[cfg(feature = "stage-snapshots")]
-    pub fn intermediates(&self) -> [&wgpu::Buffer; 11] {
+    pub fn intermediates(&self) -> [&wgpu::Buffer; 10] {
         [
             &self.image,
-            &self.tensor_rows,
             &self.cornerness,
             &self.types,
             &self.smoothed_rows,

@@ -21,7 +21,6 @@ pub const GAUSSIAN: &str = stage_source!("gaussian.wgsl");
 pub const SOBEL: &str = stage_source!("sobel.wgsl");
 pub const GRADIENT_HISTOGRAM: &str = stage_source!("gradient_histogram.wgsl");
 pub const EDGE_THRESHOLDS: &str = stage_source!("edge_thresholds.wgsl");
-pub const STRUCTURE_TENSOR: &str = stage_source!("structure_tensor.wgsl");
 pub const EVIDENCE: &str = stage_source!("evidence.wgsl");
 pub const CANNY_NMS: &str = stage_source!("canny_nms.wgsl");
 pub const HYSTERESIS: &str = stage_source!("hysteresis.wgsl");
@@ -108,7 +107,7 @@ pub fn vec4(v: [f32; 4]) -> String {
 }
 
 /// Every shader with its file name, for validation.
-pub const ALL: [(&str, &str); 16] = [
+pub const ALL: [(&str, &str); 15] = [
     ("decode.wgsl", DECODE),
     ("submask.wgsl", SUBMASK),
     ("reduce_max.wgsl", REDUCE_MAX),
@@ -116,7 +115,6 @@ pub const ALL: [(&str, &str); 16] = [
     ("sobel.wgsl", SOBEL),
     ("gradient_histogram.wgsl", GRADIENT_HISTOGRAM),
     ("edge_thresholds.wgsl", EDGE_THRESHOLDS),
-    ("structure_tensor.wgsl", STRUCTURE_TENSOR),
     ("evidence.wgsl", EVIDENCE),
     ("canny_nms.wgsl", CANNY_NMS),
     ("hysteresis.wgsl", HYSTERESIS),

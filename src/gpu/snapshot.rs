@@ -116,11 +116,8 @@ mod with_snapshots {
         /// The sub-mask stage's cornerness.
         pub cornerness: Plane<f32>,
         pub types: Plane<u32>,
-        /// The structure tensor's sums along rows, `(xx, xy, yy, 0)` (where
-        /// the evidence stages ran; else empty).
-        pub tensor_rows: Plane<[f32; 4]>,
         /// What the maximum, the gates and the suppression rank: the evidence
-        /// score where the evidence stages ran, else the cornerness.
+        /// score where the evidence stage ran, else the cornerness.
         pub score: Plane<f32>,
         /// The reduction's result, decoded (`None` when it wrote nothing).
         pub maximum: Option<f32>,
@@ -165,7 +162,6 @@ mod with_snapshots {
             (width, height): (usize, usize),
             corners: Vec<Corner>,
             (histogram, edge_thresholds): (Vec<u32>, EdgeThresholdsUsed),
-            evidence: bool,
         ) -> Result<GpuStages, Error> {
             let pixels = (width * height) as u64;
             let read = |b: &wgpu::Buffer, elements: u64, size: u64| -> Result<Vec<f32>, Error> {
@@ -173,9 +169,6 @@ mod with_snapshots {
             };
             let read_u32 =
                 |b: &wgpu::Buffer| -> Result<Vec<u32>, Error> { c.read(b, 0, pixels * 4) };
-            let vec4 = |raw: Vec<f32>| -> Vec<[f32; 4]> {
-                raw.chunks(4).map(|v| [v[0], v[1], v[2], v[3]]).collect()
-            };
             let maximum: Vec<u32> = c.read(&s.maximum, 0, 4)?;
             let candidate_count: Vec<u32> = c.read(&s.candidate_count, 0, 4)?;
             let candidates = c.read(&s.pixel_list, 0, candidate_count[0] as u64 * 4)?;
@@ -201,11 +194,6 @@ mod with_snapshots {
                 image: padded(&s.image)?,
                 cornerness: Plane::new(width, height, read(&snapshots.cornerness, pixels, 4)?),
                 types: Plane::new(width, height, read_u32(&s.types)?),
-                tensor_rows: if evidence {
-                    Plane::new(width, height, vec4(read(&s.tensor_rows, pixels, 16)?))
-                } else {
-                    Plane::new(0, 0, Vec::new())
-                },
                 score: Plane::new(width, height, read(&s.cornerness, pixels, 4)?),
                 maximum: decode_ordered(maximum[0]),
                 smoothed_rows: padded(&s.smoothed_rows)?,
@@ -275,7 +263,6 @@ mod with_snapshots {
                     size,
                     corners,
                     (histogram, used),
-                    Stage::StructureTensor.runs_with(&self.config),
                 )
             })
         }

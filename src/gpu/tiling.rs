@@ -34,7 +34,8 @@ use crate::roi::Roi;
 use crate::Error;
 
 /// The largest tile core chosen automatically: on CPU drivers device memory
-/// is host memory, and a tile costs about 110 bytes a pixel there.
+/// is host memory, and a plane costs about 50 bytes a pixel there (the
+/// CLI's peak RSS on a 1920×1080 photograph, less that on a 320×240 one).
 const MAX_AUTO_CORE: u32 = 1024;
 
 /// A rectangle `[x0, x1) × [y0, y1)` of the image.
@@ -168,13 +169,13 @@ impl GpuDetector {
         }
         let s = &self.context.summary;
         let limit = s.max_storage_buffer_binding_size.min(s.max_buffer_size);
-        let bytes_a_pixel = largest_buffer(1, 1);
+        let bytes_a_pixel = largest_buffer(256, 256, self.config.nms_radius).div_ceil(256 * 256);
         let mut core =
             (((limit / bytes_a_pixel) as f64).sqrt() as u32).min(MAX_AUTO_CORE + 2 * apron);
         core = core.saturating_sub(2 * apron);
         while core > 16 {
             let side = core + 2 * apron;
-            if too_large(&self.context, side, side).is_none() {
+            if too_large(&self.context, &self.config, side, side).is_none() {
                 return Ok(core);
             }
             core -= 16;
@@ -184,7 +185,7 @@ impl GpuDetector {
             height: 0,
             reason: format!(
                 "the adapter cannot bind even a small tile ({} bytes)",
-                largest_buffer(16 + 2 * apron, 16 + 2 * apron)
+                largest_buffer(16 + 2 * apron, 16 + 2 * apron, self.config.nms_radius)
             ),
         })
     }

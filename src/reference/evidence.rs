@@ -18,7 +18,7 @@
 
 use crate::plane::Plane;
 
-use super::structure_tensor::{structure_tensor_columns, structure_tensor_rows};
+use super::structure_tensor::structure_tensor;
 
 /// The eigenvalues `(λ₁, λ₂)`, `λ₁ ≥ λ₂ ≥ 0`, of the symmetric 2×2 matrix
 /// `(xx, xy, yy)`.
@@ -56,15 +56,16 @@ pub fn pixel_score(response: f64, (large, small): (f64, f64), rule: &ScoreRule) 
     }
 }
 
-/// Twin of `shaders/evidence.wgsl`: the window along columns over the rows'
-/// sums, then the score `S` at every pixel, in place of the cornerness.
+/// Twin of `shaders/evidence.wgsl`: the score `S = C₊^(1−w) · √λ₂^w` at
+/// every pixel, in place of the cornerness; 0 where `C ≤ 0`, `√λ₂ ≤ floor`
+/// or `√(λ₂/λ₁) < R`.
 pub fn evidence(
     cornerness: &Plane<f64>,
-    rows: &Plane<[f64; 3]>,
+    gradient: &Plane<[f64; 2]>,
     sigma: f64,
     rule: &ScoreRule,
 ) -> Plane<f64> {
-    let tensor = structure_tensor_columns(rows, sigma);
+    let tensor = structure_tensor(gradient, sigma);
     let mut out = cornerness.clone();
     for (c, r) in cornerness.coordinates().collect::<Vec<_>>() {
         let score = pixel_score(cornerness.get(c, r), eigenvalues(tensor.get(c, r)), rule);
@@ -73,22 +74,9 @@ pub fn evidence(
     out
 }
 
-/// The score `S = C₊^(1−w) · √λ₂^w` at every pixel; 0 where `C ≤ 0`,
-/// `√λ₂ ≤ floor` or `√(λ₂/λ₁) < R`.
-pub fn score(
-    cornerness: &Plane<f64>,
-    gradient: &Plane<[f64; 2]>,
-    sigma: f64,
-    rule: &ScoreRule,
-) -> Plane<f64> {
-    let rows = structure_tensor_rows(gradient, sigma);
-    evidence(cornerness, &rows, sigma, rule)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::reference::structure_tensor::structure_tensor;
 
     /// A gradient image of a bright quadrant `x ≥ 0, y ≥ 0` (a right-angle
     /// corner at the origin), drawn at `(c0, r0)` in a 41×41 plane, with
@@ -140,19 +128,19 @@ mod tests {
             floor: 0.0,
             min_ratio: 0.0,
         };
-        let plain = score(&cornerness, &g, 1.5, &rule(0.0));
+        let plain = evidence(&cornerness, &g, 1.5, &rule(0.0));
         for (c, r) in cornerness.coordinates() {
             let (want, got) = (cornerness.get(c, r), plain.get(c, r));
-            let evidence = smaller_eigenvalue(structure_tensor(&g, 1.5).get(c, r));
-            if evidence > 0.0 {
+            let small = smaller_eigenvalue(structure_tensor(&g, 1.5).get(c, r));
+            if small > 0.0 {
                 assert_eq!(got, want);
             }
         }
         let doubled_g = g.map(|v| [2.0 * v[0], 2.0 * v[1]]);
         let doubled_c = cornerness.map(|v| 2.0 * v);
         let (a, b) = (
-            score(&cornerness, &g, 1.5, &rule(0.7)),
-            score(&doubled_c, &doubled_g, 1.5, &rule(0.7)),
+            evidence(&cornerness, &g, 1.5, &rule(0.7)),
+            evidence(&doubled_c, &doubled_g, 1.5, &rule(0.7)),
         );
         for (c, r) in a.coordinates() {
             assert!((b.get(c, r) - 2.0 * a.get(c, r)).abs() <= 1e-9 * (1.0 + b.get(c, r)));

@@ -4,7 +4,9 @@
 //!
 //! Each GPU stage's twin lives in the module of the stage's name (the GPU
 //! stage's `src/gpu/stages/<name>.rs`, its `shaders/<name>.wgsl`); [`angle`]
-//! is [`refine`]'s helper, the angle half of `shaders/refine.wgsl`.
+//! is [`refine`]'s helper, the angle half of `shaders/refine.wgsl`, and
+//! [`structure_tensor`] is [`evidence`]'s, the first half of
+//! `shaders/evidence.wgsl`.
 
 pub mod angle;
 pub mod candidates;
@@ -110,7 +112,7 @@ impl ReferenceDetector {
                 floor: self.config.evidence_noise_multiple * self.noise_level(&gradient, &used),
                 min_ratio: self.config.evidence_min_ratio,
             };
-            evidence::score(&cornerness, &gradient, self.config.evidence_sigma, &rule)
+            evidence::evidence(&cornerness, &gradient, self.config.evidence_sigma, &rule)
         } else {
             cornerness
         };

@@ -1,10 +1,10 @@
-//! f64 twin of `shaders/structure_tensor.wgsl`: the structure tensor of the
-//! Canny gradient for the corner evidence ([`super::evidence`]),
+//! [`evidence`](super::evidence)'s helper, the first half of
+//! `shaders/evidence.wgsl`: the structure tensor of the Canny gradient,
 //! `M = Σ w(d) g gᵀ` under a Gaussian window `w` of σ
 //! [`evidence_sigma`](crate::DetectorConfig::evidence_sigma) (truncated at
-//! `ceil(2.5 σ)`, clamped borders), by two separable passes: along rows
-//! (this shader), then along columns over the rows' sums (in
-//! `shaders/evidence.wgsl`, before the score).
+//! `ceil(2.5 σ)`, clamped borders), by two separable passes: along rows,
+//! then along columns over the rows' sums, in the order the shader adds
+//! them.
 
 use crate::plane::Plane;
 
@@ -39,20 +39,10 @@ fn window_pass(input: &Plane<[f64; 3]>, sigma: f64, along_rows: bool) -> Plane<[
     out
 }
 
-/// Twin of `shaders/structure_tensor.wgsl`: the gradient's products
-/// `(gx², gx gy, gy²)` under the window along rows.
-pub fn structure_tensor_rows(gradient: &Plane<[f64; 2]>, sigma: f64) -> Plane<[f64; 3]> {
-    let products = gradient.map(|g| [g[0] * g[0], g[0] * g[1], g[1] * g[1]]);
-    window_pass(&products, sigma, true)
-}
-
-/// The second half of the window, along columns, over the rows' sums.
-pub fn structure_tensor_columns(rows: &Plane<[f64; 3]>, sigma: f64) -> Plane<[f64; 3]> {
-    window_pass(rows, sigma, false)
-}
-
-/// The structure tensor `(Σ w gx², Σ w gx gy, Σ w gy²)` at every pixel,
-/// by two separable passes over clamped borders.
+/// The structure tensor `(Σ w gx², Σ w gx gy, Σ w gy²)` at every pixel:
+/// the gradient's products `(gx², gx gy, gy²)` under the window along rows,
+/// then along columns.
 pub fn structure_tensor(gradient: &Plane<[f64; 2]>, sigma: f64) -> Plane<[f64; 3]> {
-    structure_tensor_columns(&structure_tensor_rows(gradient, sigma), sigma)
+    let products = gradient.map(|g| [g[0] * g[0], g[0] * g[1], g[1] * g[1]]);
+    window_pass(&window_pass(&products, sigma, true), sigma, false)
 }

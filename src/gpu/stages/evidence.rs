@@ -1,25 +1,39 @@
-//! Corner evidence, second half: the window along columns, the smaller
-//! eigenvalue of the structure tensor, and the score in place of the
-//! cornerness. Twin: `reference::evidence::evidence`.
+//! Corner evidence: the structure tensor of the gradient under the window,
+//! in one pass that keeps the rows' sums in registers (see
+//! `shaders/evidence.wgsl`), its smaller eigenvalue, and the score in place
+//! of the cornerness. Twin: `reference::evidence::evidence`.
 
 use super::super::context::GpuContext;
 use super::super::params::Placement;
 use super::super::recorder::StageEncoder;
-use super::super::resources::{groups, Buffers, EdgeStatistics};
+use super::super::resources::{Buffers, EdgeStatistics};
 use super::super::shaders;
-use super::structure_tensor::with_window;
 use crate::config::DetectorConfig;
 
-/// Rows each invocation writes (`OUTPUTS` in the shader).
-const OUTPUTS: u32 = 4;
+/// Rows of the strip each invocation walks down: each strip also sums the
+/// 2r rows around it that the window reaches, so longer strips waste less,
+/// and at 64 a 1080p image still has 136 workgroups.
+const STRIP_ROWS: u32 = 64;
+/// Invocations per workgroup, side by side along a row
+/// (`@workgroup_size` in the shader).
+const WORKGROUP_COLUMNS: u32 = 64;
 
 pub(in crate::gpu) struct Evidence {
     pipeline: wgpu::ComputePipeline,
 }
 
+/// The source with the configuration's window written in.
+fn with_window(source: &str, config: &DetectorConfig) -> String {
+    let window = config.evidence_window();
+    let weights: Vec<String> = window.iter().map(|&w| shaders::float(w as f32)).collect();
+    let source = shaders::with_const_array(source, "WINDOW", "f32", &weights);
+    shaders::with_const_u32(&source, "RADIUS", (window.len() / 2) as u32)
+}
+
 impl Evidence {
     pub fn new(c: &GpuContext, config: &DetectorConfig) -> Evidence {
-        let source = with_window(shaders::EVIDENCE, config, OUTPUTS);
+        let source = with_window(shaders::EVIDENCE, config);
+        let source = shaders::with_const_u32(&source, "STRIP", STRIP_ROWS);
         let constants = [
             ("WEIGHT", config.evidence_weight),
             ("FLOOR_MULTIPLE", config.evidence_noise_multiple),
@@ -38,7 +52,7 @@ impl Evidence {
     ) -> wgpu::BindGroup {
         let planes = [
             &b.params,
-            &b.tensor_rows,
+            &b.gradient,
             &statistics.thresholds,
             &b.cornerness,
         ];
@@ -49,8 +63,8 @@ impl Evidence {
         e.dispatch(
             &self.pipeline,
             group,
-            groups(at.width),
-            groups(at.height.div_ceil(OUTPUTS)),
+            at.quads().div_ceil(WORKGROUP_COLUMNS),
+            at.height.div_ceil(STRIP_ROWS),
         );
     }
 }

@@ -17,7 +17,6 @@ mod reduce_max;
 mod refine;
 mod select;
 mod sobel;
-mod structure_tensor;
 mod submask;
 
 use super::context::GpuContext;
@@ -41,7 +40,6 @@ use reduce_max::ReduceMax;
 use refine::{Refine, RefineGroups};
 use select::Select;
 use sobel::Sobel;
-use structure_tensor::StructureTensor;
 use submask::Submask;
 
 /// Hysteresis passes recorded between two reads of its `changed` flag where
@@ -57,7 +55,6 @@ pub enum Stage {
     Sobel,
     GradientHistogram,
     EdgeThresholds,
-    StructureTensor,
     Evidence,
     ReduceMax,
     CannyNms,
@@ -70,14 +67,13 @@ pub enum Stage {
 
 impl Stage {
     /// Every stage, in the order a run records them.
-    pub const ORDER: [Stage; 15] = [
+    pub const ORDER: [Stage; 14] = [
         Stage::Decode,
         Stage::Submask,
         Stage::Gaussian,
         Stage::Sobel,
         Stage::GradientHistogram,
         Stage::EdgeThresholds,
-        Stage::StructureTensor,
         Stage::Evidence,
         Stage::ReduceMax,
         Stage::CannyNms,
@@ -104,7 +100,6 @@ impl Stage {
             Stage::Sobel => "sobel",
             Stage::GradientHistogram => "gradient histogram",
             Stage::EdgeThresholds => "edge thresholds",
-            Stage::StructureTensor => "structure tensor",
             Stage::Evidence => "evidence",
             Stage::CannyNms => "canny nms",
             Stage::Hysteresis => "hysteresis",
@@ -117,8 +112,8 @@ impl Stage {
 
     /// Whether a run with this configuration records it: the histogram
     /// and the rule are for adaptive Canny thresholds or an evidence floor
-    /// (which follows the gradient's noise level), the evidence stages for
-    /// an evidence weight above 0, refinement for a radius above 0.
+    /// (which follows the gradient's noise level), the evidence for an
+    /// evidence weight above 0, refinement for a radius above 0.
     pub fn runs_with(self, config: &DetectorConfig) -> bool {
         let adaptive = matches!(config.canny.thresholds, EdgeThresholds::Adaptive { .. });
         let evidence = config.evidence_weight > 0.0;
@@ -126,7 +121,7 @@ impl Stage {
             Stage::GradientHistogram | Stage::EdgeThresholds => {
                 adaptive || (evidence && config.evidence_noise_multiple > 0.0)
             }
-            Stage::StructureTensor | Stage::Evidence => evidence,
+            Stage::Evidence => evidence,
             Stage::Refine => config.refine_radius > 0,
             _ => true,
         }
@@ -142,7 +137,6 @@ pub(super) struct Stages {
     sobel: Sobel,
     gradient_histogram: Option<GradientHistogram>,
     edge_thresholds: Option<EdgeThresholdRule>,
-    structure_tensor: Option<StructureTensor>,
     evidence: Option<Evidence>,
     reduce_max: ReduceMax,
     canny_nms: CannyNms,
@@ -162,7 +156,6 @@ pub(super) struct StageGroups {
     sobel: wgpu::BindGroup,
     gradient_histogram: Option<wgpu::BindGroup>,
     edge_thresholds: Option<wgpu::BindGroup>,
-    structure_tensor: Option<wgpu::BindGroup>,
     evidence: Option<wgpu::BindGroup>,
     reduce_max: wgpu::BindGroup,
     canny_nms: CannyNmsGroups,
@@ -183,10 +176,7 @@ impl Stages {
             let gaussian = scope.spawn(|| Gaussian::new(c, config));
             let edge_thresholds = scope
                 .spawn(|| runs(Stage::EdgeThresholds).then(|| EdgeThresholdRule::new(c, config)));
-            let evidence = scope.spawn(|| {
-                runs(Stage::Evidence)
-                    .then(|| (StructureTensor::new(c, config), Evidence::new(c, config)))
-            });
+            let evidence = scope.spawn(|| runs(Stage::Evidence).then(|| Evidence::new(c, config)));
             let hysteresis = scope.spawn(|| Hysteresis::new(c));
             let gate = scope.spawn(|| Gate::new(c, config));
             let select = scope.spawn(|| Select::new(c, config));
@@ -200,7 +190,6 @@ impl Stages {
             let canny_nms = CannyNms::new(c);
             let candidates = Candidates::new(c);
             let list_dispatch = ListDispatch::new(c);
-            let (structure_tensor, evidence) = join(evidence).unzip();
             Stages {
                 decode,
                 submask: join(submask),
@@ -208,8 +197,7 @@ impl Stages {
                 sobel,
                 gradient_histogram,
                 edge_thresholds: join(edge_thresholds),
-                structure_tensor,
-                evidence,
+                evidence: join(evidence),
                 reduce_max,
                 canny_nms,
                 hysteresis: join(hysteresis),
@@ -249,11 +237,6 @@ impl Stages {
             Stage::EdgeThresholds => {
                 if let (Some(k), Some(g)) = (&self.edge_thresholds, &g.edge_thresholds) {
                     k.record(e, g)
-                }
-            }
-            Stage::StructureTensor => {
-                if let (Some(k), Some(g)) = (&self.structure_tensor, &g.structure_tensor) {
-                    k.record(e, g, at)
                 }
             }
             Stage::Evidence => {
@@ -327,7 +310,6 @@ impl StageGroups {
                 .as_ref()
                 .map(|h| h.bind(c, b, statistics)),
             edge_thresholds: k.edge_thresholds.as_ref().map(|r| r.bind(c, statistics)),
-            structure_tensor: k.structure_tensor.as_ref().map(|t| t.bind(c, b)),
             evidence: k.evidence.as_ref().map(|v| v.bind(c, b, statistics)),
             reduce_max: k.reduce_max.bind(c, b),
             canny_nms: k.canny_nms.bind(c, b, statistics),
