@@ -42,7 +42,7 @@ struct Params {
     // corners.
     refine_radius: u32,
     // The row length of the planes laid out four pixels to a vec4 (the
-    // image, and Gaussian's and Sobel's inputs): `width` rounded up to a
+    // image, which the sub-mask stage and Sobel read): `width` rounded up to a
     // multiple of 4. On CPU drivers a pass costs its invocations and its
     // loads and stores, each lane by lane, so a vec4 of 4 pixels costs
     // about what one pixel did.

@@ -1,32 +1,86 @@
-// Canny, step 2: the Sobel gradient (∂/∂column, ∂/∂row) of the smoothed
-// image, divided by 8 so that it is in grey levels per pixel.
+// Canny, steps 1 and 2 in one pass: the separable Gaussian smoothing over
+// clamped pixels, along rows then along columns, and the Sobel gradient
+// (∂/∂column, ∂/∂row) of the smoothed image, divided by 8 so that it is in
+// grey levels per pixel. Twin: `reference::sobel::smoothed_gradient`.
 //
-// The smoothed image is laid out four pixels to a vec4 (rows `padded_width`
-// long, the padding repeating each row's last pixel; see gaussian.wgsl); the
-// gradient a vec2 a pixel, rows `width` long. Each invocation writes 4
-// columns of OUTPUTS consecutive rows, from 3 vec4 loads a row: on CPU
-// drivers a pass costs its invocations and its loads, lane by lane.
+// Each invocation walks down a strip of STRIP rows, four columns wide. At
+// each image row it smooths the row along it for its four columns and the
+// one either side that Sobel reads, adds that to a ring of the last 2r + 1
+// rows (r the kernel's radius), smooths the ring down the columns, and with
+// the last three smoothed rows writes one row of its four gradients. Neither
+// smoothed plane reaches memory: on lavapipe the three passes that wrote
+// and read them took 1.8 times as long at 1080p (BENCHMARKS.md, Speed).
+// The sums are added in the order of the twin's passes, and a smoothed
+// pixel outside the plane is the clamped one's, as the twin's Sobel reads
+// it.
+//
+// The image is laid out four pixels to a vec4, rows `padded_width` long,
+// the padding repeating each row's last pixel (see decode.wgsl); the
+// gradient is a vec2 a pixel, rows `width` long.
 
-const OUTPUTS: u32 = 4u;
+// The kernel's radius, and the rows of the strip an invocation walks (the
+// host writes both, and the kernel).
+const RADIUS: u32 = 3u;
+const STRIP: u32 = 64u;
+const TAPS: u32 = 2u * RADIUS + 1u;
+// The vec4s either side of an invocation's own that smoothing a row reads,
+// for its four columns and one more either side.
+const QUAD_RADIUS: u32 = (RADIUS + 4u) / 4u;
+const ROW_WINDOW: u32 = 4u * (2u * QUAD_RADIUS + 1u);
 
-@group(0) @binding(1) var<storage, read> smoothed: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read> image: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read_write> gradient: array<vec2<f32>>;
 
-// Columns x0 − 1 ..= x0 + 4 of row `y`, clamped to the plane.
-fn columns(y: i32, quad: u32, quads: u32) -> array<f32, 6> {
-    let row = u32(clamp(y, 0, i32(params.height) - 1)) * quads;
-    let centre = smoothed[row + quad];
-    let west = smoothed[row + max(quad, 1u) - 1u].w;
-    let east = smoothed[row + min(quad + 1u, quads - 1u)].x;
-    // Past the row's end the padding already repeats its last pixel.
-    return array<f32, 6>(
-        select(west, centre.x, quad == 0u),
-        centre.x,
-        centre.y,
-        centre.z,
-        centre.w,
-        select(east, centre.w, quad + 1u >= quads),
-    );
+// The kernel (here σ = 1, radius 3); the host writes the configuration's.
+const KERNEL = array<f32, 7>(0.004433048, 0.054005582, 0.24203622, 0.39905027, 0.24203622, 0.054005582, 0.004433048);
+
+// Six columns of one row, x0 − 1 ..= x0 + 4: the four of an invocation in
+// `middle`, the one left and the one right of them in `sides`.
+struct Columns {
+    middle: vec4<f32>,
+    sides: vec2<f32>,
+}
+
+// Row `row` smoothed along it at columns x0 − 1 ..= x0 + 4, each the clamped
+// column's.
+fn along_row(row: u32, quad: u32, quads: u32) -> Columns {
+    var window: array<f32, ROW_WINDOW>;
+    for (var k = 0u; k <= 2u * QUAD_RADIUS; k++) {
+        let at = i32(quad + k) - i32(QUAD_RADIUS);
+        let v = image[row * quads + u32(clamp(at, 0, i32(quads) - 1))];
+        // Left of the row its first pixel, right of it its last (which
+        // the padding repeats).
+        var clamped = select(v, vec4<f32>(v.x), at < 0);
+        clamped = select(clamped, vec4<f32>(v.w), at >= i32(quads));
+        for (var c = 0u; c < 4u; c++) {
+            window[4u * k + c] = clamped[c];
+        }
+    }
+    // sums[o] is column x0 − 1 + o.
+    var sums: array<f32, 6>;
+    for (var o = 0u; o < 6u; o++) {
+        var sum = 0.0;
+        for (var j = 0u; j < TAPS; j++) {
+            sum += KERNEL[j] * window[o + j + 4u * QUAD_RADIUS - 1u - RADIUS];
+        }
+        sums[o] = sum;
+    }
+    let x0 = 4u * quad;
+    if x0 == 0u {
+        sums[0] = sums[1];
+    }
+    // Columns past the row's end are its last.
+    let last = params.width - x0;
+    for (var o = 1u; o < 6u; o++) {
+        if o > last {
+            sums[o] = sums[last];
+        }
+    }
+    return Columns(vec4<f32>(sums[1], sums[2], sums[3], sums[4]), vec2<f32>(sums[0], sums[5]));
+}
+
+fn as_array(c: Columns) -> array<f32, 6> {
+    return array<f32, 6>(c.sides.x, c.middle.x, c.middle.y, c.middle.z, c.middle.w, c.sides.y);
 }
 
 fn sobel_at(above: array<f32, 6>, at: array<f32, 6>, below: array<f32, 6>, k: u32) -> vec2<f32> {
@@ -37,31 +91,74 @@ fn sobel_at(above: array<f32, 6>, at: array<f32, 6>, below: array<f32, 6>, k: u3
     return vec2<f32>(gx, gy) / 8.0;
 }
 
-@compute @workgroup_size(16, 16)
+// Row `y` of the gradient at the four columns from x0.
+fn write_gradient(above: Columns, at: Columns, below: Columns, x0: u32, y: u32) {
+    let a = as_array(above);
+    let b = as_array(at);
+    let c = as_array(below);
+    let out = y * params.width + x0;
+    for (var k = 0u; k < 4u; k++) {
+        if x0 + k < params.width {
+            gradient[out + k] = sobel_at(a, b, c, k);
+        }
+    }
+}
+
+@compute @workgroup_size(64, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let quads = params.padded_width / 4u;
     let x0 = 4u * id.x;
-    let first = id.y * OUTPUTS;
-    if id.x >= quads || first >= params.height {
+    let first_row = i32(id.y * STRIP);
+    let end_row = min(first_row + i32(STRIP), i32(params.height));
+    if id.x >= quads || first_row >= end_row {
         return;
     }
-    var above = columns(i32(first) - 1, id.x, quads);
-    var at = columns(i32(first), id.x, quads);
-    for (var o = 0u; o < OUTPUTS; o++) {
-        let below = columns(i32(first + o) + 1, id.x, quads);
-        if first + o < params.height {
-            let out = (first + o) * params.width + x0;
-            if x0 + 3u < params.width {
-                for (var k = 0u; k < 4u; k++) {
-                    gradient[out + k] = sobel_at(above, at, below, k);
-                }
-            } else {
-                for (var k = 0u; x0 + k < params.width; k++) {
-                    gradient[out + k] = sobel_at(above, at, below, k);
-                }
+    let last_row = i32(params.height) - 1;
+    // The smoothed rows Sobel reads: the strip's and one either side, each
+    // the clamped row's (so the first and last are not smoothed twice).
+    let first_smoothed = max(first_row - 1, 0);
+    let last_smoothed = min(end_row, last_row);
+    var middle: array<vec4<f32>, TAPS>;
+    var sides: array<vec2<f32>, TAPS>;
+    var above: Columns;
+    var at: Columns;
+    let r = i32(RADIUS);
+    for (var t = first_smoothed - r; t <= last_smoothed + r; t++) {
+        for (var k = 0u; k + 1u < TAPS; k++) {
+            middle[k] = middle[k + 1u];
+            sides[k] = sides[k + 1u];
+        }
+        let row = along_row(u32(clamp(t, 0, last_row)), id.x, quads);
+        middle[TAPS - 1u] = row.middle;
+        sides[TAPS - 1u] = row.sides;
+        let s = t - r;
+        if s < first_smoothed {
+            continue;
+        }
+        var smoothed = Columns(vec4<f32>(0.0), vec2<f32>(0.0));
+        for (var j = 0u; j < TAPS; j++) {
+            smoothed.middle += KERNEL[j] * middle[j];
+            smoothed.sides += KERNEL[j] * sides[j];
+        }
+        if s == first_smoothed {
+            // Row 0's row above is itself.
+            above = smoothed;
+            at = smoothed;
+            if first_row > 0 {
+                continue;
             }
         }
+        if s == first_row {
+            at = smoothed;
+            continue;
+        }
+        // Row s − 1 of the gradient, from rows s − 2, s − 1 and s.
+        write_gradient(above, at, smoothed, x0, u32(s - 1));
         above = at;
-        at = below;
+        at = smoothed;
+    }
+    // The last row's row below is itself.
+    if end_row - 1 == last_row {
+        write_gradient(above, at, at, x0, u32(last_row));
     }
 }

@@ -63,8 +63,6 @@ pub(super) struct Buffers {
     pub cornerness: wgpu::Buffer,
     pub types: wgpu::Buffer,
     pub maximum: wgpu::Buffer,
-    pub smoothed_rows: wgpu::Buffer,
-    pub smoothed: wgpu::Buffer,
     pub gradient: wgpu::Buffer,
     pub edges: wgpu::Buffer,
     pub survivors: wgpu::Buffer,
@@ -177,8 +175,6 @@ impl SizedResources {
             cornerness: c.storage("cornerness", pixels * 4),
             types: c.storage("types", pixels * 4),
             maximum: c.storage("maximum", 4),
-            smoothed_rows: c.storage("smoothed rows", padded_pixels * 4),
-            smoothed: c.storage("smoothed", padded_pixels * 4),
             gradient: c.storage("gradient", pixels * 8),
             edges: c.storage("edges", pixels * 4),
             survivors: c.storage("survivors", pixels * 4),
@@ -227,13 +223,11 @@ impl SizedResources {
 
     /// Every buffer a stage writes, for poisoning before a test run.
     #[cfg(feature = "stage-snapshots")]
-    pub fn intermediates(&self) -> [&wgpu::Buffer; 10] {
+    pub fn intermediates(&self) -> [&wgpu::Buffer; 8] {
         [
             &self.image,
             &self.cornerness,
             &self.types,
-            &self.smoothed_rows,
-            &self.smoothed,
             &self.gradient,
             &self.edges,
             &self.survivors,

@@ -17,7 +17,6 @@ pub const PARAMS: &str = include_str!("../../shaders/params.wgsl");
 pub const DECODE: &str = stage_source!("decode.wgsl");
 pub const SUBMASK: &str = stage_source!("submask.wgsl");
 pub const REDUCE_MAX: &str = stage_source!("reduce_max.wgsl");
-pub const GAUSSIAN: &str = stage_source!("gaussian.wgsl");
 pub const SOBEL: &str = stage_source!("sobel.wgsl");
 pub const GRADIENT_HISTOGRAM: &str = stage_source!("gradient_histogram.wgsl");
 pub const EDGE_THRESHOLDS: &str = stage_source!("edge_thresholds.wgsl");
@@ -107,11 +106,10 @@ pub fn vec4(v: [f32; 4]) -> String {
 }
 
 /// Every shader with its file name, for validation.
-pub const ALL: [(&str, &str); 15] = [
+pub const ALL: [(&str, &str); 14] = [
     ("decode.wgsl", DECODE),
     ("submask.wgsl", SUBMASK),
     ("reduce_max.wgsl", REDUCE_MAX),
-    ("gaussian.wgsl", GAUSSIAN),
     ("sobel.wgsl", SOBEL),
     ("gradient_histogram.wgsl", GRADIENT_HISTOGRAM),
     ("edge_thresholds.wgsl", EDGE_THRESHOLDS),

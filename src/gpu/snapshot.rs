@@ -121,8 +121,6 @@ mod with_snapshots {
         pub score: Plane<f32>,
         /// The reduction's result, decoded (`None` when it wrote nothing).
         pub maximum: Option<f32>,
-        pub smoothed_rows: Plane<f32>,
-        pub smoothed: Plane<f32>,
         pub gradient: Plane<[f32; 2]>,
         /// Edge classes after non-maximum suppression, before hysteresis.
         pub nms_classes: Plane<u32>,
@@ -196,8 +194,6 @@ mod with_snapshots {
                 types: Plane::new(width, height, read_u32(&s.types)?),
                 score: Plane::new(width, height, read(&s.cornerness, pixels, 4)?),
                 maximum: decode_ordered(maximum[0]),
-                smoothed_rows: padded(&s.smoothed_rows)?,
-                smoothed: padded(&s.smoothed)?,
                 gradient: Plane::new(
                     width,
                     height,

@@ -1,9 +1,11 @@
-//! f64 twin of `shaders/gaussian.wgsl`: Canny, step 1 (paper §7), one
-//! direction of the separable Gaussian smoothing, over clamped pixels.
+//! [`sobel`](super::sobel)'s helper, the first half of `shaders/sobel.wgsl`:
+//! Canny, step 1 (paper §7), one direction of the separable Gaussian
+//! smoothing, over clamped pixels.
 
 use crate::plane::Plane;
 
-/// Twin of `shaders/gaussian.wgsl` along rows (`vertical = false`) or columns.
+/// The smoothing along rows (`vertical = false`) or columns, as
+/// `shaders/sobel.wgsl` adds it.
 pub fn gaussian_pass(image: &Plane<f64>, kernel: &[f64], vertical: bool) -> Plane<f64> {
     let radius = (kernel.len() / 2) as i64;
     let mut out = image.clone();

@@ -6,7 +6,8 @@
 //! stage's `src/gpu/stages/<name>.rs`, its `shaders/<name>.wgsl`); [`angle`]
 //! is [`refine`]'s helper, the angle half of `shaders/refine.wgsl`, and
 //! [`structure_tensor`] is [`evidence`]'s, the first half of
-//! `shaders/evidence.wgsl`.
+//! `shaders/evidence.wgsl`, and [`gaussian`] [`sobel`]'s, the first half of
+//! `shaders/sobel.wgsl`.
 
 pub mod angle;
 pub mod candidates;
@@ -154,10 +155,7 @@ impl ReferenceDetector {
     /// Canny: the gradient, the edge classes after hysteresis, and the
     /// thresholds used.
     pub fn edges(&self, image: &Plane<f64>) -> (Plane<[f64; 2]>, Plane<u32>, EdgeThresholdsUsed) {
-        let kernel = self.config.gaussian_kernel();
-        let rows = gaussian::gaussian_pass(image, &kernel, false);
-        let smoothed = gaussian::gaussian_pass(&rows, &kernel, true);
-        let gradient = sobel::sobel(&smoothed);
+        let gradient = sobel::smoothed_gradient(image, &self.config.gaussian_kernel());
         let used = edge_thresholds::edge_thresholds(
             &gradient_histogram::histogram(&gradient),
             &self.config.canny.thresholds,

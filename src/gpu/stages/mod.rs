@@ -9,7 +9,6 @@ mod decode;
 mod edge_thresholds;
 mod evidence;
 mod gate;
-mod gaussian;
 mod gradient_histogram;
 mod hysteresis;
 mod list_dispatch;
@@ -32,7 +31,6 @@ use decode::Decode;
 use edge_thresholds::EdgeThresholdRule;
 use evidence::Evidence;
 use gate::Gate;
-use gaussian::Gaussian;
 use gradient_histogram::GradientHistogram;
 use hysteresis::{Hysteresis, HysteresisGroups};
 use list_dispatch::ListDispatch;
@@ -51,7 +49,6 @@ const HOST_PASSES: usize = 4;
 pub enum Stage {
     Decode,
     Submask,
-    Gaussian,
     Sobel,
     GradientHistogram,
     EdgeThresholds,
@@ -67,10 +64,9 @@ pub enum Stage {
 
 impl Stage {
     /// Every stage, in the order a run records them.
-    pub const ORDER: [Stage; 14] = [
+    pub const ORDER: [Stage; 13] = [
         Stage::Decode,
         Stage::Submask,
-        Stage::Gaussian,
         Stage::Sobel,
         Stage::GradientHistogram,
         Stage::EdgeThresholds,
@@ -96,7 +92,6 @@ impl Stage {
             Stage::Decode => "decode",
             Stage::Submask => "submask",
             Stage::ReduceMax => "reduce max",
-            Stage::Gaussian => "gaussian",
             Stage::Sobel => "sobel",
             Stage::GradientHistogram => "gradient histogram",
             Stage::EdgeThresholds => "edge thresholds",
@@ -133,7 +128,6 @@ impl Stage {
 pub(super) struct Stages {
     decode: Decode,
     submask: Submask,
-    gaussian: Gaussian,
     sobel: Sobel,
     gradient_histogram: Option<GradientHistogram>,
     edge_thresholds: Option<EdgeThresholdRule>,
@@ -152,7 +146,6 @@ pub(super) struct Stages {
 pub(super) struct StageGroups {
     decode: wgpu::BindGroup,
     submask: wgpu::BindGroup,
-    gaussian: [wgpu::BindGroup; 2],
     sobel: wgpu::BindGroup,
     gradient_histogram: Option<wgpu::BindGroup>,
     edge_thresholds: Option<wgpu::BindGroup>,
@@ -173,7 +166,7 @@ impl Stages {
         let runs = |stage: Stage| stage.runs_with(config);
         std::thread::scope(|scope| {
             let submask = scope.spawn(|| Submask::new(c, config));
-            let gaussian = scope.spawn(|| Gaussian::new(c, config));
+            let sobel = scope.spawn(|| Sobel::new(c, config));
             let edge_thresholds = scope
                 .spawn(|| runs(Stage::EdgeThresholds).then(|| EdgeThresholdRule::new(c, config)));
             let evidence = scope.spawn(|| runs(Stage::Evidence).then(|| Evidence::new(c, config)));
@@ -184,7 +177,6 @@ impl Stages {
             // The small ones on this thread while the large ones compile.
             let decode = Decode::new(c);
             let reduce_max = ReduceMax::new(c);
-            let sobel = Sobel::new(c);
             let gradient_histogram =
                 runs(Stage::GradientHistogram).then(|| GradientHistogram::new(c));
             let canny_nms = CannyNms::new(c);
@@ -193,8 +185,7 @@ impl Stages {
             Stages {
                 decode,
                 submask: join(submask),
-                gaussian: join(gaussian),
-                sobel,
+                sobel: join(sobel),
                 gradient_histogram,
                 edge_thresholds: join(edge_thresholds),
                 evidence: join(evidence),
@@ -227,7 +218,6 @@ impl Stages {
         rec.stage(stage.name(), |e| match stage {
             Stage::Decode => self.decode.record(e, &g.decode, at),
             Stage::Submask => self.submask.record(e, &g.submask, at),
-            Stage::Gaussian => self.gaussian.record(e, &g.gaussian, at),
             Stage::Sobel => self.sobel.record(e, &g.sobel, at),
             Stage::GradientHistogram => {
                 if let (Some(k), Some(g)) = (&self.gradient_histogram, &g.gradient_histogram) {
@@ -303,7 +293,6 @@ impl StageGroups {
         StageGroups {
             decode: k.decode.bind(c, b),
             submask: k.submask.bind(c, b),
-            gaussian: k.gaussian.bind(c, b),
             sobel: k.sobel.bind(c, b),
             gradient_histogram: k
                 .gradient_histogram
