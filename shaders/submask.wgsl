@@ -2,21 +2,18 @@
 // combination of their sums into the twelve type responses, the cornerness
 // (the largest response) and its type.
 //
-// Each invocation walks down a strip of STRIP rows, OUTPUTS columns wide.
-// For the combination at pixel p it needs the vertical pass at p, p − (W, 0),
-// p − (0, W) and p − (W, W) (W = n + 1), so it keeps the sums of each of its
-// columns and of the column W to its left; four columns side by side share
-// the sums of the columns between them. At each row it adds one row of the
-// horizontal pass to each column (ring of the 2n + 1 rows a vertical sum
+// Each invocation walks down one column of a strip of STRIP rows. For the
+// combination at pixel p it needs the vertical pass at p, p − (W, 0),
+// p − (0, W) and p − (W, W) (W = n + 1), so it keeps two columns of sums:
+// `here` (the column of p) and `left` (W columns to its left). At each row it
+// adds one row of the horizontal pass (ring of the 2n + 1 rows a vertical sum
 // reads), then one row of the vertical pass (ring of the W + 1 rows the
-// combination reads), then writes a pixel of each output column. No
-// intermediate plane reaches memory: on lavapipe the loads were the cost of
-// the three-pass version (its horizontal, vertical and combine passes took
-// 3.4 times as long at 1080p). The walk one column wide summed each column
-// twice; it took 1.6 times as long at 1080p for n = 2, 1.9 for n = 4. The
-// rings live in registers, since every index into them is a constant once
-// the short loops unroll (on lavapipe up to n = 6; see
-// config::MAX_HALF_SIZE, and gpu::stages::submask for n = 7 and 8).
+// combination reads), then writes one pixel. No intermediate plane reaches
+// memory: on lavapipe the loads were the cost of the three-pass version (its
+// horizontal, vertical and combine passes took 3.4 times as long at 1080p),
+// and the rings live in registers, since every index into them is a
+// constant once the short loops unroll (on lavapipe up to n = 6; see
+// config::MAX_HALF_SIZE).
 //
 // The sums are those of `reference::submask::{horizontal_pass,
 // vertical_pass, type_responses}` in the same order: pixels outside the
@@ -26,9 +23,6 @@
 // host writes both (gpu::shaders::with_const_u32).
 const HALF_SIZE: u32 = 4u;
 const STRIP: u32 = 64u;
-// The columns each invocation writes (the host writes it for n:
-// gpu::stages::submask::outputs_per_invocation).
-const OUTPUTS: u32 = 4u;
 
 const W: u32 = HALF_SIZE + 1u;
 const WINDOW: u32 = 2u * HALF_SIZE + 1u;
@@ -91,8 +85,8 @@ fn add_horizontal_row(s: ptr<function, ColumnSums>, column: i32, row: u32) {
     (*s).pixel[WINDOW - 1u] = centre;
 }
 
-// Paper §6, second pass: the sums down column `i` forward of the middle row
-// of its horizontal ring.
+// Paper §6, second pass: the sums down the column forward of the middle row
+// of the horizontal ring.
 fn add_vertical_row(s: ptr<function, ColumnSums>) {
     for (var k = 0u; k < W; k++) {
         (*s).plane_a[k] = (*s).plane_a[k + 1u];
@@ -167,107 +161,61 @@ fn keep_best(best: ptr<function, Best>, responses: vec4<f32>, first_number: u32)
     }
 }
 
-// Paper §7 at column x of the row from `row_start`: the features from the
-// vertical sums of its column (`here`) and of the column W to its left,
-// the twelve responses, the cornerness and its type.
-fn combine(
-    here: ptr<function, ColumnSums>,
-    left: ptr<function, ColumnSums>,
-    row_start: u32,
-    x: u32,
-) {
-    if x >= params.width {
+@compute @workgroup_size(64, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let first_row = i32(id.y * STRIP);
+    let end_row = min(first_row + i32(STRIP), i32(params.height));
+    if id.x >= params.width || first_row >= end_row {
         return;
     }
-    // Quadrant I reads at `up`, II at `up_left`, III at `left`, IV at `here`.
-    let a_here = (*here).plane_a[W];
-    let b_here = (*here).plane_b[W];
-    let a_left = (*left).plane_a[W];
-    let b_left = (*left).plane_b[W];
-    let a_up = (*here).plane_a[0];
-    let b_up = (*here).plane_b[0];
-    let a_up_left = (*left).plane_a[0];
-    let b_up_left = (*left).plane_b[0];
-    let r = responses(array<f32, FEATURES>(
-        // Non-cone blocks: −(sine ⊗ sine).
-        -a_up.x, -a_up_left.x, -a_left.x, -a_here.x,
-        // Cone blocks along x: sine along x, cosh along y (reversed looking up).
-        a_up.z, a_up_left.z, a_left.y, a_here.y,
-        // Cone blocks along y: cosh along x (reversed looking left), sine along y.
-        a_up.w, b_up_left.x, b_left.x, a_here.w,
-        // Rays +x, +y, −x, −y.
-        b_here.z, b_up.y, b_left.z, b_here.y,
-        // Box sum (zero-mean correction).
-        b_here.w,
-    ));
-
-    var best = Best(r.types_1_4.x, 1u);
-    keep_best(&best, r.types_1_4, 1u);
-    keep_best(&best, r.types_5_8, 5u);
-    keep_best(&best, r.types_9_12, 9u);
-    cornerness[row_start + x] = best.response;
-    corner_type[row_start + x] = best.number;
-}
-
-// Walks down the strip for the OUTPUTS columns from x0. The host writes
-// this function for the configuration's n
-// (gpu::stages::submask::walk_function): one variable for each column's
-// sums, since on lavapipe an array of them stays in memory (the pass took 6
-// times as long); here the paper's n = 4.
-fn walk(x0: u32, first_row: i32, end_row: i32) {
-    var c0: ColumnSums;
-    var c1: ColumnSums;
-    var c2: ColumnSums;
-    var c3: ColumnSums;
-    var c5: ColumnSums;
-    var c6: ColumnSums;
-    var c7: ColumnSums;
-    var c8: ColumnSums;
-    let left = i32(x0) - i32(W);
+    var here: ColumnSums;
+    var left: ColumnSums;
     let n = i32(HALF_SIZE);
     // Row t of the horizontal pass completes the vertical pass at t − n;
     // the first combination reads the vertical pass W rows above the strip.
     let first_t = first_row - i32(W) - n;
     for (var t = first_t; t < end_row + n; t++) {
         let row = u32(clamp(t, 0, i32(params.height) - 1));
-        add_horizontal_row(&c0, left + 0, row);
-        add_horizontal_row(&c1, left + 1, row);
-        add_horizontal_row(&c2, left + 2, row);
-        add_horizontal_row(&c3, left + 3, row);
-        add_horizontal_row(&c5, left + 5, row);
-        add_horizontal_row(&c6, left + 6, row);
-        add_horizontal_row(&c7, left + 7, row);
-        add_horizontal_row(&c8, left + 8, row);
+        add_horizontal_row(&here, i32(id.x), row);
+        add_horizontal_row(&left, i32(id.x) - i32(W), row);
         if t < first_t + 2 * n {
             continue;
         }
-        add_vertical_row(&c0);
-        add_vertical_row(&c1);
-        add_vertical_row(&c2);
-        add_vertical_row(&c3);
-        add_vertical_row(&c5);
-        add_vertical_row(&c6);
-        add_vertical_row(&c7);
-        add_vertical_row(&c8);
+        add_vertical_row(&here);
+        add_vertical_row(&left);
         let y = t - n;
         if y < first_row {
             continue;
         }
-        let row_start = u32(y) * params.width;
-        combine(&c5, &c0, row_start, x0 + 0u);
-        combine(&c6, &c1, row_start, x0 + 1u);
-        combine(&c7, &c2, row_start, x0 + 2u);
-        combine(&c8, &c3, row_start, x0 + 3u);
-    }
-}
+        // Quadrant I reads at `up`, II at `up_left`, III at `left`, IV at `here`.
+        let a_here = here.plane_a[W];
+        let b_here = here.plane_b[W];
+        let a_left = left.plane_a[W];
+        let b_left = left.plane_b[W];
+        let a_up = here.plane_a[0];
+        let b_up = here.plane_b[0];
+        let a_up_left = left.plane_a[0];
+        let b_up_left = left.plane_b[0];
 
-@compute @workgroup_size(64, 1)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let x0 = OUTPUTS * id.x;
-    let first_row = i32(id.y * STRIP);
-    let end_row = min(first_row + i32(STRIP), i32(params.height));
-    if x0 >= params.width || first_row >= end_row {
-        return;
+        let r = responses(array<f32, FEATURES>(
+            // Non-cone blocks: −(sine ⊗ sine).
+            -a_up.x, -a_up_left.x, -a_left.x, -a_here.x,
+            // Cone blocks along x: sine along x, cosh along y (reversed looking up).
+            a_up.z, a_up_left.z, a_left.y, a_here.y,
+            // Cone blocks along y: cosh along x (reversed looking left), sine along y.
+            a_up.w, b_up_left.x, b_left.x, a_here.w,
+            // Rays +x, +y, −x, −y.
+            b_here.z, b_up.y, b_left.z, b_here.y,
+            // Box sum (zero-mean correction).
+            b_here.w,
+        ));
+
+        var best = Best(r.types_1_4.x, 1u);
+        keep_best(&best, r.types_1_4, 1u);
+        keep_best(&best, r.types_5_8, 5u);
+        keep_best(&best, r.types_9_12, 9u);
+        let pixel = u32(y) * params.width + id.x;
+        cornerness[pixel] = best.response;
+        corner_type[pixel] = best.number;
     }
-    walk(x0, first_row, end_row);
 }
