@@ -12,7 +12,7 @@
 // each row it adds the row's sums along rows to a ring of the last 2r + 1
 // (r the window's radius), then sums the ring down the columns for the row
 // r above, so the rows' sums never reach memory: on lavapipe the pass that
-// wrote them and the pass that read them back took 1.7 times as long
+// wrote them and the pass that read them back took 1.5–2 times as long
 // (BENCHMARKS.md, Speed). Every sum is added in the order of the twin's two
 // passes.
 

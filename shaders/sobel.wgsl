@@ -9,7 +9,7 @@
 // rows (r the kernel's radius), smooths the ring down the columns, and with
 // the last three smoothed rows writes one row of its four gradients. Neither
 // smoothed plane reaches memory: on lavapipe the three passes that wrote
-// and read them took 1.8 times as long at 1080p (BENCHMARKS.md, Speed).
+// and read them took 1.7–2 times as long at 1080p (BENCHMARKS.md, Speed).
 // The sums are added in the order of the twin's passes, and a smoothed
 // pixel outside the plane is the clamped one's, as the twin's Sobel reads
 // it.

@@ -268,9 +268,22 @@ fn maximum_block(radius: u32) -> u32 {
 
 #[cfg(test)]
 mod tests {
-    use super::maximum_block;
+    use super::{largest_buffer, maximum_block};
     use crate::plane::Plane;
     use crate::reference::select::select;
+
+    /// Where suppression keeps up to a corner a pixel, the read-back (a
+    /// 32-byte header, then 16 bytes of corner and 8 of angles each) is the
+    /// largest buffer; from radius 2 on, the gradient's 8 bytes a pixel is.
+    #[test]
+    fn the_largest_buffer_is_the_read_back_at_small_radii() {
+        for radius in [0, 1] {
+            assert_eq!(largest_buffer(100, 100, radius), 32 + 24 * 10_000);
+        }
+        for radius in [2, 3, 8] {
+            assert_eq!(largest_buffer(100, 100, radius), 8 * 10_000);
+        }
+    }
 
     /// What the capacity relies on, through the suppression itself: on
     /// planes of random responses no two of which tie (each a distinct
