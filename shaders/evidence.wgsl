@@ -6,7 +6,7 @@
 // √λ₂ ≤ the floor (FLOOR_MULTIPLE times the gradient's noise level, which
 // edge_thresholds.wgsl wrote) or √(λ₂/λ₁) < MIN_RATIO. The maximum, the
 // threshold, the suppression and the refinement then run on S.
-// Twin: `reference::evidence::evidence_from_gradient`.
+// Twin: `reference::evidence::evidence`.
 //
 // Each invocation walks down a strip of STRIP rows, four columns wide. At
 // each row it adds the row's sums along rows to a ring of the last 2r + 1

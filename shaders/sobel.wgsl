@@ -141,7 +141,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             smoothed.sides += KERNEL[j] * sides[j];
         }
         if s == first_smoothed {
-            // Row 0's row above is itself.
+            // The row above the strip's first, or for row 0 row 0 itself.
             above = smoothed;
             at = smoothed;
             if first_row > 0 {

@@ -3,11 +3,10 @@
 //! the oracle for the GPU tests and the fallback where there is no Vulkan.
 //!
 //! Each GPU stage's twin lives in the module of the stage's name (the GPU
-//! stage's `src/gpu/stages/<name>.rs`, its `shaders/<name>.wgsl`); [`angle`]
-//! is [`refine`]'s helper, the angle half of `shaders/refine.wgsl`, and
-//! [`structure_tensor`] is [`evidence`]'s, the first half of
-//! `shaders/evidence.wgsl`, and [`gaussian`] [`sobel`]'s, the first half of
-//! `shaders/sobel.wgsl`.
+//! stage's `src/gpu/stages/<name>.rs`, its `shaders/<name>.wgsl`). Three
+//! modules are helpers of a twin, each the part of that stage's shader it
+//! names: [`angle`] of [`refine`], [`structure_tensor`] of [`evidence`] and
+//! [`gaussian`] of [`sobel`].
 
 pub mod angle;
 pub mod candidates;

@@ -10,14 +10,6 @@ use super::super::resources::{Buffers, EdgeStatistics};
 use super::super::shaders;
 use crate::config::DetectorConfig;
 
-/// Rows of the strip each invocation walks down: each strip also sums the
-/// 2r rows around it that the window reaches, so longer strips waste less,
-/// and at 64 a 1080p image still has 136 workgroups.
-const STRIP_ROWS: u32 = 64;
-/// Invocations per workgroup, side by side along a row
-/// (`@workgroup_size` in the shader).
-const WORKGROUP_COLUMNS: u32 = 64;
-
 pub(in crate::gpu) struct Evidence {
     pipeline: wgpu::ComputePipeline,
 }
@@ -33,7 +25,7 @@ fn with_window(source: &str, config: &DetectorConfig) -> String {
 impl Evidence {
     pub fn new(c: &GpuContext, config: &DetectorConfig) -> Evidence {
         let source = with_window(shaders::EVIDENCE, config);
-        let source = shaders::with_const_u32(&source, "STRIP", STRIP_ROWS);
+        let source = super::with_strip(&source);
         let constants = [
             ("WEIGHT", config.evidence_weight),
             ("FLOOR_MULTIPLE", config.evidence_noise_multiple),
@@ -60,11 +52,8 @@ impl Evidence {
     }
 
     pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {
-        e.dispatch(
-            &self.pipeline,
-            group,
-            at.quads().div_ceil(WORKGROUP_COLUMNS),
-            at.height.div_ceil(STRIP_ROWS),
-        );
+        // Four columns an invocation.
+        let (columns, strips) = super::strip_groups(at.quads(), at);
+        e.dispatch(&self.pipeline, group, columns, strips);
     }
 }

@@ -44,6 +44,29 @@ use submask::Submask;
 /// the host drives it (tiles, and runs that go on from the host).
 const HOST_PASSES: usize = 4;
 
+/// Rows of the strip each invocation of a strip walk (submask, sobel,
+/// evidence) walks down. Each strip also sums the rows around it that its
+/// sums reach, so longer strips waste less; at 64 a 1080p image still has
+/// 510 workgroups of walks one column wide and 136 of walks four wide.
+const STRIP_ROWS: u32 = 64;
+/// Invocations per workgroup of a strip walk, side by side along a row
+/// (`@workgroup_size(64, 1)` in its shader).
+const STRIP_WORKGROUP: u32 = 64;
+
+/// A strip walk's source with the strip's length (`STRIP`) written in.
+fn with_strip(source: &str) -> String {
+    super::shaders::with_const_u32(source, "STRIP", STRIP_ROWS)
+}
+
+/// The workgroups, along rows and down the strips, of a strip walk over
+/// the plane `at` with `walks` invocations side by side along a row.
+fn strip_groups(walks: u32, at: &Placement) -> (u32, u32) {
+    (
+        walks.div_ceil(STRIP_WORKGROUP),
+        at.height.div_ceil(STRIP_ROWS),
+    )
+}
+
 /// A stage of the GPU pipeline.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {

@@ -10,15 +10,6 @@ use super::super::resources::Buffers;
 use super::super::shaders;
 use crate::config::DetectorConfig;
 
-/// Rows of the strip each invocation walks down: each strip also smooths
-/// the r + 1 rows either side of it that the kernel and Sobel reach, so
-/// longer strips waste less, and at 64 a 1080p image still has 136
-/// workgroups.
-const STRIP_ROWS: u32 = 64;
-/// Invocations per workgroup, side by side along a row
-/// (`@workgroup_size` in the shader).
-const WORKGROUP_COLUMNS: u32 = 64;
-
 pub(in crate::gpu) struct Sobel {
     pipeline: wgpu::ComputePipeline,
 }
@@ -29,7 +20,7 @@ impl Sobel {
         let taps: Vec<String> = kernel.iter().map(|&k| shaders::float(k as f32)).collect();
         let source = shaders::with_const_array(shaders::SOBEL, "KERNEL", "f32", &taps);
         let source = shaders::with_const_u32(&source, "RADIUS", (kernel.len() / 2) as u32);
-        let source = shaders::with_const_u32(&source, "STRIP", STRIP_ROWS);
+        let source = super::with_strip(&source);
         Sobel {
             pipeline: c.compute_pipeline("sobel", &source, &[]),
         }
@@ -40,8 +31,8 @@ impl Sobel {
     }
 
     pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {
-        let columns = at.quads().div_ceil(WORKGROUP_COLUMNS);
-        let strips = at.height.div_ceil(STRIP_ROWS);
+        // Four columns an invocation.
+        let (columns, strips) = super::strip_groups(at.quads(), at);
         e.dispatch(&self.pipeline, group, columns, strips);
     }
 }

@@ -11,14 +11,6 @@ use super::super::shaders;
 use crate::config::DetectorConfig;
 use crate::submask::{CombineTable, SubMaskProfiles};
 
-/// Rows of the strip each invocation walks down: each strip also sums the
-/// 3n + 1 rows around it that its sums reach, so longer strips waste less,
-/// and at 64 a 1080p image still has 510 workgroups.
-const STRIP_ROWS: u32 = 64;
-/// Invocations per workgroup, side by side along a row
-/// (`@workgroup_size` in the shader).
-const WORKGROUP_COLUMNS: u32 = 64;
-
 pub(in crate::gpu) struct Submask {
     pipeline: wgpu::ComputePipeline,
 }
@@ -33,7 +25,7 @@ impl Submask {
         );
         let source = with_profiles(shaders::SUBMASK, config);
         let source = shaders::with_const_u32(&source, "HALF_SIZE", config.half_size as u32);
-        let source = shaders::with_const_u32(&source, "STRIP", STRIP_ROWS);
+        let source = super::with_strip(&source);
         let source = shaders::with_function(&source, "responses", &responses_function(&table));
         Submask {
             pipeline: c.compute_pipeline_loop_bounded("submask", &source, &[]),
@@ -46,8 +38,8 @@ impl Submask {
     }
 
     pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {
-        let columns = at.width.div_ceil(WORKGROUP_COLUMNS);
-        let strips = at.height.div_ceil(STRIP_ROWS);
+        // One column an invocation.
+        let (columns, strips) = super::strip_groups(at.width, at);
         e.dispatch(&self.pipeline, group, columns, strips);
     }
 }
