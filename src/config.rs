@@ -297,6 +297,13 @@ impl DetectorConfig {
         }
     }
 
+    /// Whether a gate reads Canny's edge classes. Without one, neither
+    /// Canny's non-maximum suppression nor hysteresis runs: nothing else
+    /// reads the classes.
+    pub fn gates_read_edges(&self) -> bool {
+        self.edge_gate || self.angle_gate
+    }
+
     /// How far any corner decision reaches, in pixels: a tile needs an apron
     /// this wide for its core to match an untiled run (hysteresis aside,
     /// which the tiled run makes global separately).

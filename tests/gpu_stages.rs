@@ -231,15 +231,20 @@ fn check_stages_within(
     );
     checked.push(Stage::ReduceMax);
 
-    let classes = canny_nms::non_maximum_suppression(&gpu_gradient, used.low, used.high);
-    assert_eq!(gpu.nms_classes, classes, "canny nms at {size:?}");
-    checked.push(Stage::CannyNms);
-    assert_eq!(
-        gpu.edges,
-        hysteresis::hysteresis(&gpu.nms_classes),
-        "hysteresis at {size:?}"
-    );
-    checked.push(Stage::Hysteresis);
+    // Canny's classes where a gate reads them; else nothing lists weak
+    // pixels, and the gates pass every candidate.
+    let edges_read = Stage::CannyNms.runs_with(&config);
+    if edges_read {
+        let classes = canny_nms::non_maximum_suppression(&gpu_gradient, used.low, used.high);
+        assert_eq!(gpu.nms_classes, classes, "canny nms at {size:?}");
+        checked.push(Stage::CannyNms);
+        assert_eq!(
+            gpu.edges,
+            hysteresis::hysteresis(&gpu.nms_classes),
+            "hysteresis at {size:?}"
+        );
+        checked.push(Stage::Hysteresis);
+    }
 
     // Gating and compaction (§7): the cheap gates' list as a set, then the
     // edge and angle gates over it.
@@ -293,12 +298,15 @@ fn check_stages_within(
         .summary
         .max_compute_workgroups_per_dimension;
     let [weak_list, candidate_list, corner_list] = gpu.list_dispatches;
-    assert_eq!(weak_list.0, weak, "weak pixels listed at {size:?}");
+    if edges_read {
+        assert_eq!(weak_list.0, weak, "weak pixels listed at {size:?}");
+    }
     assert_eq!(candidate_list.0, candidates.len() as u32);
     if roi.is_none() {
         assert_eq!(corner_list.0, corners.len() as u32);
     }
-    for (count, workgroups) in gpu.list_dispatches {
+    let lists = if edges_read { 0 } else { 1 };
+    for &(count, workgroups) in &gpu.list_dispatches[lists..] {
         assert_eq!(
             workgroups,
             reference::list_dispatch::list_dispatch(count, max_groups),
@@ -362,16 +370,14 @@ fn every_stage_matches_its_f64_twin_on_awkward_sizes() {
         return;
     };
     let mut corners_seen = 0;
-    let mut edges_seen = 0;
     let mut wins = [0usize; 13];
     for (i, &(w, h)) in common::AWKWARD_SIZES.iter().enumerate() {
         let image = awkward_image(i, w, h);
         let stages = check_stages(&detector, &image.as_gray_input(), (w, h));
         corners_seen += stages.corners.len();
-        edges_seen += stages.edges.data.iter().filter(|&&e| e == 2).count();
         count_wins(&mut wins, &stages);
     }
-    eprintln!("corners {corners_seen}, edge pixels {edges_seen}, wins by type {wins:?}");
+    eprintln!("corners {corners_seen}, wins by type {wins:?}");
     // The sub-mask stage is compared through the winning type and its
     // response: each type must win somewhere for its sub-mask sums to be
     // checked at all (measured: each wins at 19 800 to 45 100 pixels).
@@ -382,10 +388,6 @@ fn every_stage_matches_its_f64_twin_on_awkward_sizes() {
     assert!(
         corners_seen > 10,
         "only {corners_seen} corners in all sizes"
-    );
-    assert!(
-        edges_seen > 1000,
-        "only {edges_seen} edge pixels in all sizes"
     );
 }
 
@@ -455,12 +457,19 @@ fn gated_and_absolute_stages_match_their_f64_twins_on_awkward_sizes() {
             return;
         };
         let mut corners_seen = 0;
+        let mut edges_seen = 0;
         for (i, &(w, h)) in common::AWKWARD_SIZES.iter().enumerate() {
             let image = awkward_image(i, w, h);
             let stages = check_stages(&detector, &image.as_gray_input(), (w, h));
             corners_seen += stages.corners.len();
+            edges_seen += stages.edges.data.iter().filter(|&&e| e == 2).count();
         }
         assert!(corners_seen > 10, "only {corners_seen} corners, {config:?}");
+        // Canny's comparisons mean something only if it found edges.
+        assert!(
+            edges_seen > 1000,
+            "only {edges_seen} edge pixels, {config:?}"
+        );
     }
 }
 

@@ -215,7 +215,11 @@ fn ties_do_not_depend_on_the_scan_direction() {
 
 #[test]
 fn edge_maps_commute_with_every_symmetry() {
-    let config = DetectorConfig::default();
+    // The GPU computes the edges only for a gate that reads them.
+    let config = DetectorConfig {
+        edge_gate: true,
+        ..DetectorConfig::default()
+    };
     let reference = ReferenceDetector::new(config).unwrap();
     let gpu = common::gpu_detector(config);
     for (image, what) in [

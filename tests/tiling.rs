@@ -109,8 +109,19 @@ fn hysteresis_crosses_tiles() {
         let bright = y >= 30 && x < 150;
         image::Luma([(100.0 + if bright { contrast } else { 0.0 }) as u8])
     });
+    // The edge gate reads hysteresis's edges (without a gate, none are
+    // computed). The step's gradient peaks near 0.4 of its contrast, so
+    // these thresholds make it strong only where its contrast is over 30.
     let base = DetectorConfig {
         threshold_relative: 0.05,
+        edge_gate: true,
+        canny: optcorner::CannyConfig {
+            thresholds: optcorner::EdgeThresholds::Absolute {
+                low: 3.0,
+                high: 12.0,
+            },
+            ..DetectorConfig::default().canny
+        },
         ..DetectorConfig::default()
     };
     let Some(whole) = common::gpu_detector(base) else {

@@ -368,6 +368,9 @@ impl GpuDetector {
         s: &SizedResources,
         at: &Placement,
     ) -> Result<(), Error> {
+        if !Stage::Hysteresis.runs_with(&self.config) {
+            return Ok(());
+        }
         self.stages.record_hysteresis_from_edges(rec, s, at)?;
         loop {
             rec.flush()?;
@@ -454,7 +457,8 @@ impl GpuDetector {
         Ok(RunResults {
             corners,
             thresholds: self.thresholds_used(thresholds),
-            hysteresis_changed: word(ReadBackLayout::CHANGED) != 0,
+            hysteresis_changed: Stage::Hysteresis.runs_with(&self.config)
+                && word(ReadBackLayout::CHANGED) != 0,
         })
     }
 

@@ -9,7 +9,9 @@
 //!    maximum; the maxima reduce to the global one, and the classes go to
 //!    one plane on the host (a byte a pixel);
 //! 2. hysteresis runs tile by tile (core plus a one-pixel halo) on that plane
-//!    until no tile changes: the same fixed point as in one piece;
+//!    until no tile changes: the same fixed point as in one piece (where no
+//!    gate reads the edges, neither the classes nor hysteresis are
+//!    computed);
 //! 3. each tile recomputes its cornerness and gradient, takes its edges from
 //!    the plane and the global maximum, and gates and selects its core, with
 //!    ties broken by position in the whole image.
@@ -207,13 +209,15 @@ impl GpuDetector {
         }
         let used = self.edge_thresholds_over(input, &cores, apron)?;
         let (maximum, mut plane) = self.classes_and_maximum(input, roi, &cores, apron)?;
-        self.tiled_hysteresis(&mut plane, &cores, side)?;
+        if let Some(plane) = plane.as_mut() {
+            self.tiled_hysteresis(plane, &cores, side)?;
+        }
         let mut corners = Vec::new();
         for core in &cores {
             let region = core.grown(apron, width, height);
             let at = region.placement(core, width, height);
             let pixels = OwnedPixels::crop(input, &region);
-            let edges = plane.read(&region);
+            let edges = plane.as_ref().map(|p| p.read(&region));
             let region_roi = crop_roi(roi, &region);
             corners.extend(self.with_resources(region.width(), region.height(), |s| {
                 self.upload(
@@ -224,7 +228,9 @@ impl GpuDetector {
                     region_roi.as_deref(),
                 );
                 let queue = &self.context.queue;
-                queue.write_buffer(&s.edges, 0, bytemuck::cast_slice(&edges));
+                if let Some(edges) = &edges {
+                    queue.write_buffer(&s.edges, 0, bytemuck::cast_slice(edges));
+                }
                 queue.write_buffer(&s.maximum, 0, bytemuck::bytes_of(&maximum));
                 let mut rec = Recorder::new(&self.context, false);
                 // The edges and the maximum are the whole image's, written
@@ -254,7 +260,8 @@ impl GpuDetector {
     }
 
     /// Step 1: every core's edge classes (before hysteresis) into one plane,
-    /// and the cornerness maximum over all cores, as `reduce_max` encodes it.
+    /// where a gate reads them, and the cornerness maximum over all cores,
+    /// as `reduce_max` encodes it.
     /// Step 0: Canny's thresholds for the whole image, before any tile's
     /// edges: every core's gradient goes into one histogram, which the rule
     /// then reads once (the detector keeps both across resized resources).
@@ -299,12 +306,13 @@ impl GpuDetector {
         roi: Option<&Roi>,
         cores: &[Rect],
         apron: u32,
-    ) -> Result<(u32, ClassPlane), Error> {
+    ) -> Result<(u32, Option<ClassPlane>), Error> {
         let (width, height) = (input.width, input.height);
-        let mut plane = ClassPlane {
+        let edges = Stage::CannyNms.runs_with(&self.config);
+        let mut plane = edges.then(|| ClassPlane {
             width,
             classes: vec![0; width as usize * height as usize],
-        };
+        });
         let mut maximum = 0u32;
         for core in cores {
             let region = core.grown(apron, width, height);
@@ -328,12 +336,18 @@ impl GpuDetector {
                     rec.flush()?;
                     let m: Vec<u32> = self.context.read(&s.maximum, 0, 4)?;
                     let pixels = region.width() as u64 * region.height() as u64;
-                    let classes: Vec<u32> = self.context.read(&s.edges, 0, pixels * 4)?;
+                    let classes: Option<Vec<u32>> = if edges {
+                        Some(self.context.read(&s.edges, 0, pixels * 4)?)
+                    } else {
+                        None
+                    };
                     Ok((m[0], classes))
                 })?;
             // The encoding preserves order, so the largest code is the maximum.
             maximum = maximum.max(tile_maximum);
-            plane.write(&region, core, &classes);
+            if let (Some(plane), Some(classes)) = (plane.as_mut(), classes) {
+                plane.write(&region, core, &classes);
+            }
         }
         Ok((maximum, plane))
     }

@@ -131,7 +131,8 @@ impl Stage {
     /// Whether a run with this configuration records it: the histogram
     /// and the rule are for adaptive Canny thresholds or an evidence floor
     /// (which follows the gradient's noise level), the evidence for an
-    /// evidence weight above 0, refinement for a radius above 0.
+    /// evidence weight above 0, Canny's suppression and hysteresis for a
+    /// gate that reads the edges, refinement for a radius above 0.
     pub fn runs_with(self, config: &DetectorConfig) -> bool {
         let adaptive = matches!(config.canny.thresholds, EdgeThresholds::Adaptive { .. });
         let evidence = config.evidence_weight > 0.0;
@@ -140,6 +141,7 @@ impl Stage {
                 adaptive || (evidence && config.evidence_noise_multiple > 0.0)
             }
             Stage::Evidence => evidence,
+            Stage::CannyNms | Stage::Hysteresis => config.gates_read_edges(),
             Stage::Refine => config.refine_radius > 0,
             _ => true,
         }
@@ -156,8 +158,8 @@ pub(super) struct Stages {
     edge_thresholds: Option<EdgeThresholdRule>,
     evidence: Option<Evidence>,
     reduce_max: ReduceMax,
-    canny_nms: CannyNms,
-    hysteresis: Hysteresis,
+    canny_nms: Option<CannyNms>,
+    hysteresis: Option<Hysteresis>,
     candidates: Candidates,
     gate: Gate,
     select: Select,
@@ -174,8 +176,8 @@ pub(super) struct StageGroups {
     edge_thresholds: Option<wgpu::BindGroup>,
     evidence: Option<wgpu::BindGroup>,
     reduce_max: wgpu::BindGroup,
-    canny_nms: CannyNmsGroups,
-    hysteresis: HysteresisGroups,
+    canny_nms: Option<CannyNmsGroups>,
+    hysteresis: Option<HysteresisGroups>,
     candidates: CandidateGroups,
     gate: wgpu::BindGroup,
     select: wgpu::BindGroup,
@@ -193,7 +195,7 @@ impl Stages {
             let edge_thresholds = scope
                 .spawn(|| runs(Stage::EdgeThresholds).then(|| EdgeThresholdRule::new(c, config)));
             let evidence = scope.spawn(|| runs(Stage::Evidence).then(|| Evidence::new(c, config)));
-            let hysteresis = scope.spawn(|| Hysteresis::new(c));
+            let hysteresis = scope.spawn(|| runs(Stage::Hysteresis).then(|| Hysteresis::new(c)));
             let gate = scope.spawn(|| Gate::new(c, config));
             let select = scope.spawn(|| Select::new(c, config));
             let refine = scope.spawn(|| runs(Stage::Refine).then(|| Refine::new(c)));
@@ -202,7 +204,7 @@ impl Stages {
             let reduce_max = ReduceMax::new(c);
             let gradient_histogram =
                 runs(Stage::GradientHistogram).then(|| GradientHistogram::new(c));
-            let canny_nms = CannyNms::new(c);
+            let canny_nms = runs(Stage::CannyNms).then(|| CannyNms::new(c));
             let candidates = Candidates::new(c);
             let list_dispatch = ListDispatch::new(c);
             Stages {
@@ -258,11 +260,16 @@ impl Stages {
                 }
             }
             Stage::ReduceMax => self.reduce_max.record(e, &g.reduce_max, b, capacity),
-            Stage::CannyNms => self.canny_nms.record(e, &g.canny_nms, b, at),
+            Stage::CannyNms => {
+                if let (Some(k), Some(g)) = (&self.canny_nms, &g.canny_nms) {
+                    k.record(e, g, b, at)
+                }
+            }
             Stage::Hysteresis => {
-                self.hysteresis.record_workgroups(e, &g.hysteresis, lists);
-                self.hysteresis
-                    .record_passes(e, &g.hysteresis, b, hysteresis_passes);
+                if let (Some(k), Some(g)) = (&self.hysteresis, &g.hysteresis) {
+                    k.record_workgroups(e, g, lists);
+                    k.record_passes(e, g, b, hysteresis_passes);
+                }
             }
             Stage::Candidates => self.candidates.record(e, &g.candidates, b, lists, at),
             Stage::Gate => self.gate.record(e, &g.gate, b),
@@ -283,12 +290,12 @@ impl Stages {
         s: &SizedResources,
         at: &Placement,
     ) -> Result<(), Error> {
-        let (g, b) = (&s.groups.hysteresis, &s.buffers);
+        let (nms, hysteresis, nms_groups, groups) = self.edge_stages(s)?;
+        let b = &s.buffers;
         rec.stage(Stage::Hysteresis.name(), |e| {
-            self.canny_nms
-                .record_weak_list(e, &s.groups.canny_nms, b, at);
-            self.hysteresis.record_workgroups(e, g, &self.list_dispatch);
-            self.hysteresis.record_passes(e, g, b, HOST_PASSES);
+            nms.record_weak_list(e, nms_groups, b, at);
+            hysteresis.record_workgroups(e, groups, &self.list_dispatch);
+            hysteresis.record_passes(e, groups, b, HOST_PASSES);
         })
     }
 
@@ -298,10 +305,38 @@ impl Stages {
         rec: &mut Recorder,
         s: &SizedResources,
     ) -> Result<(), Error> {
+        let (_, hysteresis, _, groups) = self.edge_stages(s)?;
         rec.stage(Stage::Hysteresis.name(), |e| {
-            self.hysteresis
-                .record_passes(e, &s.groups.hysteresis, &s.buffers, HOST_PASSES)
+            hysteresis.record_passes(e, groups, &s.buffers, HOST_PASSES)
         })
+    }
+
+    /// Canny's suppression and hysteresis with their bind groups, which a
+    /// configuration whose gates read no edges does not build.
+    fn edge_stages<'a>(
+        &'a self,
+        s: &'a SizedResources,
+    ) -> Result<
+        (
+            &'a CannyNms,
+            &'a Hysteresis,
+            &'a CannyNmsGroups,
+            &'a HysteresisGroups,
+        ),
+        Error,
+    > {
+        let g = &s.groups;
+        match (
+            &self.canny_nms,
+            &self.hysteresis,
+            &g.canny_nms,
+            &g.hysteresis,
+        ) {
+            (Some(n), Some(h), Some(ng), Some(hg)) => Ok((n, h, ng, hg)),
+            _ => Err(Error::Gpu(
+                "hysteresis was asked for, but no gate reads the edges".into(),
+            )),
+        }
     }
 }
 
@@ -324,8 +359,8 @@ impl StageGroups {
             edge_thresholds: k.edge_thresholds.as_ref().map(|r| r.bind(c, statistics)),
             evidence: k.evidence.as_ref().map(|v| v.bind(c, b, statistics)),
             reduce_max: k.reduce_max.bind(c, b),
-            canny_nms: k.canny_nms.bind(c, b, statistics),
-            hysteresis: k.hysteresis.bind(c, b, lists),
+            canny_nms: k.canny_nms.as_ref().map(|n| n.bind(c, b, statistics)),
+            hysteresis: k.hysteresis.as_ref().map(|h| h.bind(c, b, lists)),
             candidates: k.candidates.bind(c, b, lists),
             gate: k.gate.bind(c, b),
             select: k.select.bind(c, b),
