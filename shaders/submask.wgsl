@@ -2,10 +2,11 @@
 // combination of their sums into the twelve type responses, the cornerness
 // (the largest response) and its type.
 //
-// Each invocation walks down one column of a strip of STRIP rows. For the
-// combination at pixel p it needs the vertical pass at p, p − (W, 0),
-// p − (0, W) and p − (W, W) (W = n + 1), so it keeps two columns of sums:
-// `here` (the column of p) and `left` (W columns to its left). At each row it
+// Each invocation walks down a strip of STRIP rows. For the combination at
+// pixel p it needs the vertical pass at p, p − (W, 0), p − (0, W) and
+// p − (W, W) (W = n + 1), so it keeps the sums of columns W apart: `here`
+// (the column of p), `left` (W columns to its left), and `right` (W to its
+// right), whose combination reads `here` as its left. At each row it
 // adds one row of the horizontal pass (ring of the 2n + 1 rows a vertical sum
 // reads), then one row of the vertical pass (ring of the W + 1 rows the
 // combination reads), then writes one pixel. No intermediate plane reaches
@@ -161,61 +162,79 @@ fn keep_best(best: ptr<function, Best>, responses: vec4<f32>, first_number: u32)
     }
 }
 
-@compute @workgroup_size(64, 1)
-fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let first_row = i32(id.y * STRIP);
-    let end_row = min(first_row + i32(STRIP), i32(params.height));
-    if id.x >= params.width || first_row >= end_row {
+// The combination at `column` of row `y`, from the sums of its column and
+// of the column W to its left (pixels past the row's end are not written).
+fn combine(here: ptr<function, ColumnSums>, left: ptr<function, ColumnSums>, column: u32, y: u32) {
+    if column >= params.width {
         return;
     }
-    var here: ColumnSums;
+    // Quadrant I reads at `up`, II at `up_left`, III at `left`, IV at `here`.
+    let a_here = (*here).plane_a[W];
+    let b_here = (*here).plane_b[W];
+    let a_left = (*left).plane_a[W];
+    let b_left = (*left).plane_b[W];
+    let a_up = (*here).plane_a[0];
+    let b_up = (*here).plane_b[0];
+    let a_up_left = (*left).plane_a[0];
+    let b_up_left = (*left).plane_b[0];
+
+    let r = responses(array<f32, FEATURES>(
+        // Non-cone blocks: −(sine ⊗ sine).
+        -a_up.x, -a_up_left.x, -a_left.x, -a_here.x,
+        // Cone blocks along x: sine along x, cosh along y (reversed looking up).
+        a_up.z, a_up_left.z, a_left.y, a_here.y,
+        // Cone blocks along y: cosh along x (reversed looking left), sine along y.
+        a_up.w, b_up_left.x, b_left.x, a_here.w,
+        // Rays +x, +y, −x, −y.
+        b_here.z, b_up.y, b_left.z, b_here.y,
+        // Box sum (zero-mean correction).
+        b_here.w,
+    ));
+
+    var best = Best(r.types_1_4.x, 1u);
+    keep_best(&best, r.types_1_4, 1u);
+    keep_best(&best, r.types_5_8, 5u);
+    keep_best(&best, r.types_9_12, 9u);
+    let pixel = y * params.width + column;
+    cornerness[pixel] = best.response;
+    corner_type[pixel] = best.number;
+}
+
+// Invocation i walks columns p − W, p and p + W, with p = 2W·(i / W) + i % W,
+// and writes p (from p and p − W) and p + W (from p + W and p): three
+// columns' sums for two outputs, where a walk of one output column and its
+// left one sums two for one.
+@compute @workgroup_size(64, 1)
+fn main(@builtin(global_invocation_id) id: vec3<u32>) {
+    let p = 2u * W * (id.x / W) + id.x % W;
+    let first_row = i32(id.y * STRIP);
+    let end_row = min(first_row + i32(STRIP), i32(params.height));
+    if p >= params.width || first_row >= end_row {
+        return;
+    }
     var left: ColumnSums;
+    var here: ColumnSums;
+    var right: ColumnSums;
     let n = i32(HALF_SIZE);
     // Row t of the horizontal pass completes the vertical pass at t − n;
     // the first combination reads the vertical pass W rows above the strip.
     let first_t = first_row - i32(W) - n;
     for (var t = first_t; t < end_row + n; t++) {
         let row = u32(clamp(t, 0, i32(params.height) - 1));
-        add_horizontal_row(&here, i32(id.x), row);
-        add_horizontal_row(&left, i32(id.x) - i32(W), row);
+        add_horizontal_row(&left, i32(p) - i32(W), row);
+        add_horizontal_row(&here, i32(p), row);
+        add_horizontal_row(&right, i32(p + W), row);
         if t < first_t + 2 * n {
             continue;
         }
-        add_vertical_row(&here);
         add_vertical_row(&left);
+        add_vertical_row(&here);
+        add_vertical_row(&right);
         let y = t - n;
         if y < first_row {
             continue;
         }
-        // Quadrant I reads at `up`, II at `up_left`, III at `left`, IV at `here`.
-        let a_here = here.plane_a[W];
-        let b_here = here.plane_b[W];
-        let a_left = left.plane_a[W];
-        let b_left = left.plane_b[W];
-        let a_up = here.plane_a[0];
-        let b_up = here.plane_b[0];
-        let a_up_left = left.plane_a[0];
-        let b_up_left = left.plane_b[0];
-
-        let r = responses(array<f32, FEATURES>(
-            // Non-cone blocks: −(sine ⊗ sine).
-            -a_up.x, -a_up_left.x, -a_left.x, -a_here.x,
-            // Cone blocks along x: sine along x, cosh along y (reversed looking up).
-            a_up.z, a_up_left.z, a_left.y, a_here.y,
-            // Cone blocks along y: cosh along x (reversed looking left), sine along y.
-            a_up.w, b_up_left.x, b_left.x, a_here.w,
-            // Rays +x, +y, −x, −y.
-            b_here.z, b_up.y, b_left.z, b_here.y,
-            // Box sum (zero-mean correction).
-            b_here.w,
-        ));
-
-        var best = Best(r.types_1_4.x, 1u);
-        keep_best(&best, r.types_1_4, 1u);
-        keep_best(&best, r.types_5_8, 5u);
-        keep_best(&best, r.types_9_12, 9u);
-        let pixel = u32(y) * params.width + id.x;
-        cornerness[pixel] = best.response;
-        corner_type[pixel] = best.number;
+        combine(&here, &left, p, u32(y));
+        combine(&right, &here, p + W, u32(y));
     }
 }

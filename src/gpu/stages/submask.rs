@@ -13,6 +13,7 @@ use crate::submask::{CombineTable, SubMaskProfiles};
 
 pub(in crate::gpu) struct Submask {
     pipeline: wgpu::ComputePipeline,
+    half_size: u32,
 }
 
 impl Submask {
@@ -29,6 +30,7 @@ impl Submask {
         let source = shaders::with_function(&source, "responses", &responses_function(&table));
         Submask {
             pipeline: c.compute_pipeline_loop_bounded("submask", &source, &[]),
+            half_size: config.half_size as u32,
         }
     }
 
@@ -38,8 +40,11 @@ impl Submask {
     }
 
     pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {
-        // One column an invocation.
-        let (columns, strips) = super::strip_groups(at.width, at);
+        // Two columns W apart an invocation (W = n + 1): W invocations for
+        // each 2W columns.
+        let w = self.half_size + 1;
+        let walks = w * at.width.div_ceil(2 * w);
+        let (columns, strips) = super::strip_groups(walks, at);
         e.dispatch(&self.pipeline, group, columns, strips);
     }
 }
