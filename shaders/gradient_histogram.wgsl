@@ -3,6 +3,12 @@
 // relative width, see `reference::gradient_histogram`). Counts add up
 // across calls until the host clears them, so the tiles of one image build
 // one histogram.
+//
+// It counts every other pixel along rows and down columns, those at even
+// coordinates of the whole image: its cost is one atomic a pixel counted
+// (on lavapipe about 10 ns each, the pass's whole cost), and a quarter of
+// the pixels give the same quantiles to well within their bins' spread
+// (BENCHMARKS.md, Speed).
 
 const KEY_SHIFT: u32 = 16u;
 
@@ -11,10 +17,12 @@ const KEY_SHIFT: u32 = 16u;
 
 @compute @workgroup_size(16, 16)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    if id.x < params.core_x0 || id.y < params.core_y0 || id.x >= params.core_x1 || id.y >= params.core_y1 {
+    let x = params.core_x0 + (params.origin_x + params.core_x0) % 2u + 2u * id.x;
+    let y = params.core_y0 + (params.origin_y + params.core_y0) % 2u + 2u * id.y;
+    if x >= params.core_x1 || y >= params.core_y1 {
         return;
     }
-    let g = gradient[id.y * params.width + id.x];
+    let g = gradient[y * params.width + x];
     let key = bitcast<u32>(g.x * g.x + g.y * g.y) >> KEY_SHIFT;
     atomicAdd(&histogram[key], 1u);
 }

@@ -9,7 +9,7 @@
 // right), whose combination reads `here` as its left. At each row it
 // adds one row of the horizontal pass (ring of the 2n + 1 rows a vertical sum
 // reads), then one row of the vertical pass (ring of the W + 1 rows the
-// combination reads), then writes one pixel. No intermediate plane reaches
+// combination reads), then writes two pixels. No intermediate plane reaches
 // memory: on lavapipe the loads were the cost of the three-pass version (its
 // horizontal, vertical and combine passes took 3.4 times as long at 1080p),
 // and the rings live in registers, since every index into them is a

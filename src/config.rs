@@ -46,6 +46,10 @@ pub enum EdgeThresholds {
     ///   g₉₉ the 99th percentile of |g| (the strong edges' scale);
     /// - `low = low_ratio · high`.
     ///
+    /// Both quantiles are taken over the pixels at even columns and rows of
+    /// the image, a quarter of them (which on the GPU costs a quarter of the
+    /// atomics; the benchmark's figures moved by at most 0.002).
+    ///
     /// The first term keeps noise from becoming edges (on pure Gaussian
     /// noise a pixel's |g| passes 5σ̂ with probability e^(−12.5), 4 in a
     /// million); the second keeps a noise-free image's faint shading out.

@@ -194,3 +194,31 @@ fn an_image_whose_f32_plane_exceeds_128_mib_runs_in_tiles() {
         }
     }
 }
+
+/// Canny's adaptive thresholds and the noise level come from one histogram
+/// of the whole image, over its pixels at even coordinates: tiles whose
+/// cores start at odd columns and rows (37) count the same pixels.
+#[test]
+fn tiles_give_the_untiled_edge_thresholds() {
+    let Some(whole) = common::gpu_detector(DetectorConfig::default()) else {
+        return;
+    };
+    for (w, h, seed) in [(257, 129, 41), (131, 211, 42)] {
+        // Noise, so that nearly every pixel's gradient falls in its own bin.
+        let image = common::random_u8(w, h, seed);
+        let (_, expected) = whole
+            .detect_with_thresholds(&image.as_gray_input())
+            .unwrap();
+        for tile in [16, 37, 64] {
+            let tiled = GpuDetector::new(DetectorConfig {
+                tile_size: Some(tile),
+                ..DetectorConfig::default()
+            })
+            .unwrap();
+            let (_, used) = tiled
+                .detect_with_thresholds(&image.as_gray_input())
+                .unwrap();
+            assert_eq!(used, expected, "{w}×{h} in tiles of {tile}");
+        }
+    }
+}

@@ -21,11 +21,18 @@ pub fn key(gx: f32, gy: f32) -> usize {
 }
 
 /// Twin of `gradient_histogram.wgsl`: the histogram of `|g|²` keys over
-/// the plane.
+/// every other pixel along rows and down columns (even column, even row,
+/// counted from the image's first).
+/// A quarter of the pixels give the same median and 99th percentile, within
+/// their bins' spread, at a quarter of the GPU's atomics.
 pub fn histogram(gradient: &Plane<[f64; 2]>) -> Vec<u32> {
     let mut bins = vec![0u32; BINS];
-    for g in &gradient.data {
-        bins[key(g[0] as f32, g[1] as f32)] += 1;
+    let odd = |origin: i64| origin.rem_euclid(2) as usize;
+    let rows = gradient.data.chunks(gradient.width.max(1));
+    for row in rows.skip(odd(gradient.origin_row)).step_by(2) {
+        for g in row.iter().skip(odd(gradient.origin_column)).step_by(2) {
+            bins[key(g[0] as f32, g[1] as f32)] += 1;
+        }
     }
     bins
 }

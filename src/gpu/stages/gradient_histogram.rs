@@ -1,5 +1,6 @@
 //! Canny's adaptive thresholds, first half: adds the placement's core to
-//! the histogram of `|g|²` keys (which tiles add up). Twin:
+//! the histogram of `|g|²` keys (which tiles add up), at the pixels of
+//! even image coordinates. Twin:
 //! `reference::gradient_histogram::histogram`.
 
 use super::super::context::GpuContext;
@@ -30,6 +31,8 @@ impl GradientHistogram {
     }
 
     pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {
-        e.dispatch(&self.pipeline, group, groups(at.width), groups(at.height));
+        // Every other pixel along rows and down columns.
+        let (columns, rows) = (at.width.div_ceil(2), at.height.div_ceil(2));
+        e.dispatch(&self.pipeline, group, groups(columns), groups(rows));
     }
 }
