@@ -13,28 +13,17 @@
 // one counter for the whole plane is contended by every core.
 
 @group(0) @binding(1) var<storage, read> cornerness: array<f32>;
-// The order-preserving encoding written by reduce_max.wgsl.
+// The maximum, as `ordered` (params.wgsl) encodes it.
 @group(0) @binding(2) var<storage, read> maximum: array<u32>;
 // The region of interest over the plane, a byte a pixel, four to a word.
 @group(0) @binding(3) var<storage, read> roi: array<u32>;
 @group(0) @binding(4) var<storage, read_write> candidate_count: atomic<u32>;
 @group(0) @binding(5) var<storage, read_write> candidates: array<u32>;
 
-fn allowed(i: u32) -> bool {
-    return ((roi[i / 4u] >> ((i % 4u) * 8u)) & 0xffu) != 0u;
-}
-
-fn decode_ordered(encoded: u32) -> f32 {
-    if (encoded & 0x80000000u) != 0u {
-        return bitcast<f32>(encoded & 0x7fffffffu);
-    }
-    return bitcast<f32>(~encoded);
-}
-
 // Whether pixel `p` (index `i`) passes, given the strongest response and
 // the threshold that follows from it.
 fn is_candidate(p: vec2<u32>, i: u32, max_response: f32, threshold: f32) -> bool {
-    if params.masked != 0u && !allowed(i) {
+    if params.masked != 0u && !roi_allows(roi[i / 4u], i) {
         return false;
     }
     let response = cornerness[i];

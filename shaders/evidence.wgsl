@@ -8,6 +8,11 @@
 // threshold, the suppression and the refinement then run on S.
 // Twin: `reference::evidence::evidence`.
 //
+// It also takes the maximum of S over the plane's core (and the region of
+// interest), one atomicMax an invocation, as reduce_max.wgsl would (twin
+// `reference::reduce_max::max_response_within`), which then does not run:
+// a pass over the score plane fewer.
+//
 // Each invocation walks down a strip of STRIP rows, four columns wide. At
 // each row it adds the row's sums along rows to a ring of the last 2r + 1
 // (r the window's radius), then sums the ring down the columns for the row
@@ -36,6 +41,10 @@ override MIN_RATIO: f32;
 // (low, high, noise level, 0)
 @group(0) @binding(2) var<storage, read> thresholds: vec4<f32>;
 @group(0) @binding(3) var<storage, read_write> cornerness: array<f32>;
+// The region of interest over the plane, a byte a pixel, four to a word.
+@group(0) @binding(4) var<storage, read> roi: array<u32>;
+// The maximum of the score, as `ordered` encodes it (the host clears it).
+@group(0) @binding(5) var<storage, read_write> maximum: atomic<u32>;
 
 // The rows' sums of the last TAPS rows, oldest first, one component of the
 // tensor for the four columns in each vec4.
@@ -95,6 +104,9 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let floor_squared = noise_floor * noise_floor;
     let r = i32(RADIUS);
     var ring: Ring;
+    // The largest score of the strip's pixels in the core that count.
+    var best = bitcast<f32>(0xff800000u); // −∞
+    var in_core = false;
     for (var t = first_row - r; t < end_row + r; t++) {
         add_row(&ring, first, u32(clamp(t, 0, i32(params.height) - 1)));
         let y = t - r;
@@ -116,6 +128,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         let large = half_trace + spread;
         let small = max(half_trace - spread, vec4<f32>(0.0));
         let row = u32(y) * params.width;
+        let core_row = u32(y) >= params.core_y0 && u32(y) < params.core_y1;
         for (var o = 0u; o < 4u; o++) {
             if first + o < params.width {
                 let i = row + first + o;
@@ -128,7 +141,18 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
                     score = exp2((1.0 - WEIGHT) * log2(response) + 0.5 * WEIGHT * log2(small[o]));
                 }
                 cornerness[i] = score;
+                let x = first + o;
+                if core_row && x >= params.core_x0 && x < params.core_x1 {
+                    in_core = true;
+                    if params.masked == 0u || roi_allows(roi[i / 4u], i) {
+                        best = max(best, score);
+                    }
+                }
             }
         }
+    }
+    // A strip that holds core pixels but none the region allows gives −∞.
+    if in_core {
+        atomicMax(&maximum, ordered(best));
     }
 }

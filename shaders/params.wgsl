@@ -55,3 +55,27 @@ struct Params {
 
 @group(0) @binding(0) var<uniform> params: Params;
 
+// The maximum's encoding, for the stages that write it (reduce_max.wgsl, or
+// evidence.wgsl where it runs) and the one that reads it (candidates.wgsl):
+// larger floats map to larger unsigned integers and every float maps above
+// 0, so 0 means "no value yet" and atomicMax keeps the largest.
+fn ordered(value: f32) -> u32 {
+    let bits = bitcast<u32>(value);
+    if (bits & 0x80000000u) != 0u {
+        return ~bits;
+    }
+    return bits | 0x80000000u;
+}
+
+fn decode_ordered(encoded: u32) -> f32 {
+    if (encoded & 0x80000000u) != 0u {
+        return bitcast<f32>(encoded & 0x7fffffffu);
+    }
+    return bitcast<f32>(~encoded);
+}
+
+// Whether the region of interest (a byte a pixel, four to a word) allows
+// pixel `i`, given its word `roi[i / 4u]`.
+fn roi_allows(word: u32, i: u32) -> bool {
+    return ((word >> ((i % 4u) * 8u)) & 0xffu) != 0u;
+}

@@ -1,7 +1,9 @@
 // The global maximum of the cornerness, for the relative threshold (paper §7
 // step 2), over a rectangle of the plane (all of it, or a tile's core): a tree
 // reduction per workgroup, then one atomicMax per workgroup on an
-// order-preserving u32 encoding of f32 (0 means "no value yet"). With a
+// order-preserving u32 encoding of f32 (`ordered`, 0 means "no value yet").
+// Where the evidence stage runs, it takes the maximum of its score itself
+// and this stage does not run. With a
 // region of interest, over its allowed pixels only (OpenCV's mask semantics:
 // the relative threshold follows the strongest response where corners may
 // be); a workgroup that sees none writes −∞.
@@ -14,19 +16,6 @@ const WORKGROUP: u32 = 256u;
 @group(0) @binding(3) var<storage, read> roi: array<u32>;
 
 var<workgroup> partial: array<f32, WORKGROUP>;
-
-fn allowed(i: u32) -> bool {
-    return ((roi[i / 4u] >> ((i % 4u) * 8u)) & 0xffu) != 0u;
-}
-
-// Larger floats map to larger unsigned integers; every float maps above 0.
-fn ordered(value: f32) -> u32 {
-    let bits = bitcast<u32>(value);
-    if (bits & 0x80000000u) != 0u {
-        return ~bits;
-    }
-    return bits | 0x80000000u;
-}
 
 @compute @workgroup_size(256)
 fn main(
@@ -42,7 +31,7 @@ fn main(
         let x = params.core_x0 + i % core_width;
         let y = params.core_y0 + i / core_width;
         let pixel = y * params.width + x;
-        if params.masked == 0u || allowed(pixel) {
+        if params.masked == 0u || roi_allows(roi[pixel / 4u], pixel) {
             best = max(best, cornerness[pixel]);
         }
     }

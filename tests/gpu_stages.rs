@@ -222,14 +222,17 @@ fn check_stages_within(
     }
     let score = gpu.score.map(|v| v as f64);
 
-    // Maximum: exact (max is exact in any precision).
+    // Maximum: exact (max is exact in any precision), taken by the evidence
+    // stage where it runs, else by reduce max.
     let max = reduce_max::max_response_within(&score, roi);
     assert_eq!(
         gpu.maximum.map(|m| m as f64),
         Some(max),
         "maximum at {size:?}"
     );
-    checked.push(Stage::ReduceMax);
+    if Stage::ReduceMax.runs_with(&config) {
+        checked.push(Stage::ReduceMax);
+    }
 
     // Canny's classes where a gate reads them; else nothing lists weak
     // pixels, and the gates pass every candidate.

@@ -222,3 +222,44 @@ fn tiles_give_the_untiled_edge_thresholds() {
         }
     }
 }
+
+/// The maximum for the relative threshold is over each tile's core, not its
+/// apron: where a tile's plane ends the image is clamped, which bends an
+/// edge that crosses it at a slant into a corner the whole image does not
+/// have. A disc of contrast 160 (no corners) and a square of contrast 40:
+/// the fake corners in the aprons would outscore the square's, raise the
+/// threshold and drop them.
+#[test]
+fn the_maximum_is_over_the_tiles_cores() {
+    let (w, h) = (160u32, 160u32);
+    let image = image::GrayImage::from_fn(w, h, |x, y| {
+        let (dx, dy) = (x as f64 - 100.0, y as f64 - 100.0);
+        let disc = dx * dx + dy * dy < 45.0 * 45.0;
+        let square = (20..50).contains(&x) && (20..50).contains(&y);
+        image::Luma([if disc {
+            200
+        } else if square {
+            80
+        } else {
+            40
+        }])
+    });
+    let Some(whole) = common::gpu_detector(DetectorConfig::default()) else {
+        return;
+    };
+    let expected = whole.detect(&image.as_gray_input()).unwrap();
+    let square_corners = expected.iter().filter(|c| c.x < 60.0 && c.y < 60.0).count();
+    assert_eq!(square_corners, 4, "the square's corners: {expected:?}");
+    for tile in [16, 37] {
+        let tiled = GpuDetector::new(DetectorConfig {
+            tile_size: Some(tile),
+            ..DetectorConfig::default()
+        })
+        .unwrap();
+        assert_eq!(
+            bits(&detect_in_tiles(&tiled, &image)),
+            bits(&expected),
+            "tiles of {tile}"
+        );
+    }
+}

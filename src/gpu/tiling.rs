@@ -231,12 +231,11 @@ impl GpuDetector {
                 if let Some(edges) = &edges {
                     queue.write_buffer(&s.edges, 0, bytemuck::cast_slice(edges));
                 }
-                queue.write_buffer(&s.maximum, 0, bytemuck::bytes_of(&maximum));
-                let mut rec = Recorder::new(&self.context, false);
-                // The edges and the maximum are the whole image's, written
-                // above: not this tile's own.
-                self.record_where(&mut rec, s, &at, |s| {
-                    !matches!(
+                // The edges and the maximum are the whole image's: not this
+                // tile's own. The maximum is written once the stages that
+                // take one (reduce max, or the evidence) have run.
+                let own = |s: Stage| {
+                    matches!(
                         s,
                         Stage::ReduceMax
                             | Stage::GradientHistogram
@@ -244,7 +243,12 @@ impl GpuDetector {
                             | Stage::CannyNms
                             | Stage::Hysteresis
                     )
-                })?;
+                };
+                let mut rec = Recorder::new(&self.context, false);
+                self.record_where(&mut rec, s, &at, |s| !s.after(Stage::ReduceMax) && !own(s))?;
+                rec.flush()?;
+                queue.write_buffer(&s.maximum, 0, bytemuck::bytes_of(&maximum));
+                self.record_where(&mut rec, s, &at, |s| s.after(Stage::ReduceMax) && !own(s))?;
                 Ok(self.read_results(&mut rec, s)?.corners)
             })?);
         }
@@ -260,8 +264,8 @@ impl GpuDetector {
     }
 
     /// Step 1: every core's edge classes (before hysteresis) into one plane,
-    /// where a gate reads them, and the cornerness maximum over all cores,
-    /// as `reduce_max` encodes it.
+    /// where a gate reads them, and the score's maximum over all cores, as
+    /// `ordered` encodes it (reduce max, or the evidence stage, takes it).
     /// Step 0: Canny's thresholds for the whole image, before any tile's
     /// edges: every core's gradient goes into one histogram, which the rule
     /// then reads once (the detector keeps both across resized resources).

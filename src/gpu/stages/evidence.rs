@@ -1,7 +1,9 @@
 //! Corner evidence: the structure tensor of the gradient under the window,
 //! in one pass that keeps the rows' sums in registers (see
 //! `shaders/evidence.wgsl`), its smaller eigenvalue, and the score in place
-//! of the cornerness. Twin: `reference::evidence::evidence`.
+//! of the cornerness, with the score's maximum (so that `reduce_max` does
+//! not run). Twins: `reference::evidence::evidence`,
+//! `reference::reduce_max::max_response_within`.
 
 use super::super::context::GpuContext;
 use super::super::params::Placement;
@@ -47,13 +49,22 @@ impl Evidence {
             &b.gradient,
             &statistics.thresholds,
             &b.cornerness,
+            &b.roi,
+            &b.maximum,
         ];
         c.bind_group(&self.pipeline, &planes)
     }
 
-    pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {
+    pub fn record(
+        &self,
+        e: &mut StageEncoder,
+        group: &wgpu::BindGroup,
+        b: &Buffers,
+        at: &Placement,
+    ) {
         // Four columns an invocation.
         let (columns, strips) = super::strip_groups(at.quads(), at);
+        e.encoder.clear_buffer(&b.maximum, 0, None);
         e.dispatch(&self.pipeline, group, columns, strips);
     }
 }

@@ -131,8 +131,9 @@ impl Stage {
     /// Whether a run with this configuration records it: the histogram
     /// and the rule are for adaptive Canny thresholds or an evidence floor
     /// (which follows the gradient's noise level), the evidence for an
-    /// evidence weight above 0, Canny's suppression and hysteresis for a
-    /// gate that reads the edges, refinement for a radius above 0.
+    /// evidence weight above 0 (which then also takes the maximum, in place
+    /// of reduce max), Canny's suppression and hysteresis for a gate that
+    /// reads the edges, refinement for a radius above 0.
     pub fn runs_with(self, config: &DetectorConfig) -> bool {
         let adaptive = matches!(config.canny.thresholds, EdgeThresholds::Adaptive { .. });
         let evidence = config.evidence_weight > 0.0;
@@ -141,6 +142,7 @@ impl Stage {
                 adaptive || (evidence && config.evidence_noise_multiple > 0.0)
             }
             Stage::Evidence => evidence,
+            Stage::ReduceMax => !evidence,
             Stage::CannyNms | Stage::Hysteresis => config.gates_read_edges(),
             Stage::Refine => config.refine_radius > 0,
             _ => true,
@@ -157,7 +159,7 @@ pub(super) struct Stages {
     gradient_histogram: Option<GradientHistogram>,
     edge_thresholds: Option<EdgeThresholdRule>,
     evidence: Option<Evidence>,
-    reduce_max: ReduceMax,
+    reduce_max: Option<ReduceMax>,
     canny_nms: Option<CannyNms>,
     hysteresis: Option<Hysteresis>,
     candidates: Candidates,
@@ -175,7 +177,7 @@ pub(super) struct StageGroups {
     gradient_histogram: Option<wgpu::BindGroup>,
     edge_thresholds: Option<wgpu::BindGroup>,
     evidence: Option<wgpu::BindGroup>,
-    reduce_max: wgpu::BindGroup,
+    reduce_max: Option<wgpu::BindGroup>,
     canny_nms: Option<CannyNmsGroups>,
     hysteresis: Option<HysteresisGroups>,
     candidates: CandidateGroups,
@@ -201,7 +203,7 @@ impl Stages {
             let refine = scope.spawn(|| runs(Stage::Refine).then(|| Refine::new(c)));
             // The small ones on this thread while the large ones compile.
             let decode = Decode::new(c);
-            let reduce_max = ReduceMax::new(c);
+            let reduce_max = runs(Stage::ReduceMax).then(|| ReduceMax::new(c));
             let gradient_histogram =
                 runs(Stage::GradientHistogram).then(|| GradientHistogram::new(c));
             let canny_nms = runs(Stage::CannyNms).then(|| CannyNms::new(c));
@@ -256,10 +258,14 @@ impl Stages {
             }
             Stage::Evidence => {
                 if let (Some(k), Some(g)) = (&self.evidence, &g.evidence) {
-                    k.record(e, g, at)
+                    k.record(e, g, b, at)
                 }
             }
-            Stage::ReduceMax => self.reduce_max.record(e, &g.reduce_max, b, capacity),
+            Stage::ReduceMax => {
+                if let (Some(k), Some(g)) = (&self.reduce_max, &g.reduce_max) {
+                    k.record(e, g, b, capacity)
+                }
+            }
             Stage::CannyNms => {
                 if let (Some(k), Some(g)) = (&self.canny_nms, &g.canny_nms) {
                     k.record(e, g, b, at)
@@ -358,7 +364,7 @@ impl StageGroups {
                 .map(|h| h.bind(c, b, statistics)),
             edge_thresholds: k.edge_thresholds.as_ref().map(|r| r.bind(c, statistics)),
             evidence: k.evidence.as_ref().map(|v| v.bind(c, b, statistics)),
-            reduce_max: k.reduce_max.bind(c, b),
+            reduce_max: k.reduce_max.as_ref().map(|r| r.bind(c, b)),
             canny_nms: k.canny_nms.as_ref().map(|n| n.bind(c, b, statistics)),
             hysteresis: k.hysteresis.as_ref().map(|h| h.bind(c, b, lists)),
             candidates: k.candidates.bind(c, b, lists),
