@@ -6,9 +6,9 @@
 //
 // It counts every other pixel along rows and down columns, those at even
 // coordinates of the whole image: its cost is one atomic a pixel counted
-// (on lavapipe about 10 ns each, the pass's whole cost), and a quarter of
-// the pixels give the same quantiles to well within their bins' spread
-// (BENCHMARKS.md, Speed).
+// (on lavapipe 10–18 ns each, the pass's whole cost), and the quantiles of
+// a quarter of the pixels are close to those of all of them (the
+// benchmark's F1 at default moved by at most 0.002: BENCHMARKS.md, Speed).
 
 const KEY_SHIFT: u32 = 16u;
 

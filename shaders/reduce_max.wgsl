@@ -2,11 +2,11 @@
 // step 2), over a rectangle of the plane (all of it, or a tile's core): a tree
 // reduction per workgroup, then one atomicMax per workgroup on an
 // order-preserving u32 encoding of f32 (`ordered`, 0 means "no value yet").
-// Where the evidence stage runs, it takes the maximum of its score itself
-// and this stage does not run. With a
-// region of interest, over its allowed pixels only (OpenCV's mask semantics:
-// the relative threshold follows the strongest response where corners may
-// be); a workgroup that sees none writes −∞.
+// With a region of interest, over its allowed pixels only (OpenCV's mask
+// semantics: the relative threshold follows the strongest response where
+// corners may be); a workgroup that sees none writes −∞. Where the evidence
+// stage runs, it takes the maximum of its score itself, and this stage does
+// not run.
 
 const WORKGROUP: u32 = 256u;
 

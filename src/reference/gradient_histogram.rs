@@ -22,9 +22,8 @@ pub fn key(gx: f32, gy: f32) -> usize {
 
 /// Twin of `gradient_histogram.wgsl`: the histogram of `|g|²` keys over
 /// every other pixel along rows and down columns (even column, even row,
-/// counted from the image's first).
-/// A quarter of the pixels give the same median and 99th percentile, within
-/// their bins' spread, at a quarter of the GPU's atomics.
+/// counted from the image's first): a quarter of the GPU's atomics, for a
+/// median and a 99th percentile close to those of every pixel.
 pub fn histogram(gradient: &Plane<[f64; 2]>) -> Vec<u32> {
     let mut bins = vec![0u32; BINS];
     let odd = |origin: i64| origin.rem_euclid(2) as usize;
