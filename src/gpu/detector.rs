@@ -368,9 +368,6 @@ impl GpuDetector {
         s: &SizedResources,
         at: &Placement,
     ) -> Result<(), Error> {
-        if !Stage::Hysteresis.runs_with(&self.config) {
-            return Ok(());
-        }
         self.stages.record_hysteresis_from_edges(rec, s, at)?;
         loop {
             rec.flush()?;

@@ -105,7 +105,13 @@ impl ReferenceDetector {
         }
         let image = decode::decode(input);
         let (cornerness, types) = self.cornerness(&image);
-        let (gradient, edges, used) = self.edges(&image);
+        let (gradient, used) = self.gradient(&image);
+        // The edge classes only where a gate reads them, as on the GPU.
+        let edges = if self.config.gates_read_edges() {
+            self.edge_classes(&gradient, &used)
+        } else {
+            gradient.map(|_| 0)
+        };
         let cornerness = if self.config.evidence_weight > 0.0 {
             let rule = evidence::ScoreRule {
                 weight: self.config.evidence_weight,
@@ -154,12 +160,24 @@ impl ReferenceDetector {
     /// Canny: the gradient, the edge classes after hysteresis, and the
     /// thresholds used.
     pub fn edges(&self, image: &Plane<f64>) -> (Plane<[f64; 2]>, Plane<u32>, EdgeThresholdsUsed) {
+        let (gradient, used) = self.gradient(image);
+        let classes = self.edge_classes(&gradient, &used);
+        (gradient, classes, used)
+    }
+
+    /// Canny's smoothed gradient and the thresholds its rule gives.
+    fn gradient(&self, image: &Plane<f64>) -> (Plane<[f64; 2]>, EdgeThresholdsUsed) {
         let gradient = sobel::smoothed_gradient(image, &self.config.gaussian_kernel());
         let used = edge_thresholds::edge_thresholds(
             &gradient_histogram::histogram(&gradient),
             &self.config.canny.thresholds,
         );
-        let classes = canny_nms::non_maximum_suppression(&gradient, used.low, used.high);
-        (gradient, hysteresis::hysteresis(&classes), used)
+        (gradient, used)
+    }
+
+    /// Canny's edge classes: suppression, then hysteresis.
+    fn edge_classes(&self, gradient: &Plane<[f64; 2]>, used: &EdgeThresholdsUsed) -> Plane<u32> {
+        let classes = canny_nms::non_maximum_suppression(gradient, used.low, used.high);
+        hysteresis::hysteresis(&classes)
     }
 }
