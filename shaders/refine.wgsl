@@ -1,9 +1,12 @@
 // Sub-pixel corner positions and corner angles (see `reference::refine` and
-// `reference::angle` for the why). Positions: the
-// least-squares meeting point of the lines g · (x − q) = 0 through every
-// pixel q of a round window around the detection (within radius + ½), each
-// perpendicular to its gradient g. Ill-conditioned windows (one edge
-// direction) and points beyond twice the window's radius keep the detection.
+// `reference::angle` for the why). Positions: the weighted least-squares
+// meeting point of the lines g · (x − q) = 0 through every pixel q of a
+// round window around the detection (within radius + ½), each
+// perpendicular to its gradient g and weighted by its distance from the
+// point the solve before found, solved ROBUST_ITERATIONS times from the
+// detection. An ill-conditioned window (one edge direction) or a point
+// beyond twice the window's radius, in the plain (unweighted) solve, keeps
+// the detection, and in a weighted one, the solve before.
 // One invocation a listed corner.
 
 struct Corner {
@@ -48,9 +51,16 @@ fn unit(v: vec2<f32>) -> vec2<f32> {
     return vec2<f32>(0.0);
 }
 
-// The least-squares meeting point of the edges' lines, as an offset from
-// the detection; zero where the window is ill-conditioned or it lands too far.
-fn refined_offset(column: i32, row: i32) -> vec2<f32> {
+// The weighted solves of `reference::refine::ROBUST_ITERATIONS` and the
+// distance at which a line counts half, ROBUST_SCALE px.
+const ROBUST_ITERATIONS: u32 = 3u;
+const ROBUST_SCALE: f32 = 2.0;
+
+// The meeting point of the edges' lines, each weighted by its distance from
+// `start` (an offset from the detection) if `weighted`, as an offset from
+// the detection, in `point`; false where the window is ill-conditioned or it
+// lands too far.
+fn meeting_point(column: i32, row: i32, weighted: bool, start: vec2<f32>, point: ptr<function, vec2<f32>>) -> bool {
     let r = i32(params.refine_radius);
     var a00 = 0.0;
     var a01 = 0.0;
@@ -63,11 +73,21 @@ fn refined_offset(column: i32, row: i32) -> vec2<f32> {
                 continue;
             }
             let g = gradient_at(column + dx, row + dy);
-            let xx = g.x * g.x;
-            let xy = g.x * g.y;
-            let yy = g.y * g.y;
+            let length_squared = dot(g, g);
+            if length_squared == 0.0 {
+                continue;
+            }
             let qx = f32(dx);
             let qy = f32(dy);
+            var weight = 1.0;
+            if weighted {
+                let along_gradient = dot(g, start - vec2<f32>(qx, qy));
+                let distance_squared = along_gradient * along_gradient / length_squared;
+                weight = 1.0 / (1.0 + distance_squared / (ROBUST_SCALE * ROBUST_SCALE));
+            }
+            let xx = weight * g.x * g.x;
+            let xy = weight * g.x * g.y;
+            let yy = weight * g.y * g.y;
             a00 += xx;
             a01 += xy;
             a11 += yy;
@@ -78,12 +98,31 @@ fn refined_offset(column: i32, row: i32) -> vec2<f32> {
     let det = a00 * a11 - a01 * a01;
     let trace = a00 + a11;
     if !(det > MIN_CONDITION * trace * trace) {
-        return vec2<f32>(0.0);
+        return false;
     }
     let offset = vec2<f32>(a11 * b0 - a01 * b1, a00 * b1 - a01 * b0) / det;
     let reach = 2.0 * f32(params.refine_radius);
     if dot(offset, offset) > reach * reach {
-        return vec2<f32>(0.0);
+        return false;
+    }
+    *point = offset;
+    return true;
+}
+
+// The refined position as an offset from the detection: zero where the
+// plain solve fails, else the last weighted solve that succeeded.
+fn refined_offset(column: i32, row: i32) -> vec2<f32> {
+    var offset = vec2<f32>(0.0);
+    var plain = vec2<f32>(0.0);
+    if !meeting_point(column, row, false, offset, &plain) {
+        return offset;
+    }
+    for (var k = 0u; k < ROBUST_ITERATIONS; k++) {
+        var next = vec2<f32>(0.0);
+        if !meeting_point(column, row, true, offset, &next) {
+            break;
+        }
+        offset = next;
     }
     return offset;
 }

@@ -222,7 +222,8 @@ pub struct DetectorConfig {
     pub border_margin: u32,
     /// Sub-pixel refinement: each corner moves to where the edges in a
     /// round window of this radius (pixels, the pixels within radius + ½)
-    /// meet, in least squares (see [`crate::reference::refine`]); the
+    /// meet, in least squares, each edge pixel weighted by how near its line
+    /// passes (see [`crate::reference::refine`]); the
     /// opening angle reads the square of this radius. 0 keeps whole-pixel
     /// maxima, as in the paper. Default 5: wider than the paper's mask
     /// half-size, since acute corners peak up to that far inside their

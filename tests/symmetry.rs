@@ -255,10 +255,11 @@ fn edge_maps_commute_with_every_symmetry() {
 fn an_x_junction_is_one_corner_of_each_diagonal_type() {
     // The junctions lie between pixels, and the round refinement window
     // about a pixel beside one is not symmetric about it, so the two types'
-    // corners refine to either side of it: measured 0.115 px off at
-    // refine_radius 3, 0.003–0.004 at 4 and 5 (the square window gave them
-    // within 1e-3).
-    let tolerance = |refine_radius: u32| if refine_radius >= 4 { 0.01 } else { 0.2 };
+    // corners refine to either side of it: measured 0.106 px off at
+    // refine_radius 3, 0.012 / 0.010 / 0.009 at 4 / 5 / 6 (before the lines
+    // were weighted by their distance, which starts from that pixel: 0.115
+    // and 0.003–0.004; the square window gave them within 1e-3).
+    let tolerance = |refine_radius: u32| if refine_radius >= 4 { 0.02 } else { 0.2 };
     let (width, height, cell_x, cell_y) = (150u32, 97u32, 23u32, 19u32);
     let board = image::GrayImage::from_fn(width, height, |x, y| {
         image::Luma([if (x / cell_x + y / cell_y) % 2 == 0 {

@@ -4,11 +4,13 @@
 //! that fit an acute corner peak inside it. Each pixel's gradient `g` says
 //! that the edge through it lies on the line `g · (x − q) = 0`; the corner is
 //! where the edges meet, the least-squares point of all those lines in a
-//! window around the detection: `(Σ g gᵀ) x = Σ g gᵀ q`. Where the window
-//! holds only one edge direction (the system is ill-conditioned), or the
-//! point lands farther than twice the window's radius (the edges' lines may
-//! meet beyond the window: a narrow corner peaks far inside), the detection
-//! stays.
+//! window around the detection: `(Σ w g gᵀ) x = Σ w g gᵀ q`, each line
+//! weighted by its distance from the point, solved a few times from the
+//! detection ([`ROBUST_ITERATIONS`]). Where the window holds only one edge
+//! direction (the system is ill-conditioned), or the point lands farther
+//! than twice the window's radius (the edges' lines may meet beyond the
+//! window: a narrow corner peaks far inside), the solve before it stands
+//! (for the first, the detection).
 //!
 //! The window is round: the pixels within `radius + ½` of the detection. A
 //! square one reaches 1.4 times as far along its diagonals as along the
@@ -33,8 +35,35 @@ pub fn in_window(dx: i64, dy: i64, radius: u32) -> bool {
     dx * dx + dy * dy <= r * r + r
 }
 
-/// The refined position of a corner detected at pixel (column, row).
-pub fn refine_point(gradient: &Plane<[f64; 2]>, column: i64, row: i64, radius: u32) -> (f64, f64) {
+/// Weighted solves from the detection: each one weights a pixel's line by
+/// its distance from the point the solve before it found (the first, from
+/// the detection itself), `1 / (1 + d² / ROBUST_SCALE²)`.
+///
+/// A plain least-squares point is pulled by every line in the window, and
+/// in a photograph the window holds other structures beside the corner,
+/// more or fewer as the image is zoomed or turned, so the point moves with
+/// them. Lines far from the point count less, so it follows the lines that
+/// pass near it, and a few solves from the detection let a blurred corner's
+/// point walk out to its apex (issue 9, reference backend, radius 5:
+/// photos at 2 px 0.869 → 0.876, tuning / held-out photos 0.875 / 0.860 →
+/// 0.883 / 0.866; `blur` AP at σ = 0 / 4 / 8 0.984 / 0.979 / 0.970 →
+/// 0.991 / 0.983 / 0.973; BENCHMARKS.md, issue 9).
+pub const ROBUST_ITERATIONS: usize = 3;
+/// px: a line this far from the point counts half (see
+/// [`ROBUST_ITERATIONS`]).
+pub const ROBUST_SCALE: f64 = 2.0;
+
+/// The point where the window's lines meet, each line weighted by its
+/// distance from `from` (an offset from the detection; `None`: every line
+/// weighs 1), as an offset from the detection; `None` where the window is
+/// ill-conditioned or the point lands farther than twice the radius.
+fn meeting_point(
+    gradient: &Plane<[f64; 2]>,
+    column: i64,
+    row: i64,
+    radius: u32,
+    from: Option<(f64, f64)>,
+) -> Option<(f64, f64)> {
     let r = radius as i64;
     let (mut a00, mut a01, mut a11, mut b0, mut b1) = (0.0, 0.0, 0.0, 0.0, 0.0);
     for dy in -r..=r {
@@ -44,9 +73,18 @@ pub fn refine_point(gradient: &Plane<[f64; 2]>, column: i64, row: i64, radius: u
                 continue;
             }
             let [gx, gy] = gradient.get(x, y);
-            let (xx, xy, yy) = (gx * gx, gx * gy, gy * gy);
+            let length_squared = gx * gx + gy * gy;
+            if length_squared == 0.0 {
+                continue;
+            }
             // Offsets from the detection keep the sums small and exact.
             let (qx, qy) = (dx as f64, dy as f64);
+            let weight = from.map_or(1.0, |(fx, fy)| {
+                let along_gradient = gx * (fx - qx) + gy * (fy - qy);
+                let distance_squared = along_gradient * along_gradient / length_squared;
+                1.0 / (1.0 + distance_squared / (ROBUST_SCALE * ROBUST_SCALE))
+            });
+            let (xx, xy, yy) = (weight * gx * gx, weight * gx * gy, weight * gy * gy);
             a00 += xx;
             a01 += xy;
             a11 += yy;
@@ -56,17 +94,32 @@ pub fn refine_point(gradient: &Plane<[f64; 2]>, column: i64, row: i64, radius: u
     }
     let det = a00 * a11 - a01 * a01;
     let trace = a00 + a11;
-    // NaN sums (none expected: pixels are finite) also keep the detection.
-    let well_conditioned = det > MIN_CONDITION * trace * trace;
-    if !well_conditioned {
-        return (column as f64, row as f64);
+    // NaN sums (none expected: pixels are finite) also fail.
+    if !(det > MIN_CONDITION * trace * trace) {
+        return None;
     }
-    let (ox, oy) = ((a11 * b0 - a01 * b1) / det, (a00 * b1 - a01 * b0) / det);
+    let offset = ((a11 * b0 - a01 * b1) / det, (a00 * b1 - a01 * b0) / det);
     let reach = 2.0 * radius as f64;
-    if ox * ox + oy * oy > reach * reach {
+    (offset.0 * offset.0 + offset.1 * offset.1 <= reach * reach).then_some(offset)
+}
+
+/// The refined position of a corner detected at pixel (column, row): the
+/// detection where the plain (unweighted) solve fails, else the last of
+/// [`ROBUST_ITERATIONS`] weighted solves that succeeded. (Without the plain
+/// solve's test, weighted solves move corners whose lines meet beyond
+/// reach: photos at 2 px 0.873 against 0.876.)
+pub fn refine_point(gradient: &Plane<[f64; 2]>, column: i64, row: i64, radius: u32) -> (f64, f64) {
+    let mut offset = (0.0, 0.0);
+    if meeting_point(gradient, column, row, radius, None).is_none() {
         return (column as f64, row as f64);
     }
-    (column as f64 + ox, row as f64 + oy)
+    for _ in 0..ROBUST_ITERATIONS {
+        match meeting_point(gradient, column, row, radius, Some(offset)) {
+            Some(next) => offset = next,
+            None => break,
+        }
+    }
+    (column as f64 + offset.0, row as f64 + offset.1)
 }
 
 /// Refines every corner in place, and estimates its angle (no-op for
@@ -102,6 +155,32 @@ mod tests {
             .all(|&(dx, dy)| ((dx * dx + dy * dy) as f64).sqrt() <= 5.5));
         assert!(in_window(5, 2, 5) && !in_window(4, 4, 5) && !in_window(6, 0, 5));
         assert!(in_window(0, 0, 0) && !in_window(1, 0, 0));
+    }
+
+    #[test]
+    fn lines_far_from_the_point_pull_it_less() {
+        // Two edges meeting at (11, 10): the row y = 10 right of it and the
+        // column x = 11 above it, each pixel on its own line. Beside them a
+        // third edge, y = 13, whose line passes 3 px from the apex.
+        let mut gradient = Plane::new(21, 21, vec![[0.0, 0.0]; 21 * 21]);
+        for x in 11..=15 {
+            gradient.set(x, 10, [0.0, 1.0]);
+        }
+        for y in 5..=9 {
+            gradient.set(11, y, [1.0, 0.0]);
+        }
+        for x in 6..=8 {
+            gradient.set(x, 13, [0.0, 1.0]);
+        }
+        // Plain least squares: y = (5 · 10 + 3 · 13) / 8.
+        let (x, y) = meeting_point(&gradient, 10, 10, 5, None)
+            .map(|(ox, oy)| (10.0 + ox, 10.0 + oy))
+            .unwrap();
+        assert!((x - 11.0).abs() < 1e-12 && (y - 11.125).abs() < 1e-12);
+        // Weighted by their distance, the third edge's lines count less.
+        let (x, y) = refine_point(&gradient, 10, 10, 5);
+        assert!((x - 11.0).abs() < 1e-12, "{x}");
+        assert!(y > 10.0 && y < 10.7, "{y}");
     }
 
     #[test]
