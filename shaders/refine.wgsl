@@ -56,17 +56,49 @@ fn unit(v: vec2<f32>) -> vec2<f32> {
 const ROBUST_ITERATIONS: u32 = 3u;
 const ROBUST_SCALE: f32 = 2.0;
 
-// The meeting point of the edges' lines, each weighted by its distance from
-// `start` (an offset from the detection) if `weighted`, as an offset from
-// the detection, in `point`; false where the window is ill-conditioned or it
-// lands too far.
-fn meeting_point(column: i32, row: i32, weighted: bool, start: vec2<f32>, point: ptr<function, vec2<f32>>) -> bool {
+// The normal equations of the window's lines: Σ w g gᵀ and Σ w g gᵀ q.
+struct Lines {
+    a00: f32,
+    a01: f32,
+    a11: f32,
+    b0: f32,
+    b1: f32,
+}
+
+fn add_line(lines: ptr<function, Lines>, g: vec2<f32>, q: vec2<f32>, weight: f32) {
+    let xx = weight * g.x * g.x;
+    let xy = weight * g.x * g.y;
+    let yy = weight * g.y * g.y;
+    (*lines).a00 += xx;
+    (*lines).a01 += xy;
+    (*lines).a11 += yy;
+    (*lines).b0 += xx * q.x + xy * q.y;
+    (*lines).b1 += xy * q.x + yy * q.y;
+}
+
+// The point where the lines meet, as an offset from the detection, in
+// `point`; false where the window is ill-conditioned or it lands too far.
+fn meeting_point(lines: Lines, point: ptr<function, vec2<f32>>) -> bool {
+    let det = lines.a00 * lines.a11 - lines.a01 * lines.a01;
+    let trace = lines.a00 + lines.a11;
+    if !(det > MIN_CONDITION * trace * trace) {
+        return false;
+    }
+    let offset = vec2<f32>(lines.a11 * lines.b0 - lines.a01 * lines.b1, lines.a00 * lines.b1 - lines.a01 * lines.b0) / det;
+    let reach = 2.0 * f32(params.refine_radius);
+    if dot(offset, offset) > reach * reach {
+        return false;
+    }
+    *point = offset;
+    return true;
+}
+
+// One pass over the window: its lines each weighted by its distance from
+// `start` (an offset from the detection) into `weighted`, and where
+// `with_plain` unweighted into `plain` as well (the first pass sums both,
+// since its loads are the cost).
+fn sum_lines(column: i32, row: i32, start: vec2<f32>, weighted: ptr<function, Lines>, with_plain: bool, plain: ptr<function, Lines>) {
     let r = i32(params.refine_radius);
-    var a00 = 0.0;
-    var a01 = 0.0;
-    var a11 = 0.0;
-    var b0 = 0.0;
-    var b1 = 0.0;
     for (var dy = -r; dy <= r; dy++) {
         for (var dx = -r; dx <= r; dx++) {
             if dx * dx + dy * dy > r * r + r {
@@ -77,49 +109,35 @@ fn meeting_point(column: i32, row: i32, weighted: bool, start: vec2<f32>, point:
             if length_squared == 0.0 {
                 continue;
             }
-            let qx = f32(dx);
-            let qy = f32(dy);
-            var weight = 1.0;
-            if weighted {
-                let along_gradient = dot(g, start - vec2<f32>(qx, qy));
-                let distance_squared = along_gradient * along_gradient / length_squared;
-                weight = 1.0 / (1.0 + distance_squared / (ROBUST_SCALE * ROBUST_SCALE));
+            let q = vec2<f32>(f32(dx), f32(dy));
+            let along_gradient = dot(g, start - q);
+            let distance_squared = along_gradient * along_gradient / length_squared;
+            add_line(weighted, g, q, 1.0 / (1.0 + distance_squared / (ROBUST_SCALE * ROBUST_SCALE)));
+            if with_plain {
+                add_line(plain, g, q, 1.0);
             }
-            let xx = weight * g.x * g.x;
-            let xy = weight * g.x * g.y;
-            let yy = weight * g.y * g.y;
-            a00 += xx;
-            a01 += xy;
-            a11 += yy;
-            b0 += xx * qx + xy * qy;
-            b1 += xy * qx + yy * qy;
         }
     }
-    let det = a00 * a11 - a01 * a01;
-    let trace = a00 + a11;
-    if !(det > MIN_CONDITION * trace * trace) {
-        return false;
-    }
-    let offset = vec2<f32>(a11 * b0 - a01 * b1, a00 * b1 - a01 * b0) / det;
-    let reach = 2.0 * f32(params.refine_radius);
-    if dot(offset, offset) > reach * reach {
-        return false;
-    }
-    *point = offset;
-    return true;
 }
 
 // The refined position as an offset from the detection: zero where the
 // plain solve fails, else the last weighted solve that succeeded.
 fn refined_offset(column: i32, row: i32) -> vec2<f32> {
+    let none = Lines(0.0, 0.0, 0.0, 0.0, 0.0);
     var offset = vec2<f32>(0.0);
-    var plain = vec2<f32>(0.0);
-    if !meeting_point(column, row, false, offset, &plain) {
+    var next = vec2<f32>(0.0);
+    var plain = none;
+    var weighted = none;
+    sum_lines(column, row, offset, &weighted, true, &plain);
+    if !meeting_point(plain, &next) {
         return offset;
     }
     for (var k = 0u; k < ROBUST_ITERATIONS; k++) {
-        var next = vec2<f32>(0.0);
-        if !meeting_point(column, row, true, offset, &next) {
+        if k > 0u {
+            weighted = none;
+            sum_lines(column, row, offset, &weighted, false, &plain);
+        }
+        if !meeting_point(weighted, &next) {
             break;
         }
         offset = next;
