@@ -95,7 +95,8 @@ fn meeting_point(
     let det = a00 * a11 - a01 * a01;
     let trace = a00 + a11;
     // NaN sums (none expected: pixels are finite) also fail.
-    if !(det > MIN_CONDITION * trace * trace) {
+    let well_conditioned = det > MIN_CONDITION * trace * trace;
+    if !well_conditioned {
         return None;
     }
     let offset = ((a11 * b0 - a01 * b1) / det, (a00 * b1 - a01 * b0) / det);
