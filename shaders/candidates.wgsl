@@ -20,20 +20,36 @@
 @group(0) @binding(4) var<storage, read_write> candidate_count: atomic<u32>;
 @group(0) @binding(5) var<storage, read_write> candidates: array<u32>;
 
-// Whether pixel `p` (index `i`) passes, given the strongest response and
-// the threshold that follows from it.
-fn is_candidate(p: vec2<u32>, i: u32, max_response: f32, threshold: f32) -> bool {
-    if params.masked != 0u && !roi_allows(roi[i / 4u], i) {
-        return false;
-    }
-    let response = cornerness[i];
-    if !(max_response > 0.0 && response > 0.0 && response >= threshold) {
-        return false;
-    }
+// Which of the four pixels of row `y` from column `x0` pass, given the
+// strongest response and the threshold that follows from it. The four are
+// judged side by side, without a loop or a branch: on CPU drivers a loop
+// whose bound varies keeps its per-pixel results in memory, and a branch
+// costs both sides.
+fn candidates_of(x0: u32, y: u32, max_response: f32, threshold: f32) -> vec4<bool> {
+    let wanted = vec4<u32>(x0) + vec4<u32>(0u, 1u, 2u, 3u);
+    let last = params.width - 1u;
+    // Columns past the row's end read its last pixel, and are dropped.
+    let columns = min(wanted, vec4<u32>(last));
+    let row = y * params.width;
+    let i = vec4<u32>(row) + columns;
+    let response = vec4<f32>(cornerness[i.x], cornerness[i.y], cornerness[i.z], cornerness[i.w]);
+    var listed = (wanted <= vec4<u32>(last)) & (response > vec4<f32>(0.0)) & (response >= vec4<f32>(threshold));
+    listed &= vec4<bool>(max_response > 0.0);
     let margin = i32(params.border_margin);
-    let in_image = vec2<i32>(p) + vec2<i32>(i32(params.origin_x), i32(params.origin_y));
-    let image_size = vec2<i32>(i32(params.image_width), i32(params.image_height));
-    return all(in_image >= vec2<i32>(margin)) && all(in_image < image_size - margin);
+    let image_x = vec4<i32>(columns) + vec4<i32>(i32(params.origin_x));
+    let image_y = i32(y) + i32(params.origin_y);
+    listed &= (image_x >= vec4<i32>(margin)) & (image_x < vec4<i32>(i32(params.image_width) - margin));
+    listed &= vec4<bool>(image_y >= margin && image_y < i32(params.image_height) - margin);
+    if params.masked != 0u {
+        let allowed = vec4<bool>(
+            roi_allows(roi[i.x / 4u], i.x),
+            roi_allows(roi[i.y / 4u], i.y),
+            roi_allows(roi[i.z / 4u], i.z),
+            roi_allows(roi[i.w / 4u], i.w),
+        );
+        listed &= allowed;
+    }
+    return listed;
 }
 
 @compute @workgroup_size(16, 16)
@@ -50,11 +66,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let max_response = decode_ordered(encoded);
     let threshold = max(params.threshold_relative * max_response, params.threshold_absolute);
     let first = id.y * params.width + x0;
-    let pixels = min(params.width - x0, 4u);
-    var listed = vec4<bool>(false);
-    for (var k = 0u; k < pixels; k++) {
-        listed[k] = is_candidate(vec2<u32>(x0 + k, id.y), first + k, max_response, threshold);
-    }
+    let listed = candidates_of(x0, id.y, max_response, threshold);
     let count = dot(select(vec4<u32>(0u), vec4<u32>(1u), listed), vec4<u32>(1u));
     if count == 0u {
         return;
