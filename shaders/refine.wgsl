@@ -16,8 +16,18 @@ struct Corner {
     corner_type: u32,
 }
 
-// det(A) ≥ MIN_CONDITION · trace(A)²: two edge directions in the window.
-const MIN_CONDITION: f32 = 0.01;
+// The constants of `crate::refinement`, which the host sets: det(A) ≥
+// MIN_CONDITION · trace(A)² (two edge directions in the window); the
+// weighted solves and the distance at which a line counts half; the angle
+// estimate's apex zone, 2-means iterations, least share of |g|² an edge
+// and largest cosine between the two edges' doubled angles.
+override MIN_CONDITION: f32;
+override ROBUST_ITERATIONS: u32;
+override ROBUST_SCALE: f32;
+override APEX_ZONE: f32;
+override ANGLE_ITERATIONS: u32;
+override MIN_SHARE: f32;
+override MAX_DOUBLED_COSINE: f32;
 
 @group(0) @binding(1) var<storage, read> gradient: array<vec2<f32>>;
 @group(0) @binding(2) var<storage, read> count: array<u32>;
@@ -25,11 +35,6 @@ const MIN_CONDITION: f32 = 0.01;
 // Per corner: (opening, bisector) in degrees; opening −1 where unknown.
 @group(0) @binding(4) var<storage, read_write> angles: array<vec2<f32>>;
 
-// The angle estimate (see `reference::angle`).
-const ITERATIONS: u32 = 4u;
-const APEX_ZONE: f32 = 2.0;
-const MIN_SHARE: f32 = 0.1;
-const MAX_DOUBLED_COSINE: f32 = 0.9396926;
 const DEGREES: f32 = 57.29577951308232;
 
 fn gradient_at(column: i32, row: i32) -> vec2<f32> {
@@ -50,11 +55,6 @@ fn unit(v: vec2<f32>) -> vec2<f32> {
     }
     return vec2<f32>(0.0);
 }
-
-// The weighted solves of `reference::refine::ROBUST_ITERATIONS` and the
-// distance at which a line counts half, ROBUST_SCALE px.
-const ROBUST_ITERATIONS: u32 = 3u;
-const ROBUST_SCALE: f32 = 2.0;
 
 // The normal equations of the window's lines: Σ w g gᵀ and Σ w g gᵀ q.
 struct Lines {
@@ -225,7 +225,7 @@ fn corner_angle(column: i32, row: i32, apex: vec2<f32>) -> vec2<f32> {
             }
         }
     }
-    for (var i = 0u; i < ITERATIONS; i++) {
+    for (var i = 0u; i < ANGLE_ITERATIONS; i++) {
         var s1 = vec2<f32>(0.0);
         var s2 = vec2<f32>(0.0);
         let u1 = unit(first);

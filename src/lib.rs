@@ -46,6 +46,7 @@ pub mod knobs;
 pub mod masks;
 pub mod plane;
 pub mod reference;
+pub mod refinement;
 pub mod roi;
 pub mod submask;
 pub mod symmetry;

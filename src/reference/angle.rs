@@ -16,18 +16,8 @@
 
 use crate::corner::CornerAngle;
 use crate::plane::Plane;
+use crate::refinement::{ANGLE_ITERATIONS, APEX_ZONE, MAX_DOUBLED_COSINE, MIN_SHARE};
 use crate::symmetry::TIE_TOLERANCE;
-
-/// Pixels this close to the apex (pixels), where the smoothed gradients of
-/// the two edges blend, do not vote for an edge's direction.
-pub const APEX_ZONE: f64 = 2.0;
-/// 2-means iterations.
-pub const ITERATIONS: usize = 4;
-/// Each edge must carry at least this share of the window's |g|².
-pub const MIN_SHARE: f64 = 0.1;
-/// The two edges' doubled angles must differ by more than this (cosine of
-/// 20°: edge orientations at least 10° apart).
-pub const MAX_DOUBLED_COSINE: f64 = 0.939_692_620_785_908_4;
 
 /// A window pixel with a gradient.
 struct WindowPixel {
@@ -152,7 +142,7 @@ pub fn corner_angle(
         return None;
     }
     let [mut first, mut second] = initial_split(&pixels);
-    for _ in 0..ITERATIONS {
+    for _ in 0..ANGLE_ITERATIONS {
         let mut sums = [[0.0; 2]; 2];
         for p in &pixels {
             if let Some(k) = edge_of(p.doubled, first, second) {

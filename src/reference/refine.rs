@@ -6,7 +6,7 @@
 //! where the edges meet, the least-squares point of all those lines in a
 //! window around the detection: `(Σ w g gᵀ) x = Σ w g gᵀ q`, each line
 //! weighted by its distance from the point, solved a few times from the
-//! detection ([`ROBUST_ITERATIONS`]). Where the window holds only one edge
+//! detection ([`ROBUST_ITERATIONS`], with the why). Where the window holds only one edge
 //! direction (the system is ill-conditioned), or the point lands farther
 //! than twice the window's radius (the edges' lines may meet beyond the
 //! window: a narrow corner peaks far inside), the solve before it stands
@@ -23,10 +23,7 @@
 
 use crate::corner::Corner;
 use crate::plane::Plane;
-
-/// `det(A) ≥ this · trace(A)²`: the window must hold two edge directions.
-/// Two directions 30° apart (a 150° corner) give 0.0625.
-pub const MIN_CONDITION: f64 = 0.01;
+use crate::refinement::{MIN_CONDITION, ROBUST_ITERATIONS, ROBUST_SCALE};
 
 /// Whether the offset `(dx, dy)` lies in the round window of `radius`:
 /// within `radius + ½`, so `dx² + dy² ≤ radius² + radius` in whole numbers.
@@ -34,24 +31,6 @@ pub fn in_window(dx: i64, dy: i64, radius: u32) -> bool {
     let r = radius as i64;
     dx * dx + dy * dy <= r * r + r
 }
-
-/// Weighted solves from the detection: each one weights a pixel's line by
-/// its distance from the point the solve before it found (the first, from
-/// the detection itself), `1 / (1 + d² / ROBUST_SCALE²)`.
-///
-/// A plain least-squares point is pulled by every line in the window, and
-/// in a photograph the window holds other structures beside the corner,
-/// more or fewer as the image is zoomed or turned, so the point moves with
-/// them. Lines far from the point count less, so it follows the lines that
-/// pass near it, and a few solves from the detection let a blurred corner's
-/// point walk out to its apex (issue 9, reference backend, radius 5:
-/// photos at 2 px 0.869 → 0.876, tuning / held-out photos 0.875 / 0.860 →
-/// 0.883 / 0.866; `blur` AP at σ = 0 / 4 / 8 0.984 / 0.979 / 0.970 →
-/// 0.991 / 0.983 / 0.973; BENCHMARKS.md, issue 9).
-pub const ROBUST_ITERATIONS: usize = 3;
-/// px: a line this far from the point counts half (see
-/// [`ROBUST_ITERATIONS`]).
-pub const ROBUST_SCALE: f64 = 2.0;
 
 /// The point where the window's lines meet, each line weighted by its
 /// distance from `from` (an offset from the detection; `None`: every line

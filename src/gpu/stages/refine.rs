@@ -18,9 +18,10 @@ pub(in crate::gpu) struct RefineGroups {
 
 impl Refine {
     pub fn new(c: &GpuContext) -> Refine {
-        let tie = [("TIE_TOLERANCE", crate::symmetry::TIE_TOLERANCE)];
+        let mut constants = vec![("TIE_TOLERANCE", crate::symmetry::TIE_TOLERANCE)];
+        constants.extend(crate::refinement::shader_constants());
         Refine {
-            pipeline: c.compute_pipeline("refine", shaders::REFINE, &tie),
+            pipeline: c.compute_pipeline("refine", shaders::REFINE, &constants),
         }
     }
 
