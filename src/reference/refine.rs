@@ -6,11 +6,11 @@
 //! where the edges meet, the least-squares point of all those lines in a
 //! window around the detection: `(Σ w g gᵀ) x = Σ w g gᵀ q`, each line
 //! weighted by its distance from the point, solved a few times from the
-//! detection ([`ROBUST_ITERATIONS`], with the why). Where the window holds only one edge
-//! direction (the system is ill-conditioned), or the point lands farther
-//! than twice the window's radius (the edges' lines may meet beyond the
-//! window: a narrow corner peaks far inside), the solve before it stands
-//! (for the first, the detection).
+//! detection ([`ROBUST_ITERATIONS`], with the why). Where the window holds
+//! only one edge direction (the system is ill-conditioned), or the point
+//! lands farther than twice the window's radius (the edges' lines may meet
+//! beyond the window: a narrow corner peaks far inside), the plain solve
+//! keeps the detection and a weighted one the solve before it.
 //!
 //! The window is round: the pixels within `radius + ½` of the detection. A
 //! square one reaches 1.4 times as far along its diagonals as along the
