@@ -13,13 +13,16 @@
 // `reference::reduce_max::max_response_within`), which then does not run:
 // a pass over the score plane fewer.
 //
-// Each invocation walks down a strip of STRIP rows, four columns wide. At
-// each row it adds the row's sums along rows to a ring of the last 2r + 1
-// (r the window's radius), then sums the ring down the columns for the row
-// r above, so the rows' sums never reach memory: on lavapipe the pass that
+// Each invocation walks down a strip of STRIP rows, COLUMNS wide. At each
+// row it adds the row's sums along rows to a ring of the last 2r + 1 (r the
+// window's radius), then sums the ring down the columns for the row r
+// above, so the rows' sums never reach memory: on lavapipe the pass that
 // wrote them and the pass that read them back took 1.5–2 times as long
 // (BENCHMARKS.md, Speed). Every sum is added in the order of the twin's two
-// passes.
+// passes. Eight columns rather than four: lavapipe loads lane by lane, and
+// a row's sums for eight columns read 16 gradients where two walks of four
+// read 24 (1080p: the stage 11–19 % faster; sixteen columns overflow the
+// registers, 3.8 times as slow).
 
 // The window's radius and weights, and the rows of the strip an invocation
 // walks: the host writes all three.
@@ -27,9 +30,14 @@ const RADIUS: u32 = 4u;
 const WINDOW = array<f32, 9>(0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0);
 const STRIP: u32 = 64u;
 
+// The columns an invocation walks (the host writes it), four to a vec4.
+const COLUMNS: u32 = 8u;
+
 const TAPS: u32 = 2u * RADIUS + 1u;
-// The gradient a row's four sums read: four pixels and the radius each side.
-const SPAN: u32 = 4u + 2u * RADIUS;
+const GROUPS: u32 = COLUMNS / 4u;
+// The gradient a row's sums read: the invocation's columns and the radius
+// each side.
+const SPAN: u32 = COLUMNS + 2u * RADIUS;
 
 // `evidence_weight` and `evidence_noise_multiple`.
 override WEIGHT: f32;
@@ -46,20 +54,22 @@ override MIN_RATIO: f32;
 // The maximum of the score, as `ordered` encodes it (the host clears it).
 @group(0) @binding(5) var<storage, read_write> maximum: atomic<u32>;
 
-// The rows' sums of the last TAPS rows, oldest first, one component of the
-// tensor for the four columns in each vec4.
-struct Ring {
-    xx: array<vec4<f32>, TAPS>,
-    xy: array<vec4<f32>, TAPS>,
-    yy: array<vec4<f32>, TAPS>,
+// The tensor's three components for an invocation's columns.
+struct Tensor {
+    xx: array<vec4<f32>, GROUPS>,
+    xy: array<vec4<f32>, GROUPS>,
+    yy: array<vec4<f32>, GROUPS>,
 }
 
-// The window along `row` for the four columns from `first`.
+// The rows' sums of the last TAPS rows, oldest first.
+struct Ring {
+    rows: array<Tensor, TAPS>,
+}
+
+// The window along `row` for the columns from `first`.
 fn add_row(ring: ptr<function, Ring>, first: u32, row: u32) {
     for (var k = 0u; k + 1u < TAPS; k++) {
-        (*ring).xx[k] = (*ring).xx[k + 1u];
-        (*ring).xy[k] = (*ring).xy[k + 1u];
-        (*ring).yy[k] = (*ring).yy[k + 1u];
+        (*ring).rows[k] = (*ring).rows[k + 1u];
     }
     let start = row * params.width;
     var xx: array<f32, SPAN>;
@@ -72,23 +82,28 @@ fn add_row(ring: ptr<function, Ring>, first: u32, row: u32) {
         xy[k] = g.x * g.y;
         yy[k] = g.y * g.y;
     }
-    var sum_xx = vec4<f32>(0.0);
-    var sum_xy = vec4<f32>(0.0);
-    var sum_yy = vec4<f32>(0.0);
-    for (var j = 0u; j < TAPS; j++) {
-        let w = WINDOW[j];
-        sum_xx += w * vec4<f32>(xx[j], xx[j + 1u], xx[j + 2u], xx[j + 3u]);
-        sum_xy += w * vec4<f32>(xy[j], xy[j + 1u], xy[j + 2u], xy[j + 3u]);
-        sum_yy += w * vec4<f32>(yy[j], yy[j + 1u], yy[j + 2u], yy[j + 3u]);
+    var sums: Tensor;
+    for (var h = 0u; h < GROUPS; h++) {
+        var sum_xx = vec4<f32>(0.0);
+        var sum_xy = vec4<f32>(0.0);
+        var sum_yy = vec4<f32>(0.0);
+        for (var j = 0u; j < TAPS; j++) {
+            let w = WINDOW[j];
+            let b = 4u * h + j;
+            sum_xx += w * vec4<f32>(xx[b], xx[b + 1u], xx[b + 2u], xx[b + 3u]);
+            sum_xy += w * vec4<f32>(xy[b], xy[b + 1u], xy[b + 2u], xy[b + 3u]);
+            sum_yy += w * vec4<f32>(yy[b], yy[b + 1u], yy[b + 2u], yy[b + 3u]);
+        }
+        sums.xx[h] = sum_xx;
+        sums.xy[h] = sum_xy;
+        sums.yy[h] = sum_yy;
     }
-    (*ring).xx[TAPS - 1u] = sum_xx;
-    (*ring).xy[TAPS - 1u] = sum_xy;
-    (*ring).yy[TAPS - 1u] = sum_yy;
+    (*ring).rows[TAPS - 1u] = sums;
 }
 
 @compute @workgroup_size(64, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
-    let first = id.x * 4u;
+    let first = id.x * COLUMNS;
     let first_row = i32(id.y * STRIP);
     let end_row = min(first_row + i32(STRIP), i32(params.height));
     if first >= params.width || first_row >= end_row {
@@ -113,39 +128,41 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         if y < first_row {
             continue;
         }
-        var m_xx = vec4<f32>(0.0);
-        var m_xy = vec4<f32>(0.0);
-        var m_yy = vec4<f32>(0.0);
-        for (var j = 0u; j < TAPS; j++) {
-            let w = WINDOW[j];
-            m_xx += w * ring.xx[j];
-            m_xy += w * ring.xy[j];
-            m_yy += w * ring.yy[j];
-        }
-        // (λ₁, λ₂) of the four pixels, λ₁ ≥ λ₂ ≥ 0.
-        let half_trace = 0.5 * (m_xx + m_yy);
-        let spread = sqrt(0.25 * (m_xx - m_yy) * (m_xx - m_yy) + m_xy * m_xy);
-        let large = half_trace + spread;
-        let small = max(half_trace - spread, vec4<f32>(0.0));
         let row = u32(y) * params.width;
         let core_row = u32(y) >= params.core_y0 && u32(y) < params.core_y1;
-        for (var o = 0u; o < 4u; o++) {
-            if first + o < params.width {
-                let i = row + first + o;
-                let response = cornerness[i];
-                let both_directions = small[o] >= MIN_RATIO * MIN_RATIO * large[o];
-                var score = 0.0;
-                if response > 0.0 && small[o] > 0.0 && small[o] > floor_squared && both_directions {
-                    // C^(1−w) · (√λ₂)^w as one exp2: the pass's cost on CPU
-                    // drivers is its transcendental calls.
-                    score = exp2((1.0 - WEIGHT) * log2(response) + 0.5 * WEIGHT * log2(small[o]));
-                }
-                cornerness[i] = score;
-                let x = first + o;
-                if core_row && x >= params.core_x0 && x < params.core_x1 {
-                    in_core = true;
-                    if params.masked == 0u || roi_allows(roi[i / 4u], i) {
-                        best = max(best, score);
+        for (var h = 0u; h < GROUPS; h++) {
+            var m_xx = vec4<f32>(0.0);
+            var m_xy = vec4<f32>(0.0);
+            var m_yy = vec4<f32>(0.0);
+            for (var j = 0u; j < TAPS; j++) {
+                let w = WINDOW[j];
+                m_xx += w * ring.rows[j].xx[h];
+                m_xy += w * ring.rows[j].xy[h];
+                m_yy += w * ring.rows[j].yy[h];
+            }
+            // (λ₁, λ₂) of the four pixels, λ₁ ≥ λ₂ ≥ 0.
+            let half_trace = 0.5 * (m_xx + m_yy);
+            let spread = sqrt(0.25 * (m_xx - m_yy) * (m_xx - m_yy) + m_xy * m_xy);
+            let large = half_trace + spread;
+            let small = max(half_trace - spread, vec4<f32>(0.0));
+            for (var o = 0u; o < 4u; o++) {
+                let x = first + 4u * h + o;
+                if x < params.width {
+                    let i = row + x;
+                    let response = cornerness[i];
+                    let both_directions = small[o] >= MIN_RATIO * MIN_RATIO * large[o];
+                    var score = 0.0;
+                    if response > 0.0 && small[o] > 0.0 && small[o] > floor_squared && both_directions {
+                        // C^(1−w) · (√λ₂)^w as one exp2: the pass's cost on CPU
+                        // drivers is its transcendental calls.
+                        score = exp2((1.0 - WEIGHT) * log2(response) + 0.5 * WEIGHT * log2(small[o]));
+                    }
+                    cornerness[i] = score;
+                    if core_row && x >= params.core_x0 && x < params.core_x1 {
+                        in_core = true;
+                        if params.masked == 0u || roi_allows(roi[i / 4u], i) {
+                            best = max(best, score);
+                        }
                     }
                 }
             }

@@ -12,6 +12,9 @@ use super::super::resources::{Buffers, EdgeStatistics};
 use super::super::shaders;
 use crate::config::DetectorConfig;
 
+/// The columns each invocation walks (`COLUMNS` in the shader).
+const COLUMNS: u32 = 8;
+
 pub(in crate::gpu) struct Evidence {
     pipeline: wgpu::ComputePipeline,
 }
@@ -28,6 +31,7 @@ impl Evidence {
     pub fn new(c: &GpuContext, config: &DetectorConfig) -> Evidence {
         let source = with_window(shaders::EVIDENCE, config);
         let source = super::with_strip(&source);
+        let source = shaders::with_const_u32(&source, "COLUMNS", COLUMNS);
         let constants = [
             ("WEIGHT", config.evidence_weight),
             ("FLOOR_MULTIPLE", config.evidence_noise_multiple),
@@ -62,8 +66,7 @@ impl Evidence {
         b: &Buffers,
         at: &Placement,
     ) {
-        // Four columns an invocation.
-        let (columns, strips) = super::strip_groups(at.quads(), at);
+        let (columns, strips) = super::strip_groups(at.width.div_ceil(COLUMNS), at);
         e.encoder.clear_buffer(&b.maximum, 0, None);
         e.dispatch(&self.pipeline, group, columns, strips);
     }
