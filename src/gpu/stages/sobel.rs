@@ -31,8 +31,8 @@ impl Sobel {
     }
 
     pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {
-        // Four columns an invocation.
-        let (columns, strips) = super::strip_groups(at.quads(), at);
+        // Eight columns an invocation.
+        let (columns, strips) = super::strip_groups(at.width.div_ceil(8), at);
         e.dispatch(&self.pipeline, group, columns, strips);
     }
 }
