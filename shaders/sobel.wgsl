@@ -12,7 +12,9 @@
 // and read them took 1.7–2 times as long at 1080p (BENCHMARKS.md, Speed).
 // The sums are added in the order of the twin's passes, and a smoothed
 // pixel outside the plane is the clamped one's, as the twin's Sobel reads
-// it.
+// it. Eight columns rather than four: lavapipe loads lane by lane, and a
+// row's ten smoothed columns read four vec4s where two walks of four read
+// six (1080p: the stage about 30 % faster).
 //
 // The image is laid out four pixels to a vec4, rows `padded_width` long,
 // the padding repeating each row's last pixel (see decode.wgsl); the
