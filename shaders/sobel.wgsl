@@ -29,6 +29,10 @@ const TAPS: u32 = 2u * RADIUS + 1u;
 // smoothing a row reads, for its eight columns and one more either side.
 const QUAD_RADIUS: u32 = (RADIUS + 4u) / 4u;
 const ROW_WINDOW: u32 = 4u * (2u * QUAD_RADIUS + 2u);
+// The columns an invocation walks (the host writes it). The layout below
+// (`low`, `high`, SMOOTHED) is for eight.
+const COLUMNS: u32 = 8u;
+const_assert COLUMNS == 8u;
 // The smoothed columns of a row an invocation keeps: its eight and one
 // either side.
 const SMOOTHED: u32 = 10u;
@@ -120,7 +124,7 @@ fn write_gradient(above: Columns, at: Columns, below: Columns, x0: u32, y: u32) 
 @compute @workgroup_size(64, 1)
 fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let quads = params.padded_width / 4u;
-    let x0 = 8u * id.x;
+    let x0 = COLUMNS * id.x;
     let first_row = i32(id.y * STRIP);
     let end_row = min(first_row + i32(STRIP), i32(params.height));
     if x0 >= params.width || first_row >= end_row {
@@ -143,7 +147,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
             high[k] = high[k + 1u];
             sides[k] = sides[k + 1u];
         }
-        let row = along_row(u32(clamp(t, 0, last_row)), 2u * id.x, quads);
+        let row = along_row(u32(clamp(t, 0, last_row)), x0 / 4u, quads);
         low[TAPS - 1u] = row.low;
         high[TAPS - 1u] = row.high;
         sides[TAPS - 1u] = row.sides;

@@ -47,9 +47,9 @@ const HOST_PASSES: usize = 4;
 /// Rows of the strip each invocation of a strip walk (submask, sobel,
 /// evidence) walks down. Each strip also sums the rows around it that its
 /// sums reach, so longer strips waste less; at 64 a 1080p image still has
-/// 510 workgroups of walks one column wide (submask), 136 of walks four
-/// wide (sobel) and 68 of walks eight wide (evidence). (128 and 256 rows
-/// were no faster at 1080p on lavapipe.)
+/// 510 workgroups of walks one column wide (submask) and 68 of walks
+/// eight wide (sobel, evidence). (128 and 256 rows were no faster at 1080p
+/// on lavapipe.)
 const STRIP_ROWS: u32 = 64;
 /// Invocations per workgroup of a strip walk, side by side along a row
 /// (`@workgroup_size(64, 1)` in its shader).

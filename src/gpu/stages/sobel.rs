@@ -10,6 +10,10 @@ use super::super::resources::Buffers;
 use super::super::shaders;
 use crate::config::DetectorConfig;
 
+/// The columns each invocation walks (`COLUMNS` in the shader, whose
+/// layout is for eight).
+const COLUMNS: u32 = 8;
+
 pub(in crate::gpu) struct Sobel {
     pipeline: wgpu::ComputePipeline,
 }
@@ -21,6 +25,7 @@ impl Sobel {
         let source = shaders::with_const_array(shaders::SOBEL, "KERNEL", "f32", &taps);
         let source = shaders::with_const_u32(&source, "RADIUS", (kernel.len() / 2) as u32);
         let source = super::with_strip(&source);
+        let source = shaders::with_const_u32(&source, "COLUMNS", COLUMNS);
         Sobel {
             pipeline: c.compute_pipeline("sobel", &source, &[]),
         }
@@ -31,8 +36,7 @@ impl Sobel {
     }
 
     pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {
-        // Eight columns an invocation.
-        let (columns, strips) = super::strip_groups(at.width.div_ceil(8), at);
+        let (columns, strips) = super::strip_groups(at.width.div_ceil(COLUMNS), at);
         e.dispatch(&self.pipeline, group, columns, strips);
     }
 }
