@@ -32,6 +32,7 @@ const STRIP: u32 = 64u;
 
 // The columns an invocation walks (the host writes it), four to a vec4.
 const COLUMNS: u32 = 8u;
+const_assert COLUMNS % 4u == 0u;
 
 const TAPS: u32 = 2u * RADIUS + 1u;
 const GROUPS: u32 = COLUMNS / 4u;
