@@ -51,6 +51,11 @@ pub mod roi;
 pub mod submask;
 pub mod symmetry;
 
+/// The `image` crate that [`Detector::detect`] takes buffers of: a buffer of
+/// another `image` version is another type, so callers use this one (or
+/// depend on the same version).
+pub use image;
+
 pub use config::{CannyConfig, DetectorConfig, EdgeThresholds, EdgeThresholdsUsed};
 pub use corner::{Corner, CornerAngle};
 pub use error::Error;
@@ -59,6 +64,11 @@ pub use knobs::{Knob, KnobValue};
 pub use masks::{ConeReference, CornerType};
 pub use roi::Roi;
 pub use symmetry::Symmetry;
+
+// README's examples compile as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
 
 use gpu::GpuDetector;
 use reference::ReferenceDetector;

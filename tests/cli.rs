@@ -335,6 +335,120 @@ fn invalid_detector_settings_exit_2_naming_the_flag() {
     assert!(!Path::new(out).exists(), "usage errors write nothing");
 }
 
+/// A negative number after a flag is its value: accepted where the range
+/// allows it, refused with the range's own message where not, never clap's
+/// "unexpected argument".
+#[test]
+fn negative_numbers_are_values() {
+    let o = run(&[
+        "detect",
+        SAMPLE,
+        "--threshold-absolute",
+        "-1",
+        "--backend",
+        "reference",
+        "-q",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("\"threshold_absolute\":-1.0"),
+        "{}",
+        stdout(&o)
+    );
+    for (args, message) in [
+        (
+            vec!["detect", SAMPLE, "--canny-low", "-1"],
+            "must be a number ≥ 0",
+        ),
+        (
+            vec!["detect", SAMPLE, "--threshold-relative", "-0.5"],
+            "must be a number in [0, 1]",
+        ),
+        (
+            vec!["detect", SAMPLE, "--jobs", "0"],
+            "must be a whole number in 1..=1024, got 0",
+        ),
+        (
+            vec!["detect", SAMPLE, "--jobs", "-3"],
+            "must be a whole number in 1..=1024, got -3",
+        ),
+        (
+            vec!["detect", SAMPLE, "--max-pixels", "-1"],
+            "must be a whole number ≥ 1, got -1",
+        ),
+        (
+            vec!["masks", "--type", "-1"],
+            "must be a whole number in 1..=12, got -1",
+        ),
+        (vec!["masks", "--symmetric", "-30"], "between 0 and 180"),
+    ] {
+        let o = run(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(message), "{args:?}: {err}");
+        assert!(!err.contains("unexpected argument"), "{args:?}: {err}");
+    }
+    // A negative scale prints the mask negated.
+    let o = run(&["masks", "--type", "1", "--scale", "-20"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).starts_with("6 11 11 6 0 -4"), "{}", stdout(&o));
+}
+
+/// A file or folder a flag names that cannot be used stops the run before
+/// any image, as a usage error (2), naming it; nothing is written.
+#[test]
+fn unusable_files_named_by_flags_exit_2() {
+    let dir = TempDir::new("flag-files");
+    let missing = dir.path().join("missing.json");
+    let missing_mask = dir.path().join("missing-mask.png");
+    let a_file = dir.path().join("a-file");
+    std::fs::write(&a_file, "x").unwrap();
+    for (flag, path) in [
+        ("--config", &missing),
+        ("--mask", &missing_mask),
+        ("--out", &a_file),
+    ] {
+        let name = path.file_name().unwrap().to_str().unwrap();
+        let o = run(&[
+            "detect",
+            SAMPLE,
+            flag,
+            path.to_str().unwrap(),
+            "--backend",
+            "reference",
+        ]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{flag}: {err}");
+        assert!(err.contains(name), "{flag}: {err}");
+        assert_eq!(stdout(&o), "", "{flag}");
+    }
+    assert_eq!(std::fs::read_to_string(&a_file).unwrap(), "x");
+}
+
+/// One bad input: its error and the summary, nothing else, and no rates
+/// of nothing.
+#[test]
+fn a_lone_failure_prints_its_reason_and_a_short_summary() {
+    let dir = TempDir::new("lone-failure");
+    let missing = dir.path().join("nowhere.png");
+    let o = run(&[
+        "detect",
+        missing.to_str().unwrap(),
+        "--backend",
+        "reference",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 2, "{err}");
+    assert!(lines[0].starts_with("error: ") && lines[0].contains("nowhere.png: cannot read"));
+    assert!(
+        lines[1].starts_with("0 images, 1 of 1 inputs failed in "),
+        "{err}"
+    );
+    assert!(!err.contains("images/s"), "{err}");
+}
+
 /// README.md's configuration table is `optcorner knobs`, verbatim.
 #[test]
 fn readme_quotes_the_knob_table() {
@@ -371,7 +485,7 @@ fn help_shows_defaults() {
         "--jobs",
         "[default: 500000000]",
         "0.2126 R + 0.7152 G + 0.0722 B",
-        "12 brown",
+        "types 9-12 ring",
     ] {
         assert!(
             text.contains(needle),

@@ -164,7 +164,9 @@ fn skipped_subdirectories_are_counted_once_and_never_the_output() {
         stderr(&o)
     );
     assert!(
-        stderr(&o).contains("no image files found in the inputs; -r descends"),
+        stderr(&o).contains("no image files found in only (")
+            && stderr(&o).contains("*.png *.jpg")
+            && stderr(&o).contains("; -r descends"),
         "{}",
         stderr(&o)
     );
@@ -470,7 +472,7 @@ fn dash_reads_paths_from_stdin() {
 }
 
 #[test]
-fn overlays_have_the_input_dimensions() {
+fn overlays_keep_the_image_above_a_legend_band() {
     let t = TempDir::new("overlay");
     put_sample(&t.join("in/sub/s.png"));
     let o = run_in(
@@ -494,15 +496,61 @@ fn overlays_have_the_input_dimensions() {
     let overlay = image::open(t.join("out/sub/s.overlay.png"))
         .unwrap()
         .to_rgb8();
-    assert_eq!(overlay.dimensions(), (320, 240));
-    // The sample is grey; markers add colour at the corners.
+    // The image's width; its rows, then the legend band (the twelve types
+    // in two rows of six, 20 px each, at this width).
+    assert_eq!(overlay.dimensions(), (320, 240 + 40));
+    let sample = image::open(SAMPLE).unwrap().to_luma8();
     let v = read_json(&t.join("out/sub/s.json"));
-    for (x, y, _) in corners_of(&v) {
-        let p = overlay.get_pixel(x.round() as u32 + 4, y.round() as u32);
-        assert!(
-            p[0] != p[1] || p[1] != p[2],
-            "no marker at ({x}, {y}): {p:?}"
-        );
+    let corners = corners_of(&v);
+    let near_a_corner = |x: u32, y: u32| {
+        corners
+            .iter()
+            .any(|&(cx, cy, _)| (x as f32 - cx).abs() < 24.0 && (y as f32 - cy).abs() < 24.0)
+    };
+    // Away from the marks the photo is grey at half contrast.
+    for (x, y, p) in sample.enumerate_pixels() {
+        if !near_a_corner(x, y) {
+            let v = 64 + p[0] / 2;
+            assert_eq!(overlay.get_pixel(x, y).0, [v, v, v], "({x}, {y})");
+        }
+    }
+    // Each mark is colour between black: on one of the four axes out of
+    // a corner (the others may be crossed by its edge rays), the first
+    // coloured pixel 3 to 8 px out has black on both sides. Corners with
+    // another within 30 px are skipped: marks may overlap there.
+    let isolated = corners.iter().filter(|&&(x, y, _)| {
+        corners
+            .iter()
+            .filter(|&&(u, v, _)| (u - x).abs() < 30.0 && (v - y).abs() < 30.0)
+            .count()
+            == 1
+    });
+    let mut checked = 0;
+    for &(x, y, _) in isolated {
+        let (cx, cy) = (x.round() as i64, y.round() as i64);
+        let flanked = [(1, 0), (-1, 0), (0, 1), (0, -1)].iter().any(|&(dx, dy)| {
+            let at = |d: i64| {
+                let (px, py) = (cx + d * dx, cy + d * dy);
+                ((0..320).contains(&px) && (0..240).contains(&py))
+                    .then(|| overlay.get_pixel(px as u32, py as u32).0)
+            };
+            let coloured = |p: [u8; 3]| p[0] != p[1] || p[1] != p[2];
+            (3..=8)
+                .find(|&d| at(d).is_some_and(coloured))
+                .is_some_and(|d| at(d - 1) == Some([0, 0, 0]) && at(d + 1) == Some([0, 0, 0]))
+        });
+        assert!(flanked, "no mark around ({x}, {y})");
+        checked += 1;
+    }
+    assert!(checked >= 4, "only {checked} isolated corners");
+    // The band holds the twelve marks: colour in it, on white.
+    let band: Vec<[u8; 3]> = (240..280)
+        .flat_map(|y| (0..320).map(move |x| (x, y)))
+        .map(|(x, y)| overlay.get_pixel(x, y).0)
+        .collect();
+    assert!(band.iter().filter(|p| **p == [255, 255, 255]).count() > band.len() / 2);
+    for colour in [[255, 40, 40], [255, 220, 0], [0, 220, 255], [255, 60, 255]] {
+        assert!(band.contains(&colour), "{colour:?} missing from the legend");
     }
     // A rerun into the input folder does not read its own overlays back.
     let o = run_in(

@@ -200,10 +200,13 @@ fn broken_and_disguised_files_fail_alone_with_their_reason() {
     let t = TempDir::new("bad");
     let png = std::fs::read(SAMPLE).unwrap();
     let jpeg = encode_jpeg(&sample(), 90);
-    let mut gif = Vec::new();
-    DynamicImage::ImageRgba8(sample().to_rgba8())
-        .write_to(&mut std::io::Cursor::new(&mut gif), image::ImageFormat::Gif)
-        .unwrap();
+    // A whole 1×1 GIF, written out: the GIF codec is not compiled in, the
+    // CLI refuses the format.
+    let gif: Vec<u8> = vec![
+        0x47, 0x49, 0x46, 0x38, 0x39, 0x61, 0x01, 0x00, 0x01, 0x00, 0x80, 0x00, 0x00, 0x00, 0x00,
+        0x00, 0xff, 0xff, 0xff, 0x21, 0xf9, 0x04, 0x01, 0x00, 0x00, 0x00, 0x00, 0x2c, 0x00, 0x00,
+        0x00, 0x00, 0x01, 0x00, 0x01, 0x00, 0x00, 0x02, 0x02, 0x44, 0x01, 0x00, 0x3b,
+    ];
     std::fs::create_dir_all(t.join("in")).unwrap();
     let bad: [(&str, Vec<u8>, &str); 9] = [
         ("empty.png", vec![], "cannot decode: the file is empty"),

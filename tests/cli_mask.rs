@@ -133,7 +133,8 @@ fn a_mask_of_the_wrong_size_or_a_missing_one_is_an_error_naming_it() {
         &"--backend",
         &"reference",
     ]);
-    assert_eq!(o.status.code(), Some(1));
+    // It stops the run before any image, as a usage error.
+    assert_eq!(o.status.code(), Some(2));
     let e = stderr(&o);
     assert!(e.contains("none.png") && e.contains("cannot read"), "{e}");
     assert!(!e.contains("panicked"), "{e}");

@@ -368,15 +368,17 @@ pub fn run(tasks: &[Task], engine: &Engine, settings: &Settings, mut sink: Sink)
             tasks.len()
         ));
     }
-    if summary.failed > 0 {
-        report_error(format_args!(
-            "{} of {} inputs failed",
-            summary.failed,
-            tasks.len()
-        ));
-    }
-    if settings.verbosity != Verbosity::Quiet {
-        print_summary(&summary, wall, detect_total, engine.backend());
+    if settings.verbosity == Verbosity::Quiet {
+        // Quiet prints errors only: the count of failures, not the summary.
+        if summary.failed > 0 {
+            report_error(format_args!(
+                "{} of {} inputs failed",
+                summary.failed,
+                tasks.len()
+            ));
+        }
+    } else {
+        print_summary(&summary, tasks.len(), wall, detect_total, engine.backend());
     }
     summary
 }
@@ -387,8 +389,15 @@ fn progress_bar(shown: bool, total: usize) -> ProgressBar {
     }
     let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
     if let Ok(style) = ProgressStyle::with_template(
-        "{elapsed_precise} {wide_bar} {pos}/{len} images {per_sec} ETA {eta}",
+        "{elapsed_precise} {wide_bar} {pos}/{len} images {rate} ETA {eta}",
     ) {
+        // indicatif's own `{per_sec}` prints four decimals (`18.6457/s`).
+        let style = style.with_key(
+            "rate",
+            |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = write!(w, "{:.1}/s", state.per_sec());
+            },
+        );
         bar.set_style(style);
     }
     bar
@@ -536,10 +545,11 @@ fn finish_sink(sink: Sink) -> Result<(), String> {
 }
 
 fn verbose_line(task: &Task, s: &Success) {
-    let to = match (&task.record, &task.overlay) {
-        (Some((_, shown)), _) | (None, Some((_, shown))) => format!(" -> {}", shown.display()),
-        _ => String::new(),
-    };
+    let to: String = [&task.record, &task.overlay]
+        .into_iter()
+        .flatten()
+        .map(|(_, shown)| format!(" -> {}", shown.display()))
+        .collect();
     let ms = |d: Duration| d.as_secs_f64() * 1e3;
     let backend = match s.backend {
         Backend::Gpu => "gpu",
@@ -558,8 +568,19 @@ fn verbose_line(task: &Task, s: &Success) {
     );
 }
 
-fn print_summary(s: &Summary, wall: Duration, detect: Duration, backend: Backend) {
+/// The run's last line: counts, then rates where any image was done.
+fn print_summary(s: &Summary, inputs: usize, wall: Duration, detect: Duration, backend: Backend) {
     let secs = wall.as_secs_f64().max(1e-9);
+    let failed = if s.failed == 0 {
+        "0 failed".to_string()
+    } else {
+        format!("{} of {inputs} inputs failed", s.failed)
+    };
+    let images = format!("{} image{}", s.done, if s.done == 1 { "" } else { "s" });
+    if s.done == 0 {
+        let _ = writeln!(io::stderr().lock(), "{images}, {failed} in {secs:.2} s");
+        return;
+    }
     let share = match backend {
         Backend::Gpu => format!(
             "GPU detect {:.2} s, {:.0}% of wall time",
@@ -573,11 +594,8 @@ fn print_summary(s: &Summary, wall: Duration, detect: Duration, backend: Backend
     };
     let _ = writeln!(
         io::stderr().lock(),
-        "{} image{}, {} corners, {} failed in {:.2} s: {:.1} images/s, {:.2} megapixels/s; {share}",
-        s.done,
-        if s.done == 1 { "" } else { "s" },
+        "{images}, {} corners, {failed} in {:.2} s: {:.1} images/s, {:.2} megapixels/s; {share}",
         s.corners,
-        s.failed,
         secs,
         s.done as f64 / secs,
         s.megapixels / secs,

@@ -24,6 +24,8 @@ use super::params::{ParamArgs, Parameters};
 use super::report_error;
 
 pub const DEFAULT_MAX_PIXELS: u64 = 500_000_000;
+/// The most `--jobs` threads.
+const MAX_JOBS: u64 = 1024;
 
 #[derive(Args, Debug)]
 #[command(after_help = AFTER_HELP)]
@@ -70,13 +72,14 @@ pub struct DetectArgs {
 
     /// Threads that decode and write images while the detector runs
     /// [default: all cores].
-    #[arg(short, long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..1025))]
+    #[arg(short, long, value_name = "N", allow_negative_numbers = true,
+          value_parser = super::whole_in(1, MAX_JOBS))]
     pub jobs: Option<u64>,
 
     /// Refuse images with more pixels than this, read from the file's header
     /// before decoding.
     #[arg(long = "max-pixels", value_name = "N", default_value_t = DEFAULT_MAX_PIXELS,
-          value_parser = clap::value_parser!(u64).range(1..))]
+          allow_negative_numbers = true, value_parser = super::whole_in(1, u64::MAX))]
     pub max_pixels: u64,
 
     /// Region of interest for every input image: a grey image of the
@@ -186,6 +189,14 @@ fn usage_error(message: impl std::fmt::Display) -> ExitCode {
     ExitCode::from(2)
 }
 
+/// A file or folder that a flag names cannot be used (`--mask FILE`, `--out
+/// DIR`; `--config FILE` fails through [`usage_error`]): the run stops before
+/// any image, with the usage errors' status, 2.
+fn setup_error(message: impl std::fmt::Display) -> ExitCode {
+    report_error(message);
+    ExitCode::from(2)
+}
+
 pub fn run(args: &DetectArgs) -> ExitCode {
     let config = match args.params.config() {
         Ok(c) => c,
@@ -230,10 +241,7 @@ pub fn run(args: &DetectArgs) -> ExitCode {
         None => None,
         Some(path) => match decode_mask(path, args.max_pixels) {
             Ok(m) => Some((path.display().to_string(), m)),
-            Err(e) => {
-                report_error(format_args!("mask {}: {e}", path.display()));
-                return ExitCode::FAILURE;
-            }
+            Err(e) => return setup_error(format_args!("mask {}: {e}", path.display())),
         },
     };
     let backend = match args.backend {
@@ -255,10 +263,7 @@ pub fn run(args: &DetectArgs) -> ExitCode {
         None => None,
         Some(dir) => match prepare_out_dir(dir) {
             Ok(d) => Some(d),
-            Err(message) => {
-                report_error(message);
-                return ExitCode::FAILURE;
-            }
+            Err(message) => return setup_error(message),
         },
     };
     let expanded = match early {
@@ -284,11 +289,10 @@ pub fn run(args: &DetectArgs) -> ExitCode {
     }
     let inputs = expanded.inputs;
     if inputs.is_empty() {
-        if expanded.skipped_subdirectories.is_empty() {
-            report_error("no image files found in the inputs");
-        } else {
-            report_error("no image files found in the inputs; -r descends into subdirectories");
-        }
+        report_error(nothing_found(
+            args,
+            !expanded.skipped_subdirectories.is_empty(),
+        ));
         return ExitCode::FAILURE;
     }
     let mut protected = inputs::protected_names(&inputs);
@@ -377,6 +381,32 @@ pub fn run(args: &DetectArgs) -> ExitCode {
     } else {
         ExitCode::SUCCESS
     }
+}
+
+/// Why no input was found: the folders looked in and the names looked for.
+fn nothing_found(args: &DetectArgs, skipped_subdirectories: bool) -> String {
+    let folders: Vec<String> = args
+        .images
+        .iter()
+        .filter(|p| p.as_os_str() != "-")
+        .map(|p| p.display().to_string())
+        .collect();
+    let place = match folders.len() {
+        0 => "the paths on standard input".to_string(),
+        1 => folders[0].clone(),
+        _ => folders.join(", "),
+    };
+    let names = inputs::IMAGE_EXTENSIONS.map(|e| format!("*.{e}")).join(" ");
+    let deeper = if skipped_subdirectories {
+        "; -r descends into subdirectories"
+    } else {
+        ""
+    };
+    format!(
+        "no image files found in {place} (a folder's files are picked by name: {names}, \
+         any case, not *{}){deeper}",
+        inputs::OVERLAY_SUFFIX
+    )
 }
 
 /// The inputs on the command line, expanded; on failure, the exit status.

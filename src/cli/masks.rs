@@ -19,17 +19,19 @@ use super::emit;
 )]
 pub struct MasksArgs {
     /// Side length of the square mask, odd, 2n+1 (3 to 65).
-    #[arg(long, value_name = "SIDE", default_value_t = 9, value_parser = parse_size)]
+    #[arg(long, value_name = "SIDE", default_value_t = 9, allow_negative_numbers = true,
+          value_parser = parse_size)]
     pub size: usize,
 
     /// Corner type 1..=12: 1–4 one bright quadrant (I–IV), 5–8 two adjacent
     /// quadrants (I+II, II+III, III+IV, IV+I), 9–12 all but one (IV, I, II, III).
-    #[arg(long = "type", value_name = "K", value_parser = clap::value_parser!(u32).range(1..=12))]
-    pub corner_type: Option<u32>,
+    #[arg(long = "type", value_name = "K", allow_negative_numbers = true,
+          value_parser = super::whole_in(1, 12))]
+    pub corner_type: Option<u64>,
 
     /// Instead of a type mask, the symmetric model mask of a corner with
     /// this opening angle in degrees (0 < DEG < 180), bisected by +x.
-    #[arg(long, value_name = "DEG", value_parser = parse_angle)]
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true, value_parser = parse_angle)]
     pub symmetric: Option<f64>,
 
     /// All twelve type masks, each after a line `type K NAME`, separated by
@@ -38,12 +40,13 @@ pub struct MasksArgs {
     pub all: bool,
 
     /// The cone's exponential constant z (paper Eq. 6), in (0, 10].
-    #[arg(long, value_name = "Z", default_value_t = 0.2, value_parser = parse_z)]
+    #[arg(long, value_name = "Z", default_value_t = 0.2, allow_negative_numbers = true,
+          value_parser = parse_z)]
     pub z: f64,
 
     /// Print trunc(S·g) as integers, as the paper's figures do. Without it
     /// the mask is printed as floats with six decimals.
-    #[arg(long, value_name = "S", value_parser = parse_finite)]
+    #[arg(long, value_name = "S", allow_negative_numbers = true, value_parser = parse_finite)]
     pub scale: Option<f64>,
 }
 
@@ -69,7 +72,7 @@ pub fn run(args: &MasksArgs) -> ExitCode {
         None => {
             let k = args.corner_type.unwrap_or(1);
             // The parser allows only 1..=12.
-            let Some(t) = CornerType::from_number(k) else {
+            let Some(t) = u32::try_from(k).ok().and_then(CornerType::from_number) else {
                 super::report_error(format_args!("no corner type {k}; types are 1 to 12"));
                 return ExitCode::from(2);
             };

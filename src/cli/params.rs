@@ -65,6 +65,9 @@ fn knob_arg(knob: &'static Knob) -> Arg {
             knob.doc, knob.kind
         ))
         .help_heading("Detector")
+        // `--threshold-absolute -1` is a value, and `--canny-low -1` meets
+        // the knob's own range message, not clap's "unexpected argument".
+        .allow_negative_numbers(true)
         .value_parser(move |text: &str| match knob.parse(text) {
             Ok(value) => Ok(value),
             Err(Error::Config { reason, .. }) => Err(reason),
