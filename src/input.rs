@@ -6,7 +6,7 @@
 //! 255 (so `0.0..=1.0` maps to `0..=255`). Non-finite `f32` pixels (NaN, ±∞)
 //! count as 0.
 
-use image::{ImageBuffer, Luma};
+use image::{DynamicImage, ImageBuffer, Luma};
 
 /// The pixels of a grayscale image, borrowed.
 #[derive(Clone, Copy, Debug)]
@@ -87,5 +87,79 @@ impl AsGrayInput for ImageBuffer<Luma<f32>, Vec<f32>> {
 impl AsGrayInput for GrayInput<'_> {
     fn as_gray_input(&self) -> GrayInput<'_> {
         *self
+    }
+}
+
+/// An owned grayscale image at its source's depth: what the library's
+/// decoder ([`crate::image_file`]) returns, the CLI runs and the Python binding
+/// hands over, one type for all three.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Gray {
+    U8(ImageBuffer<Luma<u8>, Vec<u8>>),
+    U16(ImageBuffer<Luma<u16>, Vec<u16>>),
+    F32(ImageBuffer<Luma<f32>, Vec<f32>>),
+}
+
+impl Gray {
+    /// `image` made grey at its own depth: 16-bit sources stay 16-bit
+    /// (`u16`), float sources stay float (`f32`), everything else is 8-bit.
+    /// Colour becomes grey with the image crate's luma weights, Rec. 709
+    /// (0.2126 R + 0.7152 G + 0.0722 B) on the stored values; alpha is
+    /// dropped.
+    pub fn from_dynamic(image: &DynamicImage) -> Gray {
+        match image {
+            DynamicImage::ImageLuma16(_)
+            | DynamicImage::ImageLumaA16(_)
+            | DynamicImage::ImageRgb16(_)
+            | DynamicImage::ImageRgba16(_) => Gray::U16(image.to_luma16()),
+            DynamicImage::ImageRgb32F(_) | DynamicImage::ImageRgba32F(_) => {
+                Gray::F32(image.to_luma32f())
+            }
+            _ => Gray::U8(image.to_luma8()),
+        }
+    }
+
+    pub fn width(&self) -> u32 {
+        match self {
+            Gray::U8(i) => i.width(),
+            Gray::U16(i) => i.width(),
+            Gray::F32(i) => i.width(),
+        }
+    }
+
+    pub fn height(&self) -> u32 {
+        match self {
+            Gray::U8(i) => i.height(),
+            Gray::U16(i) => i.height(),
+            Gray::F32(i) => i.height(),
+        }
+    }
+}
+
+impl AsGrayInput for Gray {
+    fn as_gray_input(&self) -> GrayInput<'_> {
+        match self {
+            Gray::U8(i) => i.as_gray_input(),
+            Gray::U16(i) => i.as_gray_input(),
+            Gray::F32(i) => i.as_gray_input(),
+        }
+    }
+}
+
+impl From<ImageBuffer<Luma<u8>, Vec<u8>>> for Gray {
+    fn from(image: ImageBuffer<Luma<u8>, Vec<u8>>) -> Gray {
+        Gray::U8(image)
+    }
+}
+
+impl From<ImageBuffer<Luma<u16>, Vec<u16>>> for Gray {
+    fn from(image: ImageBuffer<Luma<u16>, Vec<u16>>) -> Gray {
+        Gray::U16(image)
+    }
+}
+
+impl From<ImageBuffer<Luma<f32>, Vec<f32>>> for Gray {
+    fn from(image: ImageBuffer<Luma<f32>, Vec<f32>>) -> Gray {
+        Gray::F32(image)
     }
 }

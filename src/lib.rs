@@ -41,6 +41,7 @@ pub mod config;
 pub mod corner;
 pub mod error;
 pub mod gpu;
+pub mod image_file;
 pub mod input;
 pub mod knobs;
 pub mod masks;
@@ -53,8 +54,8 @@ pub mod symmetry;
 
 pub use config::{CannyConfig, DetectorConfig, EdgeThresholds, EdgeThresholdsUsed};
 pub use corner::{Corner, CornerAngle};
-pub use error::Error;
-pub use input::{AsGrayInput, GrayInput, Pixels};
+pub use error::{Error, NoAdapter};
+pub use input::{AsGrayInput, Gray, GrayInput, Pixels};
 pub use knobs::{Knob, KnobValue};
 pub use masks::{ConeReference, CornerType};
 pub use roi::Roi;
