@@ -60,6 +60,11 @@ fn no_adapter_is_an_error_that_says_how_to_get_one() {
                 let message = e.to_string();
                 assert!(message.contains("mesa-vulkan-drivers"), "{message}");
                 assert!(message.contains("Backend::Reference"), "{message}");
+                // Only the graphics APIs this build can use on this host.
+                assert!(!message.contains("not compiled in"), "{message}");
+                if cfg!(target_os = "linux") {
+                    assert!(message.contains("vulkan"), "{message}");
+                }
             }
             Err(e) => panic!("expected NoAdapter, got {e}"),
             Ok(_) => panic!("found an adapter with no Vulkan driver"),

@@ -8,7 +8,7 @@ use super::pipeline_cache::DiskPipelineCache;
 use bytemuck::Pod;
 use wgpu::util::DeviceExt;
 
-use crate::Error;
+use crate::{Error, NoAdapter};
 
 /// What the CLI's `info` and the benchmarks report about the adapter.
 #[derive(Clone, Debug)]
@@ -122,7 +122,7 @@ impl GpuContext {
             power_preference: wgpu::PowerPreference::HighPerformance,
             ..Default::default()
         }))
-        .map_err(|e| Error::NoAdapter(e.to_string()))?;
+        .map_err(|e| Error::NoAdapter(NoAdapter::from_wgpu_message(&e.to_string())))?;
         let info = adapter.get_info();
         let limits = adapter.limits();
         let timestamp_queries = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
