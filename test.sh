@@ -31,8 +31,8 @@ rm -rf "$venv"
 # dependencies `cargo test` just built (a release build of wgpu and naga
 # from nothing takes minutes more); the tests check results, not speed.
 # The `test` extra (python/pyproject.toml) is the one list of what the tests
-# need beyond the package: pytest, and dask[distributed] and pillow for the
-# Dask example's test.
+# need beyond the package: pytest, dask[distributed] for the Dask example's
+# test, and pillow, which writes the JPEG, WebP and TIFF files they read.
 CARGO_TARGET_DIR="$PWD/target" MATURIN_PEP517_ARGS="--profile dev" \
   "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "./python[test]"
 # Run from the tests' folder, so `import optcorner` is the installed wheel,

@@ -29,13 +29,10 @@ image, truncated, too large, ...) gets ``{"image": PATH, "error": REASON}``
 instead, is reported on stderr, and the run goes on; the exit status is then
 1 (0 when all succeeded, 2 for a usage error, as the CLI).
 
-Decoding needs Pillow on the workers (``pip install "dask[distributed]"
-pillow``; ``.npy`` files need only numpy). Grey or 8-bit colour PNG, PNM,
-TIFF and BMP give exactly the CLI's rows: colour is passed to optcorner as
-RGB(A), which makes it grey with the CLI's Rec. 709 luma, and 16-bit grey
-stays 16-bit. JPEG and WebP are decoded by a different decoder than the
-CLI's (libjpeg/libwebp rather than the Rust ``image`` crate), so their pixels
-and corners can differ slightly, and Pillow reads 16-bit colour as 8-bit.
+The workers decode with ``optcorner.imdecode``, the CLI's own decoder
+(``pip install "dask[distributed]"``; ``.npy`` files are read with numpy),
+so every format the CLI reads (PNG, JPEG, TIFF, BMP, PNM, WebP, at 8 or 16
+bits or float) gives exactly the CLI's rows.
 """
 
 from __future__ import annotations
@@ -234,8 +231,8 @@ def read_bytes(path: str) -> bytes:
 
 
 def decode(path: str, data: bytes, max_pixels: int) -> Tuple[Any, int]:
-    """The pixels as optcorner takes them (2-D grey, or RGB/RGBA which it
-    makes grey with Rec. 709 luma, as the CLI), in the displayed orientation,
+    """The pixels as the CLI decodes them (`optcorner.imdecode`, the CLI's
+    own decoder: grey at the file's depth, in the displayed orientation),
     and the EXIF orientation applied (1: none)."""
     import numpy as np
 
@@ -249,60 +246,12 @@ def decode(path: str, data: bytes, max_pixels: int) -> Tuple[Any, int]:
             raise ImageError(f"too large: {w}×{h} exceeds --max-pixels {max_pixels}")
         return array, 1
 
+    import optcorner
+
     try:
-        from PIL import Image, ImageOps, UnidentifiedImageError
-    except ImportError:
-        raise ImageError(
-            "cannot decode: Pillow is not installed on this worker (pip install pillow)"
-        ) from None
-    Image.MAX_IMAGE_PIXELS = None  # --max-pixels decides, from the header, as in the CLI
-    try:
-        image = Image.open(io.BytesIO(data))
-    except Exception as e:  # UnidentifiedImageError names only the BytesIO
-        detail = "" if isinstance(e, UnidentifiedImageError) else f" ({e})"
-        raise ImageError(f"cannot decode: not a recognised image format{detail}") from None
-    width, height = image.size
-    if width * height > max_pixels:
-        raise ImageError(f"too large: {width}×{height} exceeds --max-pixels {max_pixels}")
-    try:
-        image.load()
-        try:
-            orientation = int(image.getexif().get(0x0112, 1))
-        except Exception:  # unreadable EXIF is ignored, as viewers (and the CLI) do
-            orientation = 1
-        if orientation not in range(1, 9):
-            orientation = 1
-        if orientation != 1:
-            image = ImageOps.exif_transpose(image)
-        mode = image.mode
-        if mode in ("L", "RGB", "RGBA"):
-            pixels = np.asarray(image)
-        elif mode.startswith("I;16"):
-            pixels = np.asarray(image).astype(np.uint16)
-        elif mode == "I":  # 16-bit PNM and the like: 32-bit ints here
-            pixels = np.asarray(image)
-            if pixels.size and (pixels.min() < 0 or pixels.max() > 65535):
-                raise ImageError("cannot decode: 32-bit integer pixels are not supported")
-            pixels = pixels.astype(np.uint16)
-        elif mode == "F":
-            pixels = np.asarray(image, dtype=np.float32)
-        elif mode == "LA":
-            pixels = np.asarray(image)[:, :, 0]
-        elif mode in ("P", "PA"):
-            has_alpha = mode == "PA" or "transparency" in image.info
-            pixels = np.asarray(image.convert("RGBA" if has_alpha else "RGB"))
-        elif mode == "1":
-            pixels = np.asarray(image.convert("L"))
-        else:  # CMYK, YCbCr, LAB, ...
-            pixels = np.asarray(image.convert("RGB"))
-    except ImageError:
-        raise
-    except Exception as e:
-        reason = str(e) or type(e).__name__
-        if "truncated" in reason:
-            raise ImageError(f"cannot decode: the file is truncated ({reason})") from None
-        raise ImageError(f"cannot decode: {reason}") from None
-    return np.ascontiguousarray(pixels), orientation
+        return optcorner.imdecode(data, max_pixels=max_pixels, return_orientation=True)
+    except ValueError as e:  # the reason, in the CLI's words
+        raise ImageError(str(e)) from None
 
 
 def _f32(value: Any) -> Optional[float]:
@@ -488,7 +437,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         import distributed
     except ImportError:
         print(
-            'dask_detect: needs dask[distributed] and pillow: pip install "dask[distributed]" pillow',
+            'dask_detect: needs dask[distributed]: pip install "dask[distributed]"',
             file=sys.stderr,
         )
         return 2

@@ -30,6 +30,8 @@ is made from it at import.
 from __future__ import annotations
 
 import json
+import numbers
+import os
 import threading
 from typing import Any, Dict, Iterable, List, Optional, Tuple
 
@@ -45,11 +47,16 @@ __all__ = [
     "Detector",
     "NoAdapterError",
     "detect",
+    "imdecode",
+    "imread",
     "parse_knob",
     "to_cv",
 ]
 
 __version__: str = _optcorner.__version__
+
+#: `imread`'s default pixel limit: the CLI's ``--max-pixels`` default.
+DEFAULT_MAX_PIXELS = 500_000_000
 
 #: The keyword knobs, in the CLI's order.
 KNOBS: Tuple[str, ...] = tuple(_optcorner.KNOBS)
@@ -63,9 +70,68 @@ def parse_knob(name: str, text: str) -> Any:
     return _optcorner.parse_knob(name, text)
 
 
+def _max_pixels(max_pixels: Any) -> int:
+    if isinstance(max_pixels, bool) or not isinstance(max_pixels, numbers.Integral):
+        raise TypeError(f"max_pixels must be an int, got {type(max_pixels).__name__}")
+    if not 1 <= max_pixels < 2**64:
+        raise ValueError(f"max_pixels must be at least 1, got {max_pixels}")
+    return int(max_pixels)
+
+
+def imread(
+    path: Any, *, max_pixels: int = DEFAULT_MAX_PIXELS, return_orientation: bool = False
+) -> Any:
+    """The image file at ``path`` decoded exactly as ``optcorner detect``
+    decodes it, so that ``Detector.detect(imread(path))`` gives the CLI's
+    corners for that file: PNG, JPEG, TIFF, BMP, PNM or WebP (format from
+    the content, else the extension), its EXIF orientation applied, made
+    grey with the CLI's Rec. 709 luma (alpha dropped) at the file's own
+    depth: a 2-D array (H, W) of uint8, uint16 for 16-bit files, or
+    float32 for float TIFF (values as stored, 0-1 being black to white).
+
+    ``max_pixels``: refuse images with more pixels, from the header (the
+    CLI's ``--max-pixels``). ``return_orientation=True`` returns
+    ``(array, orientation)``, the EXIF orientation applied (1: none), as
+    the CLI's JSON ``orientation``.
+
+    Raises ``OSError`` (``FileNotFoundError``, ``IsADirectoryError`` ...)
+    when the file cannot be read, and ``ValueError`` naming the file and the
+    reason when it is not an image this reads (unsupported format, corrupt,
+    truncated, too large)."""
+    limit = _max_pixels(max_pixels)
+    try:
+        name = os.fsdecode(path)
+    except TypeError:
+        hint = ""
+        if isinstance(path, (bytearray, memoryview)):
+            hint = "; to read an image file's bytes use optcorner.imdecode(data)"
+        kind = type(path).__name__
+        raise TypeError(f"path must be a str or os.PathLike, got {kind}{hint}") from None
+    if os.path.isdir(name):
+        import errno
+
+        raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR), name)
+    array, orientation = _optcorner.imread(name, limit)
+    return (array, orientation) if return_orientation else array
+
+
+def imdecode(
+    data: Any, *, max_pixels: int = DEFAULT_MAX_PIXELS, return_orientation: bool = False
+) -> Any:
+    """`imread` of an image file's bytes (``bytes``, ``bytearray`` or
+    ``memoryview``) already in memory: the same pixels as `imread` of that
+    file, the format from the content. Raises ``ValueError`` for bytes that
+    are not an image this reads."""
+    limit = _max_pixels(max_pixels)
+    if not isinstance(data, (bytes, bytearray, memoryview)):
+        raise TypeError(f"data must be bytes, got {type(data).__name__}")
+    array, orientation = _optcorner.imdecode(bytes(data), limit)
+    return (array, orientation) if return_orientation else array
+
+
 def _knob_table() -> str:
     rows = []
-    for name, doc, valid, unit, default, paper, _aliases in _optcorner.KNOB_TABLE:
+    for name, doc, valid, unit, default, paper in _optcorner.KNOB_HELP:
         value = default if default == paper else f"{default}; paper preset {paper}"
         unit = f", {unit}" if unit else ""
         rows.append(f"{name}\n    {doc} ({valid}{unit}) [default {value}]")
@@ -99,6 +165,14 @@ _BACKENDS = ("gpu", "reference")
 def _as_image(image: Any, what: str = "image") -> np.ndarray:
     """The array the Rust side reads, or a TypeError/ValueError that names
     what is wrong."""
+    accepted = (
+        "a numpy array (H, W), (H, W, 3) or (H, W, 4) of uint8, uint16 or float32 "
+        "(float64 and float16 are converted to float32)"
+    )
+    if image is None or isinstance(image, (str, bytes, os.PathLike)):
+        hint = "; to read an image file use optcorner.imread(path)" if image is not None else ""
+        shown = "None" if image is None else f"{type(image).__name__} {image!r}"
+        raise TypeError(f"{what} must be {accepted}, got {shown}{hint}")
     if isinstance(image, np.ndarray):
         array = image
     else:
@@ -118,10 +192,9 @@ def _as_image(image: Any, what: str = "image") -> np.ndarray:
             "M": "datetime",
             "m": "timedelta",
         }.get(dtype.kind, str(dtype))
-        raise TypeError(
-            f"{what} has dtype {dtype} ({kind}); it must be uint8, uint16 or float32 "
-            "(float64 and float16 are converted to float32)"
-        )
+        kind = "" if kind == str(dtype) else f" ({kind})"
+        passed = "a numpy array" if isinstance(image, np.ndarray) else type(image).__name__
+        raise TypeError(f"{what} must be {accepted}, got {passed} of dtype {dtype}{kind}")
     if array.ndim not in (2, 3) or (array.ndim == 3 and array.shape[2] not in (1, 3, 4)):
         raise ValueError(
             f"{what} must be 2-D (H, W) or 3-D (H, W, 1|3|4), got {array.ndim}-D "

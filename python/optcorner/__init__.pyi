@@ -1,12 +1,16 @@
 """Type stubs of optcorner: numpy in, corners out (see the module docstring
 for the knob table)."""
 
-from typing import Any, Dict, Iterable, List, Literal, Optional, Tuple, TypedDict, Union
+import os
+from typing import Any, Dict, Iterable, List, Literal, Optional, Tuple, TypedDict, Union, overload
 
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
+
+#: `imread`'s default pixel limit: the CLI's ``--max-pixels`` default.
+DEFAULT_MAX_PIXELS: int
 
 #: The keyword knobs, in the CLI's order.
 KNOBS: Tuple[str, ...]
@@ -131,6 +135,38 @@ def detect(
 ) -> npt.NDArray[np.void]:
     """`Detector.detect` with a detector cached per (backend, preset, knobs)."""
 
+#: What `imread` returns: 2-D (H, W) uint8, uint16 (16-bit files) or
+#: float32 (float TIFF).
+GrayArray = Union[npt.NDArray[np.uint8], npt.NDArray[np.uint16], npt.NDArray[np.float32]]
+
+@overload
+def imread(
+    path: Union[str, bytes, "os.PathLike[Any]"],
+    *,
+    max_pixels: int = ...,
+    return_orientation: Literal[False] = ...,
+) -> GrayArray: ...
+@overload
+def imread(
+    path: Union[str, bytes, "os.PathLike[Any]"],
+    *,
+    max_pixels: int = ...,
+    return_orientation: Literal[True],
+) -> Tuple[GrayArray, int]: ...
+@overload
+def imdecode(
+    data: Union[bytes, bytearray, memoryview],
+    *,
+    max_pixels: int = ...,
+    return_orientation: Literal[False] = ...,
+) -> GrayArray: ...
+@overload
+def imdecode(
+    data: Union[bytes, bytearray, memoryview],
+    *,
+    max_pixels: int = ...,
+    return_orientation: Literal[True],
+) -> Tuple[GrayArray, int]: ...
 def parse_knob(name: str, text: str) -> Any:
     """A knob's value written as the CLI's flag takes it, as its keyword takes it."""
 

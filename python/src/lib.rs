@@ -5,21 +5,25 @@
 //! turns keyword knobs into a [`DetectorConfig`] with the CLI's semantics,
 //! copies the pixels (any strides) into an owned grey image, converts colour
 //! with the CLI's own conversion, and runs the detector with the GIL
-//! released. Panics are caught here, so none reaches Python.
+//! released; and reads image files with the CLI's own reader
+//! (`optcorner::image_file`, for `optcorner.imread`). Panics are caught
+//! here, so none reaches Python.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::PathBuf;
 
 use image::{DynamicImage, ImageBuffer};
 use numpy::ndarray::ArrayViewD;
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods};
-use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyOSError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyString};
 
+use optcorner::image_file::{DecodeError, DecodeErrorKind};
 use optcorner::knobs::{KnobKind, KNOBS};
 use optcorner::{
-    Backend, Corner, CornerType, Detector, DetectorConfig, EdgeThresholdsUsed, GrayInput, Knob,
-    KnobValue, Pixels, Roi,
+    AsGrayInput, Backend, Corner, CornerType, Detector, DetectorConfig, EdgeThresholdsUsed, Gray,
+    Knob, KnobValue, Roi,
 };
 
 pyo3::create_exception!(
@@ -106,6 +110,67 @@ fn knob_value(knob: &Knob, value: &Bound<'_, PyAny>) -> PyResult<KnobValue> {
     }
 }
 
+/// `name` as Python's `repr` writes a string (single quotes).
+fn py_repr(name: &str) -> String {
+    if name.contains('\'') && !name.contains('"') {
+        format!("{name:?}")
+    } else {
+        format!("'{}'", name.replace('\\', "\\\\").replace('\'', "\\'"))
+    }
+}
+
+/// The message for a knob name that is none: the names there are.
+fn unknown_knob(name: &str) -> String {
+    let names: Vec<&str> = KNOBS.iter().map(|k| k.name).collect();
+    format!(
+        "unknown knob {}; the knobs are {} (see help(optcorner) or optcorner.KNOBS)",
+        py_repr(name),
+        names.join(", ")
+    )
+}
+
+/// `None`, and what unsetting `knob` means where it says (`None
+/// (adaptive)`, from the table's `adaptive` or `none (adaptive)`).
+fn py_none(knob: &Knob) -> String {
+    match knob
+        .unset
+        .map(|u| u.strip_prefix("none").unwrap_or(u).trim())
+    {
+        None | Some("") => "None".into(),
+        Some(meaning) if meaning.starts_with('(') => format!("None {meaning}"),
+        Some(meaning) => format!("None ({meaning})"),
+    }
+}
+
+/// A knob's range in Python's words: `True or False` for a bool, words as
+/// strings (`"auto"`), and `None` for the value that unsets a knob, with
+/// what unsetting means.
+fn py_range(knob: &Knob) -> String {
+    let kind = match knob.kind {
+        KnobKind::Bool => "True or False".to_string(),
+        KnobKind::Choice(words) => {
+            let words: Vec<String> = words.iter().map(|w| format!("\"{w}\"")).collect();
+            format!("one of {}", words.join(", "))
+        }
+        kind => kind.to_string(),
+    };
+    match knob.unset {
+        Some(_) => format!("{kind}, or {}", py_none(knob)),
+        None => kind,
+    }
+}
+
+/// A knob's value in `config` as its keyword takes it, written as Python
+/// writes it (`True`, `"symmetric"`, `None (all)`).
+fn py_value(knob: &Knob, config: &DetectorConfig) -> String {
+    match knob.get(config) {
+        KnobValue::Unset => py_none(knob),
+        KnobValue::Bool(b) => if b { "True" } else { "False" }.into(),
+        KnobValue::Text(t) => format!("\"{t}\""),
+        v => v.to_string(),
+    }
+}
+
 /// The preset with every given knob applied, as `optcorner detect
 /// --preset P --flag value ...` builds it, validated.
 fn build_config(preset: &str, knobs: Option<&Bound<'_, PyDict>>) -> PyResult<DetectorConfig> {
@@ -124,11 +189,7 @@ fn build_config(preset: &str, knobs: Option<&Bound<'_, PyDict>>) -> PyResult<Det
             .extract()
             .map_err(|_| type_error("knob names must be strings".into()))?;
         let Some(knob) = KNOBS.iter().find(|k| k.name == name) else {
-            let names: Vec<&str> = KNOBS.iter().map(|k| k.name).collect();
-            return Err(type_error(format!(
-                "unknown knob {name:?}; the knobs are: {}",
-                names.join(", ")
-            )));
+            return Err(type_error(unknown_knob(&name)));
         };
         settings.push((knob.name, knob_value(knob, &value)?));
     }
@@ -142,8 +203,7 @@ fn build_config(preset: &str, knobs: Option<&Bound<'_, PyDict>>) -> PyResult<Det
 /// `"auto"`, `"false"`), in the Python type its keyword takes.
 #[pyfunction]
 fn parse_knob<'py>(py: Python<'py>, name: &str, text: &str) -> PyResult<Bound<'py, PyAny>> {
-    let knob = optcorner::knobs::find(name)
-        .ok_or_else(|| value_error(format!("unknown knob {name:?}")))?;
+    let knob = optcorner::knobs::find(name).ok_or_else(|| value_error(unknown_knob(name)))?;
     let value = knob.parse(text).map_err(|e| value_error(e.to_string()))?;
     Ok(match value {
         KnobValue::Unset => py.None().into_bound(py),
@@ -154,7 +214,7 @@ fn parse_knob<'py>(py: Python<'py>, name: &str, text: &str) -> PyResult<Bound<'p
     })
 }
 
-/// A knob's row of the library's table, for the docstring and the Dask
+/// A knob's row of the library's table in the CLI's words, for the Dask
 /// example's flags: (name, doc, range, unit, default, paper preset's
 /// value, older flag spellings).
 type KnobRow = (
@@ -172,7 +232,7 @@ fn knob_table() -> Vec<KnobRow> {
         .iter()
         .map(|k| {
             let range = match k.unset {
-                Some(u) => format!("{}, or None ({u})", k.kind),
+                Some(u) => format!("{}, or {u}", k.kind),
                 None => k.kind.to_string(),
             };
             (
@@ -188,31 +248,31 @@ fn knob_table() -> Vec<KnobRow> {
         .collect()
 }
 
-/// A grey image owned by Rust (so the GIL can be released while it is read).
-enum Owned {
-    U8(Vec<u8>),
-    U16(Vec<u16>),
-    F32(Vec<f32>),
-}
+/// A knob's row for `help(optcorner)`, in Python's words (its keyword's
+/// values): (name, doc, range, unit, default, paper preset's value).
+type KnobHelp = (
+    &'static str,
+    &'static str,
+    String,
+    &'static str,
+    String,
+    String,
+);
 
-struct Image {
-    width: u32,
-    height: u32,
-    pixels: Owned,
-}
-
-impl Image {
-    fn input(&self) -> GrayInput<'_> {
-        GrayInput {
-            width: self.width,
-            height: self.height,
-            pixels: match &self.pixels {
-                Owned::U8(p) => Pixels::U8(p),
-                Owned::U16(p) => Pixels::U16(p),
-                Owned::F32(p) => Pixels::F32(p),
-            },
-        }
-    }
+fn knob_help() -> Vec<KnobHelp> {
+    KNOBS
+        .iter()
+        .map(|k| {
+            (
+                k.name,
+                k.doc,
+                py_range(k),
+                k.unit,
+                py_value(k, &DetectorConfig::default()),
+                py_value(k, &DetectorConfig::paper()),
+            )
+        })
+        .collect()
 }
 
 /// Row-major pixels of a view of any strides.
@@ -224,40 +284,39 @@ fn to_vec<T: Copy>(view: &ArrayViewD<'_, T>) -> Vec<T> {
 }
 
 /// The pixel types, and their colour-to-grey conversion: the CLI's own
-/// (`DynamicImage::to_luma8` / `to_luma16` / `to_luma32f` of the decoded
-/// RGB or RGBA image: the `image` crate's Rec. 709 luma on the stored
-/// values, alpha ignored).
+/// ([`Gray::from_dynamic`] of the decoded RGB or RGBA image: the `image`
+/// crate's Rec. 709 luma on the stored values, alpha ignored).
 trait Channel: numpy::Element + Copy {
-    fn grey(v: Vec<Self>) -> Owned;
-    /// Grey of interleaved RGB (`channels` 3) or RGBA (4) pixels.
-    fn luma(v: Vec<Self>, width: u32, height: u32, channels: usize) -> Option<Vec<Self>>;
+    /// Row-major pixels of 1 (grey), 3 (RGB) or 4 (RGBA) interleaved
+    /// channels as a grey image; `None` if too large.
+    fn gray(v: Vec<Self>, width: u32, height: u32, channels: usize) -> Option<Gray>;
 }
 
 macro_rules! channel {
-    ($t:ty, $variant:ident, $rgb:ident, $rgba:ident, $to_luma:ident) => {
+    ($t:ty, $variant:ident, $rgb:ident, $rgba:ident) => {
         impl Channel for $t {
-            fn grey(v: Vec<$t>) -> Owned {
-                Owned::$variant(v)
-            }
-            fn luma(v: Vec<$t>, width: u32, height: u32, channels: usize) -> Option<Vec<$t>> {
-                let image = if channels == 3 {
-                    DynamicImage::$rgb(ImageBuffer::from_raw(width, height, v)?)
-                } else {
-                    DynamicImage::$rgba(ImageBuffer::from_raw(width, height, v)?)
-                };
-                Some(image.$to_luma().into_raw())
+            fn gray(v: Vec<$t>, width: u32, height: u32, channels: usize) -> Option<Gray> {
+                Some(match channels {
+                    1 => Gray::$variant(ImageBuffer::from_raw(width, height, v)?),
+                    3 => Gray::from_dynamic(&DynamicImage::$rgb(ImageBuffer::from_raw(
+                        width, height, v,
+                    )?)),
+                    _ => Gray::from_dynamic(&DynamicImage::$rgba(ImageBuffer::from_raw(
+                        width, height, v,
+                    )?)),
+                })
             }
         }
     };
 }
 
-channel!(u8, U8, ImageRgb8, ImageRgba8, to_luma8);
-channel!(u16, U16, ImageRgb16, ImageRgba16, to_luma16);
-channel!(f32, F32, ImageRgb32F, ImageRgba32F, to_luma32f);
+channel!(u8, U8, ImageRgb8, ImageRgba8);
+channel!(u16, U16, ImageRgb16, ImageRgba16);
+channel!(f32, F32, ImageRgb32F, ImageRgba32F);
 
 /// One image from an array of 2 dimensions, or 3 with 1, 3 or 4 channels
 /// last, copied in row-major order whatever its strides.
-fn image_of<T: Channel>(array: &Bound<'_, PyArrayDyn<T>>) -> PyResult<Image> {
+fn image_of<T: Channel>(array: &Bound<'_, PyArrayDyn<T>>) -> PyResult<Gray> {
     let readonly = array.try_readonly().map_err(|e| {
         value_error(format!(
             "the image array is being written elsewhere and cannot be read: {e}"
@@ -285,23 +344,11 @@ fn image_of<T: Channel>(array: &Bound<'_, PyArrayDyn<T>>) -> PyResult<Image> {
             u32::MAX
         )));
     };
-    let data = to_vec(&view);
-    let pixels = if channels == 1 {
-        T::grey(data)
-    } else {
-        T::grey(
-            T::luma(data, w, h, channels)
-                .ok_or_else(|| value_error(format!("image of shape {shape:?} is too large")))?,
-        )
-    };
-    Ok(Image {
-        width: w,
-        height: h,
-        pixels,
-    })
+    T::gray(to_vec(&view), w, h, channels)
+        .ok_or_else(|| value_error(format!("image of shape {shape:?} is too large")))
 }
 
-fn image_from_any(value: &Bound<'_, PyAny>) -> PyResult<Image> {
+fn image_from_any(value: &Bound<'_, PyAny>) -> PyResult<Gray> {
     if let Ok(a) = value.cast::<PyArrayDyn<u8>>() {
         image_of(a)
     } else if let Ok(a) = value.cast::<PyArrayDyn<u16>>() {
@@ -319,7 +366,11 @@ fn image_from_any(value: &Bound<'_, PyAny>) -> PyResult<Image> {
 
 fn detect_error(e: optcorner::Error) -> PyErr {
     match e {
-        optcorner::Error::NoAdapter(_) => NoAdapterError::new_err(e.to_string()),
+        // The library's text names `Backend::Reference`; say it in Python's.
+        optcorner::Error::NoAdapter(found) => NoAdapterError::new_err(format!(
+            "no GPU adapter found ({found}). {}; backend=\"reference\" needs no GPU",
+            found.advice()
+        )),
         optcorner::Error::Config { .. }
         | optcorner::Error::EmptyImage { .. }
         | optcorner::Error::ImageTooLarge { .. }
@@ -378,12 +429,12 @@ impl OwnedRoi {
 /// The detector's corners and thresholds for `image`, within `roi` if given.
 fn detect_within(
     detector: &Detector,
-    image: &Image,
+    image: &Gray,
     roi: Option<&OwnedRoi>,
 ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), optcorner::Error> {
     match roi {
-        None => detector.detect_with_thresholds(&image.input()),
-        Some(r) => detector.detect_masked_with_thresholds(&image.input(), r.roi()?),
+        None => detector.detect_with_thresholds(&image.as_gray_input()),
+        Some(r) => detector.detect_masked_with_thresholds(&image.as_gray_input(), r.roi()?),
     }
 }
 
@@ -509,7 +560,7 @@ impl RawDetector {
         let detector = &self.detector;
         let (corners, used, seconds) = py.detach(|| {
             let start = std::time::Instant::now();
-            let result = guarded(|| detector.detect_with_thresholds(&image.input()));
+            let result = guarded(|| detector.detect_with_thresholds(&image.as_gray_input()));
             result.map(|(c, u)| (c, u, start.elapsed().as_secs_f64()))
         })?;
         Ok((records(py, &corners), thresholds_dict(py, &used)?, seconds))
@@ -522,7 +573,7 @@ impl RawDetector {
         py: Python<'py>,
         images: Vec<Bound<'py, PyAny>>,
     ) -> PyResult<Vec<Detected<'py>>> {
-        let owned: Vec<Image> = images
+        let owned: Vec<Gray> = images
             .iter()
             .enumerate()
             .map(|(i, a)| {
@@ -542,7 +593,8 @@ impl RawDetector {
                 .iter()
                 .enumerate()
                 .map(|(i, image)| {
-                    guarded(|| detector.detect_with_thresholds(&image.input())).map_err(|e| (i, e))
+                    guarded(|| detector.detect_with_thresholds(&image.as_gray_input()))
+                        .map_err(|e| (i, e))
                 })
                 .collect::<Result<Vec<_>, _>>()
         });
@@ -560,6 +612,81 @@ impl RawDetector {
     }
 }
 
+/// A grey image as a 2-D numpy array (H, W) of its own pixel type.
+fn gray_array(py: Python<'_>, gray: Gray) -> PyResult<Bound<'_, PyAny>> {
+    let shape = [gray.height() as usize, gray.width() as usize];
+    Ok(match gray {
+        Gray::U8(i) => PyArray1::from_vec(py, i.into_raw())
+            .reshape(shape)?
+            .into_any(),
+        Gray::U16(i) => PyArray1::from_vec(py, i.into_raw())
+            .reshape(shape)?
+            .into_any(),
+        Gray::F32(i) => PyArray1::from_vec(py, i.into_raw())
+            .reshape(shape)?
+            .into_any(),
+    })
+}
+
+/// A reading failure in Python's terms: `OSError` (with its errno, so
+/// `FileNotFoundError` and the like) for a file that cannot be read,
+/// `ValueError` for one that is not a readable image; both name `shown`
+/// (bytes, with `shown` empty, are named by nothing).
+fn read_error(shown: &str, e: DecodeError) -> PyErr {
+    let named = |text: String| {
+        if shown.is_empty() {
+            text
+        } else {
+            format!("{shown}: {text}")
+        }
+    };
+    match e.kind() {
+        DecodeErrorKind::Read => match e.os_error() {
+            Some(errno) => {
+                let text = std::io::Error::from_raw_os_error(errno).to_string();
+                let strerror = text
+                    .strip_suffix(&format!(" (os error {errno})"))
+                    .unwrap_or(&text)
+                    .to_string();
+                PyOSError::new_err((errno, strerror, shown.to_string()))
+            }
+            None => PyOSError::new_err(named(e.to_string())),
+        },
+        DecodeErrorKind::TooLarge {
+            width,
+            height,
+            max_pixels,
+        } => value_error(named(format!(
+            "too large: {width}×{height} is more than max_pixels={max_pixels} pixels"
+        ))),
+        DecodeErrorKind::Decode | DecodeErrorKind::Unsupported => value_error(named(e.to_string())),
+    }
+}
+
+/// Reads an image file as `optcorner detect` reads it: (the grey pixels,
+/// the EXIF orientation applied). The GIL is released while it decodes.
+#[pyfunction]
+fn imread(py: Python<'_>, path: PathBuf, max_pixels: u64) -> PyResult<(Bound<'_, PyAny>, u8)> {
+    let shown = path.display().to_string();
+    let decoded = py
+        .detach(|| optcorner::image_file::read(&path, max_pixels, false))
+        .map_err(|e| read_error(&shown, e))?;
+    Ok((gray_array(py, decoded.gray)?, decoded.orientation))
+}
+
+/// [`imread`] of an image file's bytes.
+#[pyfunction]
+fn imdecode<'py>(
+    py: Python<'py>,
+    data: Vec<u8>,
+    max_pixels: u64,
+) -> PyResult<(Bound<'py, PyAny>, u8)> {
+    let decoded = py
+        .detach(|| optcorner::image_file::read_bytes(&data, max_pixels, false))
+        .map_err(|e| read_error("", e))?;
+    Ok((gray_array(py, decoded.gray)?, decoded.orientation))
+}
+
 /// Number and name of each corner type, in number order.
 fn corner_types() -> Vec<(u32, &'static str)> {
     CornerType::ALL
@@ -572,9 +699,12 @@ fn corner_types() -> Vec<(u32, &'static str)> {
 fn _optcorner(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<RawDetector>()?;
     m.add_function(wrap_pyfunction!(parse_knob, m)?)?;
+    m.add_function(wrap_pyfunction!(imread, m)?)?;
+    m.add_function(wrap_pyfunction!(imdecode, m)?)?;
     m.add("NoAdapterError", m.py().get_type::<NoAdapterError>())?;
     m.add("KNOBS", KNOBS.iter().map(|k| k.name).collect::<Vec<_>>())?;
     m.add("KNOB_TABLE", knob_table())?;
+    m.add("KNOB_HELP", knob_help())?;
     m.add("CORNER_TYPES", corner_types())?;
     m.add("RECORD_BYTES", RECORD_BYTES)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import optcorner
-from conftest import colour_scene, run_cli, scene, write_pnm
+from conftest import _missing, colour_scene, run_cli, scene, write_pnm
 
 
 def cli_json(path, backend, *flags):
@@ -112,3 +112,93 @@ def test_paper_preset_equals_cli(tmp_path, backend):
     assert_same_corners(corners, doc["corners"])
     assert doc["parameters"] == expected_parameters(det, used)
     assert used["noise_level"] is None
+
+
+def _pillow():
+    try:
+        from PIL import Image, features
+    except ImportError as e:
+        _missing(f"Pillow is not installed ({e}): pip install pillow")
+    return Image, features
+
+
+def _photo_like() -> np.ndarray:
+    """A colour scene with smooth shading, so that lossy codecs and colour
+    conversion change many pixels (a JPEG of it decodes differently in
+    Pillow than in the CLI)."""
+    rgb = colour_scene().astype(np.float64)
+    y, x = np.mgrid[0 : rgb.shape[0], 0 : rgb.shape[1]]
+    rgb += (x[..., None] * 0.3 + y[..., None] * 0.2) * np.array([1.0, 0.5, -0.4])
+    return np.clip(np.rint(rgb), 0, 255).astype(np.uint8)
+
+
+def _write(Image, path, kind):
+    """Writes `kind` (format-mode) with Pillow."""
+    photo = _photo_like()
+    exif = Image.Exif()
+    exif[0x0112] = 6  # displayed turned 90° clockwise
+    if kind == "png-L":
+        Image.fromarray(scene()).save(path)
+    elif kind == "png-RGB":
+        Image.fromarray(photo).save(path)
+    elif kind == "png-I;16":
+        Image.fromarray((scene().astype(np.uint16) * 251 + 17).astype(np.uint16)).save(path)
+    elif kind == "jpeg-RGB":
+        Image.fromarray(photo).save(path, quality=80)
+    elif kind == "jpeg-L":
+        Image.fromarray(scene()).save(path, quality=80)
+    elif kind == "jpeg-exif":
+        Image.fromarray(photo).save(path, quality=90, exif=exif)
+    elif kind == "tiff-RGB":
+        Image.fromarray(photo).save(path)
+    elif kind == "tiff-F":
+        Image.fromarray(scene().astype(np.float32) / 255 + 0.01).save(path)  # mode F
+    elif kind == "tiff-I;16":
+        Image.fromarray((scene().astype(np.uint16) * 257).astype(np.uint16)).save(path)
+    elif kind == "bmp-RGB":
+        Image.fromarray(photo).save(path)
+    elif kind == "webp-RGB":
+        Image.fromarray(photo).save(path, quality=80)
+    elif kind == "webp-lossless":
+        Image.fromarray(photo).save(path, lossless=True)
+    else:
+        raise AssertionError(kind)
+
+
+FORMATS = [
+    "png-L", "png-RGB", "png-I;16", "jpeg-RGB", "jpeg-L", "jpeg-exif", "tiff-RGB", "tiff-F",
+    "tiff-I;16", "bmp-RGB", "webp-RGB", "webp-lossless",
+]  # fmt: skip
+SUFFIX = {"png": "png", "jpeg": "jpg", "tiff": "tif", "bmp": "bmp", "webp": "webp"}
+
+
+@pytest.mark.parametrize("kind", FORMATS)
+def test_imread_gives_the_clis_corners(tmp_path, backend, kind):
+    """`detect(imread(path))` is the CLI's `detect path`, every field, for
+    each format the CLI reads (Pillow writes the files)."""
+    Image, features = _pillow()
+    if kind.startswith("webp") and not features.check("webp"):
+        _missing("this Pillow cannot write WebP")
+    path = tmp_path / f"image.{SUFFIX[kind.split('-')[0]]}"
+    _write(Image, path, kind)
+    doc = cli_json(path, backend)
+    pixels, orientation = optcorner.imread(path, return_orientation=True)
+    assert pixels.ndim == 2
+    assert (doc["width"], doc["height"], doc["orientation"]) == (
+        pixels.shape[1],
+        pixels.shape[0],
+        orientation,
+    )
+    expected_dtype = {"png-I;16": np.uint16, "tiff-I;16": np.uint16, "tiff-F": np.float32}
+    assert pixels.dtype == expected_dtype.get(kind, np.uint8)
+    if kind == "jpeg-exif":
+        assert orientation == 6 and pixels.shape == (128, 96)
+    det = optcorner.Detector(backend)
+    corners, used = det.detect_with_thresholds(pixels)
+    assert len(corners) > 3
+    assert_same_corners(corners, doc["corners"])
+    assert doc["parameters"] == expected_parameters(det, used)
+    # imdecode of the bytes is the same array.
+    again = optcorner.imdecode(path.read_bytes())
+    assert again.dtype == pixels.dtype and np.array_equal(again, pixels)
+

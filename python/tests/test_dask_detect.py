@@ -2,8 +2,8 @@
 for each image, exactly the CLI's JSON line for it, one detector per
 worker, and an error row for each file that cannot be read.
 
-Needs dask's distributed scheduler and Pillow (test.sh installs both);
-without them this skips, except under CI, where it fails."""
+Needs dask's distributed scheduler, and Pillow to write the JPEG (test.sh
+installs both); without them this skips, except under CI, where it fails."""
 
 from __future__ import annotations
 
@@ -29,10 +29,6 @@ def cluster():
         import distributed
     except ImportError as e:
         _missing(f'dask\'s distributed scheduler is missing ({e}): pip install "dask[distributed]"')
-    try:
-        import PIL  # noqa: F401  (the example decodes with it, on the workers)
-    except ImportError as e:
-        _missing(f"Pillow is not installed ({e}): pip install pillow")
     with distributed.LocalCluster(
         n_workers=2,
         threads_per_worker=1,
@@ -45,8 +41,13 @@ def cluster():
 
 @pytest.fixture(scope="module")
 def images(tmp_path_factory) -> Path:
-    """Three good images (an 8-bit grey PNG, a 16-bit grey PGM, an 8-bit
-    colour PPM), a truncated PNG, and a file that is not an image by name."""
+    """Four good images (an 8-bit grey PNG, a 16-bit grey PGM, an 8-bit
+    colour PPM, a colour JPEG turned by its EXIF orientation), a truncated
+    PNG, and a file that is not an image by name."""
+    try:
+        from PIL import Image
+    except ImportError as e:
+        _missing(f"Pillow is not installed ({e}): pip install pillow")
     folder = tmp_path_factory.mktemp("images")
     shutil.copy(REPO / "examples" / "data" / "blocks.png", folder / "a_blocks.png")
     grey16 = (scene(seed=3).astype(np.uint16) * 251 + 17).astype(np.uint16)
@@ -55,6 +56,9 @@ def images(tmp_path_factory) -> Path:
     data = (REPO / "examples" / "data" / "blocks.png").read_bytes()
     (folder / "d_broken.png").write_bytes(data[: len(data) // 2])
     (folder / "notes.txt").write_text("not an image\n")
+    exif = Image.Exif()
+    exif[0x0112] = 6
+    Image.fromarray(colour_scene()).save(folder / "e_photo.jpg", quality=85, exif=exif)
     return folder
 
 
@@ -99,7 +103,9 @@ def test_folder_rows_equal_cli(cluster, images, backend, tmp_path):
     assert run.returncode == 1, run.stderr  # the broken file
     rows = read_rows(out)
     names = [os.path.basename(r["image"]) for r in rows]
-    assert names == ["a_blocks.png", "b_grey16.pgm", "c_colour.ppm", "d_broken.png"]
+    assert names == ["a_blocks.png", "b_grey16.pgm", "c_colour.ppm", "d_broken.png", "e_photo.jpg"]
+    # The JPEG is decoded by the CLI's decoder too, its orientation applied.
+    assert (rows[4]["orientation"], rows[4]["width"]) == (6, 96), rows[4]["orientation"]
     assert rows[3] == {"image": str(images / "d_broken.png"), "error": rows[3]["error"]}
     assert "truncated" in rows[3]["error"] or "cannot decode" in rows[3]["error"], rows[3]
     assert f"{images / 'd_broken.png'}: " in run.stderr
@@ -115,7 +121,7 @@ def test_folder_rows_equal_cli(cluster, images, backend, tmp_path):
     assert len(statuses) == 2
     for s in statuses:
         assert (s["builds"], s["error"], s["backend"]) == (1, None, backend), s
-    assert sum(s["images"] for s in statuses) == 3
+    assert sum(s["images"] for s in statuses) == 4
 
 
 def test_list_file_knobs_and_missing_file(cluster, images, tmp_path):
