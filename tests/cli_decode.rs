@@ -1,10 +1,11 @@
 //! `optcorner detect` on the grey TIFF variants the image crate refuses
 //! (32- and 64-bit float grey, the `F` mode Pillow writes; grey-alpha at 8
-//! and 16 bits and in float), written here with the `tiff` crate: each gives
-//! the corners of the same picture as an 8-bit PNG, exactly, where the
-//! values match exactly (float 0.0 and 1.0 are 8-bit 0 and 255; 16-bit
+//! and 16 bits and in float), written here with the `tiff` crate: each
+//! gives the corners of the same picture as an 8-bit PNG, exactly, where
+//! the values match exactly (float 0.0 and 1.0 are 8-bit 0 and 255; 16-bit
 //! `257 v` is 8-bit `v`), with its Orientation tag applied; and the
-//! library's reader returns the stored values themselves.
+//! library's reader returns the stored values themselves (half floats too,
+//! in a TIFF written by hand).
 
 use std::fs::File;
 use std::path::Path;
@@ -192,6 +193,14 @@ fn the_reader_keeps_float_values_as_stored() {
             .all(|(a, b)| a.to_bits() == b.to_bits());
         assert!(same, "{file}: {:?} != {values:?}", gray.as_raw());
     }
+    // Half floats (no encoder writes them): eighths, which f16 holds exactly.
+    std::fs::write(t.join("f16.tif"), half_float_tiff(w, h)).unwrap();
+    let decoded = optcorner::image_file::read(&t.join("f16.tif"), u64::MAX, false).unwrap();
+    let optcorner::Gray::F32(gray) = decoded.gray else {
+        panic!("f16.tif: not read as float");
+    };
+    let eighths: Vec<f32> = (0..w * h).map(|i| i as f32 / 8.0).collect();
+    assert_eq!(gray.as_raw(), &eighths);
     // The pixel limit is checked on this path too, from the header.
     let o = optcorner_bin()
         .current_dir(&t.0)
@@ -204,4 +213,53 @@ fn the_reader_keeps_float_values_as_stored() {
         "{}",
         stderr(&o)
     );
+}
+
+/// A little-endian grey TIFF of 16-bit IEEE floats, `i / 8` at pixel `i`,
+/// written field by field.
+fn half_float_tiff(width: u32, height: u32) -> Vec<u8> {
+    let n = (width * height) as usize;
+    // f16 of i/8 for i < 2048: exponent and mantissa built by hand.
+    let half = |i: usize| -> u16 {
+        if i == 0 {
+            return 0;
+        }
+        let v = i as f32 / 8.0;
+        let e = v.log2().floor() as i32;
+        let mantissa = ((v / 2f32.powi(e) - 1.0) * 1024.0).round() as u16;
+        (((e + 15) as u16) << 10) | mantissa
+    };
+    let data: Vec<u8> = (0..n).flat_map(|i| half(i).to_le_bytes()).collect();
+    // (tag, type, value): type 3 SHORT, 4 LONG; one value each.
+    let entries: [(u16, u16, u32); 10] = [
+        (256, 3, width),
+        (257, 3, height),
+        (258, 3, 16), // BitsPerSample
+        (259, 3, 1),  // no compression
+        (262, 3, 1),  // BlackIsZero
+        (273, 4, 0),  // StripOffsets, set below
+        (277, 3, 1),  // SamplesPerPixel
+        (278, 3, height),
+        (279, 4, data.len() as u32),
+        (339, 3, 3), // SampleFormat: IEEE float
+    ];
+    let data_offset = 8 + 2 + entries.len() as u32 * 12 + 4;
+    let mut tiff = b"II*\0".to_vec();
+    tiff.extend(8u32.to_le_bytes());
+    tiff.extend((entries.len() as u16).to_le_bytes());
+    for (tag, kind, value) in entries {
+        let value = if tag == 273 { data_offset } else { value };
+        tiff.extend(tag.to_le_bytes());
+        tiff.extend(kind.to_le_bytes());
+        tiff.extend(1u32.to_le_bytes());
+        if kind == 3 {
+            tiff.extend((value as u16).to_le_bytes());
+            tiff.extend([0, 0]);
+        } else {
+            tiff.extend(value.to_le_bytes());
+        }
+    }
+    tiff.extend(0u32.to_le_bytes());
+    tiff.extend(data);
+    tiff
 }
