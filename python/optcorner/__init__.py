@@ -30,6 +30,8 @@ is made from it at import.
 from __future__ import annotations
 
 import json
+import math
+import numbers
 import threading
 from typing import Any, Dict, Iterable, List, Optional, Tuple
 
@@ -45,6 +47,7 @@ __all__ = [
     "Detector",
     "NoAdapterError",
     "detect",
+    "good_features_to_track",
     "parse_knob",
     "to_cv",
 ]
@@ -290,3 +293,98 @@ def to_cv(corners: np.ndarray) -> np.ndarray:
     out[:, 0, 0] = corners["x"]
     out[:, 0, 1] = corners["y"]
     return out
+
+
+#: OpenCV's keyword names, and what this package calls them (or why none).
+_OPENCV_KEYWORDS = {
+    "maxCorners": "max_corners",
+    "qualityLevel": "quality_level",
+    "minDistance": "min_distance",
+    "blockSize": None,
+    "gradientSize": None,
+    "useHarrisDetector": None,
+    "k": None,
+    "corners": None,
+}
+
+#: The largest nms_radius the GPU stages take (the library's MAX_RADIUS).
+_MAX_NMS_RADIUS = 16
+
+
+def _gftt_knobs(max_corners: Any, quality_level: Any, min_distance: Any) -> Dict[str, Any]:
+    """OpenCV's three numbers as knobs, checked as OpenCV checks them (and a
+    little more), with errors that name the argument."""
+    if isinstance(max_corners, (bool, np.bool_)) or not isinstance(max_corners, numbers.Integral):
+        raise TypeError(f"max_corners must be an int, got {type(max_corners).__name__}")
+    if max_corners < 0:
+        raise ValueError(
+            f"max_corners must be >= 0 (0: no limit, as in OpenCV), got {int(max_corners)}"
+        )
+    names = (("quality_level", quality_level), ("min_distance", min_distance))
+    for name, value in names:
+        if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+            raise TypeError(f"{name} must be a number, got {type(value).__name__}")
+    quality, distance = float(quality_level), float(min_distance)
+    if not 0.0 < quality <= 1.0:  # NaN fails too
+        raise ValueError(
+            f"quality_level must be in (0, 1], a fraction of the best score, got {quality_level!r}"
+        )
+    if not 0.0 <= distance <= _MAX_NMS_RADIUS:
+        raise ValueError(
+            f"min_distance must be in [0, {_MAX_NMS_RADIUS}] px (the largest nms_radius), "
+            f"got {min_distance!r}"
+        )
+    return {
+        "max_corners": int(max_corners) if max_corners > 0 else None,
+        "threshold_relative": quality,
+        # OpenCV keeps corners >= minDistance apart and spaces none below 1
+        # px; nms_radius r keeps them > r apart. The ceiling keeps every pair
+        # at least min_distance apart.
+        "nms_radius": math.ceil(distance) if distance >= 1.0 else 0,
+    }
+
+
+def good_features_to_track(
+    image: Any,
+    max_corners: Any,
+    quality_level: Any,
+    min_distance: Any,
+    mask: Any = None,
+    *,
+    backend: str = "gpu",
+    preset: str = "default",
+    **knobs: Any,
+) -> np.ndarray:
+    """The corners' positions as ``cv2.goodFeaturesToTrack(image,
+    maxCorners, qualityLevel, minDistance, mask=mask)`` returns them: an
+    (K, 1, 2) float32 array of (x, y), strongest first, K <= max_corners;
+    (0, 1, 2) when there are none (never None).
+
+    The arguments are knobs: ``max_corners`` is ``max_corners`` (0: no
+    limit, as in OpenCV); ``quality_level`` is ``threshold_relative`` (a
+    corner needs a score of at least this fraction of the image's best
+    *score*, where OpenCV takes the fraction of the best minimum
+    eigenvalue); ``min_distance`` (px) is ``nms_radius``, rounded up (a disc
+    in both: corners closer than that are suppressed; below 1, none), at
+    most 16; ``mask`` is the region of interest (2-D bool or uint8 of the
+    image's (H, W), nonzero allowed). The other knobs (``cell_size`` to
+    spread the corners over the frame, ...) and ``backend``/``preset`` are
+    `detect`'s, with its cached detector. Raises TypeError or ValueError
+    naming the argument that is wrong."""
+    for name in knobs:
+        if name in _OPENCV_KEYWORDS:
+            ours = _OPENCV_KEYWORDS[name]
+            hint = (
+                f"its argument here is {ours}"
+                if ours is not None
+                else "it has no counterpart here (the detector's window is half_size)"
+            )
+            raise TypeError(f"good_features_to_track takes no OpenCV keyword {name!r}: {hint}")
+    for name in ("max_corners", "threshold_relative", "nms_radius"):
+        if name in knobs:
+            raise TypeError(
+                f"good_features_to_track sets {name} from its arguments "
+                "(max_corners, quality_level, min_distance); do not pass it as a knob"
+            )
+    knobs.update(_gftt_knobs(max_corners, quality_level, min_distance))
+    return to_cv(detect(image, backend, preset=preset, mask=mask, **knobs))

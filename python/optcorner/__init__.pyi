@@ -131,6 +131,22 @@ def detect(
 ) -> npt.NDArray[np.void]:
     """`Detector.detect` with a detector cached per (backend, preset, knobs)."""
 
+def good_features_to_track(
+    image: ImageLike,
+    max_corners: int,
+    quality_level: float,
+    min_distance: float,
+    mask: Optional[MaskLike] = None,
+    *,
+    backend: Backend = "gpu",
+    preset: Preset = "default",
+    **knobs: Any,
+) -> npt.NDArray[np.float32]:
+    """(K, 1, 2) float32 positions, strongest first, as cv2.goodFeaturesToTrack
+    returns them ((0, 1, 2) for none): max_corners -> max_corners (0: all),
+    quality_level -> threshold_relative, min_distance -> nms_radius (rounded
+    up), mask -> the region of interest; the other knobs as `detect`'s."""
+
 def parse_knob(name: str, text: str) -> Any:
     """A knob's value written as the CLI's flag takes it, as its keyword takes it."""
 
