@@ -29,13 +29,15 @@ report ``held-out``.
 
     pip install opencv-python-headless scikit-image numpy ./python
     python bench/track.py [--split held-out|tuning] [--backend gpu|reference]
-        [--variant NAME:KNOB=VALUE,KNOB=VALUE ...] [--json OUT.json]
+        [--variant NAME:KNOB=VALUE,KNOB=VALUE ...] [--greedy-spacing PX]
+        [--json OUT.json]
 
 Peers in the same run: ``cv2.goodFeaturesToTrack(img, N, 0.01, 10)``, the
 same followed by ``cv2.cornerSubPix`` (5x5 half-window), optcorner's
 ``Detector(max_corners=N)`` (defaults) and
 ``optcorner.good_features_to_track(img, N, 0.01, 10)``; each ``--variant``
-adds ``Detector(max_corners=N, KNOB=VALUE, ...)``.
+adds ``Detector(max_corners=N, KNOB=VALUE, ...)``, and ``--greedy-spacing``
+optcorner's whole list spaced by OpenCV's minDistance rule.
 """
 
 from __future__ import annotations
@@ -115,7 +117,11 @@ def camera_path(rng: np.random.Generator, width: int, height: int, frames: int) 
         u = t / max(frames - 1, 1)
         s, th = math.exp(log_scale(u)), angle(u)
         rotate = np.array(
-            [[s * math.cos(th), -s * math.sin(th), 0], [s * math.sin(th), s * math.cos(th), 0], [0, 0, 1]]
+            [
+                [s * math.cos(th), -s * math.sin(th), 0],
+                [s * math.sin(th), s * math.cos(th), 0],
+                [0, 0, 1],
+            ]
         )
         perspective = np.array([[1, 0, 0], [0, 1, 0], [px(u), py(u), 1]])
         back = np.array([[1, 0, cx + tx(u)], [0, 1, cy + ty(u)], [0, 0, 1]])
@@ -124,7 +130,9 @@ def camera_path(rng: np.random.Generator, width: int, height: int, frames: int) 
     return path
 
 
-def sequence(world: np.ndarray, seed: int, frames: int) -> Tuple[List[np.ndarray], List[np.ndarray]]:
+def sequence(
+    world: np.ndarray, seed: int, frames: int
+) -> Tuple[List[np.ndarray], List[np.ndarray]]:
     """The frames (uint8) and, per frame, the homography from frame 0's
     pixel coordinates to that frame's."""
     rng = np.random.default_rng(seed)
@@ -165,7 +173,28 @@ def track(images: List[np.ndarray], features: np.ndarray) -> Tuple[np.ndarray, n
     return points.reshape(-1, 2), alive
 
 
-def detectors(n: int, backend: str, variants: List[Tuple[str, Dict[str, object]]]):
+def greedy_spacing(points: np.ndarray, distance: float, limit: int) -> np.ndarray:
+    """OpenCV's minDistance rule on a list sorted strongest first: a point is
+    kept unless one kept before it lies closer than ``distance``; the first
+    ``limit`` kept."""
+    cells: Dict[Tuple[int, int], List[np.ndarray]] = {}
+    kept = []
+    for p in points:
+        cx, cy = int(p[0] // distance), int(p[1] // distance)
+        near = (
+            q for dx in (-1, 0, 1) for dy in (-1, 0, 1) for q in cells.get((cx + dx, cy + dy), ())
+        )
+        if all(np.hypot(*(p - q)) >= distance for q in near):
+            cells.setdefault((cx, cy), []).append(p)
+            kept.append(p)
+            if len(kept) == limit:
+                break
+    return np.array(kept, np.float32).reshape(-1, 2)
+
+
+def detectors(
+    n: int, backend: str, variants: List[Tuple[str, Dict[str, object]]], spacing: float = 0
+):
     """(name, function of a uint8 image giving an (K, 2) float array)."""
     subpix = (cv2.TERM_CRITERIA_EPS | cv2.TERM_CRITERIA_COUNT, 40, 0.001)
 
@@ -202,6 +231,19 @@ def detectors(n: int, backend: str, variants: List[Tuple[str, Dict[str, object]]
     ]
     for name, knobs in variants:
         table.append((name, ours(**knobs)))
+    if spacing > 0:
+        everything = optcorner.Detector(backend, threshold_relative=0.01)
+
+        def spaced_ours(image: np.ndarray) -> np.ndarray:
+            found = optcorner.to_cv(everything.detect(image)).reshape(-1, 2)
+            return greedy_spacing(found, spacing, n)
+
+        table.append(
+            (
+                f"optcorner Detector(threshold_relative=0.01), then OpenCV's {spacing:g} px spacing, first {n}",
+                spaced_ours,
+            )
+        )
     return table
 
 
@@ -225,6 +267,14 @@ def main() -> None:
     parser.add_argument("--sequences", type=int, default=3, help="S: sequences per photo")
     parser.add_argument("--photos", help="comma-separated subset of the split's photos")
     parser.add_argument("--variant", action="append", default=[], type=parse_variant)
+    parser.add_argument(
+        "--greedy-spacing",
+        type=float,
+        default=0,
+        metavar="PX",
+        help="add optcorner's whole list (threshold_relative=0.01) spaced as OpenCV's minDistance "
+        "spaces (a corner goes only where a kept, stronger one is closer than PX), first N",
+    )
     parser.add_argument("--json", help="write the per-sequence results here")
     args = parser.parse_args()
 
@@ -238,7 +288,7 @@ def main() -> None:
     else:
         chosen = list(enumerate(names))
     n = args.features
-    table = detectors(n, args.backend, args.variant)
+    table = detectors(n, args.backend, args.variant, args.greedy_spacing)
     print(
         f"# tracking, split {args.split}, N = {n}, T = {args.frames}, {args.sequences} sequences a photo, "
         f"backend {args.backend}, optcorner {optcorner.__version__} ({optcorner.__file__}), "
@@ -257,7 +307,11 @@ def main() -> None:
                 features = np.asarray(find(images[0]), np.float64).reshape(-1, 2)
                 seconds = time.perf_counter() - t0
                 end, alive = track(images, features)
-                error = np.linalg.norm(end - apply(truth[-1], features), axis=1) if len(features) else np.zeros(0)
+                error = (
+                    np.linalg.norm(end - apply(truth[-1], features), axis=1)
+                    if len(features)
+                    else np.zeros(0)
+                )
                 correct = alive & (error <= CORRECT_PX)
                 rows.append(
                     {
@@ -272,9 +326,11 @@ def main() -> None:
                         "detect_seconds": seconds,
                     }
                 )
-            print(f"{name} seed {seed}: " + ", ".join(
-                f"{r['given']}/{r['correct']}" for r in rows[-len(table):]
-            ), file=sys.stderr)
+            print(
+                f"{name} seed {seed}: "
+                + ", ".join(f"{r['given']}/{r['correct']}" for r in rows[-len(table) :]),
+                file=sys.stderr,
+            )
 
     if args.json:
         with open(args.json, "w") as f:
@@ -307,7 +363,9 @@ def print_tables(rows, detector_names, photos, n, args) -> None:
             g, s, m, sp = cell([r for r in rows if r["detector"] == d and r["photo"] == p])
             cells.append(f"{g:.0f} / {s:.2f} / {sp:.2f} / {m:.2f}")
         # Overall: the mean over photos of the per-photo means.
-        per_photo = [cell([r for r in rows if r["detector"] == d and r["photo"] == p]) for p in photos]
+        per_photo = [
+            cell([r for r in rows if r["detector"] == d and r["photo"] == p]) for p in photos
+        ]
         g = statistics.mean(c[0] for c in per_photo)
         s = statistics.mean(c[1] for c in per_photo)
         sp = statistics.mean(c[3] for c in per_photo)
@@ -326,7 +384,11 @@ def print_tables(rows, detector_names, photos, n, args) -> None:
         ]
         print(
             f"- {d}: {overall[d] / overall[reference]:.3f}x"
-            + (f"; below it on {', '.join(worse)}" if worse else "; at least as many on every photo")
+            + (
+                f"; below it on {', '.join(worse)}"
+                if worse
+                else "; at least as many on every photo"
+            )
         )
 
 
