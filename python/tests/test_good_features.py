@@ -26,7 +26,9 @@ def test_shape_and_dtype_are_opencvs(backend, image):
 
 
 def test_no_corners_is_an_empty_array_not_none(backend):
-    out = optcorner.good_features_to_track(np.full((40, 50), 90, np.uint8), 10, 0.01, 5, backend=backend)
+    out = optcorner.good_features_to_track(
+        np.full((40, 50), 90, np.uint8), 10, 0.01, 5, backend=backend
+    )
     assert out is not None
     assert out.shape == (0, 1, 2) and out.dtype == np.float32
 
@@ -156,6 +158,8 @@ def test_knobs_that_clash_or_are_opencvs_are_refused(image, knobs, words):
 
 def test_bad_images_and_masks_are_detects_errors(image):
     with pytest.raises(ValueError, match="mask has shape"):
-        optcorner.good_features_to_track(image, 10, 0.01, 3, np.ones((5, 5), bool), backend="reference")
+        optcorner.good_features_to_track(
+            image, 10, 0.01, 3, np.ones((5, 5), bool), backend="reference"
+        )
     with pytest.raises(TypeError, match="image has dtype"):
         optcorner.good_features_to_track(image.astype(bool), 10, 0.01, 3, backend="reference")
