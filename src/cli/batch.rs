@@ -187,13 +187,9 @@ impl Engine {
         let t = Instant::now();
         let result = match self.hooks.detect_call(&detector) {
             Some(simulated) => Err(simulated),
-            None => match (gray, roi) {
-                (Gray::U8(i), None) => detector.detect_with_thresholds(i),
-                (Gray::U16(i), None) => detector.detect_with_thresholds(i),
-                (Gray::F32(i), None) => detector.detect_with_thresholds(i),
-                (Gray::U8(i), Some(r)) => detector.detect_masked_with_thresholds(i, r),
-                (Gray::U16(i), Some(r)) => detector.detect_masked_with_thresholds(i, r),
-                (Gray::F32(i), Some(r)) => detector.detect_masked_with_thresholds(i, r),
+            None => match roi {
+                None => detector.detect_with_thresholds(gray),
+                Some(r) => detector.detect_masked_with_thresholds(gray, r),
             },
         };
         let elapsed = t.elapsed();
