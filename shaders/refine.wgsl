@@ -20,7 +20,8 @@ struct Corner {
 // MIN_CONDITION · trace(A)² (two edge directions in the window); the
 // weighted solves and the distance at which a line counts half; the angle
 // estimate's apex zone, 2-means iterations, least share of |g|² an edge
-// and largest cosine between the two edges' doubled angles.
+// and largest cosine between the two edges' doubled angles; the side rule's
+// tolerance.
 override MIN_CONDITION: f32;
 override ROBUST_ITERATIONS: u32;
 override ROBUST_SCALE: f32;
@@ -28,6 +29,9 @@ override APEX_ZONE: f32;
 override ANGLE_ITERATIONS: u32;
 override MIN_SHARE: f32;
 override MAX_DOUBLED_COSINE: f32;
+// Where the rays' bisector is this close to square with the type's bright
+// direction (|cos|), the edges' mean gradients pick the bright side.
+override SIDE_TOLERANCE: f32;
 
 @group(0) @binding(1) var<storage, read> gradient: array<vec2<f32>>;
 @group(0) @binding(2) var<storage, read> count: array<u32>;
@@ -175,8 +179,21 @@ fn edge_of(v: vec2<f32>, u1: vec2<f32>, u2: vec2<f32>) -> u32 {
     return 2u;
 }
 
-// Opening angle and bisector from two clusters of the window's gradients.
-fn corner_angle(column: i32, row: i32, apex: vec2<f32>) -> vec2<f32> {
+// The way a type's bright quadrants face, image axes (rows grow downward):
+// the middle of their run (`CornerType::bright_direction_degrees`).
+fn bright_direction(corner_type: u32) -> vec2<f32> {
+    let k = corner_type - 1u;
+    let first = f32(k % 4u);
+    let count = f32(k / 4u + 1u);
+    let angle = (45.0 + 90.0 * first + 45.0 * (count - 1.0)) / DEGREES;
+    return vec2<f32>(cos(angle), -sin(angle));
+}
+
+// Opening angle and bisector from two clusters of the window's gradients;
+// the bright side is the one the corner's type faces (see
+// `reference::angle`), the edges' mean gradients deciding only where it
+// faces neither.
+fn corner_angle(column: i32, row: i32, apex: vec2<f32>, corner_type: u32) -> vec2<f32> {
     let none = vec2<f32>(-1.0, 0.0);
     let r = i32(params.refine_radius);
     // 2-means' start: the doubled gradients (unit vectors weighted by |g|²)
@@ -324,7 +341,12 @@ fn corner_angle(column: i32, row: i32, apex: vec2<f32>) -> vec2<f32> {
     }
     var b = unit(sum);
     var opening = between;
-    if !(dot(n1, b) > 0.0 && dot(n2, b) > 0.0) {
+    let facing = dot(b, bright_direction(corner_type));
+    var convex = facing > 0.0;
+    if abs(facing) <= SIDE_TOLERANCE {
+        convex = dot(n1, b) > 0.0 && dot(n2, b) > 0.0;
+    }
+    if !convex {
         opening = 360.0 - between;
         b = -b;
     }
@@ -344,7 +366,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) g
         let column = i32(corner.x) - i32(params.origin_x);
         let row = i32(corner.y) - i32(params.origin_y);
         let offset = refined_offset(column, row);
-        angles[k] = corner_angle(column, row, offset);
+        angles[k] = corner_angle(column, row, offset, corner.corner_type);
         corners[k].x = corner.x + offset.x;
         corners[k].y = corner.y + offset.y;
     }

@@ -24,8 +24,9 @@ pub struct Corner {
 /// counter-clockwise from +x with y up (as the masks).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CornerAngle {
-    /// The angle between the two edges, through the bright side: under 180°
-    /// for a bright object's corner, over 180° for a dark object's.
+    /// The angle between the two edges, through the bright side (the side
+    /// the corner's type faces, see `reference::angle`): under 180° for a
+    /// bright object's corner, over 180° for a dark object's.
     pub opening_degrees: f32,
     /// The direction from the apex into the bright side, halfway between
     /// the edges, in [0, 360).

@@ -189,6 +189,16 @@ impl CornerType {
         (0..count).any(|i| (first + i) % 4 == q.index())
     }
 
+    /// The direction its bright quadrants face: the middle of their run,
+    /// in degrees counter-clockwise from `+x` with `y` up (type 1: 45°,
+    /// type 5: 90°, type 9, all but IV: 135°). `shaders/refine.wgsl`
+    /// computes the same from the type's number.
+    pub fn bright_direction_degrees(self) -> f64 {
+        let k = self.number() - 1;
+        let (first, count) = (k % 4, k / 4 + 1);
+        45.0 + 90.0 * first as f64 + 45.0 * (count - 1) as f64
+    }
+
     /// A short stable name, used in JSON output and CLI listings.
     pub fn name(self) -> &'static str {
         match self {
@@ -431,6 +441,25 @@ mod tests {
         assert!(!CornerType::AllButIV.is_cone(Quadrant::IV));
         assert_eq!(CornerType::from_number(0), None);
         assert_eq!(CornerType::from_number(13), None);
+    }
+
+    #[test]
+    fn bright_direction_is_the_middle_of_the_cone_quadrants() {
+        let want = [
+            45.0, 135.0, 225.0, 315.0, 90.0, 180.0, 270.0, 360.0, 135.0, 225.0, 315.0, 405.0,
+        ];
+        for (t, want) in CornerType::ALL.into_iter().zip(want) {
+            let d = t.bright_direction_degrees();
+            assert_eq!(d, want, "{t}");
+            // The way the cone quadrants' middles point on the whole.
+            let (mut x, mut y) = (0.0f64, 0.0f64);
+            for q in Quadrant::ALL.into_iter().filter(|&q| t.is_cone(q)) {
+                let middle = (45.0 + 90.0 * q.index() as f64).to_radians();
+                (x, y) = (x + middle.cos(), y + middle.sin());
+            }
+            let (c, s) = (d.to_radians().cos(), d.to_radians().sin());
+            assert!((x * s - y * c).abs() < 1e-12 && x * c + y * s > 0.0, "{t}");
+        }
     }
 
     #[test]

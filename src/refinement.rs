@@ -37,8 +37,14 @@ pub const MIN_SHARE: f64 = 0.1;
 /// 20°: edge orientations at least 10° apart).
 pub const MAX_DOUBLED_COSINE: f64 = 0.939_692_620_785_908_4;
 
+/// The opening's side: where the bisector between the rays lies this close
+/// to square with the type's bright direction (|cos| at most this), the
+/// type does not say which side is bright, and the edges' mean gradients
+/// decide (see `reference::angle`).
+pub const SIDE_TOLERANCE: f64 = 0.01;
+
 /// The override constants of `shaders/refine.wgsl`, by name.
-pub fn shader_constants() -> [(&'static str, f64); 7] {
+pub fn shader_constants() -> [(&'static str, f64); 8] {
     [
         ("MIN_CONDITION", MIN_CONDITION),
         ("ROBUST_ITERATIONS", ROBUST_ITERATIONS as f64),
@@ -47,5 +53,6 @@ pub fn shader_constants() -> [(&'static str, f64); 7] {
         ("ANGLE_ITERATIONS", ANGLE_ITERATIONS as f64),
         ("MIN_SHARE", MIN_SHARE),
         ("MAX_DOUBLED_COSINE", MAX_DOUBLED_COSINE),
+        ("SIDE_TOLERANCE", SIDE_TOLERANCE),
     ]
 }

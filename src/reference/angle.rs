@@ -13,10 +13,25 @@
 //! measured through the bright side (over 180° for a reflex corner, a dark
 //! object's corner), and the bisector points into the bright side. Angles are
 //! in degrees, counter-clockwise from +x with y up, as the masks are.
+//!
+//! Which side is bright is the corner's type's: of the two bisectors, the
+//! convex one between the rays and its opposite, the one that faces the
+//! type's bright quadrants ([`CornerType::bright_direction_degrees`]). The
+//! edges' mean gradients decide only where the type faces neither (within
+//! [`SIDE_TOLERANCE`] of square): they are the weaker witness, because in
+//! doubled-angle form both sides of a thin line, or of a small spot, fall
+//! into one edge, whose gradients then cancel and whose mean's sign is
+//! noise; the type's mask compares the quadrants' grey levels over the
+//! whole mask. (Five photos, reference backend: the mean-gradient rule put
+//! 56 of 143 one-quadrant corners over 180° and 21 of 244 three-quadrant
+//! ones under it, mostly bright spots and line ends; BENCHMARKS.md.)
 
 use crate::corner::CornerAngle;
+use crate::masks::CornerType;
 use crate::plane::Plane;
-use crate::refinement::{ANGLE_ITERATIONS, APEX_ZONE, MAX_DOUBLED_COSINE, MIN_SHARE};
+use crate::refinement::{
+    ANGLE_ITERATIONS, APEX_ZONE, MAX_DOUBLED_COSINE, MIN_SHARE, SIDE_TOLERANCE,
+};
 use crate::symmetry::TIE_TOLERANCE;
 
 /// A window pixel with a gradient.
@@ -109,14 +124,16 @@ fn edge_of(v: [f64; 2], a: [f64; 2], b: [f64; 2]) -> Option<usize> {
     }
 }
 
-/// The angle of the corner detected at pixel (column, row), whose apex is at
-/// `apex` (offsets from that pixel, image axes), from a window of `radius`.
+/// The angle of the corner of type `corner_type` detected at pixel (column,
+/// row), whose apex is at `apex` (offsets from that pixel, image axes), from
+/// a window of `radius`.
 pub fn corner_angle(
     gradient: &Plane<[f64; 2]>,
     column: i64,
     row: i64,
     radius: u32,
     apex: (f64, f64),
+    corner_type: CornerType,
 ) -> Option<CornerAngle> {
     let r = radius as i64;
     let mut pixels = Vec::new();
@@ -213,7 +230,15 @@ pub fn corner_angle(
         return None;
     }
     let b = normalized(sum);
-    let (opening, bisector) = if dot(n1, b) > 0.0 && dot(n2, b) > 0.0 {
+    // The type's bright direction in image axes (rows grow downward).
+    let bright = corner_type.bright_direction_degrees().to_radians();
+    let facing = dot(b, [bright.cos(), -bright.sin()]);
+    let convex = if facing.abs() > SIDE_TOLERANCE {
+        facing > 0.0
+    } else {
+        dot(n1, b) > 0.0 && dot(n2, b) > 0.0
+    };
+    let (opening, bisector) = if convex {
         (between, b)
     } else {
         (360.0 - between, [-b[0], -b[1]])

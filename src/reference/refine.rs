@@ -112,7 +112,7 @@ pub fn refine(corners: &mut [Corner], gradient: &Plane<[f64; 2]>, radius: u32) {
         let (column, row) = (c.x as i64, c.y as i64);
         let (x, y) = refine_point(gradient, column, row, radius);
         let apex = (x - column as f64, y - row as f64);
-        c.angle = super::angle::corner_angle(gradient, column, row, radius, apex);
+        c.angle = super::angle::corner_angle(gradient, column, row, radius, apex, c.corner_type);
         c.x = x as f32;
         c.y = y as f32;
     }
