@@ -533,9 +533,9 @@ fn run_optcorner(
     }
     {
         eprintln!(
-            "| σ | matched corners with an angle | median opening error ° | 90th percentile ° |"
+            "| σ | matched corners with an angle | median opening error ° | 90th percentile ° | across the wrong side (error > 90°) |"
         );
-        eprintln!("|---|---:|---:|---:|");
+        eprintln!("|---|---:|---:|---:|---:|");
         for (sigma, errors) in &mut angle_errors {
             errors.sort_by(f64::total_cmp);
             let at = |q: f64| {
@@ -545,10 +545,11 @@ fn run_optcorner(
                     .unwrap_or(f64::NAN)
             };
             eprintln!(
-                "| {sigma} | {} | {:.1} | {:.1} |",
+                "| {sigma} | {} | {:.1} | {:.1} | {} |",
                 errors.len(),
                 at(0.5),
-                at(0.9)
+                at(0.9),
+                errors.iter().filter(|&&e| e > 90.0).count()
             );
         }
     }
