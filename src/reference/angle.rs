@@ -17,13 +17,13 @@
 //! Which side is bright is the corner's type's: of the two bisectors, the
 //! convex one between the rays and its opposite, the one that faces the
 //! type's bright quadrants ([`CornerType::bright_direction_degrees`]). The
-//! edges' mean gradients decide only where the type faces neither (within
-//! [`SIDE_TOLERANCE`] of square): they are the weaker witness, because in
-//! doubled-angle form both sides of a thin line, or of a small spot, fall
-//! into one edge, whose gradients then cancel and whose mean's sign is
-//! noise; the type's mask compares the quadrants' grey levels over the
-//! whole mask. (Five photos, reference backend: the mean-gradient rule put
-//! 56 of 143 one-quadrant corners over 180° and 21 of 244 three-quadrant
+//! edges' mean gradients decide only where the bisector lies square to
+//! that direction (within [`SIDE_TOLERANCE`]): they are the weaker
+//! witness, because in doubled-angle form both sides of a thin line, or of
+//! a small spot, fall into one edge, whose gradients then cancel and whose
+//! mean's sign is noise; the type's mask compares the quadrants' grey
+//! levels over the whole mask. (Five photos, both backends: the mean-gradient rule put
+//! 57 of 146 one-quadrant corners over 180° and 18 of 247 three-quadrant
 //! ones under it, mostly bright spots and line ends; BENCHMARKS.md.)
 
 use crate::corner::CornerAngle;
