@@ -52,7 +52,14 @@ pub(crate) fn merge_and_sort(corners: &mut Vec<Corner>) {
             // In one order whatever order the corners came in, so the sums
             // in `mean_of` round alike.
             group.sort_by(in_total_order);
-            mean_of(&group)
+            let mut corner = mean_of(&group);
+            if !corner
+                .angle
+                .is_some_and(|a| angle_fits_type(a, corner.corner_type))
+            {
+                corner.angle = None;
+            }
+            corner
         })
         .collect();
     merged.sort_by(|a, b| {
@@ -65,6 +72,21 @@ pub(crate) fn merge_and_sort(corners: &mut Vec<Corner>) {
             .then(angle_key(a).1.total_cmp(&angle_key(b).1))
     });
     *corners = merged;
+}
+
+/// Whether an opening angle can be the corner of its type's wedge: under
+/// 180° for one bright quadrant (types 1–4), over 180° for three (9–12),
+/// any for two. The angle is measured through the side the type's bright
+/// quadrants face, from the two edges the window's gradients split into;
+/// where it still contradicts the type, the window held more than those
+/// two edges (a junction, clutter), and the two kept are not this corner's
+/// wedge, so no angle is given.
+pub fn angle_fits_type(angle: CornerAngle, corner_type: CornerType) -> bool {
+    match corner_type.quadrant_count() {
+        1 => angle.opening_degrees < 180.0,
+        3 => angle.opening_degrees > 180.0,
+        _ => true,
+    }
 }
 
 /// The last cut of every backend, on a list sorted strongest first: the

@@ -182,6 +182,11 @@ impl CornerType {
         CornerType::ALL.get((k as usize).checked_sub(1)?).copied()
     }
 
+    /// How many quadrants hold the cone: 1 (types 1–4), 2 (5–8) or 3 (9–12).
+    pub fn quadrant_count(self) -> u32 {
+        (self.number() - 1) / 4 + 1
+    }
+
     /// Whether quadrant `q` holds the cone in this type.
     pub fn is_cone(self, q: Quadrant) -> bool {
         let k = self.number() as usize - 1;

@@ -96,3 +96,43 @@ fn sliver_tips_and_spots_open_through_the_bright_side_on_both_backends() {
         }
     }
 }
+
+/// Overlapping blocks make T-junctions and clutter, where the window holds
+/// more than one corner's two edges: no listed angle says the other side
+/// of 180° from its type (one bright quadrant under, three over), on both
+/// backends; the corners there keep their types and lose only the angle.
+#[test]
+fn no_listed_angle_contradicts_its_type() {
+    for detector in both_backends(DetectorConfig::default()) {
+        let (mut with_angle, mut without) = (0, 0);
+        for seed in 0..4 {
+            let image = common::random_blocks(257, 193, 40 + seed);
+            for c in detector.detect(&image).unwrap() {
+                let Some(angle) = c.angle else {
+                    without += 1;
+                    continue;
+                };
+                with_angle += 1;
+                assert!(
+                    optcorner::corner::angle_fits_type(angle, c.corner_type),
+                    "{:?}: type {} at ({}, {}) opens {}°",
+                    detector.backend(),
+                    c.corner_type.number(),
+                    c.x,
+                    c.y,
+                    angle.opening_degrees
+                );
+            }
+        }
+        assert!(
+            with_angle > 50,
+            "{:?}: {with_angle} angles",
+            detector.backend()
+        );
+        assert!(
+            without > 0,
+            "{:?}: no corner without an angle",
+            detector.backend()
+        );
+    }
+}
