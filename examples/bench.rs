@@ -495,7 +495,7 @@ fn run_optcorner(
     let default = Detector::new(config, backend)?;
     let ranking = Detector::new(
         DetectorConfig {
-            threshold_relative: 0.0,
+            threshold_relative: Some(0.0),
             threshold_absolute: 0.0,
             evidence_noise_multiple: 0.0,
             max_corners: None,

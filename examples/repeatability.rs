@@ -146,7 +146,7 @@ fn detect(
         _ => return Err(format!("--preset must be default or paper, got {preset}").into()),
     };
     let mut config = DetectorConfig {
-        threshold_relative: 0.0,
+        threshold_relative: Some(0.0),
         threshold_absolute: 0.0,
         evidence_noise_multiple: 0.0,
         max_corners: None,

@@ -39,15 +39,19 @@ pub enum EdgeThresholds {
     /// From the image's own gradient magnitudes |g| (after smoothing), so
     /// that `a·I + b` gives the edges of `I`:
     ///
-    /// - the noise level σ̂ is the median |g| over 1.1774 (the median of
-    ///   the magnitude of a 2-D Gaussian vector of per-component σ): most
-    ///   pixels of an image are not on an edge;
+    /// - the noise level σ̂ is the σ of one gradient component that the
+    ///   image's pixel noise gives: the pixel noise is the median of
+    ///   |N ∗ I| over 6·0.6745, N Immerkær's 3×3 Laplacian difference
+    ///   `[[1, −2, 1], [−2, 4, −2], [1, −2, 1]]` (0 on planes and quadrics,
+    ///   gain 6 on white noise, so texture and edges barely move it), times
+    ///   [`DetectorConfig::gradient_noise_gain`], the smoothing and Sobel
+    ///   kernels' L2 norm;
     /// - `high = max(noise_multiple · σ̂, contrast_fraction · g₉₉)`, with
     ///   g₉₉ the 99th percentile of |g| (the strong edges' scale);
     /// - `low = low_ratio · high`.
     ///
     /// Both quantiles are taken over the pixels at even columns and rows of
-    /// the image, a quarter of them (which on the GPU costs a quarter of the
+    /// the image (the mask's only where its window lies inside), a quarter of them (which on the GPU costs a quarter of the
     /// atomics; the benchmark's figures moved by at most 0.002).
     ///
     /// The first term keeps noise from becoming edges (on pure Gaussian
@@ -161,8 +165,15 @@ pub struct DetectorConfig {
     /// Candidates need `S ≥ threshold_relative · max S` (paper §7 step 2),
     /// `S` the score (the cornerness `C` when
     /// [`evidence_weight`](Self::evidence_weight) is 0). A fraction in
-    /// `[0, 1]`; default 0.3 (the paper's 0.5 is for `C`).
-    pub threshold_relative: f64,
+    /// `[0, 1]`; default `None`, which is
+    /// [`THRESHOLD_RELATIVE_DEFAULT`] (the paper's 0.5 is for `C`), or
+    /// [`THRESHOLD_RELATIVE_WITH_MAX_CORNERS`] where
+    /// [`max_corners`](Self::max_corners) is set: as in OpenCV's
+    /// `goodFeaturesToTrack`, the relative threshold is then a floor far
+    /// below the best and `max_corners` cuts the list, so that asking for
+    /// N gives the N strongest where the image holds N (see
+    /// [`relative_threshold`](Self::relative_threshold)).
+    pub threshold_relative: Option<f64>,
     /// Candidates also need `C ≥ threshold_absolute`, in response units
     /// (grey levels × mask weight). Default 0 (off).
     pub threshold_absolute: f64,
@@ -199,8 +210,9 @@ pub struct DetectorConfig {
     /// `evidence_weight` > 0). Default 1.5.
     pub evidence_sigma: f64,
     /// With `evidence_weight` > 0, candidates also need `√λ₂ ≥ K·σ̂`, σ̂ the
-    /// image's gradient noise level (median |g| / 1.1774, as the adaptive
-    /// Canny thresholds estimate it). Default 2 (0: off).
+    /// image's gradient noise level (the pixel noise from Immerkær's mask
+    /// in the gradient's units, as the adaptive Canny thresholds estimate
+    /// it: see [`EdgeThresholds::Adaptive`]). Default 2 (0: off).
     pub evidence_noise_multiple: f64,
     /// With `evidence_weight` > 0, candidates also need `√(λ₂/λ₁) ≥ R`, the
     /// structure tensor's eigenvalues `λ₁ ≥ λ₂`: a contrast-free test that
@@ -247,6 +259,13 @@ pub struct DetectorConfig {
     pub tile_size: Option<u32>,
 }
 
+/// [`DetectorConfig::threshold_relative`] when it and `max_corners` are
+/// unset.
+pub const THRESHOLD_RELATIVE_DEFAULT: f64 = 0.3;
+/// [`DetectorConfig::threshold_relative`] when it is unset and
+/// `max_corners` is set: OpenCV's customary quality level.
+pub const THRESHOLD_RELATIVE_WITH_MAX_CORNERS: f64 = 0.01;
+
 impl Default for DetectorConfig {
     fn default() -> Self {
         DetectorConfig {
@@ -254,7 +273,7 @@ impl Default for DetectorConfig {
             z: PAPER_Z,
             cone_reference: ConeReference::Symmetric,
             zero_mean: true,
-            threshold_relative: 0.3,
+            threshold_relative: None,
             threshold_absolute: 0.0,
             canny: CannyConfig::default(),
             edge_radius: 2,
@@ -284,7 +303,7 @@ impl DetectorConfig {
             half_size: PAPER_HALF_SIZE,
             cone_reference: ConeReference::Paper,
             zero_mean: false,
-            threshold_relative: 0.5,
+            threshold_relative: Some(0.5),
             edge_radius: 0,
             edge_gate: true,
             angle_gate: true,
@@ -328,11 +347,46 @@ impl DetectorConfig {
                 .max(evidence)
     }
 
+    /// The relative threshold a run uses: [`threshold_relative`] where it
+    /// is set, else [`THRESHOLD_RELATIVE_WITH_MAX_CORNERS`] where
+    /// [`max_corners`] is, else [`THRESHOLD_RELATIVE_DEFAULT`].
+    ///
+    /// [`threshold_relative`]: Self::threshold_relative
+    /// [`max_corners`]: Self::max_corners
+    pub fn relative_threshold(&self) -> f64 {
+        match (self.threshold_relative, self.max_corners) {
+            (Some(t), _) => t,
+            (None, Some(_)) => THRESHOLD_RELATIVE_WITH_MAX_CORNERS,
+            (None, None) => THRESHOLD_RELATIVE_DEFAULT,
+        }
+    }
+
     /// The 1-D Gaussian kernel for Canny's smoothing: radius `ceil(3σ)`,
     /// weights summing to 1; element `radius` is the centre.
     pub fn gaussian_kernel(&self) -> Vec<f64> {
         let sigma = self.canny.sigma;
         gaussian_weights(sigma, (3.0 * sigma).ceil() as u32)
+    }
+
+    /// The σ of one component of Canny's gradient (Gaussian smoothing,
+    /// then Sobel / 8) over white noise of unit σ: the 2-D kernel's L2
+    /// norm. It is separable, `s ⊗ d` with `s` the Gaussian convolved with
+    /// `[1, 2, 1] / 4` and `d` with `[-1, 0, 1] / 2`, so the norm is
+    /// `‖s‖ · ‖d‖`. It turns the pixel noise into the noise level the
+    /// Canny rule and the evidence floor read (borders aside, where the
+    /// clamped pixels repeat).
+    pub fn gradient_noise_gain(&self) -> f64 {
+        let gaussian = self.gaussian_kernel();
+        let norm = |taps: [f64; 3]| {
+            let mut out = vec![0.0; gaussian.len() + 2];
+            for (i, g) in gaussian.iter().enumerate() {
+                for (j, t) in taps.iter().enumerate() {
+                    out[i + j] += g * t;
+                }
+            }
+            out.iter().map(|v| v * v).sum::<f64>().sqrt()
+        };
+        norm([0.25, 0.5, 0.25]) * norm([-0.5, 0.0, 0.5])
     }
 
     /// The 1-D window of the corner evidence's structure tensor (see
@@ -380,7 +434,7 @@ impl GateParams {
     pub fn new(config: &DetectorConfig) -> GateParams {
         let cos = config.angle_tolerance_degrees.to_radians().cos();
         GateParams {
-            threshold_relative: config.threshold_relative,
+            threshold_relative: config.relative_threshold(),
             threshold_absolute: config.threshold_absolute,
             edge_radius: config.edge_radius,
             angle_cos2: cos * cos,

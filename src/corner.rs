@@ -66,13 +66,35 @@ pub(crate) fn merge_and_sort(corners: &mut Vec<Corner>) {
     *corners = merged;
 }
 
+/// How long one image's list was before each of its last cuts, and what
+/// ended it: the JSON's `"counts"`, Python's `detect_with_counts`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct ListCounts {
+    /// Corners that passed every test of the detector (the thresholds, the
+    /// evidence floor, the gates, the suppression), refined and merged.
+    pub passed: usize,
+    /// Of those, the ones the spacing at `nms_radius` kept.
+    pub spaced: usize,
+    /// Of those, the ones the spread over `cell_size` cells kept (all of
+    /// them without a grid).
+    pub spread: usize,
+    /// The ones listed: at most `max_corners` of those.
+    pub listed: usize,
+    /// What ended the list: `"max_corners"` where it cut the list, else
+    /// `"passed"` (every corner that passed the detector's tests, spaced and
+    /// spread, is listed: a longer list needs lower thresholds).
+    pub limit: &'static str,
+}
+
 /// The last cut of every backend, on a list sorted strongest first: the
 /// spacing of [`space_out`] at [`DetectorConfig::nms_radius`], then the
 /// spread over the grid of [`DetectorConfig::cell_size`], then
 /// [`DetectorConfig::max_corners`]. A corner's cell is the one holding its
-/// pixel (pixel `i` spans `[i − ½, i + ½)`).
-pub(crate) fn keep_strongest(corners: &mut Vec<Corner>, config: &DetectorConfig) {
+/// pixel (pixel `i` spans `[i − ½, i + ½)`). Returns how many each cut kept.
+pub(crate) fn keep_strongest(corners: &mut Vec<Corner>, config: &DetectorConfig) -> ListCounts {
+    let passed = corners.len();
     space_out(corners, config.nms_radius);
+    let spaced = corners.len();
     if let Some(size) = config.cell_size {
         let cell = |v: f32| ((f64::from(v) + 0.5) / f64::from(size)).floor() as i64;
         let mut kept = std::collections::HashMap::<(i64, i64), u32>::new();
@@ -82,8 +104,20 @@ pub(crate) fn keep_strongest(corners: &mut Vec<Corner>, config: &DetectorConfig)
             *n <= config.max_per_cell
         });
     }
+    let spread = corners.len();
     if let Some(k) = config.max_corners {
         corners.truncate(k);
+    }
+    ListCounts {
+        passed,
+        spaced,
+        spread,
+        listed: corners.len(),
+        limit: if corners.len() < spread {
+            "max_corners"
+        } else {
+            "passed"
+        },
     }
 }
 

@@ -239,11 +239,15 @@ pub static KNOBS: &[Knob] = &[
         value_name: "F",
         unit: "",
         doc: "Candidates need S ≥ F·max S, S the score: the cornerness C unless \
-              evidence_weight (paper §7 step 2).",
+              evidence_weight (paper §7 step 2). Unset: 0.3, or 0.01 where max_corners \
+              is set (OpenCV's rule: F a floor, max_corners the cut).",
         kind: FRACTION,
-        unset: None,
-        get: |c| KnobValue::Number(c.threshold_relative),
-        set: |c, v| c.threshold_relative = v.number().unwrap_or(f64::NAN),
+        unset: Some("auto"),
+        get: |c| {
+            c.threshold_relative
+                .map_or(KnobValue::Unset, KnobValue::Number)
+        },
+        set: |c, v| c.threshold_relative = v.is_set().then(|| v.number().unwrap_or(f64::NAN)),
     },
     Knob {
         name: "threshold_absolute",
@@ -332,7 +336,8 @@ pub static KNOBS: &[Knob] = &[
         value_name: "K",
         unit: "",
         doc: "Canny, adaptive thresholds: high ≥ K × the image's gradient noise level \
-              (median |g| / 1.1774).",
+              (pixel noise median |N∗I| / (6·0.6745), N Immerkær's 3×3 mask, × the \
+              Gaussian+Sobel kernels' L2 norm).",
         kind: NON_NEGATIVE,
         unset: Some("none (absolute)"),
         get: |c| adaptive_field(c, 0),
@@ -444,7 +449,7 @@ pub static KNOBS: &[Knob] = &[
         value_name: "K",
         unit: "",
         doc: "With evidence_weight > 0, candidates need √λ₂ ≥ K × the image's gradient \
-              noise level (median |g| / 1.1774).",
+              noise level (as for canny_noise_multiple).",
         kind: NON_NEGATIVE,
         unset: None,
         get: |c| KnobValue::Number(c.evidence_noise_multiple),
@@ -537,7 +542,8 @@ pub static KNOBS: &[Knob] = &[
         aliases: &[],
         value_name: "N",
         unit: "corners",
-        doc: "Keep at most N corners per image, strongest first.",
+        doc: "Keep at most N corners per image, strongest first: the N strongest of \
+              those that pass every test, where the image holds N (see threshold_relative).",
         kind: KnobKind::Whole {
             min: 1,
             max: usize::MAX as u64,

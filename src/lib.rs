@@ -52,7 +52,7 @@ pub mod submask;
 pub mod symmetry;
 
 pub use config::{CannyConfig, DetectorConfig, EdgeThresholds, EdgeThresholdsUsed};
-pub use corner::{Corner, CornerAngle};
+pub use corner::{Corner, CornerAngle, ListCounts};
 pub use error::Error;
 pub use input::{AsGrayInput, GrayInput, Pixels};
 pub use knobs::{Knob, KnobValue};
@@ -145,6 +145,38 @@ impl Detector {
         match &self.engine {
             Engine::Gpu(g) => g.detect_with_thresholds(&input),
             Engine::Reference(r) => r.detect_with_thresholds(&input),
+        }
+    }
+
+    /// [`detect_with_thresholds`](Self::detect_with_thresholds), and how
+    /// long the list was before each of its last cuts and what ended it
+    /// (see [`ListCounts`]).
+    pub fn detect_with_counts(
+        &self,
+        image: &impl AsGrayInput,
+    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed, ListCounts), Error> {
+        self.detect_counted(&image.as_gray_input(), None)
+    }
+
+    /// [`detect_with_counts`](Self::detect_with_counts) within a region of
+    /// interest (see [`detect_masked`](Self::detect_masked)).
+    pub fn detect_masked_with_counts<'m>(
+        &self,
+        image: &impl AsGrayInput,
+        roi: impl Into<Roi<'m>>,
+    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed, ListCounts), Error> {
+        let roi = roi.into();
+        self.detect_counted(&image.as_gray_input(), Some(&roi))
+    }
+
+    fn detect_counted(
+        &self,
+        input: &GrayInput,
+        roi: Option<&Roi>,
+    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed, ListCounts), Error> {
+        match &self.engine {
+            Engine::Gpu(g) => g.detect_counted(input, roi),
+            Engine::Reference(r) => r.detect_counted(input, roi),
         }
     }
 

@@ -171,3 +171,80 @@ fn a_dim_soft_scene_keeps_its_corners() {
         }
     }
 }
+
+/// The noise level is the sensor noise, read in the units of Canny's
+/// gradient: on flat grey and on a smooth texture of 40 grey levels'
+/// amplitude, each with Gaussian noise σ added, `noise_level /
+/// gradient_noise_gain` reads σ within 6 %. The median |g| read the
+/// texture (there σ 2 read about 30 times too high).
+#[test]
+fn the_noise_level_is_the_noise_not_the_texture() {
+    let gain = DetectorConfig::default().gradient_noise_gain();
+    let (width, height) = (256usize, 256usize);
+    for detector in detectors() {
+        for textured in [false, true] {
+            let values: Vec<f64> = (0..width * height)
+                .map(|i| {
+                    let (x, y) = ((i % width) as f64, (i / width) as f64);
+                    let texture = 40.0 * (x / 3.0).sin() * (y / 4.0).sin();
+                    128.0 + if textured { texture } else { 0.0 }
+                })
+                .collect();
+            for sigma in [2.0, 8.0, 32.0] {
+                let image = to_u8(
+                    &values,
+                    width as u32,
+                    height as u32,
+                    sigma,
+                    40 + sigma as u64,
+                );
+                let (_, used) = detector.detect_with_thresholds(&image).unwrap();
+                let read = used.noise_level.expect("adaptive thresholds") / gain;
+                println!(
+                    "{:?}: textured {textured}, σ {sigma}: reads {read:.3}",
+                    detector.backend()
+                );
+                assert!(
+                    (read / sigma - 1.0).abs() <= 0.06,
+                    "{:?}: textured {textured}, σ {sigma}: noise read as {read}",
+                    detector.backend()
+                );
+            }
+        }
+    }
+}
+
+/// The gain from pixel noise to the noise of one component of Canny's
+/// gradient is the kernels' L2 norm: on white noise, the σ of the f64
+/// gradient's components over the interior is it within 2 %.
+#[test]
+fn the_gradient_noise_gain_is_the_gradient_noise_per_pixel_noise() {
+    let config = DetectorConfig::default();
+    let (width, height) = (300usize, 300usize);
+    let mut rng = common::rng(5);
+    let mut gauss = move || {
+        use rand::Rng;
+        let (u1, u2): (f64, f64) = (rng.random::<f64>().max(1e-12), rng.random());
+        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+    };
+    let data = (0..width * height).map(|_| gauss()).collect();
+    let image = optcorner::plane::Plane::new(width, height, data);
+    let gradient =
+        optcorner::reference::sobel::smoothed_gradient(&image, &config.gaussian_kernel());
+    let margin = 10;
+    let mut sum = 0.0;
+    let mut count = 0.0;
+    for r in margin..height - margin {
+        for c in margin..width - margin {
+            let g = gradient.data[r * width + c];
+            sum += g[0] * g[0] + g[1] * g[1];
+            count += 2.0;
+        }
+    }
+    let measured = (sum / count).sqrt();
+    let gain = config.gradient_noise_gain();
+    assert!(
+        (measured / gain - 1.0).abs() <= 0.02,
+        "gradient noise {measured} per unit pixel noise, gain {gain}"
+    );
+}

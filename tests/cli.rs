@@ -67,6 +67,7 @@ fn read_output(path: &Path, image: &str) -> Vec<JsonCorner> {
         keys,
         [
             "corners",
+            "counts",
             "height",
             "image",
             "orientation",
@@ -74,6 +75,19 @@ fn read_output(path: &Path, image: &str) -> Vec<JsonCorner> {
             "width"
         ]
     );
+    let counts = &v["counts"];
+    let count = |key: &str| counts[key].as_u64().expect("counts are whole numbers");
+    assert_eq!(
+        count("listed"),
+        v["corners"].as_array().unwrap().len() as u64
+    );
+    assert!(count("passed") >= count("spaced") && count("spaced") >= count("spread"));
+    assert!(count("spread") >= count("listed"));
+    assert_eq!(counts["max_corners"], v["parameters"]["max_corners"]);
+    let cut = counts["max_corners"]
+        .as_u64()
+        .is_some_and(|n| count("spread") > n);
+    assert_eq!(counts["limit"], if cut { "max_corners" } else { "passed" });
     assert_eq!(v["image"], image);
     assert_eq!(v["orientation"], 1, "a PNG without EXIF: no transform");
     assert_eq!(v["width"], 320);
@@ -111,8 +125,12 @@ fn read_output(path: &Path, image: &str) -> Vec<JsonCorner> {
 }
 
 fn detect_sample(backend: &str, dir: &TempDir) -> Output {
+    detect_sample_with(backend, dir, &[])
+}
+
+fn detect_sample_with(backend: &str, dir: &TempDir, more: &[&str]) -> Output {
     let out = dir.path().join("out");
-    run(&[
+    let mut args = vec![
         "detect",
         SAMPLE,
         "--out",
@@ -121,7 +139,37 @@ fn detect_sample(backend: &str, dir: &TempDir) -> Output {
         "json",
         "--backend",
         backend,
-    ])
+    ];
+    args.extend_from_slice(more);
+    run(&args)
+}
+
+/// Each image's `"counts"` say how many corners passed, what each last cut
+/// kept and what ended the list: with `--max-corners 5` the cap, and the
+/// relative threshold then 0.01 (unset: "auto"); without it every corner
+/// that passed, at 0.3.
+#[test]
+fn counts_say_what_ended_the_list() {
+    let dir = TempDir::new("counts");
+    let o = detect_sample_with("reference", &dir, &["--max-corners", "5"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let path = dir.path().join("out/blocks.json");
+    assert_eq!(read_output(&path, SAMPLE).len(), 5);
+    let v = common::cli::read_json(&path);
+    assert_eq!(v["counts"]["limit"], "max_corners");
+    assert_eq!(v["counts"]["threshold_relative"], 0.01);
+    assert_eq!(
+        v["parameters"]["threshold_relative"],
+        serde_json::Value::Null
+    );
+    let dir = TempDir::new("counts-all");
+    let o = detect_sample_with("reference", &dir, &["--threshold-relative", "0.3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let path = dir.path().join("out/blocks.json");
+    read_output(&path, SAMPLE);
+    let v = common::cli::read_json(&path);
+    assert_eq!(v["counts"]["limit"], "passed");
+    assert_eq!(v["counts"]["threshold_relative"], 0.3);
 }
 
 /// The vertices of the polygons drawn in `examples/data/blocks.png`, in

@@ -39,7 +39,7 @@ fn evidence_config() -> DetectorConfig {
         edge_gate: false,
         angle_gate: false,
         refine_radius: 3,
-        threshold_relative: 0.0,
+        threshold_relative: Some(0.0),
         ..DetectorConfig::default()
     }
 }
@@ -127,13 +127,13 @@ fn both_backends_give_the_same_corners_with_the_evidence_knobs() {
             ..DetectorConfig::default().canny
         },
         evidence_noise_multiple: 2.0,
-        threshold_relative: 0.1,
+        threshold_relative: Some(0.1),
         ..evidence_config()
     };
     // Above the weakest scores, where f32 rounding can reorder near-ties
     // or flip a suppression between them.
     let evidence = DetectorConfig {
-        threshold_relative: 0.1,
+        threshold_relative: Some(0.1),
         ..evidence_config()
     };
     let configs = [
@@ -143,7 +143,7 @@ fn both_backends_give_the_same_corners_with_the_evidence_knobs() {
             evidence_sigma: 2.2,
             evidence_min_ratio: 0.1,
             evidence_noise_multiple: 2.0,
-            threshold_relative: 0.2,
+            threshold_relative: Some(0.2),
             ..evidence
         },
         DetectorConfig {

@@ -144,21 +144,22 @@ fn check_stages_within(
     checked.push(Stage::Sobel);
 
     let gpu_gradient = f64_plane(&gpu.gradient);
-    // The histogram (adaptive thresholds, or the evidence floor): of the
-    // GPU's gradient, exactly; the rule's thresholds and noise level from
-    // it within f32 rounding (absolute thresholds keep the given ones).
+    // The histograms (adaptive thresholds, or the evidence floor): of the
+    // GPU's gradient and of Immerkær's mask over the GPU's image, exactly
+    // (the mask's sums of whole multiples are exact in f32 in the twin's
+    // order); the rule's thresholds and noise level from them within f32
+    // rounding (absolute thresholds keep the given ones).
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-5 * a.abs().max(b.abs()) + 1e-12;
     let noise_level = if Stage::GradientHistogram.runs_with(&config) {
         assert_eq!(
             gpu.histogram,
-            gradient_histogram::histogram(&gpu_gradient),
+            gradient_histogram::histogram(&gpu_gradient, &image),
             "gradient histogram at {size:?}"
         );
         checked.push(Stage::GradientHistogram);
-        let rule = edge_thresholds::edge_thresholds(&gpu.histogram, &config.canny.thresholds);
-        let noise = edge_thresholds::edge_thresholds(&gpu.histogram, &EdgeThresholds::ADAPTIVE)
-            .noise_level
-            .unwrap();
+        let gain = config.gradient_noise_gain();
+        let rule = edge_thresholds::edge_thresholds(&gpu.histogram, &config.canny.thresholds, gain);
+        let noise = edge_thresholds::noise_level(&gpu.histogram, gain);
         let (g, r) = (gpu.edge_thresholds, rule);
         assert!(
             close(g.low, r.low) && close(g.high, r.high),

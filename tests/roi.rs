@@ -127,7 +127,7 @@ fn the_relative_threshold_follows_the_maximum_within_the_region() {
     });
     let right = image::GrayImage::from_fn(w, h, |x, _| image::Luma([u8::from(x >= 80)]));
     let config = DetectorConfig {
-        threshold_relative: 0.5,
+        threshold_relative: Some(0.5),
         ..DetectorConfig::default()
     };
     for detector in common::both_backends(config) {

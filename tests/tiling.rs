@@ -113,7 +113,7 @@ fn hysteresis_crosses_tiles() {
     // computed). The step's gradient peaks near 0.4 of its contrast, so
     // these thresholds make it strong only where its contrast is over 30.
     let base = DetectorConfig {
-        threshold_relative: 0.05,
+        threshold_relative: Some(0.05),
         edge_gate: true,
         canny: optcorner::CannyConfig {
             thresholds: optcorner::EdgeThresholds::Absolute {
@@ -209,6 +209,11 @@ fn tiles_give_the_untiled_edge_thresholds() {
         let (_, expected) = whole
             .detect_with_thresholds(&image.as_gray_input())
             .unwrap();
+        // Uniform noise of σ 255 / √12: Immerkær's mask reads it in every tile.
+        assert!(
+            expected.noise_level.is_some_and(|n| n > 0.0),
+            "{expected:?}"
+        );
         for tile in [16, 37, 64] {
             let tiled = GpuDetector::new(DetectorConfig {
                 tile_size: Some(tile),

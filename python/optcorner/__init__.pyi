@@ -27,6 +27,18 @@ class NoAdapterError(RuntimeError):
     """No GPU adapter was found; ``apt-get install mesa-vulkan-drivers``
     gives a software one, and ``backend="reference"`` needs none."""
 
+class Counts(TypedDict):
+    """How long one image's list was before each of its last cuts, as the
+    CLI's JSON ``"counts"``."""
+
+    passed: int
+    spaced: int
+    spread: int
+    listed: int
+    max_corners: Optional[int]
+    threshold_relative: float
+    limit: Literal["max_corners", "passed"]
+
 class Parameters(TypedDict):
     """The knob values: the CLI's JSON ``"parameters"`` object (every key a
     knob of ``KNOBS``, in its order; a test checks the two agree)."""
@@ -35,7 +47,7 @@ class Parameters(TypedDict):
     z: float
     cone_reference: Literal["paper", "symmetric"]
     zero_mean: bool
-    threshold_relative: float
+    threshold_relative: Optional[float]
     threshold_absolute: float
     canny_sigma: float
     canny_thresholds: Literal["adaptive", "absolute"]
@@ -78,7 +90,7 @@ class Detector:
         z: float = ...,
         cone_reference: Literal["paper", "symmetric"] = ...,
         zero_mean: bool = ...,
-        threshold_relative: float = ...,
+        threshold_relative: Union[float, None, Literal["auto"]] = ...,
         threshold_absolute: float = ...,
         canny_sigma: float = ...,
         canny_thresholds: Literal["adaptive", "absolute"] = ...,
@@ -118,6 +130,10 @@ class Detector:
         self, image: ImageLike, mask: Optional[MaskLike] = None
     ) -> Tuple[npt.NDArray[np.void], Thresholds]:
         """`detect`, and the Canny thresholds the image ran with."""
+    def detect_with_counts(
+        self, image: ImageLike, mask: Optional[MaskLike] = None
+    ) -> Tuple[npt.NDArray[np.void], Counts]:
+        """`detect`, and how long the list was before each of its last cuts."""
     def detect_many(self, images: Iterable[ImageLike]) -> List[npt.NDArray[np.void]]:
         """`detect` of each image, one detector, the GIL released throughout."""
 

@@ -19,7 +19,7 @@ use pyo3::types::{PyBool, PyDict, PyString};
 use optcorner::knobs::{KnobKind, KNOBS};
 use optcorner::{
     Backend, Corner, CornerType, Detector, DetectorConfig, EdgeThresholdsUsed, GrayInput, Knob,
-    KnobValue, Pixels, Roi,
+    KnobValue, ListCounts, Pixels, Roi,
 };
 
 pyo3::create_exception!(
@@ -387,6 +387,36 @@ fn detect_within(
     }
 }
 
+/// [`detect_within`], and how many corners each of the list's last cuts
+/// kept.
+fn detect_counted_within(
+    detector: &Detector,
+    image: &Image,
+    roi: Option<&OwnedRoi>,
+) -> Result<(Vec<Corner>, EdgeThresholdsUsed, ListCounts), optcorner::Error> {
+    match roi {
+        None => detector.detect_with_counts(&image.input()),
+        Some(r) => detector.detect_masked_with_counts(&image.input(), r.roi()?),
+    }
+}
+
+/// The CLI's `"counts"` object as a dict (see `ListCounts`).
+fn counts_dict<'py>(
+    py: Python<'py>,
+    counts: &ListCounts,
+    config: &DetectorConfig,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("passed", counts.passed)?;
+    d.set_item("spaced", counts.spaced)?;
+    d.set_item("spread", counts.spread)?;
+    d.set_item("listed", counts.listed)?;
+    d.set_item("max_corners", config.max_corners)?;
+    d.set_item("threshold_relative", config.relative_threshold())?;
+    d.set_item("limit", counts.limit)?;
+    Ok(d)
+}
+
 /// Runs `f`, turning a panic into an error (so none crosses into Python).
 fn guarded<T>(f: impl FnOnce() -> Result<T, optcorner::Error>) -> Result<T, PyErr> {
     match catch_unwind(AssertUnwindSafe(f)) {
@@ -495,6 +525,26 @@ impl RawDetector {
         let (corners, used) =
             py.detach(|| guarded(|| detect_within(detector, &image, roi.as_ref())))?;
         Ok((records(py, &corners), thresholds_dict(py, &used)?))
+    }
+
+    /// [`detect`](Self::detect), and the counts of the list's last cuts.
+    #[pyo3(signature = (image, mask=None))]
+    fn detect_counted<'py>(
+        &self,
+        py: Python<'py>,
+        image: &Bound<'py, PyAny>,
+        mask: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<(Bound<'py, PyArray1<u8>>, Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+        let image = image_from_any(image)?;
+        let roi = mask.map(OwnedRoi::from_any).transpose()?;
+        let detector = &self.detector;
+        let (corners, used, counts) =
+            py.detach(|| guarded(|| detect_counted_within(detector, &image, roi.as_ref())))?;
+        Ok((
+            records(py, &corners),
+            thresholds_dict(py, &used)?,
+            counts_dict(py, &counts, detector.config())?,
+        ))
     }
 
     /// [`detect`](Self::detect), and the seconds spent in the library's

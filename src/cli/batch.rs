@@ -27,12 +27,14 @@ use std::sync::{mpsc, Arc, Mutex, RwLock};
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use optcorner::{Backend, Corner, Detector, DetectorConfig, EdgeThresholdsUsed, Error, Roi};
+use optcorner::{
+    Backend, Corner, Detector, DetectorConfig, EdgeThresholdsUsed, Error, ListCounts, Roi,
+};
 
 use super::decode::{decode, decode_mask, Gray, MaskImage};
 use super::detect::Format;
 use super::inputs::Input;
-use super::output::{self, AtomicFile, CornerOut, ImageOut};
+use super::output::{self, AtomicFile, CornerOut, CountsOut, ImageOut};
 use super::params::Parameters;
 use super::{overlay, report_error};
 
@@ -150,7 +152,7 @@ pub struct Engine {
 }
 
 /// An image's corners and the Canny thresholds it ran with.
-type Detected = (Vec<Corner>, EdgeThresholdsUsed);
+type Detected = (Vec<Corner>, EdgeThresholdsUsed, ListCounts);
 
 impl Engine {
     pub fn new(detector: Detector, config: DetectorConfig) -> Result<Engine, String> {
@@ -188,12 +190,12 @@ impl Engine {
         let result = match self.hooks.detect_call(&detector) {
             Some(simulated) => Err(simulated),
             None => match (gray, roi) {
-                (Gray::U8(i), None) => detector.detect_with_thresholds(i),
-                (Gray::U16(i), None) => detector.detect_with_thresholds(i),
-                (Gray::F32(i), None) => detector.detect_with_thresholds(i),
-                (Gray::U8(i), Some(r)) => detector.detect_masked_with_thresholds(i, r),
-                (Gray::U16(i), Some(r)) => detector.detect_masked_with_thresholds(i, r),
-                (Gray::F32(i), Some(r)) => detector.detect_masked_with_thresholds(i, r),
+                (Gray::U8(i), None) => detector.detect_with_counts(i),
+                (Gray::U16(i), None) => detector.detect_with_counts(i),
+                (Gray::F32(i), None) => detector.detect_with_counts(i),
+                (Gray::U8(i), Some(r)) => detector.detect_masked_with_counts(i, r),
+                (Gray::U16(i), Some(r)) => detector.detect_masked_with_counts(i, r),
+                (Gray::F32(i), Some(r)) => detector.detect_masked_with_counts(i, r),
             },
         };
         let elapsed = t.elapsed();
@@ -455,7 +457,7 @@ fn process_inner(
     let decode_time = t0.elapsed();
     let (corners, detect_time, backend, after) = engine.detect(&image.gray, roi);
     *notice = after;
-    let (corners, thresholds) = corners.map_err(|e| format!("detection failed: {e}"))?;
+    let (corners, thresholds, counts) = corners.map_err(|e| format!("detection failed: {e}"))?;
     // JSON has no NaN or infinity; never write a record that would need one.
     if corners
         .iter()
@@ -470,6 +472,7 @@ fn process_inner(
         height: image.height,
         orientation: image.orientation,
         corners: corners.iter().map(CornerOut::from).collect(),
+        counts: CountsOut::new(&counts, &settings.parameters.config),
         parameters: &settings.parameters.with_thresholds(&thresholds),
     };
     let mut line = None;

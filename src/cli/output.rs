@@ -6,7 +6,7 @@ use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-use optcorner::Corner;
+use optcorner::{Corner, DetectorConfig, ListCounts};
 use serde::Serialize;
 
 use super::params::Parameters;
@@ -23,7 +23,37 @@ pub struct ImageOut<'a> {
     /// displayed orientation.
     pub orientation: u8,
     pub corners: Vec<CornerOut>,
+    /// How many corners passed and what ended the list.
+    pub counts: CountsOut,
     pub parameters: &'a Parameters,
+}
+
+/// An image's `"counts"`: how long the list was before each of its last
+/// cuts (see [`ListCounts`]), the relative threshold the run used (which
+/// `threshold_relative`'s "auto" resolves to) and `max_corners`.
+#[derive(Serialize)]
+pub struct CountsOut {
+    pub passed: usize,
+    pub spaced: usize,
+    pub spread: usize,
+    pub listed: usize,
+    pub max_corners: Option<usize>,
+    pub threshold_relative: f64,
+    pub limit: &'static str,
+}
+
+impl CountsOut {
+    pub fn new(counts: &ListCounts, config: &DetectorConfig) -> CountsOut {
+        CountsOut {
+            passed: counts.passed,
+            spaced: counts.spaced,
+            spread: counts.spread,
+            listed: counts.listed,
+            max_corners: config.max_corners,
+            threshold_relative: config.relative_threshold(),
+            limit: counts.limit,
+        }
+    }
 }
 
 /// One value of a corner's field, as every format writes it.

@@ -16,7 +16,7 @@ use super::resources::{too_large, CornerRecord, EdgeStatistics, ReadBackLayout, 
 use super::snapshot::Snapshots;
 use super::stages::{Stage, Stages};
 use crate::config::{DetectorConfig, EdgeThresholds, EdgeThresholdsUsed};
-use crate::corner::{merge_and_sort, Corner, CornerAngle};
+use crate::corner::{merge_and_sort, Corner, CornerAngle, ListCounts};
 use crate::input::{GrayInput, Pixels};
 use crate::masks::CornerType;
 use crate::roi::Roi;
@@ -150,11 +150,32 @@ impl GpuDetector {
         Ok((corners, stats))
     }
 
+    /// [`detect_with_thresholds`](Self::detect_with_thresholds) within a
+    /// region of interest if given, and how many corners each of the
+    /// list's last cuts kept.
+    pub fn detect_counted(
+        &self,
+        input: &GrayInput,
+        roi: Option<&Roi>,
+    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed, ListCounts), Error> {
+        let (corners, _, used, counts) = self.detect_all_counted(input, roi)?;
+        Ok((corners, used, counts))
+    }
+
     fn detect_all(
         &self,
         input: &GrayInput,
         roi: Option<&Roi>,
     ) -> Result<(Vec<Corner>, RunStats, EdgeThresholdsUsed), Error> {
+        let (corners, stats, used, _) = self.detect_all_counted(input, roi)?;
+        Ok((corners, stats, used))
+    }
+
+    fn detect_all_counted(
+        &self,
+        input: &GrayInput,
+        roi: Option<&Roi>,
+    ) -> Result<(Vec<Corner>, RunStats, EdgeThresholdsUsed, ListCounts), Error> {
         self.context.check_lost()?;
         check_not_empty(input)?;
         if let Some(roi) = roi {
@@ -172,8 +193,8 @@ impl GpuDetector {
             };
             (corners, stats, used)
         };
-        crate::corner::keep_strongest(&mut corners, &self.config);
-        Ok((corners, stats, used))
+        let counts = crate::corner::keep_strongest(&mut corners, &self.config);
+        Ok((corners, stats, used, counts))
     }
 
     /// Like [`detect`](Self::detect) on an image that fits in one piece, with

@@ -20,8 +20,8 @@ pub(super) fn groups(n: u32) -> u32 {
 }
 
 /// Canny's thresholds for one image, kept across the tiles of an image
-/// (resized resources would lose them): the histogram of `|g|²` that
-/// `gradient_histogram.wgsl` adds up and the `(low, high, noise, 0)` that
+/// (resized resources would lose them): the histograms of `|g|²` and of
+/// Immerkær's `(N * I)²` that `gradient_histogram.wgsl` adds up and the `(low, high, noise, 0)` that
 /// `edge_thresholds.wgsl` (or the host, for absolute thresholds) writes.
 pub(super) struct EdgeStatistics {
     pub histogram: wgpu::Buffer,
@@ -31,7 +31,7 @@ pub(super) struct EdgeStatistics {
 impl EdgeStatistics {
     pub fn new(c: &GpuContext) -> EdgeStatistics {
         EdgeStatistics {
-            histogram: c.storage("gradient histogram", BINS as u64 * 4),
+            histogram: c.storage("gradient and noise histograms", 2 * BINS as u64 * 4),
             thresholds: c.storage("edge thresholds", 16),
         }
     }

@@ -134,7 +134,8 @@ mod with_snapshots {
         pub list_dispatches: [(u32, [u32; 3]); 3],
         /// The gate's output: the cornerness where a pixel survives, else 0.
         pub survivors: Plane<f32>,
-        /// The histogram of |g|² keys (adaptive thresholds only; else empty).
+        /// The histograms of |g|² keys and of (N * I)² keys, one after the
+        /// other (adaptive thresholds or the evidence floor only; else empty).
         pub histogram: Vec<u32>,
         /// The Canny thresholds the run used.
         pub edge_thresholds: EdgeThresholdsUsed,

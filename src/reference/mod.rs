@@ -27,7 +27,7 @@ pub mod structure_tensor;
 pub mod submask;
 
 use crate::config::{DetectorConfig, EdgeThresholdsUsed};
-use crate::corner::{merge_and_sort, Corner};
+use crate::corner::{merge_and_sort, Corner, ListCounts};
 use crate::input::GrayInput;
 use crate::plane::Plane;
 use crate::roi::Roi;
@@ -94,6 +94,18 @@ impl ReferenceDetector {
         input: &GrayInput,
         roi: Option<&Roi>,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
+        let (corners, used, _) = self.detect_counted(input, roi)?;
+        Ok((corners, used))
+    }
+
+    /// [`detect_with_thresholds`](Self::detect_with_thresholds) within a
+    /// region of interest if given, and how many corners each of the
+    /// list's last cuts kept.
+    pub fn detect_counted(
+        &self,
+        input: &GrayInput,
+        roi: Option<&Roi>,
+    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed, ListCounts), Error> {
         if input.width == 0 || input.height == 0 {
             return Err(Error::EmptyImage {
                 width: input.width,
@@ -115,7 +127,8 @@ impl ReferenceDetector {
         let cornerness = if self.config.evidence_weight > 0.0 {
             let rule = evidence::ScoreRule {
                 weight: self.config.evidence_weight,
-                floor: self.config.evidence_noise_multiple * self.noise_level(&gradient, &used),
+                floor: self.config.evidence_noise_multiple
+                    * self.noise_level(&image, &gradient, &used),
                 min_ratio: self.config.evidence_min_ratio,
             };
             evidence::evidence(&cornerness, &gradient, self.config.evidence_sigma, &rule)
@@ -131,24 +144,27 @@ impl ReferenceDetector {
         if let Some(roi) = roi {
             roi.retain_allowed(&mut corners);
         }
-        crate::corner::keep_strongest(&mut corners, &self.config);
-        Ok((corners, used))
+        let counts = crate::corner::keep_strongest(&mut corners, &self.config);
+        Ok((corners, used, counts))
     }
 
     /// The gradient's noise level for the evidence floor, as the adaptive
     /// Canny rule estimates it (whatever rule Canny ran with): the rule's own
-    /// where it ran, else from the histogram; 0 with no floor to set.
-    fn noise_level(&self, gradient: &Plane<[f64; 2]>, used: &EdgeThresholdsUsed) -> f64 {
+    /// where it ran, else from the histograms; 0 with no floor to set.
+    fn noise_level(
+        &self,
+        image: &Plane<f64>,
+        gradient: &Plane<[f64; 2]>,
+        used: &EdgeThresholdsUsed,
+    ) -> f64 {
         if self.config.evidence_noise_multiple <= 0.0 {
             return 0.0;
         }
         used.noise_level.unwrap_or_else(|| {
-            edge_thresholds::edge_thresholds(
-                &gradient_histogram::histogram(gradient),
-                &crate::config::EdgeThresholds::ADAPTIVE,
+            edge_thresholds::noise_level(
+                &gradient_histogram::histogram(gradient, image),
+                self.config.gradient_noise_gain(),
             )
-            .noise_level
-            .unwrap_or(0.0)
         })
     }
 
@@ -169,8 +185,9 @@ impl ReferenceDetector {
     fn gradient(&self, image: &Plane<f64>) -> (Plane<[f64; 2]>, EdgeThresholdsUsed) {
         let gradient = sobel::smoothed_gradient(image, &self.config.gaussian_kernel());
         let used = edge_thresholds::edge_thresholds(
-            &gradient_histogram::histogram(&gradient),
+            &gradient_histogram::histogram(&gradient, image),
             &self.config.canny.thresholds,
+            self.config.gradient_noise_gain(),
         );
         (gradient, used)
     }

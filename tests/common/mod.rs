@@ -17,7 +17,7 @@ pub fn gated_cornerness() -> DetectorConfig {
         evidence_noise_multiple: 0.0,
         edge_gate: true,
         angle_gate: true,
-        threshold_relative: 0.5,
+        threshold_relative: Some(0.5),
         refine_radius: 5,
         ..DetectorConfig::default()
     }

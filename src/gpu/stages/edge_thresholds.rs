@@ -1,4 +1,4 @@
-//! Canny's adaptive thresholds, second half: the rule, from the histogram
+//! Canny's adaptive thresholds, second half: the rule, from the histograms
 //! to `(low, high, noise level)`. With absolute thresholds the host writes
 //! low and high, and this runs only for the evidence floor's noise level.
 //! Twin: `reference::edge_thresholds::edge_thresholds`.
@@ -8,6 +8,7 @@ use super::super::recorder::StageEncoder;
 use super::super::resources::EdgeStatistics;
 use super::super::shaders;
 use crate::config::{DetectorConfig, EdgeThresholds};
+use crate::reference;
 
 pub(in crate::gpu) struct EdgeThresholdRule {
     pipeline: wgpu::ComputePipeline,
@@ -30,6 +31,10 @@ impl EdgeThresholdRule {
             ("NOISE_MULTIPLE", noise_multiple),
             ("CONTRAST_FRACTION", contrast_fraction),
             ("LOW_RATIO", low_ratio),
+            (
+                "NOISE_SCALE",
+                config.gradient_noise_gain() / reference::edge_thresholds::LAPLACIAN_MAD,
+            ),
         ];
         EdgeThresholdRule {
             pipeline: c.compute_pipeline("edge_thresholds", shaders::EDGE_THRESHOLDS, &rule),

@@ -1,7 +1,7 @@
-//! Canny's adaptive thresholds, first half: adds the placement's core to
-//! the histogram of `|g|²` keys (which tiles add up), at the pixels of
-//! even image coordinates. Twin:
-//! `reference::gradient_histogram::histogram`.
+//! Canny's adaptive thresholds and the noise level, first half: adds the
+//! placement's core to the histograms of `|g|²` keys and of Immerkær's
+//! `(N * I)²` keys (which tiles add up), at the pixels of even image
+//! coordinates. Twin: `reference::gradient_histogram::histogram`.
 
 use super::super::context::GpuContext;
 use super::super::params::Placement;
@@ -26,7 +26,7 @@ impl GradientHistogram {
         b: &Buffers,
         statistics: &EdgeStatistics,
     ) -> wgpu::BindGroup {
-        let planes = [&b.params, &b.gradient, &statistics.histogram];
+        let planes = [&b.params, &b.image, &b.gradient, &statistics.histogram];
         c.bind_group(&self.pipeline, &planes)
     }
 
