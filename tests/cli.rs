@@ -435,7 +435,7 @@ fn help_shows_defaults() {
         ("--z", "0.2", "0.2"),
         ("--cone-reference", "symmetric", "paper"),
         ("--zero-mean", "true", "false"),
-        ("--threshold-relative", "0.3", "0.5"),
+        ("--threshold-relative", "auto", "0.5"),
         ("--threshold-absolute", "0", "0"),
         ("--canny-sigma", "1", "1"),
         ("--canny-thresholds", "adaptive", "absolute"),
