@@ -107,12 +107,25 @@ def test_max_corners_keeps_the_strongest(backend, image):
     np.testing.assert_array_equal(top, all_corners[:3])
 
 
+def test_detect_with_counts_says_what_ended_the_list(backend, image):
+    detector = optcorner.Detector(backend, max_corners=5)
+    corners, counts = detector.detect_with_counts(image)
+    assert np.array_equal(corners, detector.detect(image), equal_nan=True)
+    assert counts["listed"] == len(corners) == 5
+    assert counts["limit"] == "max_corners"
+    assert counts["max_corners"] == 5 and counts["threshold_relative"] == 0.01
+    assert counts["passed"] >= counts["spaced"] >= counts["spread"] > 5
+    corners, counts = optcorner.Detector(backend).detect_with_counts(image)
+    assert counts["limit"] == "passed" and counts["threshold_relative"] == 0.3
+    assert counts["listed"] == counts["spread"] == len(corners)
+
+
 def test_config_is_the_cli_parameters_object():
     config = optcorner.Detector("reference").config
     assert list(config) == list(optcorner.KNOBS)
     assert config == {
         "half_size": 2, "z": 0.2, "cone_reference": "symmetric", "zero_mean": True,
-        "threshold_relative": 0.3, "threshold_absolute": 0.0, "canny_sigma": 1.0,
+        "threshold_relative": None, "threshold_absolute": 0.0, "canny_sigma": 1.0,
         "canny_thresholds": "adaptive", "canny_low": None, "canny_high": None,
         "canny_noise_multiple": 5.0, "canny_contrast_fraction": 0.2, "canny_low_ratio": 0.4,
         "edge_radius": 2, "angle_tolerance_degrees": 10.0, "edge_gate": False,
