@@ -339,8 +339,9 @@ fn degenerate_sizes_flat_images_and_alpha_give_results() {
 
 /// Every number in `v` (recursively) is finite, and nothing is `null`
 /// (what serde writes for NaN) but an unset knob (one the table lets be
-/// unset, and unset in this configuration) and a corner angle the
-/// detector could not measure.
+/// unset, and unset in this configuration), the counts' `max_corners`
+/// where that knob is unset, and a corner angle the detector could not
+/// measure.
 fn assert_all_finite(v: &Value, at: &str) {
     let unset_knob = |at: &str| {
         let name = at.rsplit(".parameters.").next().unwrap_or("");
@@ -351,7 +352,10 @@ fn assert_all_finite(v: &Value, at: &str) {
     };
     match v {
         Value::Null => assert!(
-            unset_knob(at) || at.ends_with(".opening_angle") || at.ends_with(".bisector"),
+            unset_knob(at)
+                || at.ends_with(".counts.max_corners")
+                || at.ends_with(".opening_angle")
+                || at.ends_with(".bisector"),
             "null at {at}"
         ),
         Value::Number(n) => assert!(n.as_f64().is_some_and(f64::is_finite), "{n} at {at}"),
