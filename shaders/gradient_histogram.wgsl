@@ -6,8 +6,9 @@
 // 3×3 Laplacian difference [[1, -2, 1], [-2, 4, -2], [1, -2, 1]] over the
 // decoded image. N cancels every plane and quadric patch of the image, so
 // what it leaves is mostly the sensor noise, where |g|'s median on
-// texture is the texture (BENCHMARKS.md, "A noise level from the finest
-// scale"). N is counted only where its 3×3 window lies inside the image.
+// texture is the texture (BENCHMARKS.md, "Issue 27"). N is counted at the
+// pixels whose image coordinates are multiples of 4 and whose 3×3 window
+// lies inside the image.
 // Counts add up across calls until the host clears them, so the tiles of
 // one image build one pair of histograms.
 //
@@ -43,7 +44,13 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     atomicAdd(&histogram[key], 1u);
     let ix = params.origin_x + x;
     let iy = params.origin_y + y;
-    let inside = ix >= 1u && iy >= 1u && ix + 1u < params.image_width
+    // Immerkær's mask at every other one of those pixels along rows and
+    // down columns (image coordinates multiples of 4): its nine loads cost
+    // more than the atomic (1080p: 94 against 90 ms for Sobel's on a busy
+    // lavapipe, counting at every even pixel), and 130 000 values at 1080p
+    // still give its median within a fraction of a percent.
+    let counted = (ix % 4u) == 0u && (iy % 4u) == 0u;
+    let inside = counted && ix >= 1u && iy >= 1u && ix + 1u < params.image_width
         && iy + 1u < params.image_height && x >= 1u && y >= 1u
         && x + 1u < params.width && y + 1u < params.height;
     if !inside {

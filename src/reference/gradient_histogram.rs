@@ -40,8 +40,9 @@ pub fn laplacian_difference(image: &Plane<f64>, c: usize, r: usize) -> Option<f3
 /// decoded `image` (the same size): the `|g|²` keys and, after them, the
 /// `(N * I)²` keys, over every other pixel along rows and down columns
 /// (even column, even row): a quarter of the GPU's atomics, for quantiles
-/// close to those of every pixel. `N` counts only where its window lies
-/// inside the image.
+/// close to those of every pixel. `N` counts at every other one of those
+/// (column and row multiples of 4), where its window lies inside the
+/// image.
 pub fn histogram(gradient: &Plane<[f64; 2]>, image: &Plane<f64>) -> Vec<u32> {
     let mut bins = vec![0u32; 2 * BINS];
     let odd = |origin: i64| origin.rem_euclid(2) as usize;
@@ -50,6 +51,10 @@ pub fn histogram(gradient: &Plane<[f64; 2]>, image: &Plane<f64>) -> Vec<u32> {
         let columns = row.iter().enumerate().skip(odd(gradient.origin_column));
         for (c, g) in columns.step_by(2) {
             bins[key(g[0] as f32, g[1] as f32)] += 1;
+            let at = |i: usize, origin: i64| (i as i64 + origin).rem_euclid(4) == 0;
+            if !(at(c, gradient.origin_column) && at(r, gradient.origin_row)) {
+                continue;
+            }
             if let Some(n) = laplacian_difference(image, c, r) {
                 bins[BINS + ((n * n).to_bits() >> KEY_SHIFT) as usize] += 1;
             }
