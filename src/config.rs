@@ -50,9 +50,11 @@ pub enum EdgeThresholds {
     ///   g₉₉ the 99th percentile of |g| (the strong edges' scale);
     /// - `low = low_ratio · high`.
     ///
-    /// Both quantiles are taken over the pixels at even columns and rows of
-    /// the image (the mask's only where its window lies inside), a quarter of them (which on the GPU costs a quarter of the
-    /// atomics; the benchmark's figures moved by at most 0.002).
+    /// The 99th percentile is taken over the pixels at even columns and
+    /// rows of the image, a quarter of them (which on the GPU costs a
+    /// quarter of the atomics; the benchmark's figures moved by at most
+    /// 0.002); the mask's median over those at columns and rows that are
+    /// multiples of 4, where its window lies inside the image.
     ///
     /// The first term keeps noise from becoming edges (on pure Gaussian
     /// noise a pixel's |g| passes 5σ̂ with probability e^(−12.5), 4 in a
@@ -248,8 +250,10 @@ pub struct DetectorConfig {
     pub cell_size: Option<u32>,
     /// Spread: at most this many corners per cell. Default 1.
     pub max_per_cell: u32,
-    /// Keep at most this many corners, strongest first (after the spread).
-    /// Default: all.
+    /// Keep at most this many corners, strongest first (after the spread):
+    /// the N strongest that pass every test, where the image holds N (with
+    /// [`threshold_relative`](Self::threshold_relative) unset the relative
+    /// threshold is then 0.01). Default: all.
     pub max_corners: Option<usize>,
     /// GPU backend only: process the image in tiles of this many pixels a
     /// side (plus an apron wide enough for every filter), with the same

@@ -1,7 +1,8 @@
 //! Canny's adaptive thresholds and the noise level, first half: adds the
 //! placement's core to the histograms of `|g|²` keys and of Immerkær's
 //! `(N * I)²` keys (which tiles add up), at the pixels of even image
-//! coordinates. Twin: `reference::gradient_histogram::histogram`.
+//! coordinates (the mask's at multiples of 4). Twin:
+//! `reference::gradient_histogram::histogram`.
 
 use super::super::context::GpuContext;
 use super::super::params::Placement;
