@@ -67,7 +67,7 @@ pub(crate) fn merge_and_sort(corners: &mut Vec<Corner>) {
 }
 
 /// How long one image's list was before each of its last cuts, and what
-/// ended it: the JSON's `"counts"`, Python's `detect_with_counts`.
+/// ended it: the JSON's `"counts"`, Python's `Detector.detect_with_info`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 pub struct ListCounts {
     /// Corners that passed every test of the detector (the thresholds, the

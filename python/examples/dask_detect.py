@@ -23,8 +23,8 @@ retries and load balancing.
 
 Each output line is the CLI's JSON line for that image (``image``,
 ``width``, ``height``, ``orientation``, ``corners`` with x, y, response,
-type, type_name, opening_angle, bisector, and ``parameters`` with the image's
-Canny thresholds), in input order. An image that fails (missing, not an
+type, type_name, opening_angle, bisector, ``counts`` and ``parameters`` with
+the image's Canny thresholds), in input order. An image that fails (missing, not an
 image, truncated, too large, ...) gets ``{"image": PATH, "error": REASON}``
 instead, is reported on stderr, and the run goes on; the exit status is then
 1 (0 when all succeeded, 2 for a usage error, as the CLI).
@@ -329,7 +329,7 @@ def detect_one(path: str, shown: str, max_pixels: int) -> Dict[str, Any]:
         if detector is None:
             raise ImageError(str(why_not))
         try:
-            corners, used = detector.detect_with_thresholds(pixels)
+            corners, info = detector.detect_with_info(pixels)
         except (TypeError, ValueError) as e:  # the image itself (a 4-D .npy, say)
             raise ImageError(f"cannot detect: {e}") from None
         except Exception as e:  # the detector failed (a lost GPU): rebuild it next time
@@ -340,7 +340,7 @@ def detect_one(path: str, shown: str, max_pixels: int) -> Dict[str, Any]:
     plugin.count_image()
 
     parameters = detector.config
-    parameters["canny_thresholds_used"] = used
+    parameters["canny_thresholds_used"] = info["canny_thresholds_used"]
     return {
         "image": shown,
         "width": int(pixels.shape[1]),
@@ -358,6 +358,7 @@ def detect_one(path: str, shown: str, max_pixels: int) -> Dict[str, Any]:
             }
             for c in corners
         ],
+        "counts": info["counts"],
         "parameters": parameters,
     }
 

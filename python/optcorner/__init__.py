@@ -233,22 +233,23 @@ class Detector:
         records, used = _detect_raw(self._raw, image, mask)
         return records.view(CORNER_DTYPE), used
 
-    def detect_with_counts(self, image: Any, mask: Any = None) -> Tuple[np.ndarray, Dict[str, Any]]:
-        """`detect`, and how long the list was before each of its last cuts:
-        ``{"passed", "spaced", "spread", "listed", "max_corners",
-        "threshold_relative", "limit"}``, the CLI's JSON ``"counts"``.
-        ``passed``: corners that passed every test of the detector;
-        ``spaced``/``spread``: those the spacing (``nms_radius``) and the
-        grid (``cell_size``) kept; ``listed``: the ones returned;
-        ``threshold_relative``: the relative threshold the run used;
-        ``limit``: ``"max_corners"`` where it cut the list, else ``"passed"``
-        (the image held no more that pass: lower the thresholds for more)."""
+    def detect_with_info(self, image: Any, mask: Any = None) -> Tuple[np.ndarray, Dict[str, Any]]:
+        """`detect`, and what the CLI's JSON says of the run besides the
+        corners: ``{"canny_thresholds_used": {"low", "high", "noise_level"},
+        "counts": {...}}``. ``counts`` says how long the list was before
+        each of its last cuts: ``passed`` (corners that passed every test of
+        the detector), ``spaced`` and ``spread`` (those the spacing,
+        ``nms_radius``, and the grid, ``cell_size``, kept), ``listed`` (the
+        ones returned), ``max_corners``, ``threshold_relative`` (the relative
+        threshold the run used) and ``limit``: ``"max_corners"`` where it
+        cut the list, else ``"passed"`` (the image held no more that pass:
+        lower the thresholds for more)."""
         array = _as_image(image)
         if mask is None:
-            records, _, counts = self._raw.detect_counted(array)
+            records, used, counts = self._raw.detect_counted(array)
         else:
-            records, _, counts = self._raw.detect_counted(array, _as_mask(mask, array))
-        return records.view(CORNER_DTYPE), counts
+            records, used, counts = self._raw.detect_counted(array, _as_mask(mask, array))
+        return records.view(CORNER_DTYPE), {"canny_thresholds_used": used, "counts": counts}
 
     def detect_many(self, images: Iterable[Any]) -> List[np.ndarray]:
         """`detect` for each image, with this one detector (no rebuild) and

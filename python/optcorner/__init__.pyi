@@ -39,6 +39,12 @@ class Counts(TypedDict):
     threshold_relative: float
     limit: Literal["max_corners", "passed"]
 
+class Info(TypedDict):
+    """What the CLI's JSON says of one image's run besides the corners."""
+
+    canny_thresholds_used: "Thresholds"
+    counts: Counts
+
 class Parameters(TypedDict):
     """The knob values: the CLI's JSON ``"parameters"`` object (every key a
     knob of ``KNOBS``, in its order; a test checks the two agree)."""
@@ -130,10 +136,10 @@ class Detector:
         self, image: ImageLike, mask: Optional[MaskLike] = None
     ) -> Tuple[npt.NDArray[np.void], Thresholds]:
         """`detect`, and the Canny thresholds the image ran with."""
-    def detect_with_counts(
+    def detect_with_info(
         self, image: ImageLike, mask: Optional[MaskLike] = None
-    ) -> Tuple[npt.NDArray[np.void], Counts]:
-        """`detect`, and how long the list was before each of its last cuts."""
+    ) -> Tuple[npt.NDArray[np.void], Info]:
+        """`detect`, and the thresholds it ran with and the counts of its list's last cuts."""
     def detect_many(self, images: Iterable[ImageLike]) -> List[npt.NDArray[np.void]]:
         """`detect` of each image, one detector, the GIL released throughout."""
 

@@ -107,15 +107,18 @@ def test_max_corners_keeps_the_strongest(backend, image):
     np.testing.assert_array_equal(top, all_corners[:3])
 
 
-def test_detect_with_counts_says_what_ended_the_list(backend, image):
+def test_detect_with_info_says_what_ended_the_list(backend, image):
     detector = optcorner.Detector(backend, max_corners=5)
-    corners, counts = detector.detect_with_counts(image)
-    assert np.array_equal(corners, detector.detect(image), equal_nan=True)
+    corners, info = detector.detect_with_info(image)
+    np.testing.assert_array_equal(corners, detector.detect(image))
+    assert info["canny_thresholds_used"] == detector.detect_with_thresholds(image)[1]
+    counts = info["counts"]
     assert counts["listed"] == len(corners) == 5
     assert counts["limit"] == "max_corners"
     assert counts["max_corners"] == 5 and counts["threshold_relative"] == 0.01
     assert counts["passed"] >= counts["spaced"] >= counts["spread"] > 5
-    corners, counts = optcorner.Detector(backend).detect_with_counts(image)
+    corners, info = optcorner.Detector(backend).detect_with_info(image)
+    counts = info["counts"]
     assert counts["limit"] == "passed" and counts["threshold_relative"] == 0.3
     assert counts["listed"] == counts["spread"] == len(corners)
 
