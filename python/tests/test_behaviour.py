@@ -85,10 +85,17 @@ def test_no_adapter_raises_no_adapter_error():
     if "ADAPTER FOUND" in out.stdout:
         pytest.skip("an adapter is found even without a Vulkan driver (another API)")
     assert "NO ADAPTER:" in out.stdout, out.stdout + out.stderr
-    message = out.stdout.split("NO ADAPTER:", 1)[1]
+    message = out.stdout.split("NO ADAPTER:", 1)[1].split("REFERENCE OK", 1)[0].strip()
     assert "mesa-vulkan-drivers" in message
-    assert "reference" in message
     assert "REFERENCE OK" in out.stdout
+    # In Python's words (issue 30): the keyword, not Rust's enum or the
+    # CLI's flag, and only the graphics APIs this host's build can use.
+    assert message.endswith('backend="reference" needs no GPU'), message
+    assert "Backend::Reference" not in message and "--backend" not in message, message
+    assert "not compiled in" not in message, message
+    if sys.platform.startswith("linux"):
+        assert "vulkan" in message, message
+        assert "metal" not in message and "dx12" not in message, message
 
 
 def test_no_adapter_error_is_exported():

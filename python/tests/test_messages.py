@@ -1,45 +1,13 @@
 """Errors and help in Python's words, not Rust's or the CLI's: each test
-fails on the message the binding gave before (issue 30, point 6)."""
+fails on the message the binding gave before (the no-adapter message:
+test_behaviour.py)."""
 
 from __future__ import annotations
-
-import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
 import optcorner
-
-NO_ADAPTER = """
-import optcorner
-try:
-    optcorner.Detector("gpu")
-except optcorner.NoAdapterError as e:
-    print("NO ADAPTER:", e)
-else:
-    print("ADAPTER FOUND")
-"""
-
-
-def test_no_adapter_message_names_the_python_backend_and_only_this_hosts_apis():
-    env = dict(os.environ)
-    env["VK_ICD_FILENAMES"] = "/nonexistent/no_driver.json"
-    env["VK_DRIVER_FILES"] = "/nonexistent/no_driver.json"
-    out = subprocess.run(
-        [sys.executable, "-c", NO_ADAPTER], env=env, capture_output=True, text=True, timeout=120
-    )
-    assert out.returncode == 0, out.stderr
-    if "ADAPTER FOUND" in out.stdout:
-        pytest.skip("an adapter is found even without a Vulkan driver (another API)")
-    message = out.stdout.split("NO ADAPTER:", 1)[1].strip()
-    assert message.endswith('backend="reference" needs no GPU'), message
-    assert "Backend::Reference" not in message and "--backend" not in message, message
-    assert "not compiled in" not in message, message
-    if sys.platform.startswith("linux"):
-        assert "vulkan" in message and "mesa-vulkan-drivers" in message, message
-        assert "metal" not in message and "dx12" not in message, message
 
 
 @pytest.mark.parametrize(
