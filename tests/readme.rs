@@ -108,7 +108,10 @@ fn check_block(name: &str, expected: &[String], compare: impl Fn(&str, &str) -> 
 /// thresholds used.
 fn trim_json_line(line: &str) -> String {
     let (head, rest) = line.split_once("\"corners\":[").expect("corners");
-    let (corners, rest) = rest.split_once("],\"parameters\":{").expect("parameters");
+    let (corners, rest) = rest.split_once("],").expect("the corners' end");
+    // What comes between the corners and the parameters (the counts) is
+    // shown whole.
+    let (between, rest) = rest.split_once("\"parameters\":{").expect("parameters");
     let objects: Vec<&str> = corners
         .split("},{")
         .map(|c| c.trim_start_matches('{').trim_end_matches('}'))
@@ -122,7 +125,7 @@ fn trim_json_line(line: &str) -> String {
         .expect("canny_thresholds_used");
     let first_knobs: Vec<&str> = knobs.split(',').take(4).collect();
     format!(
-        "{head}\"corners\":[{}],\"parameters\":{{{}, … every knob …,\"canny_thresholds_used\":{thresholds}",
+        "{head}\"corners\":[{}],{between}\"parameters\":{{{}, … every knob …,\"canny_thresholds_used\":{thresholds}",
         shown.join(","),
         first_knobs.join(",")
     )
@@ -180,10 +183,10 @@ fn readme_csv_example_is_a_real_run() {
 
 #[test]
 fn the_trimming_keeps_the_fields_readme_explains() {
-    let line = r#"{"image":"a.png","width":3,"corners":[{"x":1,"y":2},{"x":3,"y":4},{"x":5,"y":6}],"parameters":{"a":1,"b":2,"c":3,"d":4,"e":5,"canny_thresholds_used":{"low":1}}}"#;
+    let line = r#"{"image":"a.png","width":3,"corners":[{"x":1,"y":2},{"x":3,"y":4},{"x":5,"y":6}],"counts":{"passed":3},"parameters":{"a":1,"b":2,"c":3,"d":4,"e":5,"canny_thresholds_used":{"low":1}}}"#;
     assert_eq!(
         trim_json_line(line),
-        r#"{"image":"a.png","width":3,"corners":[{"x":1,"y":2},{"x":3,"y":4},… 1 more …],"parameters":{"a":1,"b":2,"c":3,"d":4, … every knob …,"canny_thresholds_used":{"low":1}}}"#
+        r#"{"image":"a.png","width":3,"corners":[{"x":1,"y":2},{"x":3,"y":4},… 1 more …],"counts":{"passed":3},"parameters":{"a":1,"b":2,"c":3,"d":4, … every knob …,"canny_thresholds_used":{"low":1}}}"#
     );
     assert_eq!(
         without_timings("1 image, 17 corners, 0 failed in 0.04 s: 27.9 images/s"),
