@@ -53,12 +53,7 @@ pub(crate) fn merge_and_sort(corners: &mut Vec<Corner>) {
             // in `mean_of` round alike.
             group.sort_by(in_total_order);
             let mut corner = mean_of(&group);
-            if !corner
-                .angle
-                .is_some_and(|a| angle_fits_type(a, corner.corner_type))
-            {
-                corner.angle = None;
-            }
+            withhold_angle_against_type(&mut corner);
             corner
         })
         .collect();
@@ -86,6 +81,17 @@ pub fn angle_fits_type(angle: CornerAngle, corner_type: CornerType) -> bool {
         1 => angle.opening_degrees < 180.0,
         3 => angle.opening_degrees > 180.0,
         _ => true,
+    }
+}
+
+/// Drops `corner`'s angle where it contradicts the type
+/// ([`angle_fits_type`]): the list step both backends share.
+pub fn withhold_angle_against_type(corner: &mut Corner) {
+    if corner
+        .angle
+        .is_some_and(|a| !angle_fits_type(a, corner.corner_type))
+    {
+        corner.angle = None;
     }
 }
 

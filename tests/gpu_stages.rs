@@ -284,6 +284,11 @@ fn check_stages_within(
         params.nms_radius,
     );
     refine::refine(&mut corners, &gpu_gradient, config.refine_radius);
+    // The list step both backends share then withholds an angle that
+    // contradicts its type.
+    corners
+        .iter_mut()
+        .for_each(optcorner::corner::withhold_angle_against_type);
     if let Some(r) = roi {
         corners.retain(|c| r.allows_position(c.x, c.y));
     }
