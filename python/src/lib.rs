@@ -451,6 +451,14 @@ fn detect_counted_within(
     }
 }
 
+/// `detect_counted`'s result: the corners' records, the thresholds used and
+/// the counts of the list's last cuts.
+type CountedRecords<'py> = (
+    Bound<'py, PyArray1<u8>>,
+    Bound<'py, PyDict>,
+    Bound<'py, PyDict>,
+);
+
 /// The CLI's `"counts"` object as a dict (see `ListCounts`).
 fn counts_dict<'py>(
     py: Python<'py>,
@@ -585,7 +593,7 @@ impl RawDetector {
         py: Python<'py>,
         image: &Bound<'py, PyAny>,
         mask: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<(Bound<'py, PyArray1<u8>>, Bound<'py, PyDict>, Bound<'py, PyDict>)> {
+    ) -> PyResult<CountedRecords<'py>> {
         let image = image_from_any(image)?;
         let roi = mask.map(OwnedRoi::from_any).transpose()?;
         let detector = &self.detector;
