@@ -161,5 +161,5 @@ def test_bad_images_and_masks_are_detects_errors(image):
         optcorner.good_features_to_track(
             image, 10, 0.01, 3, np.ones((5, 5), bool), backend="reference"
         )
-    with pytest.raises(TypeError, match="image has dtype"):
+    with pytest.raises(TypeError, match="got a numpy array of dtype bool"):
         optcorner.good_features_to_track(image.astype(bool), 10, 0.01, 3, backend="reference")
