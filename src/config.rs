@@ -224,11 +224,16 @@ pub struct DetectorConfig {
     /// Default 0.05 (0: off).
     pub evidence_min_ratio: f64,
     /// Non-maximum suppression of the cornerness over a disc of this radius,
-    /// in pixels (0: none, as in the paper), and the spacing of the list: a
-    /// corner that refinement brought within this distance of a stronger
-    /// one is dropped, so no two listed corners are closer unless their
-    /// responses tie. Default 3.
+    /// in pixels (0: none, as in the paper), and, unless
+    /// [`min_distance`](Self::min_distance) is set, the spacing of the list.
     pub nms_radius: u32,
+    /// The spacing of the list, in pixels: a corner that refinement left
+    /// within this distance of a stronger corner still listed is dropped,
+    /// so no two listed corners are closer unless their responses tie
+    /// (OpenCV's `minDistance` rule). Unlike the suppression, a corner only
+    /// counts against others once it is itself listed. `None`:
+    /// [`nms_radius`](Self::nms_radius).
+    pub min_distance: Option<f64>,
     /// Corners closer than this many pixels to the image border are dropped.
     /// Filters read replicated border pixels, so an edge that leaves the
     /// image at a slant bends there into a false corner. Default 4; 0 keeps
@@ -289,6 +294,7 @@ impl Default for DetectorConfig {
             evidence_noise_multiple: 2.0,
             evidence_min_ratio: 0.05,
             nms_radius: 3,
+            min_distance: None,
             border_margin: 4,
             refine_radius: 5,
             cell_size: None,
@@ -323,6 +329,13 @@ impl DetectorConfig {
             },
             ..DetectorConfig::default()
         }
+    }
+
+    /// The radius of the list's spacing: [`min_distance`](Self::min_distance)
+    /// where set, else [`nms_radius`](Self::nms_radius).
+    pub fn list_spacing(&self) -> f64 {
+        self.min_distance
+            .unwrap_or_else(|| f64::from(self.nms_radius))
     }
 
     /// Whether a gate reads Canny's edge classes. Without one, neither

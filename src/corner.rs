@@ -102,7 +102,8 @@ pub struct ListCounts {
     /// Corners that passed every test of the detector (the thresholds, the
     /// evidence floor, the gates, the suppression), refined and merged.
     pub passed: usize,
-    /// Of those, the ones the spacing at `nms_radius` kept.
+    /// Of those, the ones the list's spacing (`min_distance`, else
+    /// `nms_radius`) kept.
     pub spaced: usize,
     /// Of those, the ones the spread over `cell_size` cells kept (all of
     /// them without a grid).
@@ -116,13 +117,13 @@ pub struct ListCounts {
 }
 
 /// The last cut of every backend, on a list sorted strongest first: the
-/// spacing of [`space_out`] at [`DetectorConfig::nms_radius`], then the
+/// spacing of [`space_out`] at [`DetectorConfig::list_spacing`], then the
 /// spread over the grid of [`DetectorConfig::cell_size`], then
 /// [`DetectorConfig::max_corners`]. A corner's cell is the one holding its
 /// pixel (pixel `i` spans `[i − ½, i + ½)`). Returns how many each cut kept.
 pub(crate) fn keep_strongest(corners: &mut Vec<Corner>, config: &DetectorConfig) -> ListCounts {
     let passed = corners.len();
-    space_out(corners, config.nms_radius);
+    space_out(corners, config.list_spacing());
     let spaced = corners.len();
     if let Some(size) = config.cell_size {
         let cell = |v: f32| ((f64::from(v) + 0.5) / f64::from(size)).floor() as i64;
@@ -159,12 +160,12 @@ pub(crate) fn keep_strongest(corners: &mut Vec<Corner>, config: &DetectorConfig)
 /// 0.985 → 0.999). A corner is judged only by corners that beat it, which
 /// come before it in the list, so the result does not depend on how ties
 /// are ordered.
-fn space_out(corners: &mut Vec<Corner>, radius: u32) {
+fn space_out(corners: &mut Vec<Corner>, radius: f64) {
     use std::collections::HashMap;
-    if radius == 0 {
+    if radius <= 0.0 || radius.is_nan() {
         return;
     }
-    let r = f64::from(radius);
+    let r = radius;
     let cell = |c: &Corner| {
         (
             (f64::from(c.x) / r).floor() as i64,
@@ -297,8 +298,52 @@ mod tests {
 
     fn spaced(list: &[Corner]) -> Vec<(f32, f32)> {
         let mut list = list.to_vec();
-        space_out(&mut list, 3);
+        space_out(&mut list, 3.0);
         list.iter().map(|c| (c.x, c.y)).collect()
+    }
+
+    /// `min_distance` spaces the list where set, at any distance, and the
+    /// suppression radius is then not the spacing; unset, `nms_radius` is.
+    #[test]
+    fn the_list_is_spaced_at_min_distance_where_set() {
+        // A row 6 px apart, weaker to the right.
+        let row: Vec<Corner> = (0..6)
+            .map(|i| corner(6.0 * i as f32, 0.0, 10.0 - i as f32))
+            .collect();
+        let xs = |config: &DetectorConfig| {
+            let mut list = row.clone();
+            keep_strongest(&mut list, config);
+            list.iter().map(|c| c.x).collect::<Vec<_>>()
+        };
+        let nms = DetectorConfig {
+            nms_radius: 3,
+            ..DetectorConfig::default()
+        };
+        assert_eq!(xs(&nms), [0.0, 6.0, 12.0, 18.0, 24.0, 30.0]);
+        // 10 px: each corner 6 px from a listed one goes, the next one,
+        // 6 px from a dropped one and 12 from a listed one, stays.
+        let ten = DetectorConfig {
+            min_distance: Some(10.0),
+            ..nms
+        };
+        assert_eq!(xs(&ten), [0.0, 12.0, 24.0]);
+        // Fractional, and exactly the distance counts as within.
+        let six = DetectorConfig {
+            min_distance: Some(6.0),
+            ..nms
+        };
+        assert_eq!(xs(&six), [0.0, 12.0, 24.0]);
+        let under = DetectorConfig {
+            min_distance: Some(5.9),
+            ..nms
+        };
+        assert_eq!(xs(&under), [0.0, 6.0, 12.0, 18.0, 24.0, 30.0]);
+        let off = DetectorConfig {
+            min_distance: Some(0.0),
+            nms_radius: 16,
+            ..nms
+        };
+        assert_eq!(xs(&off).len(), 6);
     }
 
     #[test]

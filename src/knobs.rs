@@ -473,11 +473,24 @@ pub static KNOBS: &[Knob] = &[
         value_name: "PX",
         unit: "px",
         doc: "Non-maximum suppression radius among survivors, a disc, and the list's spacing \
-              after refinement (0: none).",
+              after refinement unless min_distance is set (0: none).",
         kind: RADIUS,
         unset: None,
         get: |c| KnobValue::Whole(c.nms_radius.into()),
         set: |c, v| c.nms_radius = whole_u32(v),
+    },
+    Knob {
+        name: "min_distance",
+        aliases: &[],
+        value_name: "PX",
+        unit: "px",
+        doc: "The list's spacing after refinement: a corner within this distance of a \
+              stronger corner still listed is dropped (OpenCV's minDistance). Unset: \
+              nms_radius.",
+        kind: NON_NEGATIVE,
+        unset: Some("auto"),
+        get: |c| c.min_distance.map_or(KnobValue::Unset, KnobValue::Number),
+        set: |c, v| c.min_distance = v.is_set().then(|| v.number().unwrap_or(f64::NAN)),
     },
     Knob {
         name: "border_margin",

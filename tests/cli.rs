@@ -544,7 +544,7 @@ fn help_shows_defaults() {
     // configuration table documents them (spelled as the flags take them):
     // literals, not the library's values, so a changed default fails here
     // until the README and this table change with it.
-    let documented: [(&str, &str, &str); 26] = [
+    let documented: [(&str, &str, &str); 27] = [
         ("--half-size", "2", "4"),
         ("--z", "0.2", "0.2"),
         ("--cone-reference", "symmetric", "paper"),
@@ -566,6 +566,7 @@ fn help_shows_defaults() {
         ("--evidence-sigma", "1.5", "1.5"),
         ("--evidence-noise-multiple", "2", "0"),
         ("--nms-radius", "3", "0"),
+        ("--min-distance", "auto", "auto"),
         ("--border-margin", "4", "0"),
         ("--refine-radius", "5", "0"),
         ("--cell-size", "none", "none"),

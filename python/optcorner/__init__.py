@@ -397,10 +397,6 @@ _OPENCV_KEYWORDS = {
     "corners": None,
 }
 
-#: The largest nms_radius the GPU stages take (the library's MAX_RADIUS).
-_MAX_NMS_RADIUS = 16
-
-
 def _gftt_knobs(max_corners: Any, quality_level: Any, min_distance: Any) -> Dict[str, Any]:
     """OpenCV's three numbers as knobs, checked as OpenCV checks them (and a
     little more), with errors that name the argument."""
@@ -419,18 +415,14 @@ def _gftt_knobs(max_corners: Any, quality_level: Any, min_distance: Any) -> Dict
         raise ValueError(
             f"quality_level must be in (0, 1], a fraction of the best score, got {quality_level!r}"
         )
-    if not 0.0 <= distance <= _MAX_NMS_RADIUS:
-        raise ValueError(
-            f"min_distance must be in [0, {_MAX_NMS_RADIUS}] px (the largest nms_radius), "
-            f"got {min_distance!r}"
-        )
+    if not (0.0 <= distance and math.isfinite(distance)):
+        raise ValueError(f"min_distance must be a finite number of px >= 0, got {min_distance!r}")
     return {
         "max_corners": int(max_corners) if max_corners > 0 else None,
         "threshold_relative": quality,
-        # OpenCV keeps corners >= minDistance apart and spaces none below 1
-        # px; nms_radius r keeps them > r apart. The ceiling keeps every pair
-        # at least min_distance apart.
-        "nms_radius": math.ceil(distance) if distance >= 1.0 else 0,
+        # OpenCV's rule: a corner goes for a stronger one it kept within the
+        # distance (the list's spacing, not the suppression's radius).
+        "min_distance": distance,
     }
 
 
@@ -454,9 +446,9 @@ def good_features_to_track(
     limit, as in OpenCV); ``quality_level`` is ``threshold_relative`` (a
     corner needs a score of at least this fraction of the image's best
     *score*, where OpenCV takes the fraction of the best minimum
-    eigenvalue); ``min_distance`` (px) is ``nms_radius``, rounded up (a disc
-    in both: corners closer than that are suppressed; below 1, none), at
-    most 16; ``mask`` is the region of interest (2-D bool or uint8 of the
+    eigenvalue); ``min_distance`` (px) is ``min_distance``, the list's
+    spacing (as OpenCV's: a corner within it of a stronger corner kept is
+    dropped; at exactly the distance too, where OpenCV keeps it); ``mask`` is the region of interest (2-D bool or uint8 of the
     image's (H, W), nonzero allowed). The other knobs (``cell_size`` to
     spread the corners over the frame, ...) and ``backend``/``preset`` are
     `detect`'s, with its cached detector. Raises TypeError or ValueError
@@ -470,7 +462,7 @@ def good_features_to_track(
                 else "it has no counterpart here (the detector's window is half_size)"
             )
             raise TypeError(f"good_features_to_track takes no OpenCV keyword {name!r}: {hint}")
-    for name in ("max_corners", "threshold_relative", "nms_radius"):
+    for name in ("max_corners", "threshold_relative", "min_distance"):
         if name in knobs:
             raise TypeError(
                 f"good_features_to_track sets {name} from its arguments "

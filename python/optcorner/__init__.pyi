@@ -75,6 +75,7 @@ class Parameters(TypedDict):
     evidence_noise_multiple: float
     evidence_min_ratio: float
     nms_radius: int
+    min_distance: Optional[float]
     border_margin: int
     refine_radius: int
     cell_size: Optional[int]
@@ -118,6 +119,7 @@ class Detector:
         evidence_noise_multiple: float = ...,
         evidence_min_ratio: float = ...,
         nms_radius: int = ...,
+        min_distance: Optional[float] = ...,
         border_margin: int = ...,
         refine_radius: int = ...,
         cell_size: Optional[int] = ...,
@@ -203,8 +205,9 @@ def good_features_to_track(
 ) -> npt.NDArray[np.float32]:
     """(K, 1, 2) float32 positions, strongest first, as cv2.goodFeaturesToTrack
     returns them ((0, 1, 2) for none): max_corners -> max_corners (0: all),
-    quality_level -> threshold_relative, min_distance -> nms_radius (rounded
-    up), mask -> the region of interest; the other knobs as `detect`'s."""
+    quality_level -> threshold_relative, min_distance -> min_distance (the
+    list's spacing, OpenCV's rule), mask -> the region of interest; the other
+    knobs as `detect`'s."""
 
 def parse_knob(name: str, text: str) -> Any:
     """A knob's value written as the CLI's flag takes it, as its keyword takes it."""

@@ -134,6 +134,7 @@ def test_config_is_the_cli_parameters_object():
         "edge_radius": 2, "angle_tolerance_degrees": 10.0, "edge_gate": False,
         "angle_gate": False, "evidence_weight": 0.9, "evidence_sigma": 1.5,
         "evidence_noise_multiple": 2.0, "evidence_min_ratio": 0.05, "nms_radius": 3,
+        "min_distance": None,
         "border_margin": 4, "refine_radius": 5, "cell_size": None, "max_per_cell": 1,
         "max_corners": None, "tile_size": None,
     }  # fmt: skip
@@ -206,7 +207,7 @@ def test_knobs_are_the_librarys_table_and_the_stubs():
     import pathlib
 
     assert optcorner.KNOBS[:3] == ("half_size", "z", "cone_reference")
-    assert len(optcorner.KNOBS) == len(set(optcorner.KNOBS)) == 28
+    assert len(optcorner.KNOBS) == len(set(optcorner.KNOBS)) == 29
     stub = ast.parse((pathlib.Path(optcorner.__file__).parent / "__init__.pyi").read_text())
     classes = {n.name: n for n in stub.body if isinstance(n, ast.ClassDef)}
     typed = [n.target.id for n in classes["Parameters"].body if isinstance(n, ast.AnnAssign)]

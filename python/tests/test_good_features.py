@@ -36,21 +36,18 @@ def test_no_corners_is_an_empty_array_not_none(backend):
 def test_equals_the_detector_with_the_mapped_knobs(backend, image):
     out = optcorner.good_features_to_track(image, 7, 0.05, 4, backend=backend)
     expected = optcorner.Detector(
-        backend, max_corners=7, threshold_relative=0.05, nms_radius=4
+        backend, max_corners=7, threshold_relative=0.05, min_distance=4
     ).detect(image)
     assert len(expected) == 7
     np.testing.assert_array_equal(out, positions(expected))
 
 
-@pytest.mark.parametrize(
-    "min_distance, nms_radius",
-    [(0, 0), (0.5, 0), (0.999, 0), (1, 1), (1.2, 2), (2.5, 3), (3.0, 3), (16, 16)],
-)
-def test_min_distance_is_the_nms_radius_rounded_up(reference, min_distance, nms_radius):
+@pytest.mark.parametrize("min_distance", [0, 0.5, 2.5, 6, 10, 40])
+def test_min_distance_is_the_lists_spacing(reference, min_distance):
     image = scene(noise=8.0)
     out = optcorner.good_features_to_track(image, 0, 0.01, min_distance, backend="reference")
     expected = optcorner.Detector(
-        "reference", threshold_relative=0.01, nms_radius=nms_radius
+        "reference", threshold_relative=0.01, min_distance=min_distance
     ).detect(image)
     np.testing.assert_array_equal(out, positions(expected))
 
@@ -108,7 +105,7 @@ def test_repeated_calls_reuse_the_cached_detector(image):
     key = (
         "reference",
         "default",
-        (("max_corners", 5), ("nms_radius", 3), ("threshold_relative", 0.02)),
+        (("max_corners", 5), ("min_distance", 3.0), ("threshold_relative", 0.02)),
     )
     first = optcorner._cache[key]
     optcorner.good_features_to_track(*args, backend="reference")
@@ -127,10 +124,9 @@ def test_repeated_calls_reuse_the_cached_detector(image):
         ((10, 1.5, 5), ValueError, "quality_level must be in"),
         ((10, float("nan"), 5), ValueError, "quality_level must be in"),
         ((10, "0.01", 5), TypeError, "quality_level must be a number, got str"),
-        ((10, 0.01, -1), ValueError, r"min_distance must be in \[0, 16\] px.*got -1"),
-        ((10, 0.01, 17), ValueError, "min_distance must be in"),
-        ((10, 0.01, float("inf")), ValueError, "min_distance must be in"),
-        ((10, 0.01, float("nan")), ValueError, "min_distance must be in"),
+        ((10, 0.01, -1), ValueError, r"min_distance must be a finite number of px >= 0, got -1"),
+        ((10, 0.01, float("inf")), ValueError, "min_distance must be a finite number"),
+        ((10, 0.01, float("nan")), ValueError, "min_distance must be a finite number"),
         ((10, 0.01, None), TypeError, "min_distance must be a number, got NoneType"),
     ],
 )
@@ -142,7 +138,8 @@ def test_bad_arguments_name_the_argument(image, args, error, words):
 @pytest.mark.parametrize(
     "knobs, words",
     [
-        ({"nms_radius": 2}, "sets nms_radius from its arguments"),
+        ({"min_distance": 2}, "multiple values for argument .min_distance."),
+        ({"threshold_relative": 0.1, "nms_radius": 2}, "sets threshold_relative"),
         ({"threshold_relative": 0.1}, "sets threshold_relative from its arguments"),
         ({"max_corners": 3}, "multiple values for argument .max_corners."),
         ({"blockSize": 3}, "no OpenCV keyword 'blockSize': it has no counterpart"),
