@@ -120,19 +120,11 @@ impl Gray {
     }
 
     pub fn width(&self) -> u32 {
-        match self {
-            Gray::U8(i) => i.width(),
-            Gray::U16(i) => i.width(),
-            Gray::F32(i) => i.width(),
-        }
+        self.as_gray_input().width
     }
 
     pub fn height(&self) -> u32 {
-        match self {
-            Gray::U8(i) => i.height(),
-            Gray::U16(i) => i.height(),
-            Gray::F32(i) => i.height(),
-        }
+        self.as_gray_input().height
     }
 }
 

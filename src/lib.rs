@@ -152,11 +152,8 @@ impl Detector {
         &self,
         image: &impl AsGrayInput,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
-        let input = image.as_gray_input();
-        match &self.engine {
-            Engine::Gpu(g) => g.detect_with_thresholds(&input),
-            Engine::Reference(r) => r.detect_with_thresholds(&input),
-        }
+        let (corners, used, _) = self.detect_with_counts(image)?;
+        Ok((corners, used))
     }
 
     /// [`detect_with_thresholds`](Self::detect_with_thresholds), and how
@@ -213,10 +210,7 @@ impl Detector {
         image: &impl AsGrayInput,
         roi: impl Into<Roi<'m>>,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
-        let (input, roi) = (image.as_gray_input(), roi.into());
-        match &self.engine {
-            Engine::Gpu(g) => g.detect_masked_with_thresholds(&input, &roi),
-            Engine::Reference(r) => r.detect_masked_with_thresholds(&input, &roi),
-        }
+        let (corners, used, _) = self.detect_masked_with_counts(image, roi)?;
+        Ok((corners, used))
     }
 }

@@ -426,21 +426,9 @@ impl OwnedRoi {
     }
 }
 
-/// The detector's corners and thresholds for `image`, within `roi` if given.
+/// The detector's corners and thresholds for `image`, within `roi` if
+/// given, and how many corners each of the list's last cuts kept.
 fn detect_within(
-    detector: &Detector,
-    image: &Gray,
-    roi: Option<&OwnedRoi>,
-) -> Result<(Vec<Corner>, EdgeThresholdsUsed), optcorner::Error> {
-    match roi {
-        None => detector.detect_with_thresholds(&image.as_gray_input()),
-        Some(r) => detector.detect_masked_with_thresholds(&image.as_gray_input(), r.roi()?),
-    }
-}
-
-/// [`detect_within`], and how many corners each of the list's last cuts
-/// kept.
-fn detect_counted_within(
     detector: &Detector,
     image: &Gray,
     roi: Option<&OwnedRoi>,
@@ -581,7 +569,7 @@ impl RawDetector {
         let image = image_from_any(image)?;
         let roi = mask.map(OwnedRoi::from_any).transpose()?;
         let detector = &self.detector;
-        let (corners, used) =
+        let (corners, used, _) =
             py.detach(|| guarded(|| detect_within(detector, &image, roi.as_ref())))?;
         Ok((records(py, &corners), thresholds_dict(py, &used)?))
     }
@@ -598,7 +586,7 @@ impl RawDetector {
         let roi = mask.map(OwnedRoi::from_any).transpose()?;
         let detector = &self.detector;
         let (corners, used, counts) =
-            py.detach(|| guarded(|| detect_counted_within(detector, &image, roi.as_ref())))?;
+            py.detach(|| guarded(|| detect_within(detector, &image, roi.as_ref())))?;
         Ok((
             records(py, &corners),
             thresholds_dict(py, &used)?,

@@ -391,10 +391,10 @@ fn nothing_found(args: &DetectArgs, skipped_subdirectories: bool) -> String {
         .filter(|p| p.as_os_str() != "-")
         .map(|p| p.display().to_string())
         .collect();
-    let place = match folders.len() {
-        0 => "the paths on standard input".to_string(),
-        1 => folders[0].clone(),
-        _ => folders.join(", "),
+    let place = if folders.is_empty() {
+        "the paths on standard input".to_string()
+    } else {
+        folders.join(", ")
     };
     let names = inputs::IMAGE_EXTENSIONS.map(|e| format!("*.{e}")).join(" ");
     let deeper = if skipped_subdirectories {

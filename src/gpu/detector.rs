@@ -108,7 +108,7 @@ impl GpuDetector {
 
     /// Like [`detect`](Self::detect), also saying how the image was laid out.
     pub fn detect_with_stats(&self, input: &GrayInput) -> Result<(Vec<Corner>, RunStats), Error> {
-        let (corners, stats, _) = self.detect_all(input, None)?;
+        let (corners, stats, ..) = self.detect_all(input, None)?;
         Ok((corners, stats))
     }
 
@@ -118,7 +118,7 @@ impl GpuDetector {
         &self,
         input: &GrayInput,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
-        let (corners, _, used) = self.detect_all(input, None)?;
+        let (corners, _, used, _) = self.detect_all(input, None)?;
         Ok((corners, used))
     }
 
@@ -135,7 +135,7 @@ impl GpuDetector {
         input: &GrayInput,
         roi: &Roi,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
-        let (corners, _, used) = self.detect_all(input, Some(roi))?;
+        let (corners, _, used, _) = self.detect_all(input, Some(roi))?;
         Ok((corners, used))
     }
 
@@ -146,7 +146,7 @@ impl GpuDetector {
         input: &GrayInput,
         roi: &Roi,
     ) -> Result<(Vec<Corner>, RunStats), Error> {
-        let (corners, stats, _) = self.detect_all(input, Some(roi))?;
+        let (corners, stats, ..) = self.detect_all(input, Some(roi))?;
         Ok((corners, stats))
     }
 
@@ -158,20 +158,11 @@ impl GpuDetector {
         input: &GrayInput,
         roi: Option<&Roi>,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed, ListCounts), Error> {
-        let (corners, _, used, counts) = self.detect_all_counted(input, roi)?;
+        let (corners, _, used, counts) = self.detect_all(input, roi)?;
         Ok((corners, used, counts))
     }
 
     fn detect_all(
-        &self,
-        input: &GrayInput,
-        roi: Option<&Roi>,
-    ) -> Result<(Vec<Corner>, RunStats, EdgeThresholdsUsed), Error> {
-        let (corners, stats, used, _) = self.detect_all_counted(input, roi)?;
-        Ok((corners, stats, used))
-    }
-
-    fn detect_all_counted(
         &self,
         input: &GrayInput,
         roi: Option<&Roi>,

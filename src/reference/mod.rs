@@ -70,7 +70,8 @@ impl ReferenceDetector {
         &self,
         input: &GrayInput,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
-        self.detect_within(input, None)
+        let (corners, used, _) = self.detect_counted(input, None)?;
+        Ok((corners, used))
     }
 
     /// [`detect`](Self::detect) within a region of interest of the image's
@@ -86,15 +87,7 @@ impl ReferenceDetector {
         input: &GrayInput,
         roi: &Roi,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
-        self.detect_within(input, Some(roi))
-    }
-
-    fn detect_within(
-        &self,
-        input: &GrayInput,
-        roi: Option<&Roi>,
-    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
-        let (corners, used, _) = self.detect_counted(input, roi)?;
+        let (corners, used, _) = self.detect_counted(input, Some(roi))?;
         Ok((corners, used))
     }
 
