@@ -566,12 +566,8 @@ impl RawDetector {
         image: &Bound<'py, PyAny>,
         mask: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Detected<'py>> {
-        let image = image_from_any(image)?;
-        let roi = mask.map(OwnedRoi::from_any).transpose()?;
-        let detector = &self.detector;
-        let (corners, used, _) =
-            py.detach(|| guarded(|| detect_within(detector, &image, roi.as_ref())))?;
-        Ok((records(py, &corners), thresholds_dict(py, &used)?))
+        let (records, thresholds, _) = self.detect_counted(py, image, mask)?;
+        Ok((records, thresholds))
     }
 
     /// [`detect`](Self::detect), and the counts of the list's last cuts.
