@@ -121,7 +121,10 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     let r = i32(RADIUS);
     var ring: Ring;
     // The largest score of the strip's pixels in the core that count.
-    var best = bitcast<f32>(0xff800000u); // −∞
+    // −∞, from a variable: WGSL rejects an infinity its constant
+    // evaluation makes (the browser holds it to that; naga does not).
+    var negative_infinity = 0xff800000u;
+    var best = bitcast<f32>(negative_infinity);
     var in_core = false;
     for (var t = first_row - r; t < end_row + r; t++) {
         add_row(&ring, first, u32(clamp(t, 0, i32(params.height) - 1)));

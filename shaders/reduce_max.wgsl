@@ -24,7 +24,10 @@ fn main(
     @builtin(num_workgroups) groups: vec3<u32>,
 ) {
     let stride = groups.x * WORKGROUP;
-    var best = bitcast<f32>(0xff800000u); // −∞
+    // −∞, from a variable: WGSL rejects an infinity its constant
+    // evaluation makes (the browser holds it to that; naga does not).
+    var negative_infinity = 0xff800000u;
+    var best = bitcast<f32>(negative_infinity);
     let core_width = params.core_x1 - params.core_x0;
     let count = core_width * (params.core_y1 - params.core_y0);
     for (var i = global_id.x; i < count; i += stride) {

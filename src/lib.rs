@@ -39,6 +39,7 @@
 pub mod canny_codes;
 pub mod config;
 pub mod corner;
+pub mod corner_record;
 pub mod error;
 pub mod gpu;
 pub mod image_file;
@@ -71,6 +72,8 @@ pub use symmetry::Symmetry;
 #[doc = include_str!("../README.md")]
 struct ReadmeDoctests;
 
+pub use gpu::{Detection, RunStats};
+
 use gpu::GpuDetector;
 use reference::ReferenceDetector;
 
@@ -97,12 +100,55 @@ pub struct Detector {
 impl Detector {
     /// Validates `config` and, for [`Backend::Gpu`], opens the adapter and
     /// builds every pipeline.
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn new(config: DetectorConfig, backend: Backend) -> Result<Detector, Error> {
+        pollster::block_on(Self::new_async(config, backend))
+    }
+
+    /// [`new`](Self::new), awaited: the browser's way (it may not block).
+    pub async fn new_async(config: DetectorConfig, backend: Backend) -> Result<Detector, Error> {
         let engine = match backend {
-            Backend::Gpu => Engine::Gpu(Box::new(GpuDetector::new(config)?)),
+            Backend::Gpu => Engine::Gpu(Box::new(GpuDetector::new_async(config).await?)),
             Backend::Reference => Engine::Reference(Box::new(ReferenceDetector::new(config)?)),
         };
         Ok(Detector { engine })
+    }
+
+    /// Every detect call's one body, awaited: the corners of `image`
+    /// (within `roi`, if given: see [`detect_masked`](Self::detect_masked)),
+    /// strongest first, with the thresholds the image ran with, the list's
+    /// counts and how it was laid out. The blocking calls below wait for
+    /// it; the browser awaits it.
+    pub async fn detect_async(
+        &self,
+        image: &impl AsGrayInput,
+        roi: Option<&Roi<'_>>,
+    ) -> Result<Detection, Error> {
+        let input = image.as_gray_input();
+        match &self.engine {
+            Engine::Gpu(g) => g.detect_async(&input, roi).await,
+            Engine::Reference(r) => {
+                let (corners, thresholds, counts) = r.detect_counted(&input, roi)?;
+                Ok(Detection {
+                    corners,
+                    stats: RunStats {
+                        tiles: 1,
+                        tile_core: None,
+                    },
+                    thresholds,
+                    counts,
+                })
+            }
+        }
+    }
+
+    /// The GPU adapter the detector runs on; `None` for
+    /// [`Backend::Reference`].
+    pub fn adapter(&self) -> Option<&gpu::AdapterSummary> {
+        match &self.engine {
+            Engine::Gpu(g) => Some(&g.context().summary),
+            Engine::Reference(_) => None,
+        }
     }
 
     pub fn backend(&self) -> Backend {
@@ -139,7 +185,11 @@ impl Detector {
             Engine::Reference(r) => r.config(),
         }
     }
+}
 
+/// The blocking calls, each [`Detector::detect_async`] waited for.
+#[cfg(not(target_arch = "wasm32"))]
+impl Detector {
     /// The corners of a grayscale image (`u8`, `u16` or `f32`), strongest
     /// first, then top to bottom and left to right.
     pub fn detect(&self, image: &impl AsGrayInput) -> Result<Vec<Corner>, Error> {
@@ -182,10 +232,8 @@ impl Detector {
         input: &GrayInput,
         roi: Option<&Roi>,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed, ListCounts), Error> {
-        match &self.engine {
-            Engine::Gpu(g) => g.detect_counted(input, roi),
-            Engine::Reference(r) => r.detect_counted(input, roi),
-        }
+        let d = pollster::block_on(self.detect_async(input, roi))?;
+        Ok((d.corners, d.thresholds, d.counts))
     }
 
     /// [`detect`](Self::detect) within a region of interest of the image's

@@ -123,13 +123,15 @@ fn a_validation_error_is_an_error_and_the_device_stays() {
     let context = detector.context();
     let buffer = context.storage_init("words", &[1u32, 2, 3, 4]);
     // Buffer copies must be a multiple of 4 bytes.
-    let bad = no_panic("unaligned read", || context.read::<u8>(&buffer, 0, 3));
+    let bad = no_panic("unaligned read", || {
+        pollster::block_on(context.read::<u8>(&buffer, 0, 3))
+    });
     match &bad {
         Err(Error::Gpu(message)) => assert!(message.contains("COPY_BUFFER_ALIGNMENT"), "{message}"),
         other => panic!("want Err(Gpu), got {other:?}"),
     }
     assert!(!detector.is_device_lost());
-    let good: Vec<u32> = context.read(&buffer, 4, 8).unwrap();
+    let good: Vec<u32> = pollster::block_on(context.read(&buffer, 4, 8)).unwrap();
     assert_eq!(good, [2, 3]);
     let image = common::bundled_sample();
     assert!(!detector.detect(&image.as_gray_input()).unwrap().is_empty());

@@ -115,29 +115,40 @@ fn headless_instance(desc: wgpu::InstanceDescriptor) -> wgpu::Instance {
 impl GpuContext {
     /// Opens the adapter chosen by wgpu's defaults (and the `WGPU_*`
     /// environment variables, e.g. `WGPU_ADAPTER_NAME=llvmpipe`).
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn new() -> Result<GpuContext, Error> {
+        pollster::block_on(Self::new_async())
+    }
+
+    /// [`new`](Self::new), awaited: the one way in the browser, where
+    /// nothing may block.
+    pub async fn new_async() -> Result<GpuContext, Error> {
         let instance =
             headless_instance(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-            power_preference: wgpu::PowerPreference::HighPerformance,
-            ..Default::default()
-        }))
-        .map_err(|e| Error::NoAdapter(NoAdapter::from_wgpu_message(&e.to_string())))?;
+        let adapter = instance
+            .request_adapter(&wgpu::RequestAdapterOptions {
+                power_preference: wgpu::PowerPreference::HighPerformance,
+                ..Default::default()
+            })
+            .await
+            .map_err(|e| Error::NoAdapter(NoAdapter::from_wgpu_message(&e.to_string())))?;
         let info = adapter.get_info();
         let limits = adapter.limits();
         let timestamp_queries = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
         let required_features =
             adapter.features() & (wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::PIPELINE_CACHE);
-        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-            label: Some("optcorner"),
-            required_features,
-            required_limits: limits.clone(),
-            ..Default::default()
-        }))
-        .map_err(|e| Error::Device {
-            adapter: info.name.clone(),
-            reason: e.to_string(),
-        })?;
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("optcorner"),
+                required_features,
+                required_limits: limits.clone(),
+                ..Default::default()
+            })
+            .await
+            .map_err(|e| Error::Device {
+                adapter: info.name.clone(),
+                reason: e.to_string(),
+            })?;
         let errors = Arc::new(Mutex::new(Vec::new()));
         let sink = errors.clone();
         device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
@@ -201,6 +212,7 @@ impl GpuContext {
         lost.as_ref().map(|why| Error::DeviceLost(why.clone()))
     }
 
+    #[cfg(not(target_arch = "wasm32"))]
     fn mark_lost(&self, why: String) {
         self.lost
             .lock()
@@ -369,14 +381,21 @@ impl GpuContext {
     }
 
     /// Submits `encoder` and waits for it.
-    pub fn submit_and_wait(&self, encoder: wgpu::CommandEncoder) -> Result<(), Error> {
+    pub async fn submit_and_wait(&self, encoder: wgpu::CommandEncoder) -> Result<(), Error> {
         self.queue.submit([encoder.finish()]);
-        self.wait()
+        self.wait().await
     }
 
-    pub fn wait(&self) -> Result<(), Error> {
+    /// Waits for the work submitted so far; the GPU errors it raised, if any.
+    pub async fn wait(&self) -> Result<(), Error> {
         // Nothing completes on a lost device: fail before waiting on it.
         self.check_lost()?;
+        self.wait_for_queue().await?;
+        self.take_error()
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    async fn wait_for_queue(&self) -> Result<(), Error> {
         // wgpu 30's `Device::poll` answers a timeout as an error but panics
         // on any other (`handle_error_fatal`), and a device lost in the
         // driver (`VK_ERROR_DEVICE_LOST`) is such an error. wgpu-core has
@@ -397,11 +416,24 @@ impl GpuContext {
                 self.mark_lost(message.trim().to_string());
             }
         }
-        self.take_error()
+        Ok(())
+    }
+
+    /// The browser's queue says when its work is done (`poll` does
+    /// nothing there): the callback runs on its event loop.
+    #[cfg(target_arch = "wasm32")]
+    async fn wait_for_queue(&self) -> Result<(), Error> {
+        let (done, finished) = futures_channel::oneshot::channel();
+        self.queue.on_submitted_work_done(move || {
+            let _ = done.send(());
+        });
+        // A dropped callback (a lost device) ends the wait too.
+        let _ = finished.await;
+        Ok(())
     }
 
     /// Copies `bytes` bytes of `buffer` from `offset` into host memory.
-    pub fn read<T: Pod>(
+    pub async fn read<T: Pod>(
         &self,
         buffer: &wgpu::Buffer,
         offset: u64,
@@ -418,36 +450,48 @@ impl GpuContext {
         });
         let mut encoder = self.device.create_command_encoder(&Default::default());
         encoder.copy_buffer_to_buffer(buffer, offset, &staging, 0, bytes);
-        self.submit_and_wait(encoder)?;
-        self.map_read(&staging, bytes)
+        self.submit_and_wait(encoder).await?;
+        self.map_read(&staging, bytes).await
     }
 
     /// The first `bytes` bytes of a `MAP_READ` buffer whose copies have been
     /// submitted and waited for.
-    pub fn map_read<T: Pod>(&self, staging: &wgpu::Buffer, bytes: u64) -> Result<Vec<T>, Error> {
+    pub async fn map_read<T: Pod>(
+        &self,
+        staging: &wgpu::Buffer,
+        bytes: u64,
+    ) -> Result<Vec<T>, Error> {
         self.map_read_with(staging, bytes, |view| bytemuck::cast_slice(view).to_vec())
+            .await
     }
 
     /// `f` of the first `bytes` bytes of a `MAP_READ` buffer whose copies
     /// have been submitted and waited for, read where they are mapped.
-    pub fn map_read_with<R>(
+    pub async fn map_read_with<R>(
         &self,
         staging: &wgpu::Buffer,
         bytes: u64,
         f: impl FnOnce(&[u8]) -> R,
     ) -> Result<R, Error> {
-        let (sender, receiver) = std::sync::mpsc::channel();
+        let (sender, mut receiver) = futures_channel::oneshot::channel();
         staging
             .slice(..bytes)
             .map_async(wgpu::MapMode::Read, move |r| {
                 let _ = sender.send(r);
             });
-        self.wait()?;
-        // The wait above ran the callback, whatever became of the mapping;
-        // `recv` would block for good on a callback wgpu kept and never ran.
-        receiver
-            .try_recv()
-            .map_err(|_| Error::Gpu("the read-back's mapping never completed".into()))?
+        self.wait().await?;
+        // Natively the wait above ran the callback, whatever became of the
+        // mapping: awaiting a callback wgpu kept and never ran would block
+        // for good. In the browser it runs on the event loop, awaited.
+        #[cfg(not(target_arch = "wasm32"))]
+        let mapped = receiver.try_recv().ok().flatten();
+        #[cfg(target_arch = "wasm32")]
+        let mapped = (&mut receiver).await.ok();
+        mapped
+            .ok_or_else(|| {
+                self.lost_error()
+                    .unwrap_or_else(|| Error::Gpu("the read-back's mapping never completed".into()))
+            })?
             .map_err(|e| {
                 self.lost_error()
                     .unwrap_or_else(|| Error::Gpu(e.to_string()))
@@ -463,8 +507,8 @@ impl GpuContext {
     }
 
     /// The whole of `buffer`.
-    pub fn read_all<T: Pod>(&self, buffer: &wgpu::Buffer) -> Result<Vec<T>, Error> {
-        self.read(buffer, 0, buffer.size())
+    pub async fn read_all<T: Pod>(&self, buffer: &wgpu::Buffer) -> Result<Vec<T>, Error> {
+        self.read(buffer, 0, buffer.size()).await
     }
 }
 

@@ -59,8 +59,14 @@ pub(super) struct RunMode<'a> {
 }
 
 impl GpuDetector {
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn new(config: DetectorConfig) -> Result<GpuDetector, Error> {
         Self::with_context(GpuContext::new()?, config)
+    }
+
+    /// [`new`](Self::new), awaited (the browser's way).
+    pub async fn new_async(config: DetectorConfig) -> Result<GpuDetector, Error> {
+        Self::with_context(GpuContext::new_async().await?, config)
     }
 
     pub fn with_context(context: GpuContext, config: DetectorConfig) -> Result<GpuDetector, Error> {
@@ -92,18 +98,23 @@ impl GpuDetector {
         self.context.is_lost()
     }
 
-    /// Corners of `input`, strongest first, at most `max_corners`. Images
-    /// larger than the adapter can bind (or than `tile_size`) run in tiles,
-    /// with the same result.
-    pub fn detect(&self, input: &GrayInput) -> Result<Vec<Corner>, Error> {
-        Ok(self.detect_with_stats(input)?.0)
-    }
-
     /// Whether a `width × height` image runs in tiles: when `tile_size` is
     /// set, or when its planes exceed what the adapter binds.
     pub fn runs_in_tiles(&self, width: u32, height: u32) -> bool {
         self.config.tile_size.is_some()
             || too_large(&self.context, &self.config, width, height).is_some()
+    }
+}
+
+/// The blocking calls, each [`GpuDetector::detect_async`] waited for and
+/// cut to what it asks (the browser has only the awaited one).
+#[cfg(not(target_arch = "wasm32"))]
+impl GpuDetector {
+    /// Corners of `input`, strongest first, at most `max_corners`. Images
+    /// larger than the adapter can bind (or than `tile_size`) run in tiles,
+    /// with the same result.
+    pub fn detect(&self, input: &GrayInput) -> Result<Vec<Corner>, Error> {
+        Ok(self.detect_with_stats(input)?.0)
     }
 
     /// Like [`detect`](Self::detect), also saying how the image was laid out.
@@ -116,7 +127,7 @@ impl GpuDetector {
     /// image was run with.
     pub fn detect_with_thresholds(
         &self,
-        input: &GrayInput,
+        input: &GrayInput<'_>,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
         let (corners, _, used, _) = self.detect_all(input, None)?;
         Ok((corners, used))
@@ -124,7 +135,7 @@ impl GpuDetector {
 
     /// [`detect`](Self::detect) within a region of interest of the image's
     /// size (see [`crate::roi`]): no corner where it is 0.
-    pub fn detect_masked(&self, input: &GrayInput, roi: &Roi) -> Result<Vec<Corner>, Error> {
+    pub fn detect_masked(&self, input: &GrayInput<'_>, roi: &Roi) -> Result<Vec<Corner>, Error> {
         Ok(self.detect_masked_with_thresholds(input, roi)?.0)
     }
 
@@ -132,7 +143,7 @@ impl GpuDetector {
     /// region of interest (see [`crate::roi`]), in tiles too.
     pub fn detect_masked_with_thresholds(
         &self,
-        input: &GrayInput,
+        input: &GrayInput<'_>,
         roi: &Roi,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
         let (corners, _, used, _) = self.detect_all(input, Some(roi))?;
@@ -143,7 +154,7 @@ impl GpuDetector {
     /// interest.
     pub fn detect_masked_with_stats(
         &self,
-        input: &GrayInput,
+        input: &GrayInput<'_>,
         roi: &Roi,
     ) -> Result<(Vec<Corner>, RunStats), Error> {
         let (corners, stats, ..) = self.detect_all(input, Some(roi))?;
@@ -155,8 +166,8 @@ impl GpuDetector {
     /// list's last cuts kept.
     pub fn detect_counted(
         &self,
-        input: &GrayInput,
-        roi: Option<&Roi>,
+        input: &GrayInput<'_>,
+        roi: Option<&Roi<'_>>,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed, ListCounts), Error> {
         let (corners, _, used, counts) = self.detect_all(input, roi)?;
         Ok((corners, used, counts))
@@ -164,20 +175,34 @@ impl GpuDetector {
 
     fn detect_all(
         &self,
-        input: &GrayInput,
-        roi: Option<&Roi>,
+        input: &GrayInput<'_>,
+        roi: Option<&Roi<'_>>,
     ) -> Result<(Vec<Corner>, RunStats, EdgeThresholdsUsed, ListCounts), Error> {
+        let d = pollster::block_on(self.detect_async(input, roi))?;
+        Ok((d.corners, d.stats, d.thresholds, d.counts))
+    }
+}
+
+impl GpuDetector {
+    /// Every detect call's one body, awaited: corners of `input` (within
+    /// `roi` if given), strongest first, at most `max_corners`, with what
+    /// the run used and counted. The blocking calls wait for this; the
+    /// browser awaits it.
+    pub async fn detect_async(
+        &self,
+        input: &GrayInput<'_>,
+        roi: Option<&Roi<'_>>,
+    ) -> Result<Detection, Error> {
         self.context.check_lost()?;
         check_not_empty(input)?;
         if let Some(roi) = roi {
             roi.check_size(input.width, input.height)?;
         }
-        let (mut corners, stats, used) = if self.runs_in_tiles(input.width, input.height) {
-            self.detect_tiled(input, roi)?
+        let (mut corners, stats, thresholds) = if self.runs_in_tiles(input.width, input.height) {
+            self.detect_tiled(input, roi).await?
         } else {
-            let (corners, used, _) = self.with_resources(input.width, input.height, |s| {
-                self.run(s, input, roi, RunMode::default())
-            })?;
+            let s = self.resources(input.width, input.height)?;
+            let (corners, used, _) = self.run(&s, input, roi, RunMode::default()).await?;
             let stats = RunStats {
                 tiles: 1,
                 tile_core: None,
@@ -185,16 +210,22 @@ impl GpuDetector {
             (corners, stats, used)
         };
         let counts = crate::corner::keep_strongest(&mut corners, &self.config);
-        Ok((corners, stats, used, counts))
+        Ok(Detection {
+            corners,
+            stats,
+            thresholds,
+            counts,
+        })
     }
 
     /// Like [`detect`](Self::detect) on an image that fits in one piece, with
     /// each stage submitted on its own and timed; the corners come before the
     /// list's last cut (`corner::keep_strongest`: the spacing, the grid,
     /// `max_corners`).
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn detect_profiled(
         &self,
-        input: &GrayInput,
+        input: &GrayInput<'_>,
     ) -> Result<(Vec<Corner>, Vec<StageTiming>), Error> {
         self.context.check_lost()?;
         check_not_empty(input)?;
@@ -202,21 +233,15 @@ impl GpuDetector {
             profile: true,
             ..RunMode::default()
         };
-        self.with_resources(input.width, input.height, |s| {
-            let (corners, _, timings) = self.run(s, input, None, mode)?;
-            Ok((corners, timings))
-        })
+        let s = self.resources(input.width, input.height)?;
+        let (corners, _, timings) = pollster::block_on(self.run(&s, input, None, mode))?;
+        Ok((corners, timings))
     }
 
-    /// Calls `f` with buffers for a `width × height` plane: the kept ones if
-    /// they fit, else new ones, grown to cover earlier sizes too when the
-    /// adapter allows.
-    pub(super) fn with_resources<T>(
-        &self,
-        width: u32,
-        height: u32,
-        f: impl FnOnce(&SizedResources) -> Result<T, Error>,
-    ) -> Result<T, Error> {
+    /// Buffers for a `width × height` plane, held until the guard goes: the
+    /// kept ones if they fit, else new ones, grown to cover earlier sizes
+    /// too when the adapter allows.
+    pub(super) fn resources(&self, width: u32, height: u32) -> Result<Resources<'_>, Error> {
         if let Some(reason) = too_large(&self.context, &self.config, width, height) {
             return Err(Error::ImageTooLarge {
                 width,
@@ -246,15 +271,15 @@ impl GpuDetector {
                 h,
             )?);
         }
-        f(guard.as_ref().expect("resources were just created"))
+        Ok(Resources(guard))
     }
 
-    pub(super) fn run(
+    pub(super) async fn run(
         &self,
         s: &SizedResources,
-        input: &GrayInput,
-        roi: Option<&Roi>,
-        mode: RunMode,
+        input: &GrayInput<'_>,
+        roi: Option<&Roi<'_>>,
+        mode: RunMode<'_>,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed, Vec<StageTiming>), Error> {
         if let Some(snapshots) = mode.snapshots {
             snapshots.poison(&self.context, s, &self.statistics);
@@ -262,30 +287,31 @@ impl GpuDetector {
         let at = Placement::whole(input.width, input.height);
         self.upload(s, &at, input.pixels, input.scale(), roi.map(|r| r.data()));
         let mut rec = Recorder::new(&self.context, mode.profile);
-        self.start_edge_statistics(&mut rec)?;
+        self.start_edge_statistics(&mut rec).await?;
         for stage in self.stages_where(|_| true) {
             self.stages
-                .record(stage, &mut rec, s, &at, HYSTERESIS_PASSES_AHEAD)?;
+                .record(stage, &mut rec, s, &at, HYSTERESIS_PASSES_AHEAD)
+                .await?;
             if let Some(snapshots) = mode.snapshots {
-                snapshots.keep_after(stage, &mut rec, s, &at)?;
+                snapshots.keep_after(stage, &mut rec, s, &at).await?;
             }
         }
-        let mut results = self.read_results(&mut rec, s)?;
+        let mut results = self.read_results(&mut rec, s).await?;
         if results.hysteresis_changed {
             // Hysteresis needed more passes than were recorded: finish it,
             // then run again what comes after it.
-            self.hysteresis_to_fixed_point(&mut rec, s, &at)?;
+            self.hysteresis_to_fixed_point(&mut rec, s, &at).await?;
             for stage in self.stages_where(|s| s.after(Stage::Hysteresis)) {
-                self.stages.record(stage, &mut rec, s, &at, 0)?;
+                self.stages.record(stage, &mut rec, s, &at, 0).await?;
             }
-            results = self.read_results(&mut rec, s)?;
+            results = self.read_results(&mut rec, s).await?;
         }
         let mut corners = results.corners;
         merge_and_sort(&mut corners);
         if let Some(roi) = roi {
             roi.retain_allowed(&mut corners);
         }
-        Ok((corners, results.thresholds, rec.finish()?))
+        Ok((corners, results.thresholds, rec.finish().await?))
     }
 
     /// The stages this configuration runs that `keep` keeps, in their order.
@@ -299,15 +325,15 @@ impl GpuDetector {
     }
 
     /// Records the stages this configuration runs that `keep` keeps.
-    pub(super) fn record_where(
+    pub(super) async fn record_where(
         &self,
-        rec: &mut Recorder,
+        rec: &mut Recorder<'_>,
         s: &SizedResources,
         at: &Placement,
         keep: impl Fn(Stage) -> bool,
     ) -> Result<(), Error> {
         for stage in self.stages_where(keep) {
-            self.stages.record(stage, rec, s, at, 0)?;
+            self.stages.record(stage, rec, s, at, 0).await?;
         }
         Ok(())
     }
@@ -353,7 +379,7 @@ impl GpuDetector {
     /// Canny's thresholds for an image start from an empty histogram (the
     /// adaptive rule, and the evidence floor), or are written by the host
     /// (absolute ones).
-    pub(super) fn start_edge_statistics(&self, rec: &mut Recorder) -> Result<(), Error> {
+    pub(super) async fn start_edge_statistics(&self, rec: &mut Recorder<'_>) -> Result<(), Error> {
         if let EdgeThresholds::Absolute { low, high } = self.config.canny.thresholds {
             let values = [low as f32, high as f32, 0.0, 0.0];
             let bytes = bytemuck::cast_slice(&values);
@@ -364,7 +390,8 @@ impl GpuDetector {
         if Stage::GradientHistogram.runs_with(&self.config) {
             rec.stage(Stage::GradientHistogram.name(), |e| {
                 e.encoder.clear_buffer(&self.statistics.histogram, 0, None);
-            })?;
+            })
+            .await?;
         }
         Ok(())
     }
@@ -374,28 +401,28 @@ impl GpuDetector {
     /// recorded ahead did not reach it. It lists the weak pixels again
     /// first: a tile's classes come from the host, and in a run the
     /// candidates have taken their list's place.
-    pub(super) fn hysteresis_to_fixed_point(
+    pub(super) async fn hysteresis_to_fixed_point(
         &self,
-        rec: &mut Recorder,
+        rec: &mut Recorder<'_>,
         s: &SizedResources,
         at: &Placement,
     ) -> Result<(), Error> {
-        self.stages.record_hysteresis_from_edges(rec, s, at)?;
+        self.stages.record_hysteresis_from_edges(rec, s, at).await?;
         loop {
-            rec.flush()?;
-            let changed: Vec<u32> = self.context.read(&s.changed, 0, 4)?;
+            rec.flush().await?;
+            let changed: Vec<u32> = self.context.read(&s.changed, 0, 4).await?;
             if changed[0] == 0 {
                 return Ok(());
             }
-            self.stages.record_hysteresis_passes(rec, s)?;
+            self.stages.record_hysteresis_passes(rec, s).await?;
         }
     }
 
     /// Copies a run's results into the read-back buffer, submits all that
     /// is recorded and reads them: a run's one read-back.
-    pub(super) fn read_results(
+    pub(super) async fn read_results(
         &self,
-        rec: &mut Recorder,
+        rec: &mut Recorder<'_>,
         s: &SizedResources,
     ) -> Result<RunResults, Error> {
         let capacity = s.corner_capacity as u64;
@@ -418,14 +445,15 @@ impl GpuDetector {
                 let angles = ReadBackLayout::angles(s.corner_capacity);
                 copy(e, &s.angles, angles, capacity * 8);
             }
-        })?;
-        rec.flush()?;
-        rec.host("map read-back", || {
-            self.context
-                .map_read_with(&s.read_back, s.read_back.size(), |bytes| {
-                    self.parse_results(bytes, s.corner_capacity)
-                })?
         })
+        .await?;
+        rec.flush().await?;
+        let mapped = self
+            .context
+            .map_read_with(&s.read_back, s.read_back.size(), |bytes| {
+                self.parse_results(bytes, s.corner_capacity)
+            });
+        rec.host("map read-back", async { mapped.await? }).await
     }
 
     /// A run's results from the read-back buffer, read where it is mapped
@@ -472,8 +500,11 @@ impl GpuDetector {
     }
 
     /// The thresholds this image ran with, as the GPU holds them.
-    pub(super) fn read_thresholds(&self) -> Result<EdgeThresholdsUsed, Error> {
-        let t: Vec<f32> = self.context.read(&self.statistics.thresholds, 0, 16)?;
+    pub(super) async fn read_thresholds(&self) -> Result<EdgeThresholdsUsed, Error> {
+        let t: Vec<f32> = self
+            .context
+            .read(&self.statistics.thresholds, 0, 16)
+            .await?;
         Ok(self.thresholds_used(&t))
     }
 
@@ -488,6 +519,32 @@ impl GpuDetector {
             high: t[1] as f64,
             noise_level: adaptive.then_some(t[2] as f64),
         }
+    }
+}
+
+/// What one detect call found, and what it used and counted on the way.
+#[derive(Clone, Debug)]
+pub struct Detection {
+    /// Strongest first, at most `max_corners`.
+    pub corners: Vec<Corner>,
+    /// How the image was laid out.
+    pub stats: RunStats,
+    /// The edge thresholds the image ran with.
+    pub thresholds: EdgeThresholdsUsed,
+    /// How many corners each of the list's last cuts kept.
+    pub counts: ListCounts,
+}
+
+/// The detector's kept buffers, held for one run (or tile).
+pub(super) struct Resources<'a>(std::sync::MutexGuard<'a, Option<SizedResources>>);
+
+impl std::ops::Deref for Resources<'_> {
+    type Target = SizedResources;
+
+    fn deref(&self) -> &SizedResources {
+        self.0
+            .as_ref()
+            .expect("resources are made before they are handed out")
     }
 }
 

@@ -12,7 +12,7 @@ mod stages;
 mod tiling;
 
 pub use context::{AdapterSummary, GpuContext};
-pub use detector::{GpuDetector, RunStats};
+pub use detector::{Detection, GpuDetector, RunStats};
 pub use recorder::StageTiming;
 #[cfg(feature = "stage-snapshots")]
 pub use snapshot::GpuStages;

@@ -102,7 +102,7 @@ impl<'a> Recorder<'a> {
 
     /// Records `name`; a stage recorded again right after itself (a loop)
     /// adds to the same timing.
-    pub fn stage(
+    pub async fn stage(
         &mut self,
         name: &'static str,
         f: impl FnOnce(&mut StageEncoder),
@@ -116,7 +116,9 @@ impl<'a> Recorder<'a> {
             self.begun.push(false);
         }
         let index = self.timings.len() - 1;
-        let started = Instant::now();
+        // Only a profiled run reads the clock (the browser's has no
+        // `Instant`, and profiling is not offered there).
+        let started = self.profile.then(Instant::now);
         let device = &self.context.device;
         let encoder = self
             .encoder
@@ -127,40 +129,42 @@ impl<'a> Recorder<'a> {
             timestamps: timestamps.map(|q| (q, index as u32)),
             begun: &mut self.begun[index],
         });
-        if self.profile {
-            self.flush()?;
+        if let Some(started) = started {
+            self.flush().await?;
             self.timings[index].wall_ms += started.elapsed().as_secs_f64() * 1e3;
         }
         Ok(())
     }
 
     /// Times host work (read-back) as a stage of its own.
-    pub fn host<T>(
+    pub async fn host<T>(
         &mut self,
         name: &'static str,
-        f: impl FnOnce() -> Result<T, Error>,
+        work: impl std::future::Future<Output = Result<T, Error>>,
     ) -> Result<T, Error> {
-        let started = Instant::now();
-        let out = f()?;
-        self.timings.push(StageTiming {
-            stage: name,
-            wall_ms: started.elapsed().as_secs_f64() * 1e3,
-            gpu_ms: None,
-        });
-        self.begun.push(false);
+        let started = self.profile.then(Instant::now);
+        let out = work.await?;
+        if let Some(started) = started {
+            self.timings.push(StageTiming {
+                stage: name,
+                wall_ms: started.elapsed().as_secs_f64() * 1e3,
+                gpu_ms: None,
+            });
+            self.begun.push(false);
+        }
         Ok(out)
     }
 
-    pub fn flush(&mut self) -> Result<(), Error> {
+    pub async fn flush(&mut self) -> Result<(), Error> {
         match self.encoder.take() {
-            Some(e) => self.context.submit_and_wait(e),
+            Some(e) => self.context.submit_and_wait(e).await,
             None => Ok(()),
         }
     }
 
     /// The timings of a profiled run (empty otherwise).
-    pub fn finish(mut self) -> Result<Vec<StageTiming>, Error> {
-        self.flush()?;
+    pub async fn finish(mut self) -> Result<Vec<StageTiming>, Error> {
+        self.flush().await?;
         if !self.profile {
             return Ok(Vec::new());
         }
@@ -178,8 +182,8 @@ impl<'a> Recorder<'a> {
                 .device
                 .create_command_encoder(&Default::default());
             encoder.resolve_query_set(queries, 0..2 * stages as u32, &resolved, 0);
-            self.context.submit_and_wait(encoder)?;
-            let ticks: Vec<u64> = self.context.read(&resolved, 0, bytes)?;
+            self.context.submit_and_wait(encoder).await?;
+            let ticks: Vec<u64> = self.context.read(&resolved, 0, bytes).await?;
             let period = self.context.queue.get_timestamp_period() as f64;
             for (i, timing) in self.timings.iter_mut().enumerate().take(stages) {
                 if self.begun[i] {

@@ -27,10 +27,10 @@ mod without_snapshots {
             match *self {}
         }
 
-        pub fn keep_after(
+        pub async fn keep_after(
             &self,
             _: Stage,
-            _: &mut Recorder,
+            _: &mut Recorder<'_>,
             _: &SizedResources,
             _: &Placement,
         ) -> Result<(), Error> {
@@ -86,10 +86,10 @@ mod with_snapshots {
         }
 
         /// Keeps what `stage`, just recorded, wrote that a later one overwrites.
-        pub fn keep_after(
+        pub async fn keep_after(
             &self,
             stage: Stage,
-            rec: &mut Recorder,
+            rec: &mut Recorder<'_>,
             s: &SizedResources,
             at: &Placement,
         ) -> Result<(), Error> {
@@ -102,6 +102,7 @@ mod with_snapshots {
             rec.stage(stage.name(), |e| {
                 e.encoder.copy_buffer_to_buffer(from, 0, to, 0, bytes)
             })
+            .await
         }
     }
 
@@ -164,16 +165,18 @@ mod with_snapshots {
         ) -> Result<GpuStages, Error> {
             let pixels = (width * height) as u64;
             let read = |b: &wgpu::Buffer, elements: u64, size: u64| -> Result<Vec<f32>, Error> {
-                c.read(b, 0, elements * size)
+                pollster::block_on(c.read(b, 0, elements * size))
             };
-            let read_u32 =
-                |b: &wgpu::Buffer| -> Result<Vec<u32>, Error> { c.read(b, 0, pixels * 4) };
-            let maximum: Vec<u32> = c.read(&s.maximum, 0, 4)?;
-            let candidate_count: Vec<u32> = c.read(&s.candidate_count, 0, 4)?;
-            let candidates = c.read(&s.pixel_list, 0, candidate_count[0] as u64 * 4)?;
+            let read_u32 = |b: &wgpu::Buffer| -> Result<Vec<u32>, Error> {
+                pollster::block_on(c.read(b, 0, pixels * 4))
+            };
+            let maximum: Vec<u32> = pollster::block_on(c.read(&s.maximum, 0, 4))?;
+            let candidate_count: Vec<u32> = pollster::block_on(c.read(&s.candidate_count, 0, 4))?;
+            let candidates =
+                pollster::block_on(c.read(&s.pixel_list, 0, candidate_count[0] as u64 * 4))?;
             let dispatch = |count: &wgpu::Buffer, counts: &wgpu::Buffer| -> Result<_, Error> {
-                let n: Vec<u32> = c.read(count, 0, 4)?;
-                let args: Vec<u32> = c.read(counts, 0, 12)?;
+                let n: Vec<u32> = pollster::block_on(c.read(count, 0, 4))?;
+                let args: Vec<u32> = pollster::block_on(c.read(counts, 0, 12))?;
                 Ok((n[0], [args[0], args[1], args[2]]))
             };
             let list_dispatches = [
@@ -236,32 +239,31 @@ mod with_snapshots {
             if let Some(roi) = roi {
                 roi.check_size(input.width, input.height)?;
             }
-            self.with_resources(input.width, input.height, |s| {
-                let snapshots = Snapshots::new(&self.context, s);
-                let mode = RunMode {
-                    snapshots: Some(&snapshots),
-                    ..RunMode::default()
-                };
-                let (corners, used, _) = self.run(s, input, roi, mode)?;
-                let size = (input.width as usize, input.height as usize);
-                let histogram = if Stage::GradientHistogram.runs_with(&self.config) {
-                    self.context.read(
-                        &self.statistics.histogram,
-                        0,
-                        self.statistics.histogram.size(),
-                    )?
-                } else {
-                    Vec::new()
-                };
-                GpuStages::read(
-                    &self.context,
-                    s,
-                    &snapshots,
-                    size,
-                    corners,
-                    (histogram, used),
-                )
-            })
+            let s = &*self.resources(input.width, input.height)?;
+            let snapshots = Snapshots::new(&self.context, s);
+            let mode = RunMode {
+                snapshots: Some(&snapshots),
+                ..RunMode::default()
+            };
+            let (corners, used, _) = pollster::block_on(self.run(s, input, roi, mode))?;
+            let size = (input.width as usize, input.height as usize);
+            let histogram = if Stage::GradientHistogram.runs_with(&self.config) {
+                pollster::block_on(self.context.read(
+                    &self.statistics.histogram,
+                    0,
+                    self.statistics.histogram.size(),
+                ))?
+            } else {
+                Vec::new()
+            };
+            GpuStages::read(
+                &self.context,
+                s,
+                &snapshots,
+                size,
+                corners,
+                (histogram, used),
+            )
         }
     }
 }

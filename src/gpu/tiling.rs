@@ -105,12 +105,12 @@ fn rows<T: Copy>(p: &[T], width: u32, r: &Rect) -> Vec<T> {
 }
 
 /// The part of a region of interest over the rectangle `r`.
-fn crop_roi(roi: Option<&Roi>, r: &Rect) -> Option<Vec<u8>> {
+fn crop_roi(roi: Option<&Roi<'_>>, r: &Rect) -> Option<Vec<u8>> {
     roi.map(|m| rows(m.data(), m.width(), r))
 }
 
 impl OwnedPixels {
-    fn crop(input: &GrayInput, r: &Rect) -> OwnedPixels {
+    fn crop(input: &GrayInput<'_>, r: &Rect) -> OwnedPixels {
         match input.pixels {
             Pixels::U8(p) => OwnedPixels::U8(rows(p, input.width, r)),
             Pixels::U16(p) => OwnedPixels::U16(rows(p, input.width, r)),
@@ -192,10 +192,10 @@ impl GpuDetector {
         })
     }
 
-    pub(super) fn detect_tiled(
+    pub(super) async fn detect_tiled(
         &self,
-        input: &GrayInput,
-        roi: Option<&Roi>,
+        input: &GrayInput<'_>,
+        roi: Option<&Roi<'_>>,
     ) -> Result<(Vec<Corner>, RunStats, EdgeThresholdsUsed), Error> {
         let (width, height) = (input.width, input.height);
         let apron = self.config.reach();
@@ -207,10 +207,10 @@ impl GpuDetector {
                 cores.push(Rect { x0, y0, x1, y1 });
             }
         }
-        let used = self.edge_thresholds_over(input, &cores, apron)?;
-        let (maximum, mut plane) = self.classes_and_maximum(input, roi, &cores, apron)?;
+        let used = self.edge_thresholds_over(input, &cores, apron).await?;
+        let (maximum, mut plane) = self.classes_and_maximum(input, roi, &cores, apron).await?;
         if let Some(plane) = plane.as_mut() {
-            self.tiled_hysteresis(plane, &cores, side)?;
+            self.tiled_hysteresis(plane, &cores, side).await?;
         }
         let mut corners = Vec::new();
         for core in &cores {
@@ -219,7 +219,8 @@ impl GpuDetector {
             let pixels = OwnedPixels::crop(input, &region);
             let edges = plane.as_ref().map(|p| p.read(&region));
             let region_roi = crop_roi(roi, &region);
-            corners.extend(self.with_resources(region.width(), region.height(), |s| {
+            {
+                let s = &*self.resources(region.width(), region.height())?;
                 self.upload(
                     s,
                     &at,
@@ -245,12 +246,14 @@ impl GpuDetector {
                     )
                 };
                 let mut rec = Recorder::new(&self.context, false);
-                self.record_where(&mut rec, s, &at, |s| !s.after(Stage::ReduceMax) && !own(s))?;
-                rec.flush()?;
+                self.record_where(&mut rec, s, &at, |s| !s.after(Stage::ReduceMax) && !own(s))
+                    .await?;
+                rec.flush().await?;
                 queue.write_buffer(&s.maximum, 0, bytemuck::bytes_of(&maximum));
-                self.record_where(&mut rec, s, &at, |s| s.after(Stage::ReduceMax) && !own(s))?;
-                Ok(self.read_results(&mut rec, s)?.corners)
-            })?);
+                self.record_where(&mut rec, s, &at, |s| s.after(Stage::ReduceMax) && !own(s))
+                    .await?;
+                corners.extend(self.read_results(&mut rec, s).await?.corners);
+            }
         }
         merge_and_sort(&mut corners);
         if let Some(roi) = roi {
@@ -269,45 +272,47 @@ impl GpuDetector {
     /// Step 0: Canny's thresholds for the whole image, before any tile's
     /// edges: every core's gradient goes into one histogram, which the rule
     /// then reads once (the detector keeps both across resized resources).
-    fn edge_thresholds_over(
+    async fn edge_thresholds_over(
         &self,
-        input: &GrayInput,
+        input: &GrayInput<'_>,
         cores: &[Rect],
         apron: u32,
     ) -> Result<EdgeThresholdsUsed, Error> {
         let mut rec = Recorder::new(&self.context, false);
-        self.start_edge_statistics(&mut rec)?;
-        rec.flush()?;
+        self.start_edge_statistics(&mut rec).await?;
+        rec.flush().await?;
         if !Stage::EdgeThresholds.runs_with(&self.config) {
-            return self.read_thresholds();
+            return self.read_thresholds().await;
         }
         let (width, height) = (input.width, input.height);
         for core in cores {
             let region = core.grown(apron, width, height);
             let at = region.placement(core, width, height);
             let pixels = OwnedPixels::crop(input, &region);
-            self.with_resources(region.width(), region.height(), |s| {
-                self.upload(s, &at, pixels.pixels(), input.scale(), None);
-                let mut rec = Recorder::new(&self.context, false);
-                self.record_where(&mut rec, s, &at, |s| {
-                    !s.after(Stage::GradientHistogram) && s != Stage::ReduceMax
-                })?;
-                rec.flush()
-            })?;
+            let s = &*self.resources(region.width(), region.height())?;
+            self.upload(s, &at, pixels.pixels(), input.scale(), None);
+            let mut rec = Recorder::new(&self.context, false);
+            self.record_where(&mut rec, s, &at, |s| {
+                !s.after(Stage::GradientHistogram) && s != Stage::ReduceMax
+            })
+            .await?;
+            rec.flush().await?;
         }
-        self.with_resources(16, 16, |s| {
+        {
+            let s = &*self.resources(16, 16)?;
             let mut rec = Recorder::new(&self.context, false);
             let at = Placement::whole(16, 16);
-            self.record_where(&mut rec, s, &at, |s| s == Stage::EdgeThresholds)?;
-            rec.flush()
-        })?;
-        self.read_thresholds()
+            self.record_where(&mut rec, s, &at, |s| s == Stage::EdgeThresholds)
+                .await?;
+            rec.flush().await?;
+        }
+        self.read_thresholds().await
     }
 
-    fn classes_and_maximum(
+    async fn classes_and_maximum(
         &self,
-        input: &GrayInput,
-        roi: Option<&Roi>,
+        input: &GrayInput<'_>,
+        roi: Option<&Roi<'_>>,
         cores: &[Rect],
         apron: u32,
     ) -> Result<(u32, Option<ClassPlane>), Error> {
@@ -323,30 +328,31 @@ impl GpuDetector {
             let at = region.placement(core, width, height);
             let pixels = OwnedPixels::crop(input, &region);
             let region_roi = crop_roi(roi, &region);
-            let (tile_maximum, classes) =
-                self.with_resources(region.width(), region.height(), |s| {
-                    self.upload(
-                        s,
-                        &at,
-                        pixels.pixels(),
-                        input.scale(),
-                        region_roi.as_deref(),
-                    );
-                    let mut rec = Recorder::new(&self.context, false);
-                    self.record_where(&mut rec, s, &at, |s| {
-                        !s.after(Stage::CannyNms)
-                            && !matches!(s, Stage::GradientHistogram | Stage::EdgeThresholds)
-                    })?;
-                    rec.flush()?;
-                    let m: Vec<u32> = self.context.read(&s.maximum, 0, 4)?;
-                    let pixels = region.width() as u64 * region.height() as u64;
-                    let classes: Option<Vec<u32>> = if edges {
-                        Some(self.context.read(&s.edges, 0, pixels * 4)?)
-                    } else {
-                        None
-                    };
-                    Ok((m[0], classes))
-                })?;
+            let (tile_maximum, classes) = {
+                let s = &*self.resources(region.width(), region.height())?;
+                self.upload(
+                    s,
+                    &at,
+                    pixels.pixels(),
+                    input.scale(),
+                    region_roi.as_deref(),
+                );
+                let mut rec = Recorder::new(&self.context, false);
+                self.record_where(&mut rec, s, &at, |s| {
+                    !s.after(Stage::CannyNms)
+                        && !matches!(s, Stage::GradientHistogram | Stage::EdgeThresholds)
+                })
+                .await?;
+                rec.flush().await?;
+                let m: Vec<u32> = self.context.read(&s.maximum, 0, 4).await?;
+                let pixels = region.width() as u64 * region.height() as u64;
+                let classes: Option<Vec<u32>> = if edges {
+                    Some(self.context.read(&s.edges, 0, pixels * 4).await?)
+                } else {
+                    None
+                };
+                (m[0], classes)
+            };
             // The encoding preserves order, so the largest code is the maximum.
             maximum = maximum.max(tile_maximum);
             if let (Some(plane), Some(classes)) = (plane.as_mut(), classes) {
@@ -358,7 +364,7 @@ impl GpuDetector {
 
     /// Step 2: hysteresis on each core with a one-pixel halo, again on the
     /// neighbours of any core that changed, until none does.
-    fn tiled_hysteresis(
+    async fn tiled_hysteresis(
         &self,
         plane: &mut ClassPlane,
         cores: &[Rect],
@@ -377,7 +383,8 @@ impl GpuDetector {
                 let region = core.grown(1, width, height);
                 let at = region.placement(core, width, height);
                 let classes = plane.read(&region);
-                let after = self.with_resources(region.width(), region.height(), |s| {
+                let after = {
+                    let s = &*self.resources(region.width(), region.height())?;
                     let unused = InputFormat {
                         format: 0,
                         scale: 1.0,
@@ -387,10 +394,11 @@ impl GpuDetector {
                         .queue
                         .write_buffer(&s.edges, 0, bytemuck::cast_slice(&classes));
                     let mut rec = Recorder::new(&self.context, false);
-                    self.hysteresis_to_fixed_point(&mut rec, s, &at)?;
+                    self.hysteresis_to_fixed_point(&mut rec, s, &at).await?;
                     self.context
                         .read::<u32>(&s.edges, 0, classes.len() as u64 * 4)
-                })?;
+                        .await?
+                };
                 if plane.write(&region, core, &after) {
                     let (row, column) = ((i / columns) as i64, (i % columns) as i64);
                     for dy in -1..=1 {

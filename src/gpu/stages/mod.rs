@@ -193,16 +193,22 @@ impl Stages {
     /// compiles on its own, so they compile on threads of their own.
     pub fn new(c: &GpuContext, config: &DetectorConfig) -> Stages {
         let runs = |stage: Stage| stage.runs_with(config);
-        std::thread::scope(|scope| {
-            let submask = scope.spawn(|| Submask::new(c, config));
-            let sobel = scope.spawn(|| Sobel::new(c, config));
-            let edge_thresholds = scope
-                .spawn(|| runs(Stage::EdgeThresholds).then(|| EdgeThresholdRule::new(c, config)));
-            let evidence = scope.spawn(|| runs(Stage::Evidence).then(|| Evidence::new(c, config)));
-            let hysteresis = scope.spawn(|| runs(Stage::Hysteresis).then(|| Hysteresis::new(c)));
-            let gate = scope.spawn(|| Gate::new(c, config));
-            let select = scope.spawn(|| Select::new(c, config));
-            let refine = scope.spawn(|| runs(Stage::Refine).then(|| Refine::new(c)));
+        side_by_side::scope(|scope| {
+            use side_by_side::spawn;
+            let submask = spawn(scope, || Submask::new(c, config));
+            let sobel = spawn(scope, || Sobel::new(c, config));
+            let edge_thresholds = spawn(scope, || {
+                runs(Stage::EdgeThresholds).then(|| EdgeThresholdRule::new(c, config))
+            });
+            let evidence = spawn(scope, || {
+                runs(Stage::Evidence).then(|| Evidence::new(c, config))
+            });
+            let hysteresis = spawn(scope, || {
+                runs(Stage::Hysteresis).then(|| Hysteresis::new(c))
+            });
+            let gate = spawn(scope, || Gate::new(c, config));
+            let select = spawn(scope, || Select::new(c, config));
+            let refine = spawn(scope, || runs(Stage::Refine).then(|| Refine::new(c)));
             // The small ones on this thread while the large ones compile.
             let decode = Decode::new(c);
             let reduce_max = runs(Stage::ReduceMax).then(|| ReduceMax::new(c));
@@ -213,18 +219,18 @@ impl Stages {
             let list_dispatch = ListDispatch::new(c);
             Stages {
                 decode,
-                submask: join(submask),
-                sobel: join(sobel),
+                submask: submask.join(),
+                sobel: sobel.join(),
                 gradient_histogram,
-                edge_thresholds: join(edge_thresholds),
-                evidence: join(evidence),
+                edge_thresholds: edge_thresholds.join(),
+                evidence: evidence.join(),
                 reduce_max,
                 canny_nms,
-                hysteresis: join(hysteresis),
+                hysteresis: hysteresis.join(),
                 candidates,
-                gate: join(gate),
-                select: join(select),
-                refine: join(refine),
+                gate: gate.join(),
+                select: select.join(),
+                refine: refine.join(),
                 list_dispatch,
             }
         })
@@ -233,10 +239,10 @@ impl Stages {
     /// Records `stage` for a run over the plane `at` describes (a stage
     /// this configuration does not run records nothing).
     /// `hysteresis_passes`: how many passes of hysteresis to record ahead.
-    pub fn record(
+    pub async fn record(
         &self,
         stage: Stage,
-        rec: &mut Recorder,
+        rec: &mut Recorder<'_>,
         s: &SizedResources,
         at: &Placement,
         hysteresis_passes: usize,
@@ -288,13 +294,14 @@ impl Stages {
                 }
             }
         })
+        .await
     }
 
     /// Hysteresis over the edge classes as they are: lists their weak pixels
     /// again, then runs [`HOST_PASSES`] passes.
-    pub fn record_hysteresis_from_edges(
+    pub async fn record_hysteresis_from_edges(
         &self,
-        rec: &mut Recorder,
+        rec: &mut Recorder<'_>,
         s: &SizedResources,
         at: &Placement,
     ) -> Result<(), Error> {
@@ -305,18 +312,20 @@ impl Stages {
             hysteresis.record_workgroups(e, groups, &self.list_dispatch);
             hysteresis.record_passes(e, groups, b, HOST_PASSES);
         })
+        .await
     }
 
     /// [`HOST_PASSES`] more hysteresis passes over the weak pixels listed.
-    pub fn record_hysteresis_passes(
+    pub async fn record_hysteresis_passes(
         &self,
-        rec: &mut Recorder,
+        rec: &mut Recorder<'_>,
         s: &SizedResources,
     ) -> Result<(), Error> {
         let (_, hysteresis, _, groups) = self.edge_stages(s)?;
         rec.stage(Stage::Hysteresis.name(), |e| {
             hysteresis.record_passes(e, groups, &s.buffers, HOST_PASSES)
         })
+        .await
     }
 
     /// Canny's suppression and hysteresis with their bind groups, which a
@@ -377,9 +386,50 @@ impl StageGroups {
     }
 }
 
-/// A compiled stage from its thread (a panic there goes on here).
-fn join<T>(handle: std::thread::ScopedJoinHandle<'_, T>) -> T {
-    handle
-        .join()
-        .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+/// Work done side by side on threads of its own where there are threads,
+/// and in turn where there is one (the browser's).
+#[cfg(not(target_arch = "wasm32"))]
+mod side_by_side {
+    pub use std::thread::scope;
+    use std::thread::{Scope, ScopedJoinHandle};
+
+    pub struct Pending<'s, T>(ScopedJoinHandle<'s, T>);
+
+    pub fn spawn<'s, T: Send + 's>(
+        scope: &'s Scope<'s, '_>,
+        work: impl FnOnce() -> T + Send + 's,
+    ) -> Pending<'s, T> {
+        Pending(scope.spawn(work))
+    }
+
+    impl<T> Pending<'_, T> {
+        /// The work's result (a panic there goes on here).
+        pub fn join(self) -> T {
+            self.0
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+        }
+    }
+}
+
+#[cfg(target_arch = "wasm32")]
+mod side_by_side {
+    use std::marker::PhantomData;
+
+    pub struct Scope<'s>(PhantomData<&'s ()>);
+    pub struct Pending<'s, T>(T, PhantomData<&'s ()>);
+
+    pub fn scope<R>(work: impl for<'s> FnOnce(&'s Scope<'s>) -> R) -> R {
+        work(&Scope(PhantomData))
+    }
+
+    pub fn spawn<'s, T>(_: &'s Scope<'s>, work: impl FnOnce() -> T) -> Pending<'s, T> {
+        Pending(work(), PhantomData)
+    }
+
+    impl<T> Pending<'_, T> {
+        pub fn join(self) -> T {
+            self.0
+        }
+    }
 }
