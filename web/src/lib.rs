@@ -17,6 +17,57 @@ use wasm_bindgen::JsCast;
 /// The option beside the knobs that picks where the detector runs.
 const BACKEND_OPTION: &str = "backend";
 
+#[wasm_bindgen(typescript_custom_section)]
+const TYPES: &str = r#"
+/** The knobs of the knob table by name (see `Detector.knobs()`), and where it runs. */
+export interface Options {
+  [knob: string]: number | boolean | string | null | undefined;
+  backend?: "gpu" | "reference";
+}
+/** One grey byte a pixel, row by row. */
+export interface GreyImage {
+  width: number;
+  height: number;
+  data: Uint8Array | Uint8ClampedArray | number[];
+}
+/** A corner, as the CLI's JSON record. */
+export interface Corner {
+  x: number;
+  y: number;
+  response: number;
+  /** 1 to 12: the bright side's quadrants (see `type_name`). */
+  type: number;
+  type_name: string;
+  /** Degrees between the two edges, through the bright side; null where not measured. */
+  opening_angle: number | null;
+  /** Degrees, counter-clockwise from +x with y up, into the bright side. */
+  bisector: number | null;
+}
+/** How long the list was before each of its last cuts, and what ended it. */
+export interface Counts {
+  passed: number;
+  spaced: number;
+  spread: number;
+  listed: number;
+  max_corners: number | null;
+  threshold_relative: number;
+  limit: string;
+}
+/** A row of the knob table. */
+export interface KnobInfo {
+  name: string;
+  doc: string;
+  unit: string;
+  kind: "whole" | "number" | "bool" | "choice";
+  range: string;
+  min?: number | null;
+  max?: number | null;
+  choices?: string[];
+  unset: string | null;
+  default: number | boolean | string | null;
+}
+"#;
+
 /// A corner detector built once from its knobs and used for many images
 /// (every buffer and pipeline is made once and reused frame after frame).
 #[wasm_bindgen]
@@ -34,7 +85,9 @@ impl Detector {
     /// knob table by the same names (unknown or out-of-range knobs reject,
     /// naming the knob), and `backend: "gpu"` (default, WebGPU) or
     /// `"reference"` (the f64 CPU twin, in WebAssembly).
-    pub async fn create(options: JsValue) -> Result<Detector, JsError> {
+    pub async fn create(
+        #[wasm_bindgen(unchecked_param_type = "Options")] options: JsValue,
+    ) -> Result<Detector, JsError> {
         let (config, backend) = options_of(&options)?;
         if backend == Backend::Gpu && !has_webgpu() {
             return Err(JsError::new(NO_WEBGPU));
@@ -61,19 +114,31 @@ impl Detector {
     /// the CLI's JSON fields (`x`, `y`, `response`, `type`, `type_name`,
     /// `opening_angle`, `bisector`). `mask`, of the image's size in either
     /// form, allows corners where it is nonzero.
-    pub async fn detect(&self, image: JsValue, mask: Option<JsValue>) -> Result<JsValue, JsError> {
+    #[wasm_bindgen(unchecked_return_type = "Corner[]")]
+    pub async fn detect(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "ImageData | GreyImage")] image: JsValue,
+        #[wasm_bindgen(unchecked_optional_param_type = "ImageData | GreyImage")] mask: Option<
+            JsValue,
+        >,
+    ) -> Result<JsValue, JsError> {
         let found = self.run(image, mask).await?;
         let corners: Vec<CornerOut> = found.corners.iter().map(CornerOut::from).collect();
         json_value(&corners)
     }
 
-    /// [`detect`](Self::detect), with how many corners passed and what
-    /// ended the list: `{ corners, counts }`, `counts` as the CLI's JSON.
-    #[wasm_bindgen(js_name = detectWithCounts)]
+    /// `detect`, with how many corners passed and what ended the list:
+    /// `{ corners, counts }`, `counts` as the CLI's JSON.
+    #[wasm_bindgen(
+        js_name = detectWithCounts,
+        unchecked_return_type = "{ corners: Corner[]; counts: Counts }"
+    )]
     pub async fn detect_with_counts(
         &self,
-        image: JsValue,
-        mask: Option<JsValue>,
+        #[wasm_bindgen(unchecked_param_type = "ImageData | GreyImage")] image: JsValue,
+        #[wasm_bindgen(unchecked_optional_param_type = "ImageData | GreyImage")] mask: Option<
+            JsValue,
+        >,
     ) -> Result<JsValue, JsError> {
         let found = self.run(image, mask).await?;
         let corners: Vec<CornerOut> = found.corners.iter().map(CornerOut::from).collect();
@@ -90,6 +155,7 @@ impl Detector {
 
     /// Every knob's value in this detector, keyed by name (the CLI's
     /// `"parameters"` form).
+    #[wasm_bindgen(unchecked_return_type = "Record<string, number | boolean | string | null>")]
     pub fn parameters(&self) -> Result<JsValue, JsError> {
         json_value(self.inner.config())
     }
@@ -98,6 +164,7 @@ impl Detector {
     /// `unit`, `kind` (`whole`, `number`, `bool`, `choice`), its range
     /// (`min`, `max`, `choices`), the word for unset (`unset`) and its
     /// `default`.
+    #[wasm_bindgen(unchecked_return_type = "KnobInfo[]")]
     pub fn knobs() -> Result<JsValue, JsError> {
         let defaults = DetectorConfig::default();
         let rows: Vec<serde_json::Value> = KNOBS

@@ -247,3 +247,57 @@ test("the page draws the corners of an opened image, with no console errors", { 
   assert.deepEqual(errors, []);
   await context.close();
 });
+
+test("npm pack gives a tarball that a fresh folder installs and a page imports", { skip }, async () => {
+  const work = fs.mkdtempSync(path.join(os.tmpdir(), "optcorner-pack-"));
+  try {
+    const tarball = execFileSync("npm", ["pack", "--silent", "--pack-destination", work], { cwd: WEB, encoding: "utf8" })
+      .trim().split("\n").pop();
+    const app = path.join(work, "app");
+    fs.mkdirSync(app);
+    fs.writeFileSync(path.join(app, "package.json"), JSON.stringify({ name: "app", private: true }));
+    execFileSync("npm", ["install", "--silent", "--no-audit", "--no-fund", "--offline", path.join(work, tarball)], { cwd: app });
+    const installed = path.join(app, "node_modules/optcorner");
+    const files = fs.readdirSync(installed).sort();
+    assert.deepEqual(files, ["package.json", "pkg"].concat(files.filter((f) => /^(README|LICENSE)/i.test(f))).sort());
+    for (const f of ["optcorner.js", "optcorner_bg.wasm", "optcorner.d.ts"]) {
+      assert.ok(fs.existsSync(path.join(installed, "pkg", f)), `the tarball has pkg/${f}`);
+    }
+    const types = fs.readFileSync(path.join(installed, "pkg/optcorner.d.ts"), "utf8");
+    assert.match(types, /static create\(options: Options\): Promise<Detector>;/);
+    assert.match(types, /detect\(image: ImageData \| GreyImage, mask\?: ImageData \| GreyImage\): Promise<Corner\[\]>;/);
+    // A page that imports the package by its name, through an import map.
+    fs.writeFileSync(path.join(app, "index.html"), `<!doctype html><html><head><link rel="icon" href="data:,">
+<script type="importmap">{ "imports": { "optcorner": "/node_modules/optcorner/pkg/optcorner.js" } }</script>
+<script type="module">
+  import init, { Detector } from "optcorner";
+  await init();
+  const det = await Detector.create({});
+  const bitmap = await createImageBitmap(await (await fetch("/examples/data/blocks.png")).blob(),
+    { colorSpaceConversion: "none", premultiplyAlpha: "none" });
+  const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+  const ctx = canvas.getContext("2d");
+  ctx.drawImage(bitmap, 0, 0);
+  window.corners = await det.detect(ctx.getImageData(0, 0, bitmap.width, bitmap.height));
+  document.body.dataset.done = "yes";
+</script></head><body></body></html>`);
+    const site = await serve({ "/node_modules/": path.join(app, "node_modules"), "/app/": app });
+    try {
+      const context = await browser.newContext();
+      const p = await context.newPage();
+      const errors = [];
+      p.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+      p.on("pageerror", (e) => errors.push(e.message));
+      await p.goto(`${site.url}/app/index.html`);
+      await p.waitForSelector("body[data-done]", { state: "attached", timeout: 60000 }).catch(() => {
+        throw new Error(`the installed package's page did not finish: ${errors.join("; ")}`);
+      });
+      assertSameCorners(await p.evaluate("window.corners"), cliCorners(SAMPLE), "installed package");
+      await context.close();
+    } finally {
+      site.server.close();
+    }
+  } finally {
+    fs.rmSync(work, { recursive: true, force: true });
+  }
+});
