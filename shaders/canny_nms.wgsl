@@ -1,8 +1,9 @@
 // Canny, step 3: non-maximum suppression across the edge and the double
-// threshold. Classes: 0 not an edge, 1 weak, 2 strong. The gradient direction
-// is quantised to 0°, 45°, 90°, 135°; neither neighbour across the edge may
-// beat a pixel, and it must beat one of them. Neighbours outside the
-// image count as 0.
+// threshold, into the edge classes of the prelude (NOT_EDGE, WEAK_EDGE,
+// STRONG_EDGE). The gradient direction is quantised to 0°, 45°, 90°, 135°;
+// neither neighbour across the edge may beat a pixel (the prelude's tie
+// rule), and it must beat one of them. Neighbours outside the image count
+// as 0.
 //
 // It also lists the weak pixels, the only ones hysteresis can change (the
 // list's order follows scheduling; hysteresis reaches the same fixed point in
@@ -20,23 +21,12 @@ override CLASSIFY: bool;
 
 const TAN_22_5: f32 = 0.41421356237;
 
-// The tie rule of `symmetry::beats`: `a` exceeds `b` by more than the tie
-// tolerance, so values that differ by rounding alone are equal.
-override TIE_TOLERANCE: f32;
-
-fn beats(a: f32, b: f32) -> bool {
-    return a > b * (1.0 + TIE_TOLERANCE);
-}
-
 @group(0) @binding(1) var<storage, read> gradient: array<vec2<f32>>;
 @group(0) @binding(2) var<storage, read_write> classes: array<u32>;
 // (low, high, …): edge_thresholds.wgsl's, or the absolute ones the host wrote.
 @group(0) @binding(3) var<storage, read> thresholds: vec4<f32>;
 @group(0) @binding(4) var<storage, read_write> weak_count: atomic<u32>;
 @group(0) @binding(5) var<storage, read_write> weak_pixels: array<u32>;
-
-const WEAK: u32 = 1u;
-const STRONG: u32 = 2u;
 
 fn magnitude_squared(column: i32, row: i32) -> f32 {
     if column < 0 || row < 0 || column >= i32(params.width) || row >= i32(params.height) {
@@ -68,12 +58,12 @@ fn edge_class(p: vec2<i32>) -> u32 {
     // pixels astride an edge both count, whichever way the image is mirrored.
     if !beats(before, m) && !beats(after, m) && (beats(m, before) || beats(m, after)) {
         if m >= thresholds.y * thresholds.y {
-            return STRONG;
+            return STRONG_EDGE;
         } else if m >= thresholds.x * thresholds.x {
-            return WEAK;
+            return WEAK_EDGE;
         }
     }
-    return 0u;
+    return NOT_EDGE;
 }
 
 @compute @workgroup_size(16, 16)
@@ -93,7 +83,7 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         } else {
             found = classes[first + k];
         }
-        weak[k] = found == WEAK;
+        weak[k] = found == WEAK_EDGE;
     }
     let count = dot(select(vec4<u32>(0u), vec4<u32>(1u), weak), vec4<u32>(1u));
     if count == 0u {

@@ -24,9 +24,6 @@ override LOW_RATIO: f32;
 // noise level.
 override NOISE_SCALE: f32;
 
-const KEY_SHIFT: u32 = 16u;
-const BINS: u32 = 32768u;
-
 @group(0) @binding(1) var<storage, read> histogram: array<u32>;
 // (low, high, noise level, 0)
 @group(0) @binding(2) var<storage, read_write> thresholds: vec4<f32>;

@@ -6,16 +6,6 @@
 // that passes into the survivors plane (which the host cleared);
 // select.wgsl then suppresses non-maxima among the survivors.
 
-const STRONG_EDGE: u32 = 2u;
-
-// The tie rule of `symmetry::beats`: `a` exceeds `b` by more than the tie
-// tolerance, so values that differ by rounding alone are equal.
-override TIE_TOLERANCE: f32;
-
-fn beats(a: f32, b: f32) -> bool {
-    return a > b * (1.0 + TIE_TOLERANCE);
-}
-
 // A candidate needs an edge pixel within this Chebyshev radius.
 override EDGE_RADIUS: u32;
 // Whether the edge gate and the angle gate judge (`edge_gate`,

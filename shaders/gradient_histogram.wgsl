@@ -19,9 +19,6 @@
 // them (the benchmark's F1 at default moved by at most 0.002: BENCHMARKS.md,
 // Speed).
 
-const KEY_SHIFT: u32 = 16u;
-const BINS: u32 = 32768u;
-
 // Laid out four pixels to a vec4, rows `padded_width` long (decode.wgsl).
 @group(0) @binding(1) var<storage, read> image: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> gradient: array<vec2<f32>>;

@@ -1,5 +1,5 @@
-// Canny, step 4: hysteresis. A weak edge pixel (1) next to a strong one (2)
-// becomes strong, in place, and the invocation that promoted it walks on
+// Canny, step 4: hysteresis. A weak edge pixel next to a strong one becomes
+// strong, in place, and the invocation that promoted it walks on
 // along the chain of weak pixels, so one pass carries strength far. The
 // host repeats passes over the weak pixels listed by canny_nms.wgsl,
 // alternating the direction through the list, recorded ahead, all in one
@@ -17,8 +17,6 @@
 // true: walk the list backwards (a pipeline each way).
 override BACKWARDS: bool;
 
-const WEAK: u32 = 1u;
-const STRONG: u32 = 2u;
 // The longest chain one invocation follows in a pass.
 const WALK: u32 = 256u;
 const NEIGHBOURS = array<vec2<i32>, 8>(
@@ -37,14 +35,14 @@ fn is_strong(x: i32, y: i32) -> bool {
     if x < 0 || y < 0 || x >= i32(params.width) || y >= i32(params.height) {
         return false;
     }
-    return classes[u32(y) * params.width + u32(x)] == STRONG;
+    return classes[u32(y) * params.width + u32(x)] == STRONG_EDGE;
 }
 
 fn is_weak(p: vec2<i32>) -> bool {
     if p.x < 0 || p.y < 0 || p.x >= i32(params.width) || p.y >= i32(params.height) {
         return false;
     }
-    return classes[u32(p.y) * params.width + u32(p.x)] == WEAK;
+    return classes[u32(p.y) * params.width + u32(p.x)] == WEAK_EDGE;
 }
 
 // From a pixel just promoted, follow the chain of weak pixels for up to
@@ -64,7 +62,7 @@ fn walk_from(start: vec2<i32>) {
         if next.x < 0 {
             return;
         }
-        classes[u32(next.y) * params.width + u32(next.x)] = STRONG;
+        classes[u32(next.y) * params.width + u32(next.x)] = STRONG_EDGE;
         p = next;
     }
 }
@@ -82,13 +80,13 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) g
             k = count - 1u - i;
         }
         let pixel = weak_pixels[k];
-        if classes[pixel] == WEAK {
+        if classes[pixel] == WEAK_EDGE {
             let x = i32(pixel % params.width);
             let y = i32(pixel / params.width);
             if is_strong(x - 1, y - 1) || is_strong(x, y - 1) || is_strong(x + 1, y - 1)
                 || is_strong(x - 1, y) || is_strong(x + 1, y)
                 || is_strong(x - 1, y + 1) || is_strong(x, y + 1) || is_strong(x + 1, y + 1) {
-                classes[pixel] = STRONG;
+                classes[pixel] = STRONG_EDGE;
                 atomicStore(&changed, 1u);
                 walk_from(vec2<i32>(x, y));
             }

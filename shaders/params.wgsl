@@ -2,11 +2,8 @@
 // `src/gpu/shaders.rs`): the one uniform they read, which
 // `src/gpu/params.rs` mirrors (a test holds the two to the same fields at
 // the same offsets) and the host writes once per run, for the whole image or
-// one tile; and the workgroup size of the stages that walk a list.
-
-// Invocations per workgroup of the stages that walk a list (gate, select,
-// refine, hysteresis), and the unit in which list_dispatch.wgsl counts them.
-const LIST_GROUP: u32 = 64u;
+// one tile. The constants the stages share with the reference backend come
+// before it, written by the host (`contract` in `src/gpu/shaders.rs`).
 
 struct Params {
     // This run's plane: the whole image, or a tile with its apron.

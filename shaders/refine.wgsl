@@ -149,9 +149,6 @@ fn refined_offset(column: i32, row: i32) -> vec2<f32> {
     return offset;
 }
 
-// The tie tolerance of `symmetry::TIE_TOLERANCE`.
-override TIE_TOLERANCE: f32;
-
 // The direction along an edge whose doubled gradients sum to `orientation`,
 // pointing the way of `toward`.
 fn along_edge(orientation: vec2<f32>, toward: vec2<f32>) -> vec2<f32> {

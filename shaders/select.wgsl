@@ -17,14 +17,6 @@ struct Corner {
 // Suppression radius.
 override NMS_RADIUS: u32;
 
-// The tie rule of `symmetry::beats`: `a` exceeds `b` by more than the tie
-// tolerance, so values that differ by rounding alone are equal.
-override TIE_TOLERANCE: f32;
-
-fn beats(a: f32, b: f32) -> bool {
-    return a > b * (1.0 + TIE_TOLERANCE);
-}
-
 @group(0) @binding(1) var<storage, read> survivors: array<f32>;
 @group(0) @binding(2) var<storage, read> corner_type: array<u32>;
 @group(0) @binding(3) var<storage, read> candidate_count: array<u32>;

@@ -2,7 +2,7 @@
 
 use crate::config::DetectorConfig;
 use crate::masks::CornerType;
-use crate::symmetry::beats;
+use crate::shared::tie::beats;
 
 /// A detected corner. Coordinates are pixel centres: `x` is the column, `y`
 /// the row (rows grow downward), both from 0 at the top-left pixel.

@@ -8,8 +8,8 @@
 //! | paper | module | shaders |
 //! |---|---|---|
 //! | §4–5 masks, 12 types | [`masks`] | — |
-//! | §6 sub-mask passes | [`submask`] | `submask.wgsl` (both passes and the combination, in one) |
-//! | §6–7 combine, maximum | [`submask::CombineTable`], [`reference::reduce_max`] | `submask.wgsl`, `reduce_max.wgsl` |
+//! | §6 sub-mask passes | [`shared::submask`] | `submask.wgsl` (both passes and the combination, in one) |
+//! | §6–7 combine, maximum | [`shared::submask::CombineTable`], [`reference::reduce_max`] | `submask.wgsl`, `reduce_max.wgsl` |
 //! | §7 Canny | [`reference::gaussian`], [`reference::sobel`], [`reference::canny_nms`], [`reference::hysteresis`] | `gaussian`, `sobel`, `canny_nms`, `hysteresis.wgsl` |
 //! | §7 gating, selection | [`reference::candidates`], [`reference::gate`], [`reference::select`] | `candidates.wgsl`, `gate.wgsl`, `select.wgsl` |
 //! | beyond: sub-pixel position, angle | [`reference::refine`], [`reference::angle`] | `refine.wgsl` |
@@ -36,7 +36,6 @@
 //! # Ok::<(), optcorner::Error>(())
 //! ```
 
-pub mod canny_codes;
 pub mod config;
 pub mod corner;
 pub mod error;
@@ -47,10 +46,13 @@ pub mod knobs;
 pub mod masks;
 pub mod plane;
 pub mod reference;
-pub mod refinement;
 pub mod roi;
-pub mod submask;
+pub mod shared;
 pub mod symmetry;
+
+// The shared modules keep their paths at the crate root (`optcorner::submask`
+// and the others), which the API has always offered.
+pub use shared::{canny_codes, refinement, submask};
 
 /// The `image` crate that [`Detector::detect`] takes buffers of: a buffer of
 /// another `image` version is another type, so callers use this one (or

@@ -1,7 +1,7 @@
 //! A 2-D array of pixels whose first element sits at a given (column, row).
 //!
 //! The sub-mask planes extend `W` columns and rows before the image (see
-//! [`crate::submask`]); the GPU buffers use the same layout, so a plane read
+//! [`crate::shared::submask`]); the GPU buffers use the same layout, so a plane read
 //! back from the GPU compares element for element with its CPU twin.
 
 /// Row-major pixels covering columns `origin_column..origin_column + width`

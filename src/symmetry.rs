@@ -22,19 +22,9 @@
 
 use crate::masks::{CornerType, Quadrant};
 
-/// Values this close, relative to the smaller, are equal to every decision
-/// that compares two pixels (edge and corner non-maximum suppression, the
-/// angle gate's strongest edge). The image's symmetries only permute the
-/// terms of each sum, so a mirrored pixel's value can differ from the
-/// original's by rounding; a tie broken by scan order or by rounding would
-/// move corners under a mirror. Far above f32 rounding, far below any
-/// difference a corner makes.
-pub const TIE_TOLERANCE: f64 = 1e-4;
-
-/// Whether `a` exceeds `b` by more than the tie tolerance (both ≥ 0).
-pub fn beats(a: f64, b: f64) -> bool {
-    a > b * (1.0 + TIE_TOLERANCE)
-}
+/// The tie rule under which a mirrored image's values, which differ from
+/// the original's by rounding, compare equal ([`crate::shared::tie`]).
+pub use crate::shared::tie::{beats, TIE_TOLERANCE};
 
 /// One symmetry of the pixel grid, as the image is seen (rows grow
 /// downward). Rotations are clockwise on screen, like

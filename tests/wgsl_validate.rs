@@ -4,7 +4,8 @@ use optcorner::gpu::shaders;
 
 #[test]
 fn every_wgsl_file_parses_and_validates() {
-    for (name, source) in shaders::ALL {
+    for shader in shaders::ALL {
+        let (name, source) = (shader.file, &shader.source());
         let module = naga::front::wgsl::parse_str(source)
             .unwrap_or_else(|e| panic!("{name} does not parse:\n{}", e.emit_to_string(source)));
         naga::valid::Validator::new(
@@ -29,13 +30,16 @@ fn every_file_in_shaders_is_compiled_into_the_crate() {
         .filter(|n| n.ends_with(".wgsl"))
         .collect();
     on_disk.sort();
-    // params.wgsl is in every stage's source, ahead of the stage's file.
-    let mut listed: Vec<String> = shaders::ALL.iter().map(|(n, _)| n.to_string()).collect();
+    // contract.wgsl and params.wgsl are in every stage's source, ahead of
+    // the stage's file.
+    let mut listed: Vec<String> = shaders::ALL.iter().map(|s| s.file.to_string()).collect();
+    listed.push("contract.wgsl".into());
     listed.push("params.wgsl".into());
-    for (name, source) in shaders::ALL {
+    for shader in shaders::ALL {
         assert!(
-            source.starts_with(shaders::PARAMS),
-            "{name} lacks the prelude"
+            shader.source().starts_with(&shaders::prelude()),
+            "{} lacks the prelude",
+            shader.file
         );
     }
     listed.sort();

@@ -8,8 +8,8 @@ use bytemuck::{Pod, Zeroable};
 use super::context::GpuContext;
 use super::params::{padded_width, Params};
 use super::stages::{StageGroups, Stages};
-use crate::canny_codes::BINS;
 use crate::config::DetectorConfig;
+use crate::shared::canny_codes::BINS;
 use crate::Error;
 
 /// Invocations per workgroup side of the 2-D shaders.

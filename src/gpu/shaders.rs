@@ -1,33 +1,75 @@
-//! The WGSL sources, one file a stage, compiled into the binary, each after
-//! `shaders/params.wgsl` (the uniform they share).
+//! The WGSL sources, one file a stage, compiled into the binary. Each
+//! stage's source is the prelude, then the stage's file: the prelude is
+//! the contract with the reference backend (its constants written here
+//! from [`crate::shared`], then `shaders/contract.wgsl`), then
+//! `shaders/params.wgsl` (the uniform every stage reads).
 
-/// A stage's file after the shared prelude.
-macro_rules! stage_source {
+use crate::shared::canny_codes::{BINS, KEY_SHIFT, NOT_EDGE, STRONG_EDGE, WEAK_EDGE};
+use crate::shared::lists::LIST_GROUP;
+use crate::shared::tie::TIE_TOLERANCE;
+
+/// One stage's shader: its file under `shaders/`, and the file's text.
+#[derive(Clone, Copy, Debug)]
+pub struct Shader {
+    pub file: &'static str,
+    pub body: &'static str,
+}
+
+impl Shader {
+    /// The source to compile: the prelude, then the stage's file.
+    pub fn source(&self) -> String {
+        format!("{}{}", prelude(), self.body)
+    }
+}
+
+macro_rules! shader {
     ($file:literal) => {
-        concat!(
-            include_str!("../../shaders/params.wgsl"),
-            include_str!(concat!("../../shaders/", $file))
-        )
+        Shader {
+            file: $file,
+            body: include_str!(concat!("../../shaders/", $file)),
+        }
     };
 }
 
-/// The uniform every stage reads, prepended to each of the sources below.
+/// The code of the contract: the tie rule, which reads the constants that
+/// [`prelude`] writes ahead of it.
+pub const CONTRACT: &str = include_str!("../../shaders/contract.wgsl");
+/// The uniform every stage reads.
 pub const PARAMS: &str = include_str!("../../shaders/params.wgsl");
 
-pub const DECODE: &str = stage_source!("decode.wgsl");
-pub const SUBMASK: &str = stage_source!("submask.wgsl");
-pub const REDUCE_MAX: &str = stage_source!("reduce_max.wgsl");
-pub const SOBEL: &str = stage_source!("sobel.wgsl");
-pub const GRADIENT_HISTOGRAM: &str = stage_source!("gradient_histogram.wgsl");
-pub const EDGE_THRESHOLDS: &str = stage_source!("edge_thresholds.wgsl");
-pub const EVIDENCE: &str = stage_source!("evidence.wgsl");
-pub const CANNY_NMS: &str = stage_source!("canny_nms.wgsl");
-pub const HYSTERESIS: &str = stage_source!("hysteresis.wgsl");
-pub const CANDIDATES: &str = stage_source!("candidates.wgsl");
-pub const GATE: &str = stage_source!("gate.wgsl");
-pub const SELECT: &str = stage_source!("select.wgsl");
-pub const REFINE: &str = stage_source!("refine.wgsl");
-pub const LIST_DISPATCH: &str = stage_source!("list_dispatch.wgsl");
+/// What every stage's source starts with: the constants the stages share
+/// with the reference backend, each from its one Rust declaration, then
+/// [`CONTRACT`] and [`PARAMS`].
+pub fn prelude() -> String {
+    let constants = [
+        format!("const NOT_EDGE: u32 = {NOT_EDGE}u;"),
+        format!("const WEAK_EDGE: u32 = {WEAK_EDGE}u;"),
+        format!("const STRONG_EDGE: u32 = {STRONG_EDGE}u;"),
+        format!("const KEY_SHIFT: u32 = {KEY_SHIFT}u;"),
+        format!("const BINS: u32 = {BINS}u;"),
+        format!("const LIST_GROUP: u32 = {LIST_GROUP}u;"),
+        format!(
+            "const TIE_TOLERANCE: f32 = {};",
+            float(TIE_TOLERANCE as f32)
+        ),
+    ];
+    format!("{}\n{CONTRACT}{PARAMS}", constants.join("\n"))
+}
+
+pub const DECODE: Shader = shader!("decode.wgsl");
+pub const SUBMASK: Shader = shader!("submask.wgsl");
+pub const REDUCE_MAX: Shader = shader!("reduce_max.wgsl");
+pub const SOBEL: Shader = shader!("sobel.wgsl");
+pub const GRADIENT_HISTOGRAM: Shader = shader!("gradient_histogram.wgsl");
+pub const EDGE_THRESHOLDS: Shader = shader!("edge_thresholds.wgsl");
+pub const EVIDENCE: Shader = shader!("evidence.wgsl");
+pub const CANNY_NMS: Shader = shader!("canny_nms.wgsl");
+pub const HYSTERESIS: Shader = shader!("hysteresis.wgsl");
+pub const CANDIDATES: Shader = shader!("candidates.wgsl");
+pub const GATE: Shader = shader!("gate.wgsl");
+pub const SELECT: Shader = shader!("select.wgsl");
+pub const REFINE: Shader = shader!("refine.wgsl");
+pub const LIST_DISPATCH: Shader = shader!("list_dispatch.wgsl");
 
 /// Replaces the one-line declaration `const NAME ...;` in `source` by
 /// `const NAME = array<TYPE, len>(values);`. WGSL has no override arrays, so
@@ -105,20 +147,20 @@ pub fn vec4(v: [f32; 4]) -> String {
     )
 }
 
-/// Every shader with its file name, for validation.
-pub const ALL: [(&str, &str); 14] = [
-    ("decode.wgsl", DECODE),
-    ("submask.wgsl", SUBMASK),
-    ("reduce_max.wgsl", REDUCE_MAX),
-    ("sobel.wgsl", SOBEL),
-    ("gradient_histogram.wgsl", GRADIENT_HISTOGRAM),
-    ("edge_thresholds.wgsl", EDGE_THRESHOLDS),
-    ("evidence.wgsl", EVIDENCE),
-    ("canny_nms.wgsl", CANNY_NMS),
-    ("hysteresis.wgsl", HYSTERESIS),
-    ("candidates.wgsl", CANDIDATES),
-    ("gate.wgsl", GATE),
-    ("select.wgsl", SELECT),
-    ("refine.wgsl", REFINE),
-    ("list_dispatch.wgsl", LIST_DISPATCH),
+/// Every stage's shader, for validation.
+pub const ALL: [Shader; 14] = [
+    DECODE,
+    SUBMASK,
+    REDUCE_MAX,
+    SOBEL,
+    GRADIENT_HISTOGRAM,
+    EDGE_THRESHOLDS,
+    EVIDENCE,
+    CANNY_NMS,
+    HYSTERESIS,
+    CANDIDATES,
+    GATE,
+    SELECT,
+    REFINE,
+    LIST_DISPATCH,
 ];

@@ -29,10 +29,10 @@
 use crate::corner::CornerAngle;
 use crate::masks::CornerType;
 use crate::plane::Plane;
-use crate::refinement::{
+use crate::shared::refinement::{
     ANGLE_ITERATIONS, APEX_ZONE, MAX_DOUBLED_COSINE, MIN_SHARE, SIDE_TOLERANCE,
 };
-use crate::symmetry::TIE_TOLERANCE;
+use crate::shared::tie::TIE_TOLERANCE;
 
 /// A window pixel with a gradient.
 struct WindowPixel {
@@ -110,7 +110,7 @@ fn initial_split(pixels: &[WindowPixel]) -> [[f64; 2]; 2] {
 
 /// Which of the two edges (cluster centres `a`, `b`) the doubled gradient
 /// `v` belongs to; `None` where it lies as close to both (up to
-/// [`crate::symmetry::TIE_TOLERANCE`]), as a pixel on a symmetric corner's
+/// [`crate::shared::tie::TIE_TOLERANCE`]), as a pixel on a symmetric corner's
 /// bisector does: giving it to either edge would depend on the scan.
 fn edge_of(v: [f64; 2], a: [f64; 2], b: [f64; 2]) -> Option<usize> {
     let (to_a, to_b) = (dot(v, normalized(a)), dot(v, normalized(b)));

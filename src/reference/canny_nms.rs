@@ -3,9 +3,9 @@
 //! edge classes.
 
 use crate::plane::Plane;
-use crate::symmetry::beats;
+use crate::shared::tie::beats;
 
-pub use crate::canny_codes::{NOT_EDGE, STRONG_EDGE, WEAK_EDGE};
+pub use crate::shared::canny_codes::{NOT_EDGE, STRONG_EDGE, WEAK_EDGE};
 
 /// `tan(22.5°)`: the gradient direction is quantised to 4 sectors.
 pub const TAN_22_5: f64 = 0.414_213_562_373_095_1;
@@ -27,7 +27,7 @@ pub fn across_edge(gx: f64, gy: f64) -> [(i64, i64); 2] {
 
 /// Twin of `shaders/canny_nms.wgsl`: a pixel is a (weak or strong) edge when
 /// neither neighbour across the edge beats its squared gradient and it beats
-/// one of them ([`crate::symmetry::beats`]: two equal pixels astride an edge
+/// one of them ([`crate::shared::tie::beats`]: two equal pixels astride an edge
 /// both count, since a rule that kept one would depend on the scan's
 /// direction) and it reaches the threshold.
 /// Neighbours outside the image count as 0.

@@ -6,8 +6,7 @@
 //! ([`super::gradient_histogram`]), interpolated linearly inside the bin.
 
 use crate::config::{EdgeThresholds, EdgeThresholdsUsed};
-
-use super::gradient_histogram::{BINS, KEY_SHIFT};
+use crate::shared::canny_codes::{BINS, KEY_SHIFT};
 
 /// The median of `|x|` for Immerkær's mask on white noise of unit σ:
 /// `6 Φ⁻¹(3/4)` (the mask's L2 norm is 6).

@@ -3,9 +3,9 @@
 
 use crate::plane::Plane;
 use crate::reference::candidates::candidates;
-use crate::reference::canny_nms::STRONG_EDGE;
 use crate::roi::Roi;
-use crate::symmetry::beats;
+use crate::shared::canny_codes::STRONG_EDGE;
+use crate::shared::tie::beats;
 
 pub use crate::config::GateParams;
 

@@ -14,7 +14,7 @@
 
 use crate::plane::Plane;
 
-pub use crate::canny_codes::{BINS, KEY_SHIFT};
+pub use crate::shared::canny_codes::{BINS, KEY_SHIFT};
 
 /// The bin of a squared gradient magnitude (finite, ≥ 0), as the GPU
 /// computes it: in f32.

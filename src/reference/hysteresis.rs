@@ -1,8 +1,8 @@
 //! f64 twin of `shaders/hysteresis.wgsl` (over the weak pixels that
 //! `shaders/canny_nms.wgsl` lists): Canny, step 4 (paper §7).
 
-use crate::canny_codes::{STRONG_EDGE, WEAK_EDGE};
 use crate::plane::Plane;
+use crate::shared::canny_codes::{STRONG_EDGE, WEAK_EDGE};
 
 /// Twin of `shaders/hysteresis.wgsl`: every weak edge 8-connected to a strong
 /// one becomes strong. The GPU iterates to the same fixed point; this walks it.

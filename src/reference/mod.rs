@@ -31,7 +31,7 @@ use crate::corner::{merge_and_sort, Corner, ListCounts};
 use crate::input::GrayInput;
 use crate::plane::Plane;
 use crate::roi::Roi;
-use crate::submask::{CombineTable, SubMaskProfiles};
+use crate::shared::submask::{CombineTable, SubMaskProfiles};
 use crate::Error;
 
 /// The detector on the CPU in f64.

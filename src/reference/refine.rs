@@ -23,7 +23,7 @@
 
 use crate::corner::Corner;
 use crate::plane::Plane;
-use crate::refinement::{MIN_CONDITION, ROBUST_ITERATIONS, ROBUST_SCALE};
+use crate::shared::refinement::{MIN_CONDITION, ROBUST_ITERATIONS, ROBUST_SCALE};
 
 /// Whether the offset `(dx, dy)` lies in the round window of `radius`:
 /// within `radius + ½`, so `dx² + dy² ≤ radius² + radius` in whole numbers.

@@ -16,10 +16,10 @@
 use crate::corner::Corner;
 use crate::masks::CornerType;
 use crate::plane::Plane;
-use crate::symmetry::beats;
+use crate::shared::tie::beats;
 
 /// Survivors that no other survivor within `nms_radius` (Euclidean) beats
-/// ([`crate::symmetry::beats`]), as corners in row-major order. Equal
+/// ([`crate::shared::tie::beats`]), as corners in row-major order. Equal
 /// responses do not suppress each other: any rule that picks one of them
 /// (the first in scan order, say) would depend on the scan's direction, and
 /// so on whether the image was mirrored.

@@ -5,7 +5,9 @@
 
 use crate::masks::Mask;
 use crate::plane::Plane;
-use crate::submask::{feature_reads, CombineTable, SubMaskProfiles, FEATURES, VALUES_PER_PIXEL};
+use crate::shared::submask::{
+    feature_reads, CombineTable, SubMaskProfiles, FEATURES, VALUES_PER_PIXEL,
+};
 
 /// The first separable pass: over columns `−W..width` and the image rows,
 /// (sine, cosh, reversed cosh) forward sums and a centred box.
@@ -29,7 +31,7 @@ pub fn horizontal_pass(image: &Plane<f64>, profiles: &SubMaskProfiles) -> Plane<
 }
 
 /// The second separable pass: planes A and B of
-/// [`crate::submask`] over columns and rows `−W..size`.
+/// [`crate::shared::submask`] over columns and rows `−W..size`.
 pub fn vertical_pass(
     horizontal: &Plane<[f64; 4]>,
     image: &Plane<f64>,

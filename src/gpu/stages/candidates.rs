@@ -22,7 +22,7 @@ pub(in crate::gpu) struct CandidateGroups {
 impl Candidates {
     pub fn new(c: &GpuContext) -> Candidates {
         Candidates {
-            pipeline: c.compute_pipeline("candidates", shaders::CANDIDATES, &[]),
+            pipeline: c.compute_pipeline("candidates", &shaders::CANDIDATES.source(), &[]),
         }
     }
 

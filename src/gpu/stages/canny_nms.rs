@@ -23,11 +23,8 @@ pub(in crate::gpu) struct CannyNmsGroups {
 impl CannyNms {
     pub fn new(c: &GpuContext) -> CannyNms {
         let pass = |classify: bool| {
-            let constants = [
-                ("TIE_TOLERANCE", crate::symmetry::TIE_TOLERANCE),
-                ("CLASSIFY", classify as u8 as f64),
-            ];
-            c.compute_pipeline("canny_nms", shaders::CANNY_NMS, &constants)
+            let constants = [("CLASSIFY", classify as u8 as f64)];
+            c.compute_pipeline("canny_nms", &shaders::CANNY_NMS.source(), &constants)
         };
         CannyNms {
             classify: pass(true),

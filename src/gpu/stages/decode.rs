@@ -15,7 +15,7 @@ pub(in crate::gpu) struct Decode {
 impl Decode {
     pub fn new(c: &GpuContext) -> Decode {
         Decode {
-            pipeline: c.compute_pipeline("decode", shaders::DECODE, &[]),
+            pipeline: c.compute_pipeline("decode", &shaders::DECODE.source(), &[]),
         }
     }
 

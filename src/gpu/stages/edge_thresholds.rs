@@ -37,7 +37,11 @@ impl EdgeThresholdRule {
             ),
         ];
         EdgeThresholdRule {
-            pipeline: c.compute_pipeline("edge_thresholds", shaders::EDGE_THRESHOLDS, &rule),
+            pipeline: c.compute_pipeline(
+                "edge_thresholds",
+                &shaders::EDGE_THRESHOLDS.source(),
+                &rule,
+            ),
         }
     }
 

@@ -29,7 +29,7 @@ fn with_window(source: &str, config: &DetectorConfig) -> String {
 
 impl Evidence {
     pub fn new(c: &GpuContext, config: &DetectorConfig) -> Evidence {
-        let source = with_window(shaders::EVIDENCE, config);
+        let source = with_window(&shaders::EVIDENCE.source(), config);
         let source = super::with_strip(&source);
         let source = shaders::with_const_u32(&source, "COLUMNS", COLUMNS);
         let constants = [

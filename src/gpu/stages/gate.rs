@@ -18,10 +18,9 @@ impl Gate {
             ("EDGE_RADIUS", config.edge_radius as f64),
             ("EDGE_GATE", config.edge_gate as u8 as f64),
             ("ANGLE_GATE", config.angle_gate as u8 as f64),
-            ("TIE_TOLERANCE", crate::symmetry::TIE_TOLERANCE),
         ];
         Gate {
-            pipeline: c.compute_pipeline("gate", shaders::GATE, &constants),
+            pipeline: c.compute_pipeline("gate", &shaders::GATE.source(), &constants),
         }
     }
 

@@ -17,7 +17,11 @@ pub(in crate::gpu) struct GradientHistogram {
 impl GradientHistogram {
     pub fn new(c: &GpuContext) -> GradientHistogram {
         GradientHistogram {
-            pipeline: c.compute_pipeline("gradient_histogram", shaders::GRADIENT_HISTOGRAM, &[]),
+            pipeline: c.compute_pipeline(
+                "gradient_histogram",
+                &shaders::GRADIENT_HISTOGRAM.source(),
+                &[],
+            ),
         }
     }
 

@@ -24,7 +24,7 @@ impl Hysteresis {
     pub fn new(c: &GpuContext) -> Hysteresis {
         let pass = |backwards: bool| {
             let constants = [("BACKWARDS", backwards as u8 as f64)];
-            c.compute_pipeline("hysteresis", shaders::HYSTERESIS, &constants)
+            c.compute_pipeline("hysteresis", &shaders::HYSTERESIS.source(), &constants)
         };
         Hysteresis {
             passes: [pass(false), pass(true)],

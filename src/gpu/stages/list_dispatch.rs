@@ -16,7 +16,7 @@ impl ListDispatch {
         ListDispatch {
             pipeline: c.compute_pipeline(
                 "list_dispatch",
-                shaders::LIST_DISPATCH,
+                &shaders::LIST_DISPATCH.source(),
                 &[("MAX_GROUPS", max_groups)],
             ),
         }

@@ -18,7 +18,7 @@ pub(in crate::gpu) struct ReduceMax {
 impl ReduceMax {
     pub fn new(c: &GpuContext) -> ReduceMax {
         ReduceMax {
-            pipeline: c.compute_pipeline("reduce_max", shaders::REDUCE_MAX, &[]),
+            pipeline: c.compute_pipeline("reduce_max", &shaders::REDUCE_MAX.source(), &[]),
             max_groups: c.summary.max_compute_workgroups_per_dimension as u64,
         }
     }

@@ -18,10 +18,9 @@ pub(in crate::gpu) struct RefineGroups {
 
 impl Refine {
     pub fn new(c: &GpuContext) -> Refine {
-        let mut constants = vec![("TIE_TOLERANCE", crate::symmetry::TIE_TOLERANCE)];
-        constants.extend(crate::refinement::shader_constants());
+        let constants = crate::shared::refinement::shader_constants();
         Refine {
-            pipeline: c.compute_pipeline("refine", shaders::REFINE, &constants),
+            pipeline: c.compute_pipeline("refine", &shaders::REFINE.source(), &constants),
         }
     }
 

@@ -14,12 +14,9 @@ pub(in crate::gpu) struct Select {
 
 impl Select {
     pub fn new(c: &GpuContext, config: &DetectorConfig) -> Select {
-        let constants = [
-            ("NMS_RADIUS", config.nms_radius as f64),
-            ("TIE_TOLERANCE", crate::symmetry::TIE_TOLERANCE),
-        ];
+        let constants = [("NMS_RADIUS", config.nms_radius as f64)];
         Select {
-            pipeline: c.compute_pipeline("select", shaders::SELECT, &constants),
+            pipeline: c.compute_pipeline("select", &shaders::SELECT.source(), &constants),
         }
     }
 

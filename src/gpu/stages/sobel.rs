@@ -22,7 +22,7 @@ impl Sobel {
     pub fn new(c: &GpuContext, config: &DetectorConfig) -> Sobel {
         let kernel = config.gaussian_kernel();
         let taps: Vec<String> = kernel.iter().map(|&k| shaders::float(k as f32)).collect();
-        let source = shaders::with_const_array(shaders::SOBEL, "KERNEL", "f32", &taps);
+        let source = shaders::with_const_array(&shaders::SOBEL.source(), "KERNEL", "f32", &taps);
         let source = shaders::with_const_u32(&source, "RADIUS", (kernel.len() / 2) as u32);
         let source = super::with_strip(&source);
         let source = shaders::with_const_u32(&source, "COLUMNS", COLUMNS);

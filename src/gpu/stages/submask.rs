@@ -9,7 +9,7 @@ use super::super::recorder::StageEncoder;
 use super::super::resources::Buffers;
 use super::super::shaders;
 use crate::config::DetectorConfig;
-use crate::submask::{CombineTable, SubMaskProfiles};
+use crate::shared::submask::{CombineTable, SubMaskProfiles};
 
 pub(in crate::gpu) struct Submask {
     pipeline: wgpu::ComputePipeline,
@@ -24,7 +24,7 @@ impl Submask {
             config.cone_reference,
             config.zero_mean,
         );
-        let source = with_profiles(shaders::SUBMASK, config);
+        let source = with_profiles(&shaders::SUBMASK.source(), config);
         let source = shaders::with_const_u32(&source, "HALF_SIZE", config.half_size as u32);
         let source = super::with_strip(&source);
         let source = shaders::with_function(&source, "responses", &responses_function(&table));
@@ -121,7 +121,7 @@ mod tests {
         );
         let function = responses_function(&table);
         assert!(
-            shaders::SUBMASK.contains(&function),
+            shaders::SUBMASK.body.contains(&function),
             "shaders/submask.wgsl should hold:\n{function}"
         );
     }
