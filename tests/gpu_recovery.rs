@@ -1,5 +1,5 @@
 //! The batch's recovery from GPU errors, driven by the binary's test hooks
-//! (`src/cli/batch.rs`): a lost device fails one image and is rebuilt; when
+//! (`src/cli/batch/engine.rs`): a lost device fails one image and is rebuilt; when
 //! it cannot be rebuilt the rest runs on the reference backend. Built only
 //! with `--features test-hooks` (`./test.sh` runs it); without the feature
 //! the binary ignores the hooks, which `tests/cli_hostile.rs` checks.

@@ -19,7 +19,7 @@ use optcorner::{Backend, Detector};
 use super::batch::{self, Settings, Sink, Task, Verbosity};
 use super::decode::decode_mask;
 use super::inputs::{self, with_suffix};
-use super::output::AtomicFile;
+use super::output::{AtomicFile, Format};
 use super::params::{ParamArgs, Parameters};
 use super::report_error;
 
@@ -148,16 +148,6 @@ Examples:
   optcorner detect photo.png
   optcorner detect photos -r --format csv > corners.csv
   optcorner detect photos --recursive --out corners --overlay";
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum Format {
-    /// One JSON document per image (on stdout: a single image only).
-    Json,
-    /// One CSV file per image, or one table on stdout.
-    Csv,
-    /// One JSON line per image, on stdout or in one file.
-    Jsonl,
-}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum BackendArg {

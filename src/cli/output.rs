@@ -11,6 +11,17 @@ use serde::Serialize;
 
 use super::params::Parameters;
 
+/// What `--format` names: how each image's record is written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// One JSON document per image (on stdout: a single image only).
+    Json,
+    /// One CSV file per image, or one table on stdout.
+    Csv,
+    /// One JSON line per image, on stdout or in one file.
+    Jsonl,
+}
+
 /// One image's result: the JSON file's object and the JSON-lines line.
 #[derive(Serialize)]
 pub struct ImageOut<'a> {

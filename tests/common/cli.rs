@@ -5,7 +5,7 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
-/// The variables of the binary's test hooks (`src/cli/batch.rs`).
+/// The variables of the binary's test hooks (`src/cli/batch/engine.rs`).
 pub const TEST_HOOK_VARS: [&str; 3] = [
     "OPTCORNER_TEST_FAIL_GPU_AT",
     "OPTCORNER_TEST_DESTROY_DEVICE_AT",
