@@ -9,10 +9,10 @@
 mod engine;
 mod process;
 mod sink;
+mod task;
 
 use std::collections::BTreeMap;
 use std::io::{self, Write};
-use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
@@ -20,50 +20,19 @@ use std::time::{Duration, Instant};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use optcorner::Backend;
 
-use super::decode::MaskImage;
-use super::inputs::Input;
 use super::output::{self, Format};
-use super::params::Parameters;
 use super::report_error;
 use process::{process, Outcome, Success};
 
 pub use engine::Engine;
 pub use sink::Sink;
+pub use task::{Settings, Task, Verbosity};
 
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
 /// Ctrl-C (and SIGTERM) ask the batch to stop after the images in progress.
 pub fn install_interrupt_handler() {
     let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst));
-}
-
-/// One input and the files it produces (canonical path, path as shown).
-pub struct Task {
-    pub input: Input,
-    pub shown: String,
-    pub record: Option<(PathBuf, PathBuf)>,
-    pub overlay: Option<(PathBuf, PathBuf)>,
-    /// This image's own region of interest (`--mask-dir`).
-    pub mask: Option<PathBuf>,
-}
-
-#[derive(Clone, Copy, PartialEq, Eq)]
-pub enum Verbosity {
-    Quiet,
-    Normal,
-    Verbose,
-}
-
-pub struct Settings {
-    pub format: Format,
-    pub max_pixels: u64,
-    pub jobs: usize,
-    pub verbosity: Verbosity,
-    pub progress: bool,
-    pub parameters: Parameters,
-    pub protected: std::collections::HashSet<PathBuf>,
-    /// The region of interest of every image (`--mask`), as shown, and read.
-    pub mask: Option<(String, MaskImage)>,
 }
 
 #[derive(Default)]

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 use optcorner::{Backend, Corner, Roi};
 
 use super::engine::{Detected, Engine};
-use super::{Settings, Task};
+use super::task::{Settings, Task};
 use crate::cli::decode::{decode, decode_mask, Decoded, MaskImage};
 use crate::cli::output::{self, CornerOut, CountsOut, Format, ImageOut};
 use crate::cli::overlay;
