@@ -1,17 +1,18 @@
-//! Every knob of the detector, with its unit and default.
+//! The detector's configuration: what each setting means, in which unit.
+//! The defaults are written once, in [`DetectorConfig::default`] (and the
+//! paper's values in [`DetectorConfig::paper`]), from which the knob table
+//! ([`crate::knobs`]) reads them for every interface.
 
 use crate::masks::{ConeReference, PAPER_HALF_SIZE, PAPER_Z};
 
 /// The largest mask half-size the GPU shaders accept (a 17×17 mask). The
-/// sub-mask stage keeps 3n + 3 rows of sums a column in private arrays:
-/// lavapipe keeps them in registers up to n = 6; at n = 8 its loops no
-/// longer unroll and the stage is slower than the three passes it replaced
-/// (one 1080p image: 1.72 s against 0.59 s, single runs); at n = 16 the
-/// detector took 12.7 s to compile, and at n = 32 (the limit before) rows
-/// past about 155 steps of a strip's walk came out wrong (2.5–3 times too
-/// large, some infinite), with no index out of bounds: a compiler failure
-/// on large private arrays, cause unknown. n = 8 agreed with the twin even
-/// with strips of 512 rows.
+/// sub-mask stage keeps 3n + 3 rows of sums a column in private arrays,
+/// which a CPU driver keeps in registers only while it unrolls the loops
+/// over them: larger masks compile slowly, and far larger ones have come
+/// out wrong with no index out of bounds (a compiler failure on large
+/// private arrays; BENCHMARKS.md, Speed, "the sub-mask stage in one
+/// pass"). At this size the stage agrees with its twin, which the stage
+/// test checks.
 pub const MAX_HALF_SIZE: usize = 8;
 /// The largest radius of any neighbourhood search (NMS, edge gating).
 pub const MAX_RADIUS: u32 = 16;
@@ -25,11 +26,10 @@ pub const MAX_SIGMA: f64 = 8.0;
 /// divided by 8, so a ramp of slope 1 has gradient 1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CannyConfig {
-    /// Standard deviation of the Gaussian smoothing, in pixels. Default 1.0.
+    /// Standard deviation of the Gaussian smoothing, in pixels.
     pub sigma: f64,
-    /// The hysteresis thresholds. Default: [`EdgeThresholds::Adaptive`],
-    /// which follows each image's own gradients; the paper preset keeps
-    /// the absolute 4 and 10.
+    /// The hysteresis thresholds: fixed, or following each image's own
+    /// gradients.
     pub thresholds: EdgeThresholds,
 }
 
@@ -60,11 +60,11 @@ pub enum EdgeThresholds {
     /// noise a pixel's |g| passes 5σ̂ with probability e^(−12.5), 4 in a
     /// million); the second keeps a noise-free image's faint shading out.
     Adaptive {
-        /// Default 5.
+        /// `high`'s floor in noise levels σ̂.
         noise_multiple: f64,
-        /// Default 0.2.
+        /// `high`'s floor as a fraction of g₉₉.
         contrast_fraction: f64,
-        /// Default 0.4.
+        /// `low` as a fraction of `high`.
         low_ratio: f64,
     },
     /// Fixed thresholds, grey levels per pixel.
@@ -90,18 +90,24 @@ impl EdgeThresholds {
     /// adaptive rule's (`noise_multiple`, `contrast_fraction`, `low_ratio`,
     /// which make it adaptive, the others kept or the defaults).
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), String> {
-        let (mut low, mut high) = match *self {
-            EdgeThresholds::Absolute { low, high } => (low, high),
-            _ => (4.0, 10.0),
+        let absolute = |t: EdgeThresholds| match t {
+            EdgeThresholds::Absolute { low, high } => Some((low, high)),
+            _ => None,
         };
-        let (mut noise, mut contrast, mut ratio) = match *self {
+        let adaptive = |t: EdgeThresholds| match t {
             EdgeThresholds::Adaptive {
                 noise_multiple,
                 contrast_fraction,
                 low_ratio,
-            } => (noise_multiple, contrast_fraction, low_ratio),
-            _ => (5.0, 0.2, 0.4),
+            } => Some((noise_multiple, contrast_fraction, low_ratio)),
+            _ => None,
         };
+        let (mut low, mut high) = absolute(*self)
+            .or(absolute(EdgeThresholds::PAPER))
+            .expect("EdgeThresholds::PAPER is absolute");
+        let (mut noise, mut contrast, mut ratio) = adaptive(*self)
+            .or(adaptive(EdgeThresholds::ADAPTIVE))
+            .expect("EdgeThresholds::ADAPTIVE is adaptive");
         *self = match name {
             "low" | "high" => {
                 *(if name == "low" { &mut low } else { &mut high }) = value;
@@ -149,25 +155,23 @@ impl Default for CannyConfig {
 /// [`DetectorConfig::paper`] is the paper's literal method.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DetectorConfig {
-    /// Mask half-size `n`: masks are `(2n+1)²`. Default 2 (5×5): on the
-    /// quality benchmark it matches the paper's 4 (9×9) up to noise σ = 8 and
-    /// beats it at σ = 16 (AP 0.893 against 0.808, BENCHMARKS.md).
+    /// Mask half-size `n`: masks are `(2n+1)²`.
     pub half_size: usize,
-    /// The cone's exponential constant `z` (Eq. 6). Default 0.2 (the paper's).
+    /// The cone's exponential constant `z` (Eq. 6).
     pub z: f64,
-    /// Reference half-axis of one-quadrant cones. Default
-    /// [`ConeReference::Symmetric`]: its twelve masks are closed under the
+    /// Reference half-axis of one-quadrant cones:
+    /// [`ConeReference::Symmetric`]'s twelve masks are closed under the
     /// eight symmetries of the grid, so a mirrored image gives mirrored
-    /// corners ([`crate::Symmetry`]). The paper preset keeps
-    /// [`ConeReference::Paper`], which reproduces Fig. 5.
+    /// corners ([`crate::Symmetry`]); [`ConeReference::Paper`] reproduces
+    /// Fig. 5.
     pub cone_reference: ConeReference,
     /// Subtract each mask's mean, so flat regions respond 0 however bright
-    /// they are. The paper's masks are not zero-mean; default true.
+    /// they are. The paper's masks are not zero-mean.
     pub zero_mean: bool,
     /// Candidates need `S ≥ threshold_relative · max S` (paper §7 step 2),
     /// `S` the score (the cornerness `C` when
     /// [`evidence_weight`](Self::evidence_weight) is 0). A fraction in
-    /// `[0, 1]`; default `None`, which is
+    /// `[0, 1]`; `None` is
     /// [`THRESHOLD_RELATIVE_DEFAULT`] (the paper's 0.5 is for `C`), or
     /// [`THRESHOLD_RELATIVE_WITH_MAX_CORNERS`] where
     /// [`max_corners`](Self::max_corners) is set: as in OpenCV's
@@ -177,27 +181,23 @@ pub struct DetectorConfig {
     /// [`relative_threshold`](Self::relative_threshold)).
     pub threshold_relative: Option<f64>,
     /// Candidates also need `C ≥ threshold_absolute`, in response units
-    /// (grey levels × mask weight). Default 0 (off).
+    /// (grey levels × mask weight); 0 is off.
     pub threshold_absolute: f64,
     pub canny: CannyConfig,
     /// A candidate must have a Canny edge pixel within this Chebyshev radius,
-    /// in pixels (0: be one, as in the paper). Canny breaks edges at corners,
-    /// so the default is 2.
+    /// in pixels (0: be one, as in the paper).
     pub edge_radius: u32,
     /// Gradient-angle gating (paper §7 step 4): a candidate is dropped when two
     /// or more edge pixels in its neighbourhood (the edge gate's window, at
     /// least 3×3 as in the paper) have a gradient direction within this many
-    /// degrees of its own. Default 10.
+    /// degrees of its own.
     pub angle_tolerance_degrees: f64,
     /// The edge gate (paper §7 step 3): a candidate needs a Canny edge pixel
-    /// within [`edge_radius`](Self::edge_radius). Default false: the
-    /// evidence score is its soft form (the paper's, and the paper preset's,
-    /// is true).
+    /// within [`edge_radius`](Self::edge_radius). The evidence score
+    /// ([`evidence_weight`](Self::evidence_weight)) is its soft form.
     pub edge_gate: bool,
     /// The angle gate (paper §7 step 4, with
-    /// [`angle_tolerance_degrees`](Self::angle_tolerance_degrees)). Default
-    /// false, as for the edge gate: binary gates flip under slight
-    /// resampling, which costs repeatability (BENCHMARKS.md, issue 9).
+    /// [`angle_tolerance_degrees`](Self::angle_tolerance_degrees)).
     pub angle_gate: bool,
     /// Corner evidence in the score, a fraction `w` in `[0, 1]`: candidates
     /// are ranked by `S = C₊^(1−w) · √λ₂^w`, with `C₊` the cornerness
@@ -205,23 +205,22 @@ pub struct DetectorConfig {
     /// tensor of the Canny gradient under a Gaussian window of
     /// [`evidence_sigma`](Self::evidence_sigma) (see
     /// [`crate::reference::evidence`]). The thresholds and the suppression
-    /// apply to `S`. Default 0.9 (the paper preset's 0 is the cornerness
-    /// alone): the ranking hardly depends on the corner's orientation.
+    /// apply to `S`; 0 is the cornerness alone (the paper's).
     pub evidence_weight: f64,
     /// The structure tensor's Gaussian window σ, pixels (with
-    /// `evidence_weight` > 0). Default 1.5.
+    /// `evidence_weight` > 0).
     pub evidence_sigma: f64,
     /// With `evidence_weight` > 0, candidates also need `√λ₂ ≥ K·σ̂`, σ̂ the
     /// image's gradient noise level (the pixel noise from Immerkær's mask
     /// in the gradient's units, as the adaptive Canny thresholds estimate
-    /// it: see [`EdgeThresholds::Adaptive`]). Default 2 (0: off).
+    /// it: see [`EdgeThresholds::Adaptive`]); 0 is off.
     pub evidence_noise_multiple: f64,
     /// With `evidence_weight` > 0, candidates also need `√(λ₂/λ₁) ≥ R`, the
     /// structure tensor's eigenvalues `λ₁ ≥ λ₂`: a contrast-free test that
     /// both gradient directions are there. It is 0.02–0.04 on a straight
     /// anti-aliased edge, which the noise floor cannot drop in a noise-free
-    /// image, about 0.09 at a 165° corner and 0.64 at a right angle.
-    /// Default 0.05 (0: off).
+    /// image, about 0.09 at a 165° corner and 0.64 at a right angle; 0 is
+    /// off.
     pub evidence_min_ratio: f64,
     /// Non-maximum suppression of the cornerness over a disc of this radius,
     /// in pixels (0: none, as in the paper), and, unless
@@ -236,7 +235,7 @@ pub struct DetectorConfig {
     pub min_distance: Option<f64>,
     /// Corners closer than this many pixels to the image border are dropped.
     /// Filters read replicated border pixels, so an edge that leaves the
-    /// image at a slant bends there into a false corner. Default 4; 0 keeps
+    /// image at a slant bends there into a false corner; 0 keeps
     /// everything, as in the paper.
     pub border_margin: u32,
     /// Sub-pixel refinement: each corner moves to where the edges in a
@@ -244,26 +243,24 @@ pub struct DetectorConfig {
     /// meet, in least squares, each edge pixel weighted by how near its line
     /// passes (see [`crate::reference::refine`]); the
     /// opening angle reads the square of this radius. 0 keeps whole-pixel
-    /// maxima, as in the paper. Default 5: wider than the paper's mask
-    /// half-size, since acute corners peak up to that far inside their
-    /// apex, and blurred ones farther.
+    /// maxima, as in the paper.
     pub refine_radius: u32,
     /// Spread: divide the image into square cells of this many pixels a
     /// side (from the top-left corner) and keep at most
     /// [`max_per_cell`](Self::max_per_cell) corners in each, strongest
-    /// first, as trackers do before optical flow. Default `None`: no grid.
+    /// first, as trackers do before optical flow; `None`: no grid.
     pub cell_size: Option<u32>,
-    /// Spread: at most this many corners per cell. Default 1.
+    /// Spread: at most this many corners per cell.
     pub max_per_cell: u32,
     /// Keep at most this many corners, strongest first (after the spread):
     /// the N strongest that pass every test, where the image holds N (with
     /// [`threshold_relative`](Self::threshold_relative) unset the relative
-    /// threshold is then 0.01). Default: all.
+    /// threshold is then 0.01); `None`: all.
     pub max_corners: Option<usize>,
     /// GPU backend only: process the image in tiles of this many pixels a
     /// side (plus an apron wide enough for every filter), with the same
-    /// result as in one piece. Default `None`: tiles only for images larger
-    /// than the adapter can bind (128 MiB a buffer on lavapipe: about
+    /// result as in one piece; `None`: tiles only for images larger than
+    /// the adapter can bind (128 MiB a buffer on lavapipe: about
     /// 4000×4000).
     pub tile_size: Option<u32>,
 }
@@ -278,6 +275,8 @@ pub const THRESHOLD_RELATIVE_WITH_MAX_CORNERS: f64 = 0.01;
 impl Default for DetectorConfig {
     fn default() -> Self {
         DetectorConfig {
+            // As good as the paper's 4 on the quality benchmark, and better
+            // in strong noise (BENCHMARKS.md, Headline).
             half_size: 2,
             z: PAPER_Z,
             cone_reference: ConeReference::Symmetric,
@@ -285,8 +284,13 @@ impl Default for DetectorConfig {
             threshold_relative: None,
             threshold_absolute: 0.0,
             canny: CannyConfig::default(),
+            // Canny breaks edges at corners.
             edge_radius: 2,
             angle_tolerance_degrees: 10.0,
+            // Binary gates flip under slight resampling, which costs
+            // repeatability; the evidence score is their soft form
+            // (BENCHMARKS.md, issue 9). With it, the ranking hardly depends
+            // on the corner's orientation.
             edge_gate: false,
             angle_gate: false,
             evidence_weight: 0.9,
@@ -296,6 +300,8 @@ impl Default for DetectorConfig {
             nms_radius: 3,
             min_distance: None,
             border_margin: 4,
+            // Wider than the paper's mask half-size: acute corners peak up
+            // to that far inside their apex, and blurred ones farther.
             refine_radius: 5,
             cell_size: None,
             max_per_cell: 1,
