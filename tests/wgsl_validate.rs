@@ -1,10 +1,10 @@
 //! Every shader parses and validates with naga, without a GPU.
 
-use optcorner::gpu::shaders;
+use optcorner::gpu::{every_shader, shaders};
 
 #[test]
 fn every_wgsl_file_parses_and_validates() {
-    for shader in shaders::ALL {
+    for shader in every_shader() {
         let (name, source) = (shader.file, &shader.source());
         let module = naga::front::wgsl::parse_str(source)
             .unwrap_or_else(|e| panic!("{name} does not parse:\n{}", e.emit_to_string(source)));
@@ -32,10 +32,10 @@ fn every_file_in_shaders_is_compiled_into_the_crate() {
     on_disk.sort();
     // contract.wgsl and params.wgsl are in every stage's source, ahead of
     // the stage's file.
-    let mut listed: Vec<String> = shaders::ALL.iter().map(|s| s.file.to_string()).collect();
+    let mut listed: Vec<String> = every_shader().iter().map(|s| s.file.to_string()).collect();
     listed.push("contract.wgsl".into());
     listed.push("params.wgsl".into());
-    for shader in shaders::ALL {
+    for shader in every_shader() {
         assert!(
             shader.source().starts_with(&shaders::prelude()),
             "{} lacks the prelude",

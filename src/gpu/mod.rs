@@ -16,4 +16,4 @@ pub use detector::{Detection, GpuDetector, RunStats};
 pub use recorder::StageTiming;
 #[cfg(feature = "stage-snapshots")]
 pub use snapshot::GpuStages;
-pub use stages::Stage;
+pub use stages::{every_shader, Stage};

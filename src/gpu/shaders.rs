@@ -1,4 +1,5 @@
-//! The WGSL sources, one file a stage, compiled into the binary. Each
+//! The WGSL sources, one file a stage (each stage names its own, and
+//! `stages::every_shader` lists them), compiled into the binary. Each
 //! stage's source is the prelude, then the stage's file: the prelude is
 //! the contract with the reference backend (its constants written here
 //! from [`crate::shared`], then `shaders/contract.wgsl`), then
@@ -22,14 +23,17 @@ impl Shader {
     }
 }
 
+/// The [`Shader`] of a file under `shaders/`, compiled in: each stage
+/// names its own.
 macro_rules! shader {
     ($file:literal) => {
-        Shader {
+        $crate::gpu::shaders::Shader {
             file: $file,
-            body: include_str!(concat!("../../shaders/", $file)),
+            body: include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/", $file)),
         }
     };
 }
+pub(crate) use shader;
 
 /// The code of the contract: the tie rule, which reads the constants that
 /// [`prelude`] writes ahead of it.
@@ -55,21 +59,6 @@ pub fn prelude() -> String {
     ];
     format!("{}\n{CONTRACT}{PARAMS}", constants.join("\n"))
 }
-
-pub const DECODE: Shader = shader!("decode.wgsl");
-pub const SUBMASK: Shader = shader!("submask.wgsl");
-pub const REDUCE_MAX: Shader = shader!("reduce_max.wgsl");
-pub const SOBEL: Shader = shader!("sobel.wgsl");
-pub const GRADIENT_HISTOGRAM: Shader = shader!("gradient_histogram.wgsl");
-pub const EDGE_THRESHOLDS: Shader = shader!("edge_thresholds.wgsl");
-pub const EVIDENCE: Shader = shader!("evidence.wgsl");
-pub const CANNY_NMS: Shader = shader!("canny_nms.wgsl");
-pub const HYSTERESIS: Shader = shader!("hysteresis.wgsl");
-pub const CANDIDATES: Shader = shader!("candidates.wgsl");
-pub const GATE: Shader = shader!("gate.wgsl");
-pub const SELECT: Shader = shader!("select.wgsl");
-pub const REFINE: Shader = shader!("refine.wgsl");
-pub const LIST_DISPATCH: Shader = shader!("list_dispatch.wgsl");
 
 /// Replaces the one-line declaration `const NAME ...;` in `source` by
 /// `const NAME = array<TYPE, len>(values);`. WGSL has no override arrays, so
@@ -146,21 +135,3 @@ pub fn vec4(v: [f32; 4]) -> String {
         float(v[3])
     )
 }
-
-/// Every stage's shader, for validation.
-pub const ALL: [Shader; 14] = [
-    DECODE,
-    SUBMASK,
-    REDUCE_MAX,
-    SOBEL,
-    GRADIENT_HISTOGRAM,
-    EDGE_THRESHOLDS,
-    EVIDENCE,
-    CANNY_NMS,
-    HYSTERESIS,
-    CANDIDATES,
-    GATE,
-    SELECT,
-    REFINE,
-    LIST_DISPATCH,
-];

@@ -232,26 +232,21 @@ impl GpuDetector {
                 if let Some(edges) = &edges {
                     queue.write_buffer(&s.edges, 0, bytemuck::cast_slice(edges));
                 }
-                // The edges and the maximum are the whole image's: not this
-                // tile's own. The maximum is written once the stages that
-                // take one (reduce max, or the evidence) have run.
-                let own = |s: Stage| {
-                    matches!(
-                        s,
-                        Stage::ReduceMax
-                            | Stage::GradientHistogram
-                            | Stage::EdgeThresholds
-                            | Stage::CannyNms
-                            | Stage::Hysteresis
-                    )
-                };
+                // The edges and the maximum are the whole image's: a tile
+                // runs the stages whose results are its own. The maximum is
+                // written once the stages that take one (reduce max, or the
+                // evidence) have run.
                 let mut rec = Recorder::new(&self.context, false);
-                self.record_where(&mut rec, s, &at, |s| !s.after(Stage::ReduceMax) && !own(s))
-                    .await?;
+                self.record_where(&mut rec, s, &at, |s| {
+                    !s.after(Stage::ReduceMax) && !s.whole_image()
+                })
+                .await?;
                 rec.flush().await?;
                 queue.write_buffer(&s.maximum, 0, bytemuck::bytes_of(&maximum));
-                self.record_where(&mut rec, s, &at, |s| s.after(Stage::ReduceMax) && !own(s))
-                    .await?;
+                self.record_where(&mut rec, s, &at, |s| {
+                    s.after(Stage::ReduceMax) && !s.whole_image()
+                })
+                .await?;
                 corners.extend(self.read_results(&mut rec, s).await?.corners);
             }
         }

@@ -4,11 +4,11 @@
 //! `reference::candidates::candidates`.
 
 use super::super::context::GpuContext;
-use super::super::params::Placement;
 use super::super::recorder::StageEncoder;
-use super::super::resources::{groups, Buffers};
-use super::super::shaders;
-use super::list_dispatch::ListDispatch;
+use super::super::resources::groups;
+use super::super::shaders::{shader, Shader};
+use super::{Bindings, GpuStage, Run};
+use crate::config::DetectorConfig;
 
 pub(in crate::gpu) struct Candidates {
     pipeline: wgpu::ComputePipeline,
@@ -19,36 +19,37 @@ pub(in crate::gpu) struct CandidateGroups {
     workgroups: wgpu::BindGroup,
 }
 
-impl Candidates {
-    pub fn new(c: &GpuContext) -> Candidates {
+impl GpuStage for Candidates {
+    const NAME: &'static str = "candidates";
+    const SHADER: Shader = shader!("candidates.wgsl");
+    type Groups = CandidateGroups;
+
+    fn new(c: &GpuContext, _: &DetectorConfig) -> Candidates {
         Candidates {
-            pipeline: c.compute_pipeline("candidates", &shaders::CANDIDATES.source(), &[]),
+            pipeline: c.compute_pipeline("candidates", &Self::SHADER.source(), &[]),
         }
     }
 
-    pub fn bind(&self, c: &GpuContext, b: &Buffers, lists: &ListDispatch) -> CandidateGroups {
+    fn bind(&self, b: &Bindings) -> CandidateGroups {
+        let (c, p) = (b.context, b.buffers);
         let planes = [
-            &b.params,
-            &b.cornerness,
-            &b.maximum,
-            &b.roi,
-            &b.candidate_count,
-            &b.pixel_list,
+            &p.params,
+            &p.cornerness,
+            &p.maximum,
+            &p.roi,
+            &p.candidate_count,
+            &p.pixel_list,
         ];
         CandidateGroups {
             list: c.bind_group(&self.pipeline, &planes),
-            workgroups: lists.bind(c, &b.candidate_count, &b.dispatches.candidates),
+            workgroups: b
+                .lists
+                .bind(c, &p.candidate_count, &p.dispatches.candidates),
         }
     }
 
-    pub fn record(
-        &self,
-        e: &mut StageEncoder,
-        g: &CandidateGroups,
-        b: &Buffers,
-        lists: &ListDispatch,
-        at: &Placement,
-    ) {
+    fn record(&self, e: &mut StageEncoder, g: &CandidateGroups, run: &Run) {
+        let (b, at) = (run.buffers, run.at);
         e.encoder.clear_buffer(&b.candidate_count, 0, None);
         e.encoder.clear_buffer(&b.survivors, 0, None);
         e.dispatch(
@@ -57,6 +58,6 @@ impl Candidates {
             groups(at.quads()),
             groups(at.height),
         );
-        lists.record(e, &g.workgroups);
+        run.lists.record(e, &g.workgroups);
     }
 }

@@ -5,8 +5,10 @@
 use super::super::context::GpuContext;
 use super::super::params::Placement;
 use super::super::recorder::StageEncoder;
-use super::super::resources::{groups, Buffers, EdgeStatistics};
-use super::super::shaders;
+use super::super::resources::{groups, Buffers};
+use super::super::shaders::{shader, Shader};
+use super::{Bindings, GpuStage, Run};
+use crate::config::DetectorConfig;
 
 pub(in crate::gpu) struct CannyNms {
     /// Classify, then list the weak pixels.
@@ -20,11 +22,20 @@ pub(in crate::gpu) struct CannyNmsGroups {
     list: wgpu::BindGroup,
 }
 
-impl CannyNms {
-    pub fn new(c: &GpuContext) -> CannyNms {
+impl GpuStage for CannyNms {
+    const NAME: &'static str = "canny nms";
+    const SHADER: Shader = shader!("canny_nms.wgsl");
+    const WHOLE_IMAGE: bool = true;
+    type Groups = CannyNmsGroups;
+
+    fn runs_with(config: &DetectorConfig) -> bool {
+        config.gates_read_edges()
+    }
+
+    fn new(c: &GpuContext, _: &DetectorConfig) -> CannyNms {
         let pass = |classify: bool| {
             let constants = [("CLASSIFY", classify as u8 as f64)];
-            c.compute_pipeline("canny_nms", &shaders::CANNY_NMS.source(), &constants)
+            c.compute_pipeline("canny_nms", &Self::SHADER.source(), &constants)
         };
         CannyNms {
             classify: pass(true),
@@ -32,26 +43,29 @@ impl CannyNms {
         }
     }
 
-    pub fn bind(&self, c: &GpuContext, b: &Buffers, statistics: &EdgeStatistics) -> CannyNmsGroups {
+    fn bind(&self, b: &Bindings) -> CannyNmsGroups {
+        let p = b.buffers;
         let planes = [
-            &b.params,
-            &b.gradient,
-            &b.edges,
-            &statistics.thresholds,
-            &b.weak_count,
-            &b.pixel_list,
+            &p.params,
+            &p.gradient,
+            &p.edges,
+            &b.statistics.thresholds,
+            &p.weak_count,
+            &p.pixel_list,
         ];
         CannyNmsGroups {
-            classify: c.bind_group(&self.classify, &planes),
-            list: c.bind_group(&self.list, &planes),
+            classify: b.context.bind_group(&self.classify, &planes),
+            list: b.context.bind_group(&self.list, &planes),
         }
     }
 
     /// Classifies the pixels and lists the weak ones.
-    pub fn record(&self, e: &mut StageEncoder, g: &CannyNmsGroups, b: &Buffers, at: &Placement) {
-        self.record_pass(e, &self.classify, &g.classify, b, at);
+    fn record(&self, e: &mut StageEncoder, g: &CannyNmsGroups, run: &Run) {
+        self.record_pass(e, &self.classify, &g.classify, run.buffers, run.at);
     }
+}
 
+impl CannyNms {
     /// Lists the weak pixels of the classes as they are (for tiles, whose
     /// classes the host writes, and for runs that go on from the host,
     /// where the candidates have taken the list's place).

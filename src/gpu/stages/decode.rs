@@ -3,27 +3,35 @@
 //! `reference::decode::decode`.
 
 use super::super::context::GpuContext;
-use super::super::params::Placement;
 use super::super::recorder::StageEncoder;
-use super::super::resources::{groups, Buffers};
-use super::super::shaders;
+use super::super::resources::groups;
+use super::super::shaders::{shader, Shader};
+use super::{Bindings, GpuStage, Run};
+use crate::config::DetectorConfig;
 
 pub(in crate::gpu) struct Decode {
     pipeline: wgpu::ComputePipeline,
 }
 
-impl Decode {
-    pub fn new(c: &GpuContext) -> Decode {
+impl GpuStage for Decode {
+    const NAME: &'static str = "decode";
+    const SHADER: Shader = shader!("decode.wgsl");
+    type Groups = wgpu::BindGroup;
+
+    fn new(c: &GpuContext, _: &DetectorConfig) -> Decode {
         Decode {
-            pipeline: c.compute_pipeline("decode", &shaders::DECODE.source(), &[]),
+            pipeline: c.compute_pipeline("decode", &Self::SHADER.source(), &[]),
         }
     }
 
-    pub fn bind(&self, c: &GpuContext, b: &Buffers) -> wgpu::BindGroup {
-        c.bind_group(&self.pipeline, &[&b.params, &b.words, &b.image])
+    fn bind(&self, b: &Bindings) -> wgpu::BindGroup {
+        let p = b.buffers;
+        b.context
+            .bind_group(&self.pipeline, &[&p.params, &p.words, &p.image])
     }
 
-    pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {
+    fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, run: &Run) {
+        let at = run.at;
         e.dispatch(&self.pipeline, group, groups(at.quads()), groups(at.height));
     }
 }

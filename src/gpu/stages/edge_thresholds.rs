@@ -5,8 +5,8 @@
 
 use super::super::context::GpuContext;
 use super::super::recorder::StageEncoder;
-use super::super::resources::EdgeStatistics;
-use super::super::shaders;
+use super::super::shaders::{shader, Shader};
+use super::{Bindings, GpuStage, Run};
 use crate::config::{DetectorConfig, EdgeThresholds};
 use crate::reference;
 
@@ -14,8 +14,17 @@ pub(in crate::gpu) struct EdgeThresholdRule {
     pipeline: wgpu::ComputePipeline,
 }
 
-impl EdgeThresholdRule {
-    pub fn new(c: &GpuContext, config: &DetectorConfig) -> EdgeThresholdRule {
+impl GpuStage for EdgeThresholdRule {
+    const NAME: &'static str = "edge thresholds";
+    const SHADER: Shader = shader!("edge_thresholds.wgsl");
+    const WHOLE_IMAGE: bool = true;
+    type Groups = wgpu::BindGroup;
+
+    fn runs_with(config: &DetectorConfig) -> bool {
+        super::measures_edge_statistics(config)
+    }
+
+    fn new(c: &GpuContext, config: &DetectorConfig) -> EdgeThresholdRule {
         // Absolute thresholds use no rule; any values build it.
         let (adaptive, noise_multiple, contrast_fraction, low_ratio) = match config.canny.thresholds
         {
@@ -37,21 +46,17 @@ impl EdgeThresholdRule {
             ),
         ];
         EdgeThresholdRule {
-            pipeline: c.compute_pipeline(
-                "edge_thresholds",
-                &shaders::EDGE_THRESHOLDS.source(),
-                &rule,
-            ),
+            pipeline: c.compute_pipeline("edge_thresholds", &Self::SHADER.source(), &rule),
         }
     }
 
     /// It reads no uniform: its bindings start at 1.
-    pub fn bind(&self, c: &GpuContext, statistics: &EdgeStatistics) -> wgpu::BindGroup {
-        let planes = [&statistics.histogram, &statistics.thresholds];
-        c.bind_group_from(&self.pipeline, 1, &planes)
+    fn bind(&self, b: &Bindings) -> wgpu::BindGroup {
+        let planes = [&b.statistics.histogram, &b.statistics.thresholds];
+        b.context.bind_group_from(&self.pipeline, 1, &planes)
     }
 
-    pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup) {
+    fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, _: &Run) {
         e.dispatch(&self.pipeline, group, 1, 1);
     }
 }

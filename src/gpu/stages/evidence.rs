@@ -6,10 +6,9 @@
 //! `reference::reduce_max::max_response_within`.
 
 use super::super::context::GpuContext;
-use super::super::params::Placement;
 use super::super::recorder::StageEncoder;
-use super::super::resources::{Buffers, EdgeStatistics};
-use super::super::shaders;
+use super::super::shaders::{self, shader, Shader};
+use super::{Bindings, GpuStage, Run};
 use crate::config::DetectorConfig;
 
 /// The columns each invocation walks (`COLUMNS` in the shader).
@@ -27,9 +26,17 @@ fn with_window(source: &str, config: &DetectorConfig) -> String {
     shaders::with_const_u32(&source, "RADIUS", (window.len() / 2) as u32)
 }
 
-impl Evidence {
-    pub fn new(c: &GpuContext, config: &DetectorConfig) -> Evidence {
-        let source = with_window(&shaders::EVIDENCE.source(), config);
+impl GpuStage for Evidence {
+    const NAME: &'static str = "evidence";
+    const SHADER: Shader = shader!("evidence.wgsl");
+    type Groups = wgpu::BindGroup;
+
+    fn runs_with(config: &DetectorConfig) -> bool {
+        config.evidence_weight > 0.0
+    }
+
+    fn new(c: &GpuContext, config: &DetectorConfig) -> Evidence {
+        let source = with_window(&Self::SHADER.source(), config);
         let source = super::with_strip(&source);
         let source = shaders::with_const_u32(&source, "COLUMNS", COLUMNS);
         let constants = [
@@ -42,32 +49,22 @@ impl Evidence {
         }
     }
 
-    pub fn bind(
-        &self,
-        c: &GpuContext,
-        b: &Buffers,
-        statistics: &EdgeStatistics,
-    ) -> wgpu::BindGroup {
+    fn bind(&self, b: &Bindings) -> wgpu::BindGroup {
+        let p = b.buffers;
         let planes = [
-            &b.params,
-            &b.gradient,
-            &statistics.thresholds,
-            &b.cornerness,
-            &b.roi,
-            &b.maximum,
+            &p.params,
+            &p.gradient,
+            &b.statistics.thresholds,
+            &p.cornerness,
+            &p.roi,
+            &p.maximum,
         ];
-        c.bind_group(&self.pipeline, &planes)
+        b.context.bind_group(&self.pipeline, &planes)
     }
 
-    pub fn record(
-        &self,
-        e: &mut StageEncoder,
-        group: &wgpu::BindGroup,
-        b: &Buffers,
-        at: &Placement,
-    ) {
-        let (columns, strips) = super::strip_groups(at.width.div_ceil(COLUMNS), at);
-        e.encoder.clear_buffer(&b.maximum, 0, None);
+    fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, run: &Run) {
+        let (columns, strips) = super::strip_groups(run.at.width.div_ceil(COLUMNS), run.at);
+        e.encoder.clear_buffer(&run.buffers.maximum, 0, None);
         e.dispatch(&self.pipeline, group, columns, strips);
     }
 }

@@ -4,40 +4,46 @@
 
 use super::super::context::GpuContext;
 use super::super::recorder::StageEncoder;
-use super::super::resources::Buffers;
-use super::super::shaders;
+use super::super::shaders::{shader, Shader};
+use super::{Bindings, GpuStage, Run};
 use crate::config::DetectorConfig;
 
 pub(in crate::gpu) struct Gate {
     pipeline: wgpu::ComputePipeline,
 }
 
-impl Gate {
-    pub fn new(c: &GpuContext, config: &DetectorConfig) -> Gate {
+impl GpuStage for Gate {
+    const NAME: &'static str = "gate";
+    const SHADER: Shader = shader!("gate.wgsl");
+    type Groups = wgpu::BindGroup;
+
+    fn new(c: &GpuContext, config: &DetectorConfig) -> Gate {
         let constants = [
             ("EDGE_RADIUS", config.edge_radius as f64),
             ("EDGE_GATE", config.edge_gate as u8 as f64),
             ("ANGLE_GATE", config.angle_gate as u8 as f64),
         ];
         Gate {
-            pipeline: c.compute_pipeline("gate", &shaders::GATE.source(), &constants),
+            pipeline: c.compute_pipeline("gate", &Self::SHADER.source(), &constants),
         }
     }
 
-    pub fn bind(&self, c: &GpuContext, b: &Buffers) -> wgpu::BindGroup {
+    fn bind(&self, b: &Bindings) -> wgpu::BindGroup {
+        let p = b.buffers;
         let planes = [
-            &b.params,
-            &b.cornerness,
-            &b.gradient,
-            &b.edges,
-            &b.candidate_count,
-            &b.pixel_list,
-            &b.survivors,
+            &p.params,
+            &p.cornerness,
+            &p.gradient,
+            &p.edges,
+            &p.candidate_count,
+            &p.pixel_list,
+            &p.survivors,
         ];
-        c.bind_group(&self.pipeline, &planes)
+        b.context.bind_group(&self.pipeline, &planes)
     }
 
-    pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, b: &Buffers) {
-        e.dispatch_indirect(&self.pipeline, group, &b.dispatches.candidates);
+    fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, run: &Run) {
+        let dispatches = &run.buffers.dispatches;
+        e.dispatch_indirect(&self.pipeline, group, &dispatches.candidates);
     }
 }

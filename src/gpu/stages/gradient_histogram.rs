@@ -5,37 +5,40 @@
 //! `reference::gradient_histogram::histogram`.
 
 use super::super::context::GpuContext;
-use super::super::params::Placement;
 use super::super::recorder::StageEncoder;
-use super::super::resources::{groups, Buffers, EdgeStatistics};
-use super::super::shaders;
+use super::super::resources::groups;
+use super::super::shaders::{shader, Shader};
+use super::{Bindings, GpuStage, Run};
+use crate::config::DetectorConfig;
 
 pub(in crate::gpu) struct GradientHistogram {
     pipeline: wgpu::ComputePipeline,
 }
 
-impl GradientHistogram {
-    pub fn new(c: &GpuContext) -> GradientHistogram {
+impl GpuStage for GradientHistogram {
+    const NAME: &'static str = "gradient histogram";
+    const SHADER: Shader = shader!("gradient_histogram.wgsl");
+    const WHOLE_IMAGE: bool = true;
+    type Groups = wgpu::BindGroup;
+
+    fn runs_with(config: &DetectorConfig) -> bool {
+        super::measures_edge_statistics(config)
+    }
+
+    fn new(c: &GpuContext, _: &DetectorConfig) -> GradientHistogram {
         GradientHistogram {
-            pipeline: c.compute_pipeline(
-                "gradient_histogram",
-                &shaders::GRADIENT_HISTOGRAM.source(),
-                &[],
-            ),
+            pipeline: c.compute_pipeline("gradient_histogram", &Self::SHADER.source(), &[]),
         }
     }
 
-    pub fn bind(
-        &self,
-        c: &GpuContext,
-        b: &Buffers,
-        statistics: &EdgeStatistics,
-    ) -> wgpu::BindGroup {
-        let planes = [&b.params, &b.image, &b.gradient, &statistics.histogram];
-        c.bind_group(&self.pipeline, &planes)
+    fn bind(&self, b: &Bindings) -> wgpu::BindGroup {
+        let p = b.buffers;
+        let planes = [&p.params, &p.image, &p.gradient, &b.statistics.histogram];
+        b.context.bind_group(&self.pipeline, &planes)
     }
 
-    pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {
+    fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, run: &Run) {
+        let at = run.at;
         // Every other pixel along rows and down columns.
         let (columns, rows) = (at.width.div_ceil(2), at.height.div_ceil(2));
         e.dispatch(&self.pipeline, group, groups(columns), groups(rows));

@@ -7,8 +7,10 @@
 use super::super::context::GpuContext;
 use super::super::recorder::StageEncoder;
 use super::super::resources::Buffers;
-use super::super::shaders;
+use super::super::shaders::{shader, Shader};
 use super::list_dispatch::ListDispatch;
+use super::{Bindings, GpuStage, Run};
+use crate::config::DetectorConfig;
 
 pub(in crate::gpu) struct Hysteresis {
     /// Forward and backward through the list.
@@ -20,32 +22,50 @@ pub(in crate::gpu) struct HysteresisGroups {
     passes: [wgpu::BindGroup; 2],
 }
 
-impl Hysteresis {
-    pub fn new(c: &GpuContext) -> Hysteresis {
+impl GpuStage for Hysteresis {
+    const NAME: &'static str = "hysteresis";
+    const SHADER: Shader = shader!("hysteresis.wgsl");
+    const WHOLE_IMAGE: bool = true;
+    type Groups = HysteresisGroups;
+
+    fn runs_with(config: &DetectorConfig) -> bool {
+        config.gates_read_edges()
+    }
+
+    fn new(c: &GpuContext, _: &DetectorConfig) -> Hysteresis {
         let pass = |backwards: bool| {
             let constants = [("BACKWARDS", backwards as u8 as f64)];
-            c.compute_pipeline("hysteresis", &shaders::HYSTERESIS.source(), &constants)
+            c.compute_pipeline("hysteresis", &Self::SHADER.source(), &constants)
         };
         Hysteresis {
             passes: [pass(false), pass(true)],
         }
     }
 
-    pub fn bind(&self, c: &GpuContext, b: &Buffers, lists: &ListDispatch) -> HysteresisGroups {
+    fn bind(&self, b: &Bindings) -> HysteresisGroups {
+        let (c, p) = (b.context, b.buffers);
         let pass = [
-            &b.params,
-            &b.edges,
-            &b.weak_count,
-            &b.pixel_list,
-            &b.changed,
-            &b.go,
+            &p.params,
+            &p.edges,
+            &p.weak_count,
+            &p.pixel_list,
+            &p.changed,
+            &p.go,
         ];
         HysteresisGroups {
-            workgroups: lists.bind(c, &b.weak_count, &b.dispatches.weak),
-            passes: self.passes.each_ref().map(|p| c.bind_group(p, &pass)),
+            workgroups: b.lists.bind(c, &p.weak_count, &p.dispatches.weak),
+            passes: self.passes.each_ref().map(|pipeline| c.bind_group(pipeline, &pass)),
         }
     }
 
+    /// The passes' workgroups, then as many passes as the run records ahead.
+    fn record(&self, e: &mut StageEncoder, g: &HysteresisGroups, run: &Run) {
+        self.record_workgroups(e, g, run.lists);
+        self.record_passes(e, g, run.buffers, run.hysteresis_passes);
+    }
+}
+
+impl Hysteresis {
     /// The passes' workgroup count, from the weak pixels' count.
     pub fn record_workgroups(
         &self,

@@ -4,19 +4,21 @@
 
 use super::super::context::GpuContext;
 use super::super::recorder::StageEncoder;
-use super::super::shaders;
+use super::super::shaders::{shader, Shader};
 
 pub(in crate::gpu) struct ListDispatch {
     pipeline: wgpu::ComputePipeline,
 }
 
 impl ListDispatch {
+    pub const SHADER: Shader = shader!("list_dispatch.wgsl");
+
     pub fn new(c: &GpuContext) -> ListDispatch {
         let max_groups = c.summary.max_compute_workgroups_per_dimension as f64;
         ListDispatch {
             pipeline: c.compute_pipeline(
                 "list_dispatch",
-                &shaders::LIST_DISPATCH.source(),
+                &Self::SHADER.source(),
                 &[("MAX_GROUPS", max_groups)],
             ),
         }

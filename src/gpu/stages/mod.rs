@@ -1,44 +1,23 @@
-//! The GPU pipeline's stages, one file each (its pipeline, its bindings,
-//! its dispatch), and the one list of them in the order they run, which the
-//! detector, tiling and the stage tests all read. Each stage's f64 twin is
+//! The GPU pipeline's stages, one file each (its shader, when it runs, its
+//! pipeline, its bindings, its dispatch, as one [`GpuStage`]), and the one
+//! list of them in the order they run ([`pipeline!`] below), from which the
+//! stage enum, its order and names, the pipelines a detector builds, their
+//! bind groups and the recording are all derived. Each stage's f64 twin is
 //! in the [`crate::reference`] module of the same name, and named in its file.
 
-mod candidates;
-mod canny_nms;
-mod decode;
-mod edge_thresholds;
-mod evidence;
-mod gate;
-mod gradient_histogram;
-mod hysteresis;
 mod list_dispatch;
-mod reduce_max;
-mod refine;
-mod select;
-mod sobel;
-mod submask;
 
 use super::context::GpuContext;
 use super::params::Placement;
-use super::recorder::Recorder;
+use super::recorder::{Recorder, StageEncoder};
 use super::resources::{Buffers, EdgeStatistics, SizedResources};
+use super::shaders::Shader;
 use crate::config::{DetectorConfig, EdgeThresholds};
 use crate::Error;
 
-use candidates::{CandidateGroups, Candidates};
 use canny_nms::{CannyNms, CannyNmsGroups};
-use decode::Decode;
-use edge_thresholds::EdgeThresholdRule;
-use evidence::Evidence;
-use gate::Gate;
-use gradient_histogram::GradientHistogram;
 use hysteresis::{Hysteresis, HysteresisGroups};
 use list_dispatch::ListDispatch;
-use reduce_max::ReduceMax;
-use refine::{Refine, RefineGroups};
-use select::Select;
-use sobel::Sobel;
-use submask::Submask;
 
 /// Hysteresis passes recorded between two reads of its `changed` flag where
 /// the host drives it (tiles, and runs that go on from the host).
@@ -69,234 +48,226 @@ fn strip_groups(walks: u32, at: &Placement) -> (u32, u32) {
     )
 }
 
-/// A stage of the GPU pipeline.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Stage {
-    Decode,
-    Submask,
-    Sobel,
-    GradientHistogram,
-    EdgeThresholds,
-    Evidence,
-    ReduceMax,
-    CannyNms,
-    Hysteresis,
-    Candidates,
-    Gate,
-    Select,
-    Refine,
+/// Whether a run measures the gradient's statistics (the histogram and the
+/// rule): for adaptive Canny thresholds, or for an evidence floor, which
+/// follows the noise level.
+fn measures_edge_statistics(config: &DetectorConfig) -> bool {
+    let adaptive = matches!(config.canny.thresholds, EdgeThresholds::Adaptive { .. });
+    adaptive || (config.evidence_weight > 0.0 && config.evidence_noise_multiple > 0.0)
+}
+
+/// What a stage's bind groups are made from.
+struct Bindings<'a> {
+    context: &'a GpuContext,
+    buffers: &'a Buffers,
+    statistics: &'a EdgeStatistics,
+    lists: &'a ListDispatch,
+}
+
+/// What a stage's recording reads besides its own bind groups.
+struct Run<'a> {
+    buffers: &'a Buffers,
+    lists: &'a ListDispatch,
+    /// The plane the run is over.
+    at: &'a Placement,
+    /// The pixels the buffers hold.
+    capacity: u64,
+    /// Hysteresis passes to record ahead.
+    hysteresis_passes: usize,
+}
+
+/// One stage of the pipeline: all that the rest of the GPU backend knows
+/// of it.
+trait GpuStage: Sized {
+    /// Its name in timings and in the stage tests.
+    const NAME: &'static str;
+    /// Its shader, the stage's own file under `shaders/`.
+    const SHADER: Shader;
+    /// Whether, over tiles, what it computes must be the whole image's (the
+    /// edge statistics, the edges, the maximum): tiling computes it in steps
+    /// of its own, and a tile's run leaves it out.
+    const WHOLE_IMAGE: bool = false;
+    /// Its bind groups over one set of buffers.
+    type Groups;
+
+    /// Whether a run with this configuration records it (a stage that
+    /// does not is not built either).
+    fn runs_with(_config: &DetectorConfig) -> bool {
+        true
+    }
+
+    /// Its pipelines, compiled for this configuration.
+    fn new(c: &GpuContext, config: &DetectorConfig) -> Self;
+
+    fn bind(&self, b: &Bindings) -> Self::Groups;
+
+    fn record(&self, e: &mut StageEncoder, groups: &Self::Groups, run: &Run);
+}
+
+/// Declares the pipeline from its list of stages, in the order a run
+/// records them: one row a stage, its variant of [`Stage`] and its type
+/// (a [`GpuStage`], in the module of the stage's name).
+macro_rules! pipeline {
+    ($($variant:ident => $module:ident::$kind:ident,)*) => {
+        $(mod $module;)*
+
+        /// A stage of the GPU pipeline.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum Stage {
+            $($variant,)*
+        }
+
+        const STAGE_COUNT: usize = [$(stringify!($variant)),*].len();
+
+        impl Stage {
+            /// Every stage, in the order a run records them.
+            pub const ORDER: [Stage; STAGE_COUNT] = [$(Stage::$variant),*];
+
+            /// Its name in timings and in the stage tests.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(Stage::$variant => <$module::$kind as GpuStage>::NAME,)*
+                }
+            }
+
+            /// Whether a run with this configuration records it.
+            pub fn runs_with(self, config: &DetectorConfig) -> bool {
+                match self {
+                    $(Stage::$variant => <$module::$kind as GpuStage>::runs_with(config),)*
+                }
+            }
+
+            /// Whether, over tiles, what it computes must be the whole
+            /// image's, so that a tile's run leaves it out.
+            pub fn whole_image(self) -> bool {
+                match self {
+                    $(Stage::$variant => <$module::$kind as GpuStage>::WHOLE_IMAGE,)*
+                }
+            }
+
+            /// Its shader.
+            pub fn shader(self) -> Shader {
+                match self {
+                    $(Stage::$variant => <$module::$kind as GpuStage>::SHADER,)*
+                }
+            }
+        }
+
+        /// Every stage's pipelines, built once per detector: those a
+        /// configuration never runs (see [`Stage::runs_with`]) are not built.
+        pub(super) struct Stages {
+            $($module: Option<$module::$kind>,)*
+            list_dispatch: ListDispatch,
+        }
+
+        /// Every stage's bind groups over one set of buffers.
+        pub(super) struct StageGroups {
+            $($module: Option<<$module::$kind as GpuStage>::Groups>,)*
+        }
+
+        impl Stages {
+            /// Compiling the shaders is most of a detector's start-up, and
+            /// each compiles on its own, so they compile side by side.
+            pub fn new(c: &GpuContext, config: &DetectorConfig) -> Stages {
+                side_by_side::scope(|scope| {
+                    $(let $module = side_by_side::spawn(scope, || {
+                        Stage::$variant
+                            .runs_with(config)
+                            .then(|| <$module::$kind as GpuStage>::new(c, config))
+                    });)*
+                    let list_dispatch = ListDispatch::new(c);
+                    Stages {
+                        $($module: $module.join(),)*
+                        list_dispatch,
+                    }
+                })
+            }
+
+            /// Records `stage` for a run over the plane `at` describes (a
+            /// stage this configuration does not run records nothing).
+            /// `hysteresis_passes`: how many passes of hysteresis to record
+            /// ahead.
+            pub async fn record(
+                &self,
+                stage: Stage,
+                rec: &mut Recorder<'_>,
+                s: &SizedResources,
+                at: &Placement,
+                hysteresis_passes: usize,
+            ) -> Result<(), Error> {
+                let run = Run {
+                    buffers: &s.buffers,
+                    lists: &self.list_dispatch,
+                    at,
+                    capacity: s.capacity_width as u64 * s.capacity_height as u64,
+                    hysteresis_passes,
+                };
+                let groups = &s.groups;
+                rec.stage(stage.name(), |e| match stage {
+                    $(Stage::$variant => {
+                        if let (Some(k), Some(g)) = (&self.$module, &groups.$module) {
+                            k.record(e, g, &run)
+                        }
+                    })*
+                })
+                .await
+            }
+        }
+
+        impl StageGroups {
+            pub fn new(
+                c: &GpuContext,
+                k: &Stages,
+                b: &Buffers,
+                statistics: &EdgeStatistics,
+            ) -> StageGroups {
+                let bindings = Bindings {
+                    context: c,
+                    buffers: b,
+                    statistics,
+                    lists: &k.list_dispatch,
+                };
+                StageGroups {
+                    $($module: k.$module.as_ref().map(|stage| stage.bind(&bindings)),)*
+                }
+            }
+        }
+    };
+}
+
+pipeline! {
+    Decode => decode::Decode,
+    Submask => submask::Submask,
+    Sobel => sobel::Sobel,
+    GradientHistogram => gradient_histogram::GradientHistogram,
+    EdgeThresholds => edge_thresholds::EdgeThresholdRule,
+    Evidence => evidence::Evidence,
+    ReduceMax => reduce_max::ReduceMax,
+    CannyNms => canny_nms::CannyNms,
+    Hysteresis => hysteresis::Hysteresis,
+    Candidates => candidates::Candidates,
+    Gate => gate::Gate,
+    Select => select::Select,
+    Refine => refine::Refine,
 }
 
 impl Stage {
-    /// Every stage, in the order a run records them.
-    pub const ORDER: [Stage; 13] = [
-        Stage::Decode,
-        Stage::Submask,
-        Stage::Sobel,
-        Stage::GradientHistogram,
-        Stage::EdgeThresholds,
-        Stage::Evidence,
-        Stage::ReduceMax,
-        Stage::CannyNms,
-        Stage::Hysteresis,
-        Stage::Candidates,
-        Stage::Gate,
-        Stage::Select,
-        Stage::Refine,
-    ];
-
     /// Whether it runs after `other`.
     pub fn after(self, other: Stage) -> bool {
         let position = |s: Stage| Stage::ORDER.iter().position(|&o| o == s);
         position(self) > position(other)
     }
-
-    /// Its name in timings and in the stage tests.
-    pub fn name(self) -> &'static str {
-        match self {
-            Stage::Decode => "decode",
-            Stage::Submask => "submask",
-            Stage::ReduceMax => "reduce max",
-            Stage::Sobel => "sobel",
-            Stage::GradientHistogram => "gradient histogram",
-            Stage::EdgeThresholds => "edge thresholds",
-            Stage::Evidence => "evidence",
-            Stage::CannyNms => "canny nms",
-            Stage::Hysteresis => "hysteresis",
-            Stage::Candidates => "candidates",
-            Stage::Gate => "gate",
-            Stage::Select => "select",
-            Stage::Refine => "refine",
-        }
-    }
-
-    /// Whether a run with this configuration records it: the histogram
-    /// and the rule are for adaptive Canny thresholds or an evidence floor
-    /// (which follows the gradient's noise level), the evidence for an
-    /// evidence weight above 0 (which then also takes the maximum, in place
-    /// of reduce max), Canny's suppression and hysteresis for a gate that
-    /// reads the edges, refinement for a radius above 0.
-    pub fn runs_with(self, config: &DetectorConfig) -> bool {
-        let adaptive = matches!(config.canny.thresholds, EdgeThresholds::Adaptive { .. });
-        let evidence = config.evidence_weight > 0.0;
-        match self {
-            Stage::GradientHistogram | Stage::EdgeThresholds => {
-                adaptive || (evidence && config.evidence_noise_multiple > 0.0)
-            }
-            Stage::Evidence => evidence,
-            Stage::ReduceMax => !evidence,
-            Stage::CannyNms | Stage::Hysteresis => config.gates_read_edges(),
-            Stage::Refine => config.refine_radius > 0,
-            _ => true,
-        }
-    }
 }
 
-/// Every stage's pipelines, built once per detector: those a configuration
-/// never runs (see [`Stage::runs_with`]) are not built.
-pub(super) struct Stages {
-    decode: Decode,
-    submask: Submask,
-    sobel: Sobel,
-    gradient_histogram: Option<GradientHistogram>,
-    edge_thresholds: Option<EdgeThresholdRule>,
-    evidence: Option<Evidence>,
-    reduce_max: Option<ReduceMax>,
-    canny_nms: Option<CannyNms>,
-    hysteresis: Option<Hysteresis>,
-    candidates: Candidates,
-    gate: Gate,
-    select: Select,
-    refine: Option<Refine>,
-    list_dispatch: ListDispatch,
-}
-
-/// Every stage's bind groups over one set of buffers.
-pub(super) struct StageGroups {
-    decode: wgpu::BindGroup,
-    submask: wgpu::BindGroup,
-    sobel: wgpu::BindGroup,
-    gradient_histogram: Option<wgpu::BindGroup>,
-    edge_thresholds: Option<wgpu::BindGroup>,
-    evidence: Option<wgpu::BindGroup>,
-    reduce_max: Option<wgpu::BindGroup>,
-    canny_nms: Option<CannyNmsGroups>,
-    hysteresis: Option<HysteresisGroups>,
-    candidates: CandidateGroups,
-    gate: wgpu::BindGroup,
-    select: wgpu::BindGroup,
-    refine: Option<RefineGroups>,
+/// Every shader the pipeline compiles: each stage's, in their order, then
+/// the list dispatch's (which the stages that walk a list record).
+pub fn every_shader() -> Vec<Shader> {
+    let mut shaders: Vec<Shader> = Stage::ORDER.iter().map(|s| s.shader()).collect();
+    shaders.push(ListDispatch::SHADER);
+    shaders
 }
 
 impl Stages {
-    /// Compiling the shaders is most of a detector's start-up, and each
-    /// compiles on its own, so they compile on threads of their own.
-    pub fn new(c: &GpuContext, config: &DetectorConfig) -> Stages {
-        let runs = |stage: Stage| stage.runs_with(config);
-        side_by_side::scope(|scope| {
-            use side_by_side::spawn;
-            let submask = spawn(scope, || Submask::new(c, config));
-            let sobel = spawn(scope, || Sobel::new(c, config));
-            let edge_thresholds = spawn(scope, || {
-                runs(Stage::EdgeThresholds).then(|| EdgeThresholdRule::new(c, config))
-            });
-            let evidence = spawn(scope, || {
-                runs(Stage::Evidence).then(|| Evidence::new(c, config))
-            });
-            let hysteresis = spawn(scope, || {
-                runs(Stage::Hysteresis).then(|| Hysteresis::new(c))
-            });
-            let gate = spawn(scope, || Gate::new(c, config));
-            let select = spawn(scope, || Select::new(c, config));
-            let refine = spawn(scope, || runs(Stage::Refine).then(|| Refine::new(c)));
-            // The small ones on this thread while the large ones compile.
-            let decode = Decode::new(c);
-            let reduce_max = runs(Stage::ReduceMax).then(|| ReduceMax::new(c));
-            let gradient_histogram =
-                runs(Stage::GradientHistogram).then(|| GradientHistogram::new(c));
-            let canny_nms = runs(Stage::CannyNms).then(|| CannyNms::new(c));
-            let candidates = Candidates::new(c);
-            let list_dispatch = ListDispatch::new(c);
-            Stages {
-                decode,
-                submask: submask.join(),
-                sobel: sobel.join(),
-                gradient_histogram,
-                edge_thresholds: edge_thresholds.join(),
-                evidence: evidence.join(),
-                reduce_max,
-                canny_nms,
-                hysteresis: hysteresis.join(),
-                candidates,
-                gate: gate.join(),
-                select: select.join(),
-                refine: refine.join(),
-                list_dispatch,
-            }
-        })
-    }
-
-    /// Records `stage` for a run over the plane `at` describes (a stage
-    /// this configuration does not run records nothing).
-    /// `hysteresis_passes`: how many passes of hysteresis to record ahead.
-    pub async fn record(
-        &self,
-        stage: Stage,
-        rec: &mut Recorder<'_>,
-        s: &SizedResources,
-        at: &Placement,
-        hysteresis_passes: usize,
-    ) -> Result<(), Error> {
-        let (g, b) = (&s.groups, &s.buffers);
-        let lists = &self.list_dispatch;
-        let capacity = s.capacity_width as u64 * s.capacity_height as u64;
-        rec.stage(stage.name(), |e| match stage {
-            Stage::Decode => self.decode.record(e, &g.decode, at),
-            Stage::Submask => self.submask.record(e, &g.submask, at),
-            Stage::Sobel => self.sobel.record(e, &g.sobel, at),
-            Stage::GradientHistogram => {
-                if let (Some(k), Some(g)) = (&self.gradient_histogram, &g.gradient_histogram) {
-                    k.record(e, g, at)
-                }
-            }
-            Stage::EdgeThresholds => {
-                if let (Some(k), Some(g)) = (&self.edge_thresholds, &g.edge_thresholds) {
-                    k.record(e, g)
-                }
-            }
-            Stage::Evidence => {
-                if let (Some(k), Some(g)) = (&self.evidence, &g.evidence) {
-                    k.record(e, g, b, at)
-                }
-            }
-            Stage::ReduceMax => {
-                if let (Some(k), Some(g)) = (&self.reduce_max, &g.reduce_max) {
-                    k.record(e, g, b, capacity)
-                }
-            }
-            Stage::CannyNms => {
-                if let (Some(k), Some(g)) = (&self.canny_nms, &g.canny_nms) {
-                    k.record(e, g, b, at)
-                }
-            }
-            Stage::Hysteresis => {
-                if let (Some(k), Some(g)) = (&self.hysteresis, &g.hysteresis) {
-                    k.record_workgroups(e, g, lists);
-                    k.record_passes(e, g, b, hysteresis_passes);
-                }
-            }
-            Stage::Candidates => self.candidates.record(e, &g.candidates, b, lists, at),
-            Stage::Gate => self.gate.record(e, &g.gate, b),
-            Stage::Select => self.select.record(e, &g.select, b),
-            Stage::Refine => {
-                if let (Some(k), Some(g)) = (&self.refine, &g.refine) {
-                    k.record(e, g, b, lists)
-                }
-            }
-        })
-        .await
-    }
-
     /// Hysteresis over the edge classes as they are: lists their weak pixels
     /// again, then runs [`HOST_PASSES`] passes.
     pub async fn record_hysteresis_from_edges(
@@ -353,35 +324,6 @@ impl Stages {
             _ => Err(Error::Gpu(
                 "hysteresis was asked for, but no gate reads the edges".into(),
             )),
-        }
-    }
-}
-
-impl StageGroups {
-    pub fn new(
-        c: &GpuContext,
-        k: &Stages,
-        b: &Buffers,
-        statistics: &EdgeStatistics,
-    ) -> StageGroups {
-        let lists = &k.list_dispatch;
-        StageGroups {
-            decode: k.decode.bind(c, b),
-            submask: k.submask.bind(c, b),
-            sobel: k.sobel.bind(c, b),
-            gradient_histogram: k
-                .gradient_histogram
-                .as_ref()
-                .map(|h| h.bind(c, b, statistics)),
-            edge_thresholds: k.edge_thresholds.as_ref().map(|r| r.bind(c, statistics)),
-            evidence: k.evidence.as_ref().map(|v| v.bind(c, b, statistics)),
-            reduce_max: k.reduce_max.as_ref().map(|r| r.bind(c, b)),
-            canny_nms: k.canny_nms.as_ref().map(|n| n.bind(c, b, statistics)),
-            hysteresis: k.hysteresis.as_ref().map(|h| h.bind(c, b, lists)),
-            candidates: k.candidates.bind(c, b, lists),
-            gate: k.gate.bind(c, b),
-            select: k.select.bind(c, b),
-            refine: k.refine.as_ref().map(|r| r.bind(c, b, lists)),
         }
     }
 }

@@ -4,8 +4,10 @@
 
 use super::super::context::GpuContext;
 use super::super::recorder::StageEncoder;
-use super::super::resources::Buffers;
-use super::super::shaders;
+use super::super::shaders::{shader, Shader};
+use super::evidence::Evidence;
+use super::{Bindings, GpuStage, Run};
+use crate::config::DetectorConfig;
 
 /// Pixels each workgroup of 256 reduces, at least.
 const PIXELS_PER_GROUP: u64 = 256 * 64;
@@ -15,32 +17,38 @@ pub(in crate::gpu) struct ReduceMax {
     max_groups: u64,
 }
 
-impl ReduceMax {
-    pub fn new(c: &GpuContext) -> ReduceMax {
+impl GpuStage for ReduceMax {
+    const NAME: &'static str = "reduce max";
+    const SHADER: Shader = shader!("reduce_max.wgsl");
+    const WHOLE_IMAGE: bool = true;
+    type Groups = wgpu::BindGroup;
+
+    /// The evidence stage takes the maximum of its score in its place.
+    fn runs_with(config: &DetectorConfig) -> bool {
+        !Evidence::runs_with(config)
+    }
+
+    fn new(c: &GpuContext, _: &DetectorConfig) -> ReduceMax {
         ReduceMax {
-            pipeline: c.compute_pipeline("reduce_max", &shaders::REDUCE_MAX.source(), &[]),
+            pipeline: c.compute_pipeline("reduce_max", &Self::SHADER.source(), &[]),
             max_groups: c.summary.max_compute_workgroups_per_dimension as u64,
         }
     }
 
-    pub fn bind(&self, c: &GpuContext, b: &Buffers) -> wgpu::BindGroup {
-        let planes = [&b.params, &b.cornerness, &b.maximum, &b.roi];
-        c.bind_group(&self.pipeline, &planes)
+    fn bind(&self, b: &Bindings) -> wgpu::BindGroup {
+        let p = b.buffers;
+        let planes = [&p.params, &p.cornerness, &p.maximum, &p.roi];
+        b.context.bind_group(&self.pipeline, &planes)
     }
 
-    /// `capacity`: the pixels the buffers hold (the groups stride over the
-    /// core, whatever its size).
-    pub fn record(
-        &self,
-        e: &mut StageEncoder,
-        group: &wgpu::BindGroup,
-        b: &Buffers,
-        capacity: u64,
-    ) {
-        let count = capacity
+    /// As many groups as the pixels the buffers hold need (the groups
+    /// stride over the core, whatever its size).
+    fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, run: &Run) {
+        let count = run
+            .capacity
             .div_ceil(PIXELS_PER_GROUP)
             .clamp(1, self.max_groups) as u32;
-        e.encoder.clear_buffer(&b.maximum, 0, None);
+        e.encoder.clear_buffer(&run.buffers.maximum, 0, None);
         e.dispatch(&self.pipeline, group, count, 1);
     }
 }

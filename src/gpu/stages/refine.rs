@@ -3,9 +3,9 @@
 
 use super::super::context::GpuContext;
 use super::super::recorder::StageEncoder;
-use super::super::resources::Buffers;
-use super::super::shaders;
-use super::list_dispatch::ListDispatch;
+use super::super::shaders::{shader, Shader};
+use super::{Bindings, GpuStage, Run};
+use crate::config::DetectorConfig;
 
 pub(in crate::gpu) struct Refine {
     pipeline: wgpu::ComputePipeline,
@@ -16,30 +16,34 @@ pub(in crate::gpu) struct RefineGroups {
     workgroups: wgpu::BindGroup,
 }
 
-impl Refine {
-    pub fn new(c: &GpuContext) -> Refine {
+impl GpuStage for Refine {
+    const NAME: &'static str = "refine";
+    const SHADER: Shader = shader!("refine.wgsl");
+    type Groups = RefineGroups;
+
+    fn runs_with(config: &DetectorConfig) -> bool {
+        config.refine_radius > 0
+    }
+
+    fn new(c: &GpuContext, _: &DetectorConfig) -> Refine {
         let constants = crate::shared::refinement::shader_constants();
         Refine {
-            pipeline: c.compute_pipeline("refine", &shaders::REFINE.source(), &constants),
+            pipeline: c.compute_pipeline("refine", &Self::SHADER.source(), &constants),
         }
     }
 
-    pub fn bind(&self, c: &GpuContext, b: &Buffers, lists: &ListDispatch) -> RefineGroups {
-        let planes = [&b.params, &b.gradient, &b.count, &b.corners, &b.angles];
+    fn bind(&self, b: &Bindings) -> RefineGroups {
+        let (c, p) = (b.context, b.buffers);
+        let planes = [&p.params, &p.gradient, &p.count, &p.corners, &p.angles];
         RefineGroups {
             corners: c.bind_group(&self.pipeline, &planes),
-            workgroups: lists.bind(c, &b.count, &b.dispatches.corners),
+            workgroups: b.lists.bind(c, &p.count, &p.dispatches.corners),
         }
     }
 
-    pub fn record(
-        &self,
-        e: &mut StageEncoder,
-        g: &RefineGroups,
-        b: &Buffers,
-        lists: &ListDispatch,
-    ) {
-        lists.record(e, &g.workgroups);
-        e.dispatch_indirect(&self.pipeline, &g.corners, &b.dispatches.corners);
+    fn record(&self, e: &mut StageEncoder, g: &RefineGroups, run: &Run) {
+        run.lists.record(e, &g.workgroups);
+        let dispatches = &run.buffers.dispatches;
+        e.dispatch_indirect(&self.pipeline, &g.corners, &dispatches.corners);
     }
 }

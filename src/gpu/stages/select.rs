@@ -4,36 +4,42 @@
 
 use super::super::context::GpuContext;
 use super::super::recorder::StageEncoder;
-use super::super::resources::Buffers;
-use super::super::shaders;
+use super::super::shaders::{shader, Shader};
+use super::{Bindings, GpuStage, Run};
 use crate::config::DetectorConfig;
 
 pub(in crate::gpu) struct Select {
     pipeline: wgpu::ComputePipeline,
 }
 
-impl Select {
-    pub fn new(c: &GpuContext, config: &DetectorConfig) -> Select {
+impl GpuStage for Select {
+    const NAME: &'static str = "select";
+    const SHADER: Shader = shader!("select.wgsl");
+    type Groups = wgpu::BindGroup;
+
+    fn new(c: &GpuContext, config: &DetectorConfig) -> Select {
         let constants = [("NMS_RADIUS", config.nms_radius as f64)];
         Select {
-            pipeline: c.compute_pipeline("select", &shaders::SELECT.source(), &constants),
+            pipeline: c.compute_pipeline("select", &Self::SHADER.source(), &constants),
         }
     }
 
-    pub fn bind(&self, c: &GpuContext, b: &Buffers) -> wgpu::BindGroup {
+    fn bind(&self, b: &Bindings) -> wgpu::BindGroup {
+        let p = b.buffers;
         let planes = [
-            &b.params,
-            &b.survivors,
-            &b.types,
-            &b.candidate_count,
-            &b.pixel_list,
-            &b.count,
-            &b.corners,
+            &p.params,
+            &p.survivors,
+            &p.types,
+            &p.candidate_count,
+            &p.pixel_list,
+            &p.count,
+            &p.corners,
         ];
-        c.bind_group(&self.pipeline, &planes)
+        b.context.bind_group(&self.pipeline, &planes)
     }
 
-    pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, b: &Buffers) {
+    fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, run: &Run) {
+        let b = run.buffers;
         e.encoder.clear_buffer(&b.count, 0, None);
         e.dispatch_indirect(&self.pipeline, group, &b.dispatches.candidates);
     }

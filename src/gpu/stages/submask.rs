@@ -4,10 +4,9 @@
 //! Twin: `reference::submask::submask`.
 
 use super::super::context::GpuContext;
-use super::super::params::Placement;
 use super::super::recorder::StageEncoder;
-use super::super::resources::Buffers;
-use super::super::shaders;
+use super::super::shaders::{self, shader, Shader};
+use super::{Bindings, GpuStage, Run};
 use crate::config::DetectorConfig;
 use crate::shared::submask::{CombineTable, SubMaskProfiles};
 
@@ -16,15 +15,19 @@ pub(in crate::gpu) struct Submask {
     half_size: u32,
 }
 
-impl Submask {
-    pub fn new(c: &GpuContext, config: &DetectorConfig) -> Submask {
+impl GpuStage for Submask {
+    const NAME: &'static str = "submask";
+    const SHADER: Shader = shader!("submask.wgsl");
+    type Groups = wgpu::BindGroup;
+
+    fn new(c: &GpuContext, config: &DetectorConfig) -> Submask {
         let table = CombineTable::new(
             config.half_size,
             config.z,
             config.cone_reference,
             config.zero_mean,
         );
-        let source = with_profiles(&shaders::SUBMASK.source(), config);
+        let source = with_profiles(&Self::SHADER.source(), config);
         let source = shaders::with_const_u32(&source, "HALF_SIZE", config.half_size as u32);
         let source = super::with_strip(&source);
         let source = shaders::with_function(&source, "responses", &responses_function(&table));
@@ -34,12 +37,14 @@ impl Submask {
         }
     }
 
-    pub fn bind(&self, c: &GpuContext, b: &Buffers) -> wgpu::BindGroup {
-        let planes = [&b.params, &b.image, &b.cornerness, &b.types];
-        c.bind_group(&self.pipeline, &planes)
+    fn bind(&self, b: &Bindings) -> wgpu::BindGroup {
+        let p = b.buffers;
+        let planes = [&p.params, &p.image, &p.cornerness, &p.types];
+        b.context.bind_group(&self.pipeline, &planes)
     }
 
-    pub fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, at: &Placement) {
+    fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, run: &Run) {
+        let at = run.at;
         // Two columns W apart an invocation (W = n + 1): W invocations for
         // each 2W columns.
         let w = self.half_size + 1;
@@ -121,7 +126,7 @@ mod tests {
         );
         let function = responses_function(&table);
         assert!(
-            shaders::SUBMASK.body.contains(&function),
+            Submask::SHADER.body.contains(&function),
             "shaders/submask.wgsl should hold:\n{function}"
         );
     }
