@@ -4,6 +4,8 @@
 //! cargo run --release --example throughput [-- RUNS] [--set KNOB=VALUE ...] [--size WxH ...]
 //! ```
 //!
+//! `--geometries`: time each dispatch geometry (`optcorner::gpu::Geometry`)
+//! on this adapter in turn, instead of only the one its type picks;
 //! `--set`: any knob of `optcorner knobs`, over the default configuration;
 //! `--size`: the sizes to time instead of 512×512 and 1920×1080;
 //! `--image`: an image of your own (in grey) instead of the drawn blocks.
@@ -15,7 +17,7 @@
 
 use std::time::Instant;
 
-use optcorner::gpu::GpuDetector;
+use optcorner::gpu::{Geometry, GpuContext, GpuDetector};
 use optcorner::{AsGrayInput, Backend, Detector, DetectorConfig};
 
 /// Flat blocks of random grey with mild noise: real edges and corners.
@@ -55,6 +57,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut config = DetectorConfig::default();
     let mut sizes = Vec::new();
     let mut own_image = None;
+    let mut every_geometry = false;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         if arg == "--image" {
@@ -64,6 +67,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let size = args.next().ok_or("--size needs WxH")?;
             let (w, h) = size.split_once('x').ok_or("--size needs WxH")?;
             sizes.push((w.parse::<u32>()?, h.parse::<u32>()?));
+        } else if arg == "--geometries" {
+            every_geometry = true;
         } else if arg == "--set" {
             let setting = args.next().ok_or("--set needs KNOB=VALUE")?;
             let (knob, value) = setting.split_once('=').ok_or("--set needs KNOB=VALUE")?;
@@ -72,20 +77,47 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             runs = arg.parse()?;
         }
     }
-    let gpu = GpuDetector::new(config)?;
-    let adapter = &gpu.context().summary;
-    println!(
-        "adapter: {} ({}, {}), timestamps: {}",
-        adapter.name, adapter.backend, adapter.device_type, adapter.timestamp_queries
-    );
     if let Some(image) = &own_image {
         sizes = vec![image.dimensions()];
     }
     if sizes.is_empty() {
         sizes = vec![(512, 512), (1920, 1080)];
     }
-    for (width, height) in sizes {
-        let image = own_image.clone().unwrap_or_else(|| scene(width, height, 7));
+    let own = GpuContext::new()?.summary.geometry;
+    let geometries = if every_geometry {
+        Geometry::ALL.to_vec()
+    } else {
+        vec![own]
+    };
+    for geometry in geometries {
+        let context = GpuContext::new()?.with_geometry(geometry);
+        let gpu = GpuDetector::with_context(context, config)?;
+        let adapter = &gpu.context().summary;
+        println!(
+            "adapter: {} ({}, {}), timestamps: {}, dispatch geometry: {}",
+            adapter.name,
+            adapter.backend,
+            adapter.device_type,
+            adapter.timestamp_queries,
+            geometry.name()
+        );
+        time_sizes(&gpu, &sizes, runs, own_image.as_ref(), config)?;
+    }
+    Ok(())
+}
+
+/// Each stage's time and the whole detector's at each size, on `gpu`.
+fn time_sizes(
+    gpu: &GpuDetector,
+    sizes: &[(u32, u32)],
+    runs: usize,
+    own_image: Option<&image::GrayImage>,
+    config: DetectorConfig,
+) -> Result<(), Box<dyn std::error::Error>> {
+    for &(width, height) in sizes {
+        let image = own_image
+            .cloned()
+            .unwrap_or_else(|| scene(width, height, 7));
         let input = image.as_gray_input();
         let megapixels = (width * height) as f64 / 1e6;
         let corners = gpu.detect(&input)?; // warm-up: buffers for this size

@@ -819,6 +819,7 @@ fn info_describes_the_adapter() {
         "backend: ",
         "device type: ",
         "driver: ",
+        "dispatch geometry: ",
         "max storage buffer binding size: ",
         "max buffer size: ",
         "max compute workgroups per dimension: ",

@@ -4,7 +4,7 @@
 
 mod common;
 
-use optcorner::gpu::{GpuDetector, GpuStages, Stage};
+use optcorner::gpu::{Geometry, GpuDetector, GpuStages, Stage};
 use optcorner::plane::Plane;
 use optcorner::reference::{
     self, candidates, canny_nms, edge_thresholds, evidence, gate, gradient_histogram, hysteresis,
@@ -373,30 +373,41 @@ fn awkward_image(i: usize, w: u32, h: u32) -> image::GrayImage {
     }
 }
 
+/// At both dispatch geometries (see `optcorner::gpu::Geometry`), whatever
+/// this adapter's type picks.
 #[test]
 fn every_stage_matches_its_f64_twin_on_awkward_sizes() {
-    let Some(detector) = common::gpu_detector(DetectorConfig::default()) else {
-        return;
-    };
+    for geometry in Geometry::ALL {
+        let Some(detector) = common::gpu_detector_in(DetectorConfig::default(), geometry) else {
+            return;
+        };
+        every_stage_matches_its_twin(&detector, geometry);
+    }
+}
+
+fn every_stage_matches_its_twin(detector: &GpuDetector, geometry: Geometry) {
     let mut corners_seen = 0;
     let mut wins = [0usize; 13];
     for (i, &(w, h)) in common::AWKWARD_SIZES.iter().enumerate() {
         let image = awkward_image(i, w, h);
-        let stages = check_stages(&detector, &image.as_gray_input(), (w, h));
+        let stages = check_stages(detector, &image.as_gray_input(), (w, h));
         corners_seen += stages.corners.len();
         count_wins(&mut wins, &stages);
     }
-    eprintln!("corners {corners_seen}, wins by type {wins:?}");
+    eprintln!("{geometry:?}: corners {corners_seen}, wins by type {wins:?}");
     // The sub-mask stage is compared through the winning type and its
     // response: each type must win somewhere for its sub-mask sums to be
     // checked at all (measured: each wins at 19 800 to 45 100 pixels).
     for (t, &n) in wins.iter().enumerate().skip(1) {
-        assert!(n >= 1000, "type {t} wins at only {n} pixels: {wins:?}");
+        assert!(
+            n >= 1000,
+            "{geometry:?}: type {t} wins at only {n} pixels: {wins:?}"
+        );
     }
     // The gating comparisons mean something only if something got through.
     assert!(
         corners_seen > 10,
-        "only {corners_seen} corners in all sizes"
+        "{geometry:?}: only {corners_seen} corners in all sizes"
     );
 }
 
@@ -440,7 +451,7 @@ fn masked_stages_match_their_f64_twins_on_awkward_sizes() {
 }
 
 /// The other configurations of the evidence stages and the gates against
-/// their twins, on the awkward sizes (the default, the evidence score with
+/// their twins, at both geometries, on the awkward sizes (the default, the evidence score with
 /// both gates off, is the test above): the cornerness with both gates (no
 /// evidence stages), and the score with the edge gate alone under absolute
 /// Canny thresholds, where the histogram runs for the noise floor alone.
@@ -461,8 +472,11 @@ fn gated_and_absolute_stages_match_their_f64_twins_on_awkward_sizes() {
         },
         ..DetectorConfig::default()
     };
-    for config in [gated, absolute] {
-        let Some(detector) = common::gpu_detector(config) else {
+    for (config, geometry) in [gated, absolute]
+        .into_iter()
+        .flat_map(|c| Geometry::ALL.map(|g| (c, g)))
+    {
+        let Some(detector) = common::gpu_detector_in(config, geometry) else {
             return;
         };
         let mut corners_seen = 0;
@@ -473,11 +487,14 @@ fn gated_and_absolute_stages_match_their_f64_twins_on_awkward_sizes() {
             corners_seen += stages.corners.len();
             edges_seen += stages.edges.data.iter().filter(|&&e| e == 2).count();
         }
-        assert!(corners_seen > 10, "only {corners_seen} corners, {config:?}");
+        assert!(
+            corners_seen > 10,
+            "{geometry:?}: only {corners_seen} corners, {config:?}"
+        );
         // Canny's comparisons mean something only if it found edges.
         assert!(
             edges_seen > 1000,
-            "only {edges_seen} edge pixels, {config:?}"
+            "{geometry:?}: only {edges_seen} edge pixels, {config:?}"
         );
     }
 }

@@ -22,6 +22,7 @@ pub fn run() -> ExitCode {
     let _ = writeln!(text, "backend: {}", s.backend);
     let _ = writeln!(text, "device type: {}", s.device_type);
     let _ = writeln!(text, "driver: {}", s.driver);
+    let _ = writeln!(text, "dispatch geometry: {}", s.geometry.name());
     let _ = writeln!(
         text,
         "max storage buffer binding size: {} bytes",

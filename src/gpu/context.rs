@@ -3,6 +3,7 @@
 
 use std::sync::{Arc, Mutex};
 
+use super::geometry::Geometry;
 use super::pipeline_cache::DiskPipelineCache;
 
 use bytemuck::Pod;
@@ -25,6 +26,9 @@ pub struct AdapterSummary {
     /// adapter has a pipeline cache and there is a cache directory (see
     /// `src/gpu/pipeline_cache.rs`).
     pub pipeline_cache: Option<std::path::PathBuf>,
+    /// The dispatch shapes detectors on this context build (chosen by the
+    /// adapter's type; see [`GpuContext::with_geometry`]).
+    pub geometry: Geometry,
 }
 
 /// A device and queue on the first adapter found, with errors captured
@@ -183,6 +187,7 @@ impl GpuContext {
             max_compute_workgroups_per_dimension: limits.max_compute_workgroups_per_dimension,
             timestamp_queries,
             pipeline_cache: pipeline_cache.as_ref().map(|c| c.path().to_path_buf()),
+            geometry: Geometry::for_device_type(info.device_type),
         };
         Ok(GpuContext {
             device,
@@ -192,6 +197,14 @@ impl GpuContext {
             lost,
             pipeline_cache,
         })
+    }
+
+    /// This context with detectors built in `geometry` instead of the one
+    /// its adapter's type picks: to compare the two on one adapter. Either
+    /// gives the same corners, up to f32 rounding.
+    pub fn with_geometry(mut self, geometry: Geometry) -> GpuContext {
+        self.summary.geometry = geometry;
+        self
     }
 
     /// Whether the device was lost; nothing runs on it again.

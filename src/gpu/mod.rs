@@ -2,6 +2,7 @@
 
 pub mod context;
 mod detector;
+mod geometry;
 mod params;
 mod pipeline_cache;
 mod recorder;
@@ -13,6 +14,7 @@ mod tiling;
 
 pub use context::{AdapterSummary, GpuContext};
 pub use detector::{Detection, GpuDetector, RunStats};
+pub use geometry::Geometry;
 pub use recorder::StageTiming;
 #[cfg(feature = "stage-snapshots")]
 pub use snapshot::GpuStages;

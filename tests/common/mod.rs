@@ -1,7 +1,7 @@
 //! Shared helpers for the GPU tests: the adapter, random images, comparisons.
 #![allow(dead_code)]
 
-use optcorner::gpu::GpuDetector;
+use optcorner::gpu::{Geometry, GpuContext, GpuDetector};
 use optcorner::{DetectorConfig, Error};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -48,7 +48,19 @@ pub fn skip_note(message: impl std::fmt::Display) {
 /// A GPU detector, or `None` (with a note) where no adapter exists outside CI.
 /// Under CI (see [`under_ci`]) a missing adapter fails the test.
 pub fn gpu_detector(config: DetectorConfig) -> Option<GpuDetector> {
-    match GpuDetector::new(config) {
+    gpu_detector_or_skip(GpuDetector::new(config))
+}
+
+/// [`gpu_detector`] with its strip walks built in `geometry`, whatever the
+/// adapter's type picks.
+pub fn gpu_detector_in(config: DetectorConfig, geometry: Geometry) -> Option<GpuDetector> {
+    let made = GpuContext::new()
+        .and_then(|c| GpuDetector::with_context(c.with_geometry(geometry), config));
+    gpu_detector_or_skip(made)
+}
+
+fn gpu_detector_or_skip(made: Result<GpuDetector, Error>) -> Option<GpuDetector> {
+    match made {
         Ok(d) => Some(d),
         Err(e @ Error::NoAdapter(_)) => {
             if under_ci() {

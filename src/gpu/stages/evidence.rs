@@ -8,14 +8,24 @@
 use super::super::context::GpuContext;
 use super::super::recorder::StageEncoder;
 use super::super::shaders::{self, shader, Shader};
-use super::{Bindings, GpuStage, Run};
+use super::{Bindings, GpuStage, Run, StripGeometry, StripShape};
 use crate::config::DetectorConfig;
 
-/// The columns each invocation walks (`COLUMNS` in the shader).
-const COLUMNS: u32 = 8;
+/// Its strip walk (the shader's columns come in fours).
+const STRIPS: StripGeometry = StripGeometry {
+    cpu: StripShape {
+        rows: 64,
+        columns: 8,
+    },
+    gpu: StripShape {
+        rows: 16,
+        columns: 4,
+    },
+};
 
 pub(in crate::gpu) struct Evidence {
     pipeline: wgpu::ComputePipeline,
+    strip: StripShape,
 }
 
 /// The source with the configuration's window written in.
@@ -37,8 +47,8 @@ impl GpuStage for Evidence {
 
     fn new(c: &GpuContext, config: &DetectorConfig) -> Evidence {
         let source = with_window(&Self::SHADER.source(), config);
-        let source = super::with_strip(&source);
-        let source = shaders::with_const_u32(&source, "COLUMNS", COLUMNS);
+        let strip = STRIPS.on(c.summary.geometry);
+        let source = strip.written_into(&source, true);
         let constants = [
             ("WEIGHT", config.evidence_weight),
             ("FLOOR_MULTIPLE", config.evidence_noise_multiple),
@@ -46,6 +56,7 @@ impl GpuStage for Evidence {
         ];
         Evidence {
             pipeline: c.compute_pipeline("evidence", &source, &constants),
+            strip,
         }
     }
 
@@ -63,7 +74,8 @@ impl GpuStage for Evidence {
     }
 
     fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, run: &Run) {
-        let (columns, strips) = super::strip_groups(run.at.width.div_ceil(COLUMNS), run.at);
+        let walks = run.at.width.div_ceil(self.strip.columns);
+        let (columns, strips) = self.strip.workgroups(walks, run.at);
         e.encoder.clear_buffer(&run.buffers.maximum, 0, None);
         e.dispatch(&self.pipeline, group, columns, strips);
     }

@@ -8,6 +8,7 @@
 mod list_dispatch;
 
 use super::context::GpuContext;
+use super::geometry::Geometry;
 use super::params::Placement;
 use super::recorder::{Recorder, StageEncoder};
 use super::resources::{Buffers, EdgeStatistics, SizedResources};
@@ -23,29 +24,56 @@ use list_dispatch::ListDispatch;
 /// the host drives it (tiles, and runs that go on from the host).
 const HOST_PASSES: usize = 4;
 
-/// Rows of the strip each invocation of a strip walk (submask, sobel,
-/// evidence) walks down. Each strip also sums the rows around it that its
-/// sums reach, so longer strips waste less; at 64 a 1080p image still has
-/// 510 workgroups of walks one column wide (submask) and 68 of walks
-/// eight wide (sobel, evidence). (128 and 256 rows were no faster at 1080p
-/// on lavapipe.)
-const STRIP_ROWS: u32 = 64;
 /// Invocations per workgroup of a strip walk, side by side along a row
 /// (`@workgroup_size(64, 1)` in its shader).
 const STRIP_WORKGROUP: u32 = 64;
 
-/// A strip walk's source with the strip's length (`STRIP`) written in.
-fn with_strip(source: &str) -> String {
-    super::shaders::with_const_u32(source, "STRIP", STRIP_ROWS)
+/// A strip walk's shape: each invocation walks down `rows` rows (`STRIP`
+/// in its shader), `columns` wide (`COLUMNS`, in the shaders that have
+/// it). Each strip also sums the rows around it that its sums reach, so
+/// longer strips waste less work but give fewer invocations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct StripShape {
+    rows: u32,
+    columns: u32,
 }
 
-/// The workgroups, along rows and down the strips, of a strip walk over
-/// the plane `at` with `walks` invocations side by side along a row.
-fn strip_groups(walks: u32, at: &Placement) -> (u32, u32) {
-    (
-        walks.div_ceil(STRIP_WORKGROUP),
-        at.height.div_ceil(STRIP_ROWS),
-    )
+/// A strip walk's shape for each [`Geometry`]: part of the stage's
+/// declaration.
+struct StripGeometry {
+    cpu: StripShape,
+    gpu: StripShape,
+}
+
+impl StripGeometry {
+    fn on(&self, geometry: Geometry) -> StripShape {
+        match geometry {
+            Geometry::Cpu => self.cpu,
+            Geometry::Gpu => self.gpu,
+        }
+    }
+}
+
+impl StripShape {
+    /// `source` with the strip's length written in, and its width where
+    /// `with_columns` (a shader that walks one column has no `COLUMNS`).
+    fn written_into(self, source: &str, with_columns: bool) -> String {
+        let source = super::shaders::with_const_u32(source, "STRIP", self.rows);
+        if with_columns {
+            super::shaders::with_const_u32(&source, "COLUMNS", self.columns)
+        } else {
+            source
+        }
+    }
+
+    /// The workgroups, along rows and down the strips, of this walk over
+    /// the plane `at` with `walks` invocations side by side along a row.
+    fn workgroups(self, walks: u32, at: &Placement) -> (u32, u32) {
+        (
+            walks.div_ceil(STRIP_WORKGROUP),
+            at.height.div_ceil(self.rows),
+        )
+    }
 }
 
 /// Whether a run measures the gradient's statistics (the histogram and the

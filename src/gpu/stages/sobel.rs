@@ -6,15 +6,24 @@
 use super::super::context::GpuContext;
 use super::super::recorder::StageEncoder;
 use super::super::shaders::{self, shader, Shader};
-use super::{Bindings, GpuStage, Run};
+use super::{Bindings, GpuStage, Run, StripGeometry, StripShape};
 use crate::config::DetectorConfig;
 
-/// The columns each invocation walks (`COLUMNS` in the shader, whose
-/// layout is for eight).
-const COLUMNS: u32 = 8;
+/// Its strip walk (the shader's layout is for eight columns on both).
+const STRIPS: StripGeometry = StripGeometry {
+    cpu: StripShape {
+        rows: 64,
+        columns: 8,
+    },
+    gpu: StripShape {
+        rows: 16,
+        columns: 8,
+    },
+};
 
 pub(in crate::gpu) struct Sobel {
     pipeline: wgpu::ComputePipeline,
+    strip: StripShape,
 }
 
 impl GpuStage for Sobel {
@@ -27,10 +36,11 @@ impl GpuStage for Sobel {
         let taps: Vec<String> = kernel.iter().map(|&k| shaders::float(k as f32)).collect();
         let source = shaders::with_const_array(&Self::SHADER.source(), "KERNEL", "f32", &taps);
         let source = shaders::with_const_u32(&source, "RADIUS", (kernel.len() / 2) as u32);
-        let source = super::with_strip(&source);
-        let source = shaders::with_const_u32(&source, "COLUMNS", COLUMNS);
+        let strip = STRIPS.on(c.summary.geometry);
+        let source = strip.written_into(&source, true);
         Sobel {
             pipeline: c.compute_pipeline("sobel", &source, &[]),
+            strip,
         }
     }
 
@@ -42,7 +52,8 @@ impl GpuStage for Sobel {
 
     fn record(&self, e: &mut StageEncoder, group: &wgpu::BindGroup, run: &Run) {
         let at = run.at;
-        let (columns, strips) = super::strip_groups(at.width.div_ceil(COLUMNS), at);
+        let walks = at.width.div_ceil(self.strip.columns);
+        let (columns, strips) = self.strip.workgroups(walks, at);
         e.dispatch(&self.pipeline, group, columns, strips);
     }
 }

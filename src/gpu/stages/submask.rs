@@ -6,13 +6,26 @@
 use super::super::context::GpuContext;
 use super::super::recorder::StageEncoder;
 use super::super::shaders::{self, shader, Shader};
-use super::{Bindings, GpuStage, Run};
+use super::{Bindings, GpuStage, Run, StripGeometry, StripShape};
 use crate::config::DetectorConfig;
 use crate::shared::submask::{CombineTable, SubMaskProfiles};
+
+/// Its strip walk: one column pair an invocation (see `record`).
+const STRIPS: StripGeometry = StripGeometry {
+    cpu: StripShape {
+        rows: 64,
+        columns: 1,
+    },
+    gpu: StripShape {
+        rows: 16,
+        columns: 1,
+    },
+};
 
 pub(in crate::gpu) struct Submask {
     pipeline: wgpu::ComputePipeline,
     half_size: u32,
+    strip: StripShape,
 }
 
 impl GpuStage for Submask {
@@ -29,11 +42,13 @@ impl GpuStage for Submask {
         );
         let source = with_profiles(&Self::SHADER.source(), config);
         let source = shaders::with_const_u32(&source, "HALF_SIZE", config.half_size as u32);
-        let source = super::with_strip(&source);
+        let strip = STRIPS.on(c.summary.geometry);
+        let source = strip.written_into(&source, false);
         let source = shaders::with_function(&source, "responses", &responses_function(&table));
         Submask {
             pipeline: c.compute_pipeline_loop_bounded("submask", &source, &[]),
             half_size: config.half_size as u32,
+            strip,
         }
     }
 
@@ -49,7 +64,7 @@ impl GpuStage for Submask {
         // each 2W columns.
         let w = self.half_size + 1;
         let walks = w * at.width.div_ceil(2 * w);
-        let (columns, strips) = super::strip_groups(walks, at);
+        let (columns, strips) = self.strip.workgroups(walks, at);
         e.dispatch(&self.pipeline, group, columns, strips);
     }
 }
