@@ -12,9 +12,11 @@ use std::sync::Mutex;
 use super::context::GpuContext;
 use super::params::{InputFormat, Params, Placement};
 use super::recorder::{Recorder, StageEncoder, StageTiming};
-use super::resources::{too_large, CornerRecord, EdgeStatistics, ReadBackLayout, SizedResources};
+use super::resources::{too_large, CornerRecord, EdgeStatistics, ReadBackLayout};
+#[cfg(feature = "stage-snapshots")]
+use super::snapshot::GpuStages;
 use super::snapshot::Snapshots;
-use super::stages::{Stage, Stages};
+use super::stages::{SizedResources, Stage, Stages};
 use crate::config::{DetectorConfig, EdgeThresholds, EdgeThresholdsUsed};
 use crate::corner::{merge_and_sort, Corner, CornerAngle, ListCounts};
 use crate::input::{GrayInput, Pixels};
@@ -568,6 +570,56 @@ fn write_padded(queue: &wgpu::Queue, buffer: &wgpu::Buffer, bytes: &[u8]) {
         let mut tail = [0u8; 4];
         tail[..bytes.len() - whole].copy_from_slice(&bytes[whole..]);
         queue.write_buffer(buffer, whole as u64, &tail);
+    }
+}
+
+/// The stage tests' runs (the snapshots are in `snapshot.rs`).
+#[cfg(feature = "stage-snapshots")]
+impl GpuDetector {
+    /// Runs every stage on an image that fits in one piece, with all
+    /// intermediate buffers first filled with `0xFFFFFFFF` (NaN as f32), then
+    /// reads every one back.
+    pub fn run_stages(&self, input: &GrayInput) -> Result<GpuStages, Error> {
+        self.run_stages_within(input, None)
+    }
+
+    /// [`run_stages`](Self::run_stages) within a region of interest; the
+    /// corners are those the region keeps.
+    pub fn run_stages_masked(&self, input: &GrayInput, roi: &Roi) -> Result<GpuStages, Error> {
+        self.run_stages_within(input, Some(roi))
+    }
+
+    fn run_stages_within(&self, input: &GrayInput, roi: Option<&Roi>) -> Result<GpuStages, Error> {
+        self.context.check_lost()?;
+        check_not_empty(input)?;
+        if let Some(roi) = roi {
+            roi.check_size(input.width, input.height)?;
+        }
+        let s = &*self.resources(input.width, input.height)?;
+        let snapshots = Snapshots::new(&self.context, s);
+        let mode = RunMode {
+            snapshots: Some(&snapshots),
+            ..RunMode::default()
+        };
+        let (corners, used, _) = pollster::block_on(self.run(s, input, roi, mode))?;
+        let size = (input.width as usize, input.height as usize);
+        let histogram = if Stage::GradientHistogram.runs_with(&self.config) {
+            pollster::block_on(self.context.read(
+                &self.statistics.histogram,
+                0,
+                self.statistics.histogram.size(),
+            ))?
+        } else {
+            Vec::new()
+        };
+        GpuStages::read(
+            &self.context,
+            s,
+            &snapshots,
+            size,
+            corners,
+            (histogram, used),
+        )
     }
 }
 

@@ -1,5 +1,6 @@
 //! The buffers of a run, for planes up to a capacity size, reused from run
-//! to run, with every stage's bind groups over them. The one uniform
+//! to run (the stages' bind groups over them are the stages' own, in
+//! `stages::SizedResources`). The one uniform
 //! (`shaders/params.wgsl`) is rewritten before each run, so one set of
 //! buffers serves any plane that fits: a whole image or a tile.
 
@@ -7,10 +8,8 @@ use bytemuck::{Pod, Zeroable};
 
 use super::context::GpuContext;
 use super::params::{padded_width, Params};
-use super::stages::{StageGroups, Stages};
 use crate::config::DetectorConfig;
 use crate::shared::canny_codes::BINS;
-use crate::Error;
 
 /// Invocations per workgroup side of the 2-D shaders.
 pub(super) const TILE: u32 = 16;
@@ -88,18 +87,16 @@ pub(super) struct Buffers {
     pub read_back: wgpu::Buffer,
 }
 
-/// Buffers for planes of up to `capacity_width × capacity_height` pixels,
-/// and the stages' bind groups over them.
-pub(super) struct SizedResources {
+/// Buffers for planes of up to `capacity_width × capacity_height` pixels.
+pub(super) struct SizedBuffers {
     pub capacity_width: u32,
     pub capacity_height: u32,
     /// Entries in `corners`.
     pub corner_capacity: u32,
     pub buffers: Buffers,
-    pub groups: StageGroups,
 }
 
-impl std::ops::Deref for SizedResources {
+impl std::ops::Deref for SizedBuffers {
     type Target = Buffers;
 
     fn deref(&self) -> &Buffers {
@@ -150,15 +147,13 @@ pub(super) fn too_large(
     None
 }
 
-impl SizedResources {
+impl SizedBuffers {
     pub fn new(
         c: &GpuContext,
-        stages: &Stages,
         config: &DetectorConfig,
-        statistics: &EdgeStatistics,
         capacity_width: u32,
         capacity_height: u32,
-    ) -> Result<SizedResources, Error> {
+    ) -> SizedBuffers {
         let pixels = capacity_width as u64 * capacity_height as u64;
         // The planes laid out four pixels to a vec4.
         let padded_pixels = padded_width(capacity_width) as u64 * capacity_height as u64;
@@ -199,15 +194,12 @@ impl SizedResources {
                 mapped_at_creation: false,
             }),
         };
-        let groups = StageGroups::new(c, stages, &buffers, statistics);
-        c.take_error()?;
-        Ok(SizedResources {
+        SizedBuffers {
             capacity_width,
             capacity_height,
             corner_capacity,
             buffers,
-            groups,
-        })
+        }
     }
 
     pub fn fits(&self, width: u32, height: u32) -> bool {

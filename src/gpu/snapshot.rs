@@ -15,8 +15,8 @@ mod without_snapshots {
     use super::super::context::GpuContext;
     use super::super::params::Placement;
     use super::super::recorder::Recorder;
-    use super::super::resources::{EdgeStatistics, SizedResources};
-    use super::super::stages::Stage;
+    use super::super::resources::EdgeStatistics;
+    use super::super::stages::{SizedResources, Stage};
     use crate::Error;
 
     /// No value: a production run has no snapshots.
@@ -42,16 +42,13 @@ mod without_snapshots {
 #[cfg(feature = "stage-snapshots")]
 mod with_snapshots {
     use super::super::context::GpuContext;
-    use super::super::detector::{check_not_empty, GpuDetector, RunMode};
     use super::super::params::{padded_width, Placement};
     use super::super::recorder::Recorder;
-    use super::super::resources::{EdgeStatistics, SizedResources};
-    use super::super::stages::Stage;
+    use super::super::resources::EdgeStatistics;
+    use super::super::stages::{SizedResources, Stage};
     use crate::config::EdgeThresholdsUsed;
     use crate::corner::Corner;
-    use crate::input::GrayInput;
     use crate::plane::Plane;
-    use crate::roi::Roi;
     use crate::Error;
 
     /// Copies of the planes a later stage overwrites in place, taken as the
@@ -155,7 +152,7 @@ mod with_snapshots {
     }
 
     impl GpuStages {
-        fn read(
+        pub(in crate::gpu) fn read(
             c: &GpuContext,
             s: &SizedResources,
             snapshots: &Snapshots,
@@ -212,58 +209,6 @@ mod with_snapshots {
                 edge_thresholds,
                 corners,
             })
-        }
-    }
-
-    impl GpuDetector {
-        /// Runs every stage on an image that fits in one piece, with all
-        /// intermediate buffers first filled with `0xFFFFFFFF` (NaN as f32), then
-        /// reads every one back.
-        pub fn run_stages(&self, input: &GrayInput) -> Result<GpuStages, Error> {
-            self.run_stages_within(input, None)
-        }
-
-        /// [`run_stages`](Self::run_stages) within a region of interest; the
-        /// corners are those the region keeps.
-        pub fn run_stages_masked(&self, input: &GrayInput, roi: &Roi) -> Result<GpuStages, Error> {
-            self.run_stages_within(input, Some(roi))
-        }
-
-        fn run_stages_within(
-            &self,
-            input: &GrayInput,
-            roi: Option<&Roi>,
-        ) -> Result<GpuStages, Error> {
-            self.context.check_lost()?;
-            check_not_empty(input)?;
-            if let Some(roi) = roi {
-                roi.check_size(input.width, input.height)?;
-            }
-            let s = &*self.resources(input.width, input.height)?;
-            let snapshots = Snapshots::new(&self.context, s);
-            let mode = RunMode {
-                snapshots: Some(&snapshots),
-                ..RunMode::default()
-            };
-            let (corners, used, _) = pollster::block_on(self.run(s, input, roi, mode))?;
-            let size = (input.width as usize, input.height as usize);
-            let histogram = if Stage::GradientHistogram.runs_with(&self.config) {
-                pollster::block_on(self.context.read(
-                    &self.statistics.histogram,
-                    0,
-                    self.statistics.histogram.size(),
-                ))?
-            } else {
-                Vec::new()
-            };
-            GpuStages::read(
-                &self.context,
-                s,
-                &snapshots,
-                size,
-                corners,
-                (histogram, used),
-            )
         }
     }
 }

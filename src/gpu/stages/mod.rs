@@ -11,7 +11,7 @@ use super::context::GpuContext;
 use super::geometry::Geometry;
 use super::params::Placement;
 use super::recorder::{Recorder, StageEncoder};
-use super::resources::{Buffers, EdgeStatistics, SizedResources};
+use super::resources::{Buffers, EdgeStatistics, SizedBuffers};
 use super::shaders::Shader;
 use crate::config::{DetectorConfig, EdgeThresholds};
 use crate::Error;
@@ -82,6 +82,37 @@ impl StripShape {
 fn measures_edge_statistics(config: &DetectorConfig) -> bool {
     let adaptive = matches!(config.canny.thresholds, EdgeThresholds::Adaptive { .. });
     adaptive || (config.evidence_weight > 0.0 && config.evidence_noise_multiple > 0.0)
+}
+
+/// Buffers for planes up to a capacity size and every stage's bind groups
+/// over them, made together and reused while planes fit.
+pub(super) struct SizedResources {
+    pub buffers: SizedBuffers,
+    pub groups: StageGroups,
+}
+
+impl std::ops::Deref for SizedResources {
+    type Target = SizedBuffers;
+
+    fn deref(&self) -> &SizedBuffers {
+        &self.buffers
+    }
+}
+
+impl SizedResources {
+    pub fn new(
+        c: &GpuContext,
+        stages: &Stages,
+        config: &DetectorConfig,
+        statistics: &EdgeStatistics,
+        capacity_width: u32,
+        capacity_height: u32,
+    ) -> Result<SizedResources, Error> {
+        let buffers = SizedBuffers::new(c, config, capacity_width, capacity_height);
+        let groups = StageGroups::new(c, stages, &buffers, statistics);
+        c.take_error()?;
+        Ok(SizedResources { buffers, groups })
+    }
 }
 
 /// What a stage's bind groups are made from.
