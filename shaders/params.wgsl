@@ -44,7 +44,9 @@ struct Params {
     // loads and stores, each lane by lane, so a vec4 of 4 pixels costs
     // about what one pixel did.
     padded_width: u32,
-    _pad1: u32,
+    // With max_corners, the survivors the strongest.wgsl cut keeps, at
+    // least (`shared::strongest::wanted`); 0: no cut.
+    strongest_wanted: u32,
     _pad2: u32,
     _pad3: u32,
     _pad4: u32,

@@ -8,7 +8,7 @@ use optcorner::gpu::{Geometry, GpuDetector, GpuStages, Stage};
 use optcorner::plane::Plane;
 use optcorner::reference::{
     self, candidates, canny_nms, edge_thresholds, evidence, gate, gradient_histogram, hysteresis,
-    reduce_max, refine, select, sobel, structure_tensor, submask,
+    reduce_max, refine, select, sobel, strongest, structure_tensor, submask,
 };
 use optcorner::submask::{CombineTable, SubMaskProfiles};
 use optcorner::{AsGrayInput, DetectorConfig, EdgeThresholds, GrayInput, Roi};
@@ -276,13 +276,24 @@ fn check_stages_within(
         "gate at {size:?}"
     );
     checked.push(Stage::Gate);
-    // Selection is exact on the GPU's survivors; refinement (sub-pixel
-    // positions) agrees within f32 rounding of its window sums.
-    let mut corners = select::select(
-        &gpu.survivors.map(|v| v as f64),
-        &gpu.types,
-        params.nms_radius,
-    );
+    let gpu_survivors = gpu.survivors.map(|v| v as f64);
+    if Stage::Strongest.runs_with(&config) {
+        let (w, h) = (size.0 as i64, size.1 as i64);
+        let wanted = optcorner::shared::strongest::wanted(&config);
+        let cut = strongest::cut(&gpu_survivors, [0, 0, w, h], wanted);
+        assert_eq!(
+            gpu.strongest_cut.to_bits(),
+            cut.to_bits(),
+            "strongest at {size:?}: GPU {}, f64 {cut}",
+            gpu.strongest_cut
+        );
+        checked.push(Stage::Strongest);
+    }
+    // Selection is exact on the GPU's survivors (those at or above the
+    // strongest cut); refinement (sub-pixel positions) agrees within f32
+    // rounding of its window sums.
+    let mut corners = select::select(&gpu_survivors, &gpu.types, params.nms_radius);
+    corners.retain(|c| c.response >= gpu.strongest_cut);
     refine::refine(&mut corners, &gpu_gradient, config.refine_radius);
     // The list step both backends share then withholds an angle that
     // contradicts its type.
@@ -497,6 +508,40 @@ fn gated_and_absolute_stages_match_their_f64_twins_on_awkward_sizes() {
             "{geometry:?}: only {edges_seen} edge pixels, {config:?}"
         );
     }
+}
+
+/// With `max_corners`, the strongest cut against its twin, and selection
+/// and refinement of the survivors at or above it only, on flat blocks of
+/// awkward sizes: for one corner asked, with suppression over a disc of radius 1,
+/// the cut keeps the 16 strongest survivors or more
+/// (`shared::strongest::wanted`).
+#[test]
+fn the_strongest_cut_matches_its_f64_twin_on_awkward_sizes() {
+    let config = DetectorConfig {
+        max_corners: Some(1),
+        nms_radius: 1,
+        ..DetectorConfig::default()
+    };
+    let Some(detector) = common::gpu_detector(config) else {
+        return;
+    };
+    let sizes = [(1, 1), (31, 7), (97, 61), (130, 77), (257, 129), (333, 201)];
+    let mut cuts = 0;
+    for (i, &(w, h)) in sizes.iter().enumerate() {
+        let image = common::random_blocks(w, h, 40 + i as u64);
+        let stages = check_stages(&detector, &image.as_gray_input(), (w, h));
+        if stages.strongest_cut > 0.0 {
+            cuts += 1;
+            let survivors = stages.survivors.data.iter().filter(|&&v| v > 0.0).count();
+            let above = stages.corners.len();
+            assert!(
+                above >= 1 && above < survivors,
+                "{w}×{h}: {above} of {survivors}"
+            );
+        }
+    }
+    // The comparison means something only where the cut cut.
+    assert!(cuts >= 3, "the cut cut at only {cuts} sizes");
 }
 
 #[test]

@@ -61,8 +61,19 @@ fn max_corners_gives_the_n_strongest_where_the_image_holds_n() {
         assert_eq!(capped[..], all[..asked], "not the {asked} strongest");
         assert_eq!(counts.listed, asked);
         assert_eq!(counts.limit, "max_corners");
-        assert_eq!(counts.spread, all.len());
+        // All of them on the reference; on the GPU, those at or above the
+        // strongest cut (`optcorner::shared::strongest`).
+        assert!(
+            (asked..=all.len()).contains(&counts.spread),
+            "{counts:?} of {}",
+            all.len()
+        );
     }
+    assert_eq!(
+        capped[0].1.spread,
+        all[0].0.len(),
+        "the reference counts all"
+    );
 }
 
 #[test]
@@ -91,5 +102,71 @@ fn a_relative_threshold_given_still_cuts_first() {
     }) {
         assert!(corners.len() < asked, "{} corners", corners.len());
         assert_eq!(counts.limit, "passed");
+    }
+}
+
+/// Texture: random grey, its left half at full contrast and its right
+/// half at a tenth of it, smoothed a little so that corners are pixels
+/// wide (σ 1, then to bytes).
+fn two_textures(width: u32, height: u32) -> image::GrayImage {
+    let noise = common::random_u8(width, height, 11);
+    let texture = image::GrayImage::from_fn(width, height, |x, y| {
+        let v = f64::from(noise.get_pixel(x, y).0[0]) - 127.5;
+        let contrast = if x < width / 2 { 1.0 } else { 0.1 };
+        image::Luma([(127.5 + contrast * v).round() as u8])
+    });
+    image::imageops::blur(&texture, 1.0)
+}
+
+/// On texture the survivors far outnumber what `N` needs, so the GPU
+/// selects and refines only the strongest of them
+/// (`optcorner::shared::strongest`); the list is still the `N` strongest
+/// of all, as the reference (which walks them all) lists them, and the
+/// counts say that `max_corners` ended it. With a grid of one corner a
+/// cell over both halves, the strongest survivors all lie in the strong
+/// half and leave the weak half's cells empty: the GPU then runs again
+/// over all of them, and the list is again the `N` strongest.
+#[test]
+fn on_texture_asking_for_n_lists_the_n_strongest_of_all() {
+    let image = two_textures(384, 256);
+    let texture = DetectorConfig {
+        threshold_relative: Some(0.01),
+        evidence_noise_multiple: 0.0,
+        ..DetectorConfig::default()
+    };
+    let gridded = DetectorConfig {
+        cell_size: Some(32),
+        ..texture
+    };
+    // 12 × 8 cells of the grid, all of which hold a corner: 90 of them.
+    for (config, asked) in [(texture, 40), (gridded, 90)] {
+        let detect = |config: DetectorConfig| {
+            common::both_backends(config)
+                .into_iter()
+                .map(|d| d.detect_with_counts(&image).unwrap())
+                .collect::<Vec<_>>()
+        };
+        let all = detect(config);
+        let capped = detect(DetectorConfig {
+            max_corners: Some(asked),
+            ..config
+        });
+        for ((all, ..), (capped, _, counts)) in all.iter().zip(&capped) {
+            assert!(all.len() >= asked, "{} corners, {config:?}", all.len());
+            assert_eq!(capped.len(), asked, "{counts:?}");
+            assert_eq!(capped[..], all[..asked], "not the {asked} strongest");
+            assert_eq!(counts.limit, "max_corners");
+        }
+        // The reference counts every corner that passed; the GPU, where
+        // the cut stood, those at or above it, and after running again
+        // without it, all.
+        if let [reference, gpu] = &capped[..] {
+            let (counted, all) = (gpu.2.passed, reference.2.passed);
+            if config.cell_size.is_some() {
+                assert_eq!(counted, all, "the GPU did not run again without the cut");
+            } else {
+                assert!(counted < all, "no cut: the GPU counted {counted} of {all}");
+            }
+        }
     }
 }

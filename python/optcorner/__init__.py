@@ -318,7 +318,9 @@ class Detector:
         ones returned), ``max_corners``, ``threshold_relative`` (the relative
         threshold the run used) and ``limit``: ``"max_corners"`` where it
         cut the list, else ``"passed"`` (the image held no more that pass:
-        lower the thresholds for more)."""
+        lower the thresholds for more). With ``max_corners`` on texture the
+        GPU backend looks only at the strongest survivors, enough for the
+        list; ``passed``, ``spaced`` and ``spread`` then count among those."""
         array = _as_image(image)
         if mask is None:
             records, used, counts = self._raw.detect_counted(array)

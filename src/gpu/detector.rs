@@ -60,6 +60,15 @@ pub(super) struct RunMode<'a> {
     pub snapshots: Option<&'a Snapshots>,
 }
 
+/// Which survivors a run selects and refines: all of them (tiles, and a
+/// run again after the strongest were too few), or, with `max_corners`,
+/// those at or above the cut of `shared::strongest`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Selection {
+    All,
+    Strongest,
+}
+
 impl GpuDetector {
     #[cfg(not(target_arch = "wasm32"))]
     pub fn new(config: DetectorConfig) -> Result<GpuDetector, Error> {
@@ -200,18 +209,25 @@ impl GpuDetector {
         if let Some(roi) = roi {
             roi.check_size(input.width, input.height)?;
         }
+        let mut strongest_only = false;
         let (mut corners, stats, thresholds) = if self.runs_in_tiles(input.width, input.height) {
             self.detect_tiled(input, roi).await?
         } else {
             let s = self.resources(input.width, input.height)?;
-            let (corners, used, _) = self.run(&s, input, roi, RunMode::default()).await?;
+            let ran = self.run(&s, input, roi, RunMode::default()).await?;
+            strongest_only = ran.strongest_only;
             let stats = RunStats {
                 tiles: 1,
                 tile_core: None,
             };
-            (corners, stats, used)
+            (ran.corners, stats, ran.thresholds)
         };
-        let counts = crate::corner::keep_strongest(&mut corners, &self.config);
+        let mut counts = crate::corner::keep_strongest(&mut corners, &self.config);
+        if strongest_only {
+            // Weaker survivors were left out, so `max_corners` ended the
+            // list even where all those counted were listed.
+            counts.limit = "max_corners";
+        }
         Ok(Detection {
             corners,
             stats,
@@ -236,8 +252,8 @@ impl GpuDetector {
             ..RunMode::default()
         };
         let s = self.resources(input.width, input.height)?;
-        let (corners, _, timings) = pollster::block_on(self.run(&s, input, None, mode))?;
-        Ok((corners, timings))
+        let ran = pollster::block_on(self.run(&s, input, None, mode))?;
+        Ok((ran.corners, ran.timings))
     }
 
     /// Buffers for a `width × height` plane, held until the guard goes: the
@@ -282,12 +298,14 @@ impl GpuDetector {
         input: &GrayInput<'_>,
         roi: Option<&Roi<'_>>,
         mode: RunMode<'_>,
-    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed, Vec<StageTiming>), Error> {
+    ) -> Result<RunOutput, Error> {
         if let Some(snapshots) = mode.snapshots {
-            snapshots.poison(&self.context, s, &self.statistics);
+            snapshots.poison(&self.context, s, &self.statistics, &self.config);
         }
         let at = Placement::whole(input.width, input.height);
-        self.upload(s, &at, input.pixels, input.scale(), roi.map(|r| r.data()));
+        let roi_data = roi.map(|r| r.data());
+        let (pixels, scale) = (input.pixels, input.scale());
+        self.upload(s, &at, pixels, scale, roi_data, Selection::Strongest);
         let mut rec = Recorder::new(&self.context, mode.profile);
         self.start_edge_statistics(&mut rec).await?;
         for stage in self.stages_where(|_| true) {
@@ -308,12 +326,34 @@ impl GpuDetector {
             }
             results = self.read_results(&mut rec, s).await?;
         }
-        let mut corners = results.corners;
-        merge_and_sort(&mut corners);
-        if let Some(roi) = roi {
-            roi.retain_allowed(&mut corners);
+        let mut corners = listed(results.corners, roi);
+        let mut strongest_only = results.cut > 0.0;
+        if strongest_only && self.too_few_above_the_cut(&corners) {
+            // The strongest survivors left fewer corners than asked for
+            // after the list's cut: select and refine them all.
+            let format = InputFormat::of(pixels, scale);
+            self.write_params(s, &at, format, roi.is_some(), Selection::All);
+            for stage in self.stages_where(|s| s.after(Stage::Gate)) {
+                self.stages.record(stage, &mut rec, s, &at, 0).await?;
+            }
+            corners = listed(self.read_results(&mut rec, s).await?.corners, roi);
+            strongest_only = false;
         }
-        Ok((corners, results.thresholds, rec.finish().await?))
+        Ok(RunOutput {
+            corners,
+            thresholds: results.thresholds,
+            timings: rec.finish().await?,
+            strongest_only,
+        })
+    }
+
+    /// Whether the list's last cut leaves fewer than `max_corners` of these.
+    fn too_few_above_the_cut(&self, corners: &[Corner]) -> bool {
+        let Some(asked) = self.config.max_corners else {
+            return false;
+        };
+        let mut kept = corners.to_vec();
+        crate::corner::keep_strongest(&mut kept, &self.config).listed < asked
     }
 
     /// The stages this configuration runs that `keep` keeps, in their order.
@@ -349,17 +389,15 @@ impl GpuDetector {
         pixels: Pixels,
         scale: f64,
         roi: Option<&[u8]>,
+        selection: Selection,
     ) {
-        let (format, bytes): (u32, &[u8]) = match pixels {
-            Pixels::U8(p) => (0, p),
-            Pixels::U16(p) => (1, bytemuck::cast_slice(p)),
-            Pixels::F32(p) => (2, bytemuck::cast_slice(p)),
+        let input = InputFormat::of(pixels, scale);
+        let bytes: &[u8] = match pixels {
+            Pixels::U8(p) => p,
+            Pixels::U16(p) => bytemuck::cast_slice(p),
+            Pixels::F32(p) => bytemuck::cast_slice(p),
         };
-        let input = InputFormat {
-            format,
-            scale: scale as f32,
-        };
-        self.write_params(s, at, input, roi.is_some());
+        self.write_params(s, at, input, roi.is_some(), selection);
         let queue = &self.context.queue;
         write_padded(queue, &s.words, bytes);
         if let Some(roi) = roi {
@@ -373,8 +411,13 @@ impl GpuDetector {
         at: &Placement,
         input: InputFormat,
         masked: bool,
+        selection: Selection,
     ) {
-        let params = Params::new(&self.config, at, input, masked, s.corner_capacity);
+        let wanted = match selection {
+            Selection::All => 0,
+            Selection::Strongest => crate::shared::strongest::wanted(&self.config),
+        };
+        let params = Params::new(&self.config, at, input, masked, s.corner_capacity, wanted);
         s.write_params(&self.context.queue, &params);
     }
 
@@ -436,6 +479,7 @@ impl GpuDetector {
             };
             copy(e, &s.count, ReadBackLayout::COUNT, 4);
             copy(e, &s.changed, ReadBackLayout::CHANGED, 4);
+            copy(e, &s.cut, ReadBackLayout::CUT, 4);
             copy(
                 e,
                 &self.statistics.thresholds,
@@ -498,6 +542,7 @@ impl GpuDetector {
             thresholds: self.thresholds_used(thresholds),
             hysteresis_changed: Stage::Hysteresis.runs_with(&self.config)
                 && word(ReadBackLayout::CHANGED) != 0,
+            cut: f32::from_bits(word(ReadBackLayout::CUT)),
         })
     }
 
@@ -557,6 +602,29 @@ pub(super) struct RunResults {
     pub thresholds: EdgeThresholdsUsed,
     /// Whether hysteresis's last pass still changed something.
     pub hysteresis_changed: bool,
+    /// The cut below which survivors were not selected (0: none).
+    pub cut: f32,
+}
+
+/// What a run gives: its corners, merged, sorted and within the region of
+/// interest, before the list's last cut.
+pub(super) struct RunOutput {
+    pub corners: Vec<Corner>,
+    pub thresholds: EdgeThresholdsUsed,
+    pub timings: Vec<StageTiming>,
+    /// Whether only the survivors at or above the strongest cut were
+    /// selected (`shared::strongest`): the weaker ones were not counted.
+    pub strongest_only: bool,
+}
+
+/// A run's corners as both backends list them: coincident ones merged,
+/// sorted, within the region of interest.
+fn listed(mut corners: Vec<Corner>, roi: Option<&Roi<'_>>) -> Vec<Corner> {
+    merge_and_sort(&mut corners);
+    if let Some(roi) = roi {
+        roi.retain_allowed(&mut corners);
+    }
+    corners
 }
 
 /// Writes `bytes` at the start of `buffer`, the last word padded with 0:
@@ -601,7 +669,8 @@ impl GpuDetector {
             snapshots: Some(&snapshots),
             ..RunMode::default()
         };
-        let (corners, used, _) = pollster::block_on(self.run(s, input, roi, mode))?;
+        let ran = pollster::block_on(self.run(s, input, roi, mode))?;
+        let (corners, used) = (ran.corners, ran.thresholds);
         let size = (input.width as usize, input.height as usize);
         let histogram = if Stage::GradientHistogram.runs_with(&self.config) {
             pollster::block_on(self.context.read(

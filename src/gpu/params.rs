@@ -30,7 +30,8 @@ pub(super) struct Params {
     pub corner_capacity: u32,
     pub refine_radius: u32,
     pub padded_width: u32,
-    pub _pad: [u32; 4],
+    pub strongest_wanted: u32,
+    pub _pad: [u32; 3],
 }
 
 /// Where a run's plane lies in the whole image, and which part of it (the
@@ -76,6 +77,22 @@ pub(super) struct InputFormat {
     pub scale: f32,
 }
 
+impl InputFormat {
+    /// How `pixels` are stored, with their factor to grey levels.
+    pub fn of(pixels: crate::input::Pixels, scale: f64) -> InputFormat {
+        use crate::input::Pixels;
+        let format = match pixels {
+            Pixels::U8(_) => 0,
+            Pixels::U16(_) => 1,
+            Pixels::F32(_) => 2,
+        };
+        InputFormat {
+            format,
+            scale: scale as f32,
+        }
+    }
+}
+
 /// `width` rounded up to a multiple of 4: the row length of the planes laid
 /// out four pixels to a vec4 (`padded_width` in `shaders/params.wgsl`).
 pub(super) fn padded_width(width: u32) -> u32 {
@@ -89,6 +106,7 @@ impl Params {
         input: InputFormat,
         masked: bool,
         corner_capacity: u32,
+        strongest_wanted: u32,
     ) -> Params {
         let gate = GateParams::new(config);
         let [core_x0, core_y0, core_x1, core_y1] = at.core;
@@ -113,7 +131,8 @@ impl Params {
             corner_capacity,
             refine_radius: config.refine_radius,
             padded_width: padded_width(at.width),
-            _pad: [0; 4],
+            strongest_wanted,
+            _pad: [0; 3],
         }
     }
 }
@@ -149,10 +168,11 @@ mod tests {
             angle_cos2,
             corner_capacity,
             refine_radius,
-            padded_width
+            padded_width,
+            strongest_wanted
         );
         let pad = std::mem::offset_of!(Params, _pad);
-        fields.extend((0..4).map(|i| (["_pad1", "_pad2", "_pad3", "_pad4"][i], pad + 4 * i)));
+        fields.extend((0..3).map(|i| (["_pad2", "_pad3", "_pad4"][i], pad + 4 * i)));
         fields
     }
 

@@ -78,6 +78,11 @@ pub(super) struct Buffers {
     pub pixel_list: wgpu::Buffer,
     pub candidate_count: wgpu::Buffer,
     pub dispatches: ListDispatches,
+    /// With `max_corners`: the survivors' responses by key
+    /// (`strongest.wgsl`), and the cut found from them, below which
+    /// survivors are not selected (0: none).
+    pub response_histogram: wgpu::Buffer,
+    pub cut: wgpu::Buffer,
     pub count: wgpu::Buffer,
     pub corners: wgpu::Buffer,
     /// Per corner: (opening, bisector) degrees, opening −1 where unknown.
@@ -184,6 +189,8 @@ impl SizedBuffers {
                 candidates: c.indirect("candidates' workgroups"),
                 corners: c.indirect("corners' workgroups"),
             },
+            response_histogram: c.storage("response histogram", BINS as u64 * 4),
+            cut: c.storage("strongest cut", 4),
             count: c.storage("count", 4),
             corners: c.storage("corners", corner_capacity as u64 * 16),
             angles: c.storage("corner angles", corner_capacity as u64 * 8),
@@ -230,13 +237,15 @@ impl SizedBuffers {
 }
 
 /// Where the read-back buffer holds each part of a run's results: a
-/// header (the corner count, hysteresis's `changed` flag, two spare words,
+/// header (the corner count, hysteresis's `changed` flag, the strongest
+/// cut, a spare word,
 /// the four edge-threshold floats), the corners, their angles.
 pub(super) struct ReadBackLayout;
 
 impl ReadBackLayout {
     pub const COUNT: u64 = 0;
     pub const CHANGED: u64 = 4;
+    pub const CUT: u64 = 8;
     pub const THRESHOLDS: u64 = 16;
     pub const CORNERS: u64 = 32;
 

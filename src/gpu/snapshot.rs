@@ -17,13 +17,20 @@ mod without_snapshots {
     use super::super::recorder::Recorder;
     use super::super::resources::EdgeStatistics;
     use super::super::stages::{SizedResources, Stage};
+    use crate::config::DetectorConfig;
     use crate::Error;
 
     /// No value: a production run has no snapshots.
     pub enum Snapshots {}
 
     impl Snapshots {
-        pub fn poison(&self, _: &GpuContext, _: &SizedResources, _: &EdgeStatistics) {
+        pub fn poison(
+            &self,
+            _: &GpuContext,
+            _: &SizedResources,
+            _: &EdgeStatistics,
+            _: &DetectorConfig,
+        ) {
             match *self {}
         }
 
@@ -46,7 +53,7 @@ mod with_snapshots {
     use super::super::recorder::Recorder;
     use super::super::resources::EdgeStatistics;
     use super::super::stages::{SizedResources, Stage};
-    use crate::config::EdgeThresholdsUsed;
+    use crate::config::{DetectorConfig, EdgeThresholdsUsed};
     use crate::corner::Corner;
     use crate::plane::Plane;
     use crate::Error;
@@ -74,11 +81,22 @@ mod with_snapshots {
         }
 
         /// Fills every buffer a stage writes with `0xFFFFFFFF` (NaN as f32), so
-        /// that an element a shader failed to write fails its test.
-        pub fn poison(&self, c: &GpuContext, s: &SizedResources, statistics: &EdgeStatistics) {
+        /// that an element a shader failed to write fails its test. The
+        /// strongest cut only where its stage runs: without it the cut
+        /// stays 0, as made.
+        pub fn poison(
+            &self,
+            c: &GpuContext,
+            s: &SizedResources,
+            statistics: &EdgeStatistics,
+            config: &DetectorConfig,
+        ) {
             let statistics = [&statistics.histogram, &statistics.thresholds];
             for b in s.intermediates().into_iter().chain(statistics) {
                 poison(c, b);
+            }
+            if Stage::Strongest.runs_with(config) {
+                poison(c, &s.cut);
             }
         }
 
@@ -137,6 +155,9 @@ mod with_snapshots {
         pub histogram: Vec<u32>,
         /// The Canny thresholds the run used.
         pub edge_thresholds: EdgeThresholdsUsed,
+        /// The cut below which the run selected no survivor (0: none; see
+        /// `shared::strongest`).
+        pub strongest_cut: f32,
         /// The gated corners, sorted, before the list's last cut
         /// (`corner::keep_strongest`: the spacing, the grid, `max_corners`).
         pub corners: Vec<Corner>,
@@ -205,6 +226,7 @@ mod with_snapshots {
                 candidates,
                 list_dispatches,
                 survivors: Plane::new(width, height, read(&s.survivors, pixels, 4)?),
+                strongest_cut: read(&s.cut, 1, 4)?[0],
                 histogram,
                 edge_thresholds,
                 corners,

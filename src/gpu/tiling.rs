@@ -24,7 +24,7 @@
 //!
 //! [`DetectorConfig::reach`]: crate::DetectorConfig::reach
 
-use super::detector::{GpuDetector, RunStats};
+use super::detector::{GpuDetector, RunStats, Selection};
 use super::params::{InputFormat, Placement};
 use super::recorder::Recorder;
 use super::resources::{largest_buffer, too_large};
@@ -227,6 +227,7 @@ impl GpuDetector {
                     pixels.pixels(),
                     input.scale(),
                     region_roi.as_deref(),
+                    Selection::All,
                 );
                 let queue = &self.context.queue;
                 if let Some(edges) = &edges {
@@ -285,7 +286,7 @@ impl GpuDetector {
             let at = region.placement(core, width, height);
             let pixels = OwnedPixels::crop(input, &region);
             let s = &*self.resources(region.width(), region.height())?;
-            self.upload(s, &at, pixels.pixels(), input.scale(), None);
+            self.upload(s, &at, pixels.pixels(), input.scale(), None, Selection::All);
             let mut rec = Recorder::new(&self.context, false);
             self.record_where(&mut rec, s, &at, |s| {
                 !s.after(Stage::GradientHistogram) && s != Stage::ReduceMax
@@ -331,6 +332,7 @@ impl GpuDetector {
                     pixels.pixels(),
                     input.scale(),
                     region_roi.as_deref(),
+                    Selection::All,
                 );
                 let mut rec = Recorder::new(&self.context, false);
                 self.record_where(&mut rec, s, &at, |s| {
@@ -384,7 +386,7 @@ impl GpuDetector {
                         format: 0,
                         scale: 1.0,
                     };
-                    self.write_params(s, &at, unused, false);
+                    self.write_params(s, &at, unused, false, Selection::All);
                     self.context
                         .queue
                         .write_buffer(&s.edges, 0, bytemuck::cast_slice(&classes));

@@ -23,6 +23,7 @@ pub mod reduce_max;
 pub mod refine;
 pub mod select;
 pub mod sobel;
+pub mod strongest;
 pub mod structure_tensor;
 pub mod submask;
 

@@ -7,5 +7,6 @@
 pub mod canny_codes;
 pub mod lists;
 pub mod refinement;
+pub mod strongest;
 pub mod submask;
 pub mod tie;

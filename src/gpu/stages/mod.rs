@@ -306,6 +306,7 @@ pipeline! {
     Hysteresis => hysteresis::Hysteresis,
     Candidates => candidates::Candidates,
     Gate => gate::Gate,
+    Strongest => strongest::Strongest,
     Select => select::Select,
     Refine => refine::Refine,
 }
