@@ -19,13 +19,26 @@
 @group(0) @binding(3) var<storage, read> roi: array<u32>;
 @group(0) @binding(4) var<storage, read_write> candidate_count: atomic<u32>;
 @group(0) @binding(5) var<storage, read_write> candidates: array<u32>;
+// With max_corners (src/shared/strongest.rs): COUNT true adds each pixel
+// that passes to the histogram of responses (keyed as the gradient
+// histogram is: the f32 bits shifted right by KEY_SHIFT, so keys order as
+// the floats do) instead of listing it, for strongest.wgsl to find the cut
+// from; COUNT false lists only the pixels at or above the cut (0: all).
+override COUNT: bool;
+@group(0) @binding(6) var<storage, read_write> response_histogram: array<atomic<u32>>;
+@group(0) @binding(7) var<storage, read> cut: array<f32>;
+
+struct Passing {
+    listed: vec4<bool>,
+    response: vec4<f32>,
+}
 
 // Which of the four pixels of row `y` from column `x0` pass, given the
 // strongest response and the threshold that follows from it. The four are
 // judged side by side, without a loop or a branch: on CPU drivers a loop
 // whose bound varies keeps its per-pixel results in memory, and a branch
 // costs both sides.
-fn candidates_of(x0: u32, y: u32, max_response: f32, threshold: f32) -> vec4<bool> {
+fn candidates_of(x0: u32, y: u32, max_response: f32, threshold: f32) -> Passing {
     let wanted = vec4<u32>(x0) + vec4<u32>(0u, 1u, 2u, 3u);
     let last = params.width - 1u;
     // Columns past the row's end read its last pixel, and are dropped.
@@ -49,7 +62,7 @@ fn candidates_of(x0: u32, y: u32, max_response: f32, threshold: f32) -> vec4<boo
         );
         listed &= allowed;
     }
-    return listed;
+    return Passing(listed, response);
 }
 
 @compute @workgroup_size(16, 16)
@@ -64,9 +77,21 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let max_response = decode_ordered(encoded);
-    let threshold = max(params.threshold_relative * max_response, params.threshold_absolute);
+    var threshold = max(params.threshold_relative * max_response, params.threshold_absolute);
+    if !COUNT {
+        threshold = max(threshold, cut[0]);
+    }
     let first = id.y * params.width + x0;
-    let listed = candidates_of(x0, id.y, max_response, threshold);
+    let passing = candidates_of(x0, id.y, max_response, threshold);
+    let listed = passing.listed;
+    if COUNT {
+        for (var k = 0u; k < 4u; k++) {
+            if listed[k] {
+                atomicAdd(&response_histogram[bitcast<u32>(passing.response[k]) >> KEY_SHIFT], 1u);
+            }
+        }
+        return;
+    }
     let count = dot(select(vec4<u32>(0u), vec4<u32>(1u), listed), vec4<u32>(1u));
     if count == 0u {
         return;

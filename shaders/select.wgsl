@@ -23,8 +23,6 @@ override NMS_RADIUS: u32;
 @group(0) @binding(4) var<storage, read> candidates: array<u32>;
 @group(0) @binding(5) var<storage, read_write> count: atomic<u32>;
 @group(0) @binding(6) var<storage, read_write> corners: array<Corner>;
-// Survivors below it are not selected (strongest.wgsl; 0 without a cut).
-@group(0) @binding(7) var<storage, read> cut: array<f32>;
 
 fn is_local_maximum(p: vec2<i32>, response: f32) -> bool {
     let radius = i32(NMS_RADIUS);
@@ -46,13 +44,12 @@ fn is_local_maximum(p: vec2<i32>, response: f32) -> bool {
 @compute @workgroup_size(LIST_GROUP)
 fn main(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     let listed = candidate_count[0];
-    let lowest = cut[0];
     for (var k = id.x; k < listed; k += groups.x * LIST_GROUP) {
         let i = candidates[k];
         let p = vec2<u32>(i % params.width, i / params.width);
         let response = survivors[i];
         let in_core = p.x >= params.core_x0 && p.y >= params.core_y0 && p.x < params.core_x1 && p.y < params.core_y1;
-        if in_core && response > 0.0 && response >= lowest && is_local_maximum(vec2<i32>(p), response) {
+        if in_core && response > 0.0 && is_local_maximum(vec2<i32>(p), response) {
             let slot = atomicAdd(&count, 1u);
             if slot < params.corner_capacity {
                 let x = f32(p.x + params.origin_x);

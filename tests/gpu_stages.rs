@@ -255,11 +255,26 @@ fn check_stages_within(
     let params = gate::GateParams::new(&config);
     let mut listed = gpu.candidates.clone();
     listed.sort_unstable();
-    let candidates: Vec<u32> =
+    let mut candidates: Vec<u32> =
         candidates::candidates(&score, gpu.maximum.unwrap() as f64, &params, roi)
             .into_iter()
             .map(|(c, r)| (r * size.0 as i64 + c) as u32)
             .collect();
+    // With max_corners, the cut from the candidates' responses, and only
+    // those at or above it listed.
+    let response = |i: u32| score.data[i as usize] as f32;
+    if Stage::Strongest.runs_with(&config) {
+        let wanted = optcorner::shared::strongest::wanted(&config);
+        let cut = strongest::cut(candidates.iter().map(|&i| response(i)), wanted);
+        assert_eq!(
+            gpu.strongest_cut.to_bits(),
+            cut.to_bits(),
+            "strongest at {size:?}: GPU {}, f64 {cut}",
+            gpu.strongest_cut
+        );
+        checked.push(Stage::Strongest);
+    }
+    candidates.retain(|&i| response(i) >= gpu.strongest_cut);
     assert_eq!(listed, candidates, "candidates at {size:?}");
     checked.push(Stage::Candidates);
     let survivors = gate::gate_within(
@@ -269,7 +284,14 @@ fn check_stages_within(
         &gpu.edges,
         &params,
         roi,
-    );
+    )
+    .map(|v| {
+        if (v as f32) < gpu.strongest_cut {
+            0.0
+        } else {
+            v
+        }
+    });
     assert_eq!(
         gpu.survivors.map(|v| v as f64),
         survivors,
@@ -277,23 +299,10 @@ fn check_stages_within(
     );
     checked.push(Stage::Gate);
     let gpu_survivors = gpu.survivors.map(|v| v as f64);
-    if Stage::Strongest.runs_with(&config) {
-        let (w, h) = (size.0 as i64, size.1 as i64);
-        let wanted = optcorner::shared::strongest::wanted(&config);
-        let cut = strongest::cut(&gpu_survivors, [0, 0, w, h], wanted);
-        assert_eq!(
-            gpu.strongest_cut.to_bits(),
-            cut.to_bits(),
-            "strongest at {size:?}: GPU {}, f64 {cut}",
-            gpu.strongest_cut
-        );
-        checked.push(Stage::Strongest);
-    }
     // Selection is exact on the GPU's survivors (those at or above the
     // strongest cut); refinement (sub-pixel positions) agrees within f32
     // rounding of its window sums.
     let mut corners = select::select(&gpu_survivors, &gpu.types, params.nms_radius);
-    corners.retain(|c| c.response >= gpu.strongest_cut);
     refine::refine(&mut corners, &gpu_gradient, config.refine_radius);
     // The list step both backends share then withholds an angle that
     // contradicts its type.
@@ -510,10 +519,10 @@ fn gated_and_absolute_stages_match_their_f64_twins_on_awkward_sizes() {
     }
 }
 
-/// With `max_corners`, the strongest cut against its twin, and selection
-/// and refinement of the survivors at or above it only, on flat blocks of
-/// awkward sizes: for one corner asked, with suppression over a disc of radius 1,
-/// the cut keeps the 16 strongest survivors or more
+/// With `max_corners`, the strongest cut against its twin, and the later
+/// stages over the candidates at or above it only, on flat blocks of
+/// awkward sizes: for one corner asked, with suppression over a disc of
+/// radius 1, the cut keeps the 16 strongest candidates or more
 /// (`shared::strongest::wanted`).
 #[test]
 fn the_strongest_cut_matches_its_f64_twin_on_awkward_sizes() {
@@ -533,10 +542,11 @@ fn the_strongest_cut_matches_its_f64_twin_on_awkward_sizes() {
         if stages.strongest_cut > 0.0 {
             cuts += 1;
             let survivors = stages.survivors.data.iter().filter(|&&v| v > 0.0).count();
-            let above = stages.corners.len();
+            let wanted = optcorner::shared::strongest::wanted(&config) as usize;
             assert!(
-                above >= 1 && above < survivors,
-                "{w}×{h}: {above} of {survivors}"
+                survivors >= wanted && stages.candidates.len() >= wanted,
+                "{w}×{h}: {survivors} survivors, {} listed",
+                stages.candidates.len()
             );
         }
     }

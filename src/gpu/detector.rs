@@ -60,9 +60,8 @@ pub(super) struct RunMode<'a> {
     pub snapshots: Option<&'a Snapshots>,
 }
 
-/// Which survivors a run selects and refines: all of them (tiles, and a
-/// run again after the strongest were too few), or, with `max_corners`,
-/// those at or above the cut of `shared::strongest`.
+/// Which candidates a run lists: all that pass (tiles), or, with
+/// `max_corners`, those at or above the cut of `shared::strongest`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Selection {
     All,
@@ -329,11 +328,11 @@ impl GpuDetector {
         let mut corners = listed(results.corners, roi);
         let mut strongest_only = results.cut > 0.0;
         if strongest_only && self.too_few_above_the_cut(&corners) {
-            // The strongest survivors left fewer corners than asked for
-            // after the list's cut: select and refine them all.
-            let format = InputFormat::of(pixels, scale);
-            self.write_params(s, &at, format, roi.is_some(), Selection::All);
-            for stage in self.stages_where(|s| s.after(Stage::Gate)) {
+            // The strongest candidates left fewer corners than asked for
+            // after the list's cut: list, gate, select and refine them all.
+            let no_cut = 0f32.to_le_bytes();
+            self.context.queue.write_buffer(&s.cut, 0, &no_cut);
+            for stage in self.stages_where(|s| s.after(Stage::Strongest)) {
                 self.stages.record(stage, &mut rec, s, &at, 0).await?;
             }
             corners = listed(self.read_results(&mut rec, s).await?.corners, roi);
@@ -602,7 +601,7 @@ pub(super) struct RunResults {
     pub thresholds: EdgeThresholdsUsed,
     /// Whether hysteresis's last pass still changed something.
     pub hysteresis_changed: bool,
-    /// The cut below which survivors were not selected (0: none).
+    /// The cut below which candidates were not listed (0: none).
     pub cut: f32,
 }
 
@@ -612,8 +611,8 @@ pub(super) struct RunOutput {
     pub corners: Vec<Corner>,
     pub thresholds: EdgeThresholdsUsed,
     pub timings: Vec<StageTiming>,
-    /// Whether only the survivors at or above the strongest cut were
-    /// selected (`shared::strongest`): the weaker ones were not counted.
+    /// Whether only the candidates at or above the strongest cut were
+    /// listed (`shared::strongest`): the weaker ones were not counted.
     pub strongest_only: bool,
 }
 

@@ -78,9 +78,9 @@ pub(super) struct Buffers {
     pub pixel_list: wgpu::Buffer,
     pub candidate_count: wgpu::Buffer,
     pub dispatches: ListDispatches,
-    /// With `max_corners`: the survivors' responses by key
-    /// (`strongest.wgsl`), and the cut found from them, below which
-    /// survivors are not selected (0: none).
+    /// With `max_corners`: the candidates' responses by key
+    /// (`candidates.wgsl`, counting), and the cut found from them
+    /// (`strongest.wgsl`), below which no candidate is listed (0: none).
     pub response_histogram: wgpu::Buffer,
     pub cut: wgpu::Buffer,
     pub count: wgpu::Buffer,

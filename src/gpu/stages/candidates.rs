@@ -1,5 +1,6 @@
 //! Paper §7 steps 2–3, the cheap half of the gate: threshold, border
-//! margin, region of interest. Lists the pixels that pass, and clears the
+//! margin, region of interest (and with `max_corners`, the strongest cut:
+//! see `strongest`). Lists the pixels that pass, and clears the
 //! survivors plane (a fill, cheaper than a store per invocation). Twin:
 //! `reference::candidates::candidates`.
 
@@ -26,22 +27,14 @@ impl GpuStage for Candidates {
 
     fn new(c: &GpuContext, _: &DetectorConfig) -> Candidates {
         Candidates {
-            pipeline: c.compute_pipeline("candidates", &Self::SHADER.source(), &[]),
+            pipeline: Candidates::pipeline(c, false),
         }
     }
 
     fn bind(&self, b: &Bindings) -> CandidateGroups {
         let (c, p) = (b.context, b.buffers);
-        let planes = [
-            &p.params,
-            &p.cornerness,
-            &p.maximum,
-            &p.roi,
-            &p.candidate_count,
-            &p.pixel_list,
-        ];
         CandidateGroups {
-            list: c.bind_group(&self.pipeline, &planes),
+            list: Candidates::bind_group(b, &self.pipeline),
             workgroups: b
                 .lists
                 .bind(c, &p.candidate_count, &p.dispatches.candidates),
@@ -49,6 +42,7 @@ impl GpuStage for Candidates {
     }
 
     fn record(&self, e: &mut StageEncoder, g: &CandidateGroups, run: &Run) {
+        // The cut, where the strongest stage found one, is already in `cut`.
         let (b, at) = (run.buffers, run.at);
         e.encoder.clear_buffer(&b.candidate_count, 0, None);
         e.encoder.clear_buffer(&b.survivors, 0, None);
@@ -59,5 +53,31 @@ impl GpuStage for Candidates {
             groups(at.height),
         );
         run.lists.record(e, &g.workgroups);
+    }
+}
+
+impl Candidates {
+    /// `candidates.wgsl` listing the pixels that pass (at or above the
+    /// strongest cut), or, `counting`, adding them to the histogram of
+    /// responses that the strongest stage finds the cut from.
+    pub fn pipeline(c: &GpuContext, counting: bool) -> wgpu::ComputePipeline {
+        let constants = [("COUNT", counting as u8 as f64)];
+        c.compute_pipeline("candidates", &Self::SHADER.source(), &constants)
+    }
+
+    /// Its bindings, for either pipeline.
+    pub fn bind_group(b: &Bindings, pipeline: &wgpu::ComputePipeline) -> wgpu::BindGroup {
+        let p = b.buffers;
+        let planes = [
+            &p.params,
+            &p.cornerness,
+            &p.maximum,
+            &p.roi,
+            &p.candidate_count,
+            &p.pixel_list,
+            &p.response_histogram,
+            &p.cut,
+        ];
+        b.context.bind_group(pipeline, &planes)
     }
 }

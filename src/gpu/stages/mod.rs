@@ -304,9 +304,9 @@ pipeline! {
     ReduceMax => reduce_max::ReduceMax,
     CannyNms => canny_nms::CannyNms,
     Hysteresis => hysteresis::Hysteresis,
+    Strongest => strongest::Strongest,
     Candidates => candidates::Candidates,
     Gate => gate::Gate,
-    Strongest => strongest::Strongest,
     Select => select::Select,
     Refine => refine::Refine,
 }

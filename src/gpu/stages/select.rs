@@ -1,6 +1,5 @@
 //! Paper §7 step 5: non-maximum suppression among the survivors, over the
-//! candidates' list, and compaction into the corner list (of the survivors
-//! at or above the cut, with `max_corners`: see `strongest`). Twin:
+//! candidates' list, and compaction into the corner list. Twin:
 //! `reference::select::select`.
 
 use super::super::context::GpuContext;
@@ -35,7 +34,6 @@ impl GpuStage for Select {
             &p.pixel_list,
             &p.count,
             &p.corners,
-            &p.cut,
         ];
         b.context.bind_group(&self.pipeline, &planes)
     }

@@ -1,16 +1,19 @@
-//! With `max_corners`, the cut below which survivors are neither selected
-//! nor refined (`shared::strongest`): a histogram of the survivors'
-//! responses over the candidates' list, then the cut from it. Twin:
+//! With `max_corners`, the cut below which candidates are not listed
+//! (`shared::strongest`): the candidates' responses counted into a
+//! histogram (`candidates.wgsl`, counting: the candidate rule stays in one
+//! file), then the cut from it (`strongest.wgsl`). Twin:
 //! `reference::strongest::cut`.
 
 use super::super::context::GpuContext;
 use super::super::recorder::StageEncoder;
+use super::super::resources::groups;
 use super::super::shaders::{shader, Shader};
+use super::candidates::Candidates;
 use super::{Bindings, GpuStage, Run};
 use crate::config::DetectorConfig;
 
 pub(in crate::gpu) struct Strongest {
-    /// Counts the survivors into the histogram.
+    /// Counts the candidates into the histogram (`candidates.wgsl`).
     count: wgpu::ComputePipeline,
     /// Finds the cut.
     find_cut: wgpu::ComputePipeline,
@@ -31,36 +34,26 @@ impl GpuStage for Strongest {
     }
 
     fn new(c: &GpuContext, _: &DetectorConfig) -> Strongest {
-        let pass = |find_cut: bool| {
-            let constants = [("FIND_CUT", find_cut as u8 as f64)];
-            c.compute_pipeline("strongest", &Self::SHADER.source(), &constants)
-        };
         Strongest {
-            count: pass(false),
-            find_cut: pass(true),
+            count: Candidates::pipeline(c, true),
+            find_cut: c.compute_pipeline("strongest", &Self::SHADER.source(), &[]),
         }
     }
 
     fn bind(&self, b: &Bindings) -> StrongestGroups {
         let p = b.buffers;
-        let planes = [
-            &p.params,
-            &p.survivors,
-            &p.candidate_count,
-            &p.pixel_list,
-            &p.response_histogram,
-            &p.cut,
-        ];
         StrongestGroups {
-            count: b.context.bind_group(&self.count, &planes),
-            find_cut: b.context.bind_group(&self.find_cut, &planes),
+            count: Candidates::bind_group(b, &self.count),
+            find_cut: b
+                .context
+                .bind_group(&self.find_cut, &[&p.params, &p.response_histogram, &p.cut]),
         }
     }
 
     fn record(&self, e: &mut StageEncoder, g: &StrongestGroups, run: &Run) {
-        let b = run.buffers;
+        let (b, at) = (run.buffers, run.at);
         e.encoder.clear_buffer(&b.response_histogram, 0, None);
-        e.dispatch_indirect(&self.count, &g.count, &b.dispatches.candidates);
+        e.dispatch(&self.count, &g.count, groups(at.quads()), groups(at.height));
         e.dispatch(&self.find_cut, &g.find_cut, 1, 1);
     }
 }
