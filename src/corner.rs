@@ -101,7 +101,7 @@ pub fn withhold_angle_against_type(corner: &mut Corner) {
 pub struct ListCounts {
     /// Corners that passed every test of the detector (the thresholds, the
     /// evidence floor, the gates, the suppression), refined and merged.
-    /// Where the GPU backend looked only at the strongest survivors
+    /// Where the GPU backend looked only at the strongest candidates
     /// (`max_corners` on texture: [`crate::shared::strongest`]), of those,
     /// and `limit` is `"max_corners"`; `spaced` and `spread` alike.
     pub passed: usize,

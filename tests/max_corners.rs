@@ -118,14 +118,16 @@ fn two_textures(width: u32, height: u32) -> image::GrayImage {
     image::imageops::blur(&texture, 1.0)
 }
 
-/// On texture the survivors far outnumber what `N` needs, so the GPU
-/// selects and refines only the strongest of them
+/// On texture the candidates far outnumber what `N` needs, so the GPU
+/// gates, selects and refines only the strongest of them
 /// (`optcorner::shared::strongest`); the list is still the `N` strongest
 /// of all, as the reference (which walks them all) lists them, and the
 /// counts say that `max_corners` ended it. With a grid of one corner a
-/// cell over both halves, the strongest survivors all lie in the strong
+/// cell over both halves, the strongest candidates all lie in the strong
 /// half and leave the weak half's cells empty: the GPU then runs again
-/// over all of them, and the list is again the `N` strongest.
+/// over all of them, and the list is again the `N` strongest. With the
+/// edge and angle gates, which take their share of the strongest, the
+/// same.
 #[test]
 fn on_texture_asking_for_n_lists_the_n_strongest_of_all() {
     let image = two_textures(384, 256);
@@ -138,8 +140,12 @@ fn on_texture_asking_for_n_lists_the_n_strongest_of_all() {
         cell_size: Some(32),
         ..texture
     };
+    let gated = DetectorConfig {
+        threshold_relative: Some(0.01),
+        ..common::gated_cornerness()
+    };
     // 12 × 8 cells of the grid, all of which hold a corner: 90 of them.
-    for (config, asked) in [(texture, 40), (gridded, 90)] {
+    for (config, asked) in [(texture, 40), (gridded, 90), (gated, 40)] {
         let detect = |config: DetectorConfig| {
             common::both_backends(config)
                 .into_iter()
@@ -162,9 +168,9 @@ fn on_texture_asking_for_n_lists_the_n_strongest_of_all() {
         // without it, all.
         if let [reference, gpu] = &capped[..] {
             let (counted, all) = (gpu.2.passed, reference.2.passed);
-            if config.cell_size.is_some() {
+            if config == gridded {
                 assert_eq!(counted, all, "the GPU did not run again without the cut");
-            } else {
+            } else if config == texture {
                 assert!(counted < all, "no cut: the GPU counted {counted} of {all}");
             }
         }

@@ -319,7 +319,7 @@ class Detector:
         threshold the run used) and ``limit``: ``"max_corners"`` where it
         cut the list, else ``"passed"`` (the image held no more that pass:
         lower the thresholds for more). With ``max_corners`` on texture the
-        GPU backend looks only at the strongest survivors, enough for the
+        GPU backend looks only at the strongest candidates, enough for the
         list; ``passed``, ``spaced`` and ``spread`` then count among those."""
         array = _as_image(image)
         if mask is None:

@@ -1,26 +1,29 @@
-//! How many of the strongest survivors a run with `max_corners` selects
-//! and refines (`shaders/strongest.wgsl`, its twin `reference::strongest`).
+//! How many of the strongest candidates a run with `max_corners` lists
+//! for the gates, suppression and refinement (`shaders/strongest.wgsl`
+//! with `candidates.wgsl`; twin `reference::strongest`).
 //!
 //! The list's last cut (`corner::keep_strongest`) keeps the `N` strongest
-//! corners that its spacing and grid leave. Suppression and refinement cost
-//! in proportion to the survivors they walk, which on texture are tens of
-//! thousands; the `N` the list keeps come from the strongest few. A survivor
-//! is suppressed only by one that beats it, so the strongest survivors are
-//! selected alike whether the weaker ones are looked at or not: a run
-//! selects and refines those at or above a cut that leaves at least
-//! [`wanted`] of them, and where the list's cut then leaves fewer than `N`
-//! it selects and refines again without the cut (`gpu::detector`).
+//! corners that its spacing and grid leave. The gates, suppression and
+//! refinement cost in proportion to the candidates they walk, which on
+//! texture are millions; the `N` the list keeps come from the strongest
+//! few. Whether a candidate survives the gates does not depend on the
+//! other candidates, and a survivor is suppressed only by one that beats
+//! it, so the strongest corners come out alike whether the weaker
+//! candidates are listed or not: a run lists those at or above a cut that
+//! leaves at least [`wanted`] of them, and where the list's cut then
+//! leaves fewer than `N` (the gates or the grid took more than their
+//! share) it lists, gates, selects and refines them all (`gpu::detector`).
 
 use crate::config::DetectorConfig;
 
-/// Survivors kept above the cut per corner asked for and per pixel of the
-/// disc the list's spacing clears around each corner. The cut counts the
-/// gate's survivors, before suppression: around each corner listed, every
-/// pixel of that disc may be a survivor (on texture most are), and the
-/// spacing clears the disc of any other corner.
+/// Candidates kept above the cut per corner asked for and per pixel of the
+/// disc the list's spacing clears around each corner. The cut counts
+/// candidates, before the gates and suppression: around each corner listed,
+/// every pixel of that disc may be a candidate (on texture most are), and
+/// the spacing clears the disc of any other corner.
 pub const PER_CORNER_PIXEL: u64 = 2;
 
-/// The survivors at or above the cut a run with this configuration keeps,
+/// The candidates at or above the cut a run with this configuration lists,
 /// at least: `0` (no cut) without `max_corners`.
 pub fn wanted(config: &DetectorConfig) -> u32 {
     let Some(n) = config.max_corners else {
