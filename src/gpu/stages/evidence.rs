@@ -12,16 +12,7 @@ use super::{Bindings, GpuStage, Run, StripGeometry, StripShape};
 use crate::config::DetectorConfig;
 
 /// Its strip walk (the shader's columns come in fours).
-const STRIPS: StripGeometry = StripGeometry {
-    cpu: StripShape {
-        rows: 64,
-        columns: 8,
-    },
-    gpu: StripShape {
-        rows: 16,
-        columns: 4,
-    },
-};
+const STRIPS: StripGeometry = StripGeometry::columns(8, 4);
 
 pub(in crate::gpu) struct Evidence {
     pipeline: wgpu::ComputePipeline,

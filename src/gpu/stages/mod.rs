@@ -45,7 +45,31 @@ struct StripGeometry {
     gpu: StripShape,
 }
 
+/// Rows of a strip on a CPU adapter: at 64 a 1080p image still has 510
+/// workgroups of walks one column wide (submask) and 68 of walks eight wide
+/// (sobel, evidence); 128 and 256 rows were no faster at 1080p on lavapipe.
+const CPU_STRIP_ROWS: u32 = 64;
+/// Rows of a strip on a GPU: four times the invocations of the CPU shape,
+/// each re-reading a larger share of the rows around its strip (untimed on
+/// a discrete GPU: BENCHMARKS.md, Speed, issue 28).
+const GPU_STRIP_ROWS: u32 = 16;
+
 impl StripGeometry {
+    /// Strips `cpu_columns` wide on a CPU adapter and `gpu_columns` on a
+    /// GPU, each as many rows long as the geometry's strips are.
+    const fn columns(cpu_columns: u32, gpu_columns: u32) -> StripGeometry {
+        StripGeometry {
+            cpu: StripShape {
+                rows: CPU_STRIP_ROWS,
+                columns: cpu_columns,
+            },
+            gpu: StripShape {
+                rows: GPU_STRIP_ROWS,
+                columns: gpu_columns,
+            },
+        }
+    }
+
     fn on(&self, geometry: Geometry) -> StripShape {
         match geometry {
             Geometry::Cpu => self.cpu,

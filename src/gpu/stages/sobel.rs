@@ -10,16 +10,7 @@ use super::{Bindings, GpuStage, Run, StripGeometry, StripShape};
 use crate::config::DetectorConfig;
 
 /// Its strip walk (the shader's layout is for eight columns on both).
-const STRIPS: StripGeometry = StripGeometry {
-    cpu: StripShape {
-        rows: 64,
-        columns: 8,
-    },
-    gpu: StripShape {
-        rows: 16,
-        columns: 8,
-    },
-};
+const STRIPS: StripGeometry = StripGeometry::columns(8, 8);
 
 pub(in crate::gpu) struct Sobel {
     pipeline: wgpu::ComputePipeline,

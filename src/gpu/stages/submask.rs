@@ -11,16 +11,7 @@ use crate::config::DetectorConfig;
 use crate::shared::submask::{CombineTable, SubMaskProfiles};
 
 /// Its strip walk: one column pair an invocation (see `record`).
-const STRIPS: StripGeometry = StripGeometry {
-    cpu: StripShape {
-        rows: 64,
-        columns: 1,
-    },
-    gpu: StripShape {
-        rows: 16,
-        columns: 1,
-    },
-};
+const STRIPS: StripGeometry = StripGeometry::columns(1, 1);
 
 pub(in crate::gpu) struct Submask {
     pipeline: wgpu::ComputePipeline,
