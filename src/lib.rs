@@ -48,6 +48,7 @@ pub mod knobs;
 pub mod masks;
 pub mod plane;
 pub mod reference;
+pub mod request;
 pub mod roi;
 pub mod shared;
 pub mod symmetry;
@@ -75,7 +76,7 @@ pub use symmetry::Symmetry;
 #[doc = include_str!("../README.md")]
 struct ReadmeDoctests;
 
-pub use gpu::{Detection, RunStats};
+pub use request::{Detection, Request, RunStats, StageTiming};
 
 use gpu::GpuDetector;
 use reference::ReferenceDetector;
@@ -117,32 +118,27 @@ impl Detector {
         Ok(Detector { engine })
     }
 
-    /// Every detect call's one body, awaited: the corners of `image`
-    /// (within `roi`, if given: see [`detect_masked`](Self::detect_masked)),
-    /// strongest first, with the thresholds the image ran with, the list's
-    /// counts and how it was laid out. The blocking calls below wait for
-    /// it; the browser awaits it.
+    /// The detector's one detect, awaited: the corners of the request's
+    /// image (within its region, if any), strongest first, with the
+    /// thresholds the image ran with, the list's counts, how it was laid
+    /// out and, for a timed request on the GPU, each stage's time. The
+    /// blocking calls below wait for it; the browser awaits it.
+    pub async fn detect_request_async(&self, request: &Request<'_>) -> Result<Detection, Error> {
+        match &self.engine {
+            Engine::Gpu(g) => g.detect_request_async(request).await,
+            Engine::Reference(r) => r.detect_request(request),
+        }
+    }
+
+    /// [`detect_request_async`](Self::detect_request_async) of `image`
+    /// within `roi`, if given (see [`Request::within`]).
     pub async fn detect_async(
         &self,
         image: &impl AsGrayInput,
         roi: Option<&Roi<'_>>,
     ) -> Result<Detection, Error> {
-        let input = image.as_gray_input();
-        match &self.engine {
-            Engine::Gpu(g) => g.detect_async(&input, roi).await,
-            Engine::Reference(r) => {
-                let (corners, thresholds, counts) = r.detect_counted(&input, roi)?;
-                Ok(Detection {
-                    corners,
-                    stats: RunStats {
-                        tiles: 1,
-                        tile_core: None,
-                    },
-                    thresholds,
-                    counts,
-                })
-            }
-        }
+        let request = Request::of(image).within_if(roi);
+        self.detect_request_async(&request).await
     }
 
     /// The GPU adapter the detector runs on; `None` for
@@ -190,13 +186,19 @@ impl Detector {
     }
 }
 
-/// The blocking calls, each [`Detector::detect_async`] waited for.
+/// The blocking calls, each [`Detector::detect_request`] of the request it
+/// names.
 #[cfg(not(target_arch = "wasm32"))]
 impl Detector {
+    /// [`detect_request_async`](Self::detect_request_async), waited for.
+    pub fn detect_request(&self, request: &Request<'_>) -> Result<Detection, Error> {
+        pollster::block_on(self.detect_request_async(request))
+    }
+
     /// The corners of a grayscale image (`u8`, `u16` or `f32`), strongest
     /// first, then top to bottom and left to right.
     pub fn detect(&self, image: &impl AsGrayInput) -> Result<Vec<Corner>, Error> {
-        Ok(self.detect_with_thresholds(image)?.0)
+        Ok(self.detect_request(&Request::of(image))?.corners)
     }
 
     /// [`detect`](Self::detect), and the Canny thresholds the image ran
@@ -205,8 +207,8 @@ impl Detector {
         &self,
         image: &impl AsGrayInput,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
-        let (corners, used, _) = self.detect_with_counts(image)?;
-        Ok((corners, used))
+        let d = self.detect_request(&Request::of(image))?;
+        Ok((d.corners, d.thresholds))
     }
 
     /// [`detect_with_thresholds`](Self::detect_with_thresholds), and how
@@ -216,7 +218,8 @@ impl Detector {
         &self,
         image: &impl AsGrayInput,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed, ListCounts), Error> {
-        self.detect_counted(&image.as_gray_input(), None)
+        let d = self.detect_request(&Request::of(image))?;
+        Ok((d.corners, d.thresholds, d.counts))
     }
 
     /// [`detect_with_counts`](Self::detect_with_counts) within a region of
@@ -227,30 +230,20 @@ impl Detector {
         roi: impl Into<Roi<'m>>,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed, ListCounts), Error> {
         let roi = roi.into();
-        self.detect_counted(&image.as_gray_input(), Some(&roi))
-    }
-
-    fn detect_counted(
-        &self,
-        input: &GrayInput,
-        roi: Option<&Roi>,
-    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed, ListCounts), Error> {
-        let d = pollster::block_on(self.detect_async(input, roi))?;
+        let d = self.detect_request(&Request::of(image).within(&roi))?;
         Ok((d.corners, d.thresholds, d.counts))
     }
 
     /// [`detect`](Self::detect) within a region of interest of the image's
-    /// size (a [`Roi`], or a `&GrayImage`; nonzero allows): no corner is
-    /// reported where it is 0, the relative threshold's maximum is taken
-    /// over allowed pixels, and masked pixels do not suppress allowed ones
-    /// (as OpenCV's `goodFeaturesToTrack` treats its mask). A region of
-    /// another size is [`Error::RoiSize`].
+    /// size (a [`Roi`], or a `&GrayImage`; nonzero allows): see
+    /// [`Request::within`]. A region of another size is
+    /// [`Error::RoiSize`].
     pub fn detect_masked<'m>(
         &self,
         image: &impl AsGrayInput,
         roi: impl Into<Roi<'m>>,
     ) -> Result<Vec<Corner>, Error> {
-        Ok(self.detect_masked_with_thresholds(image, roi)?.0)
+        Ok(self.detect_masked_with_counts(image, roi)?.0)
     }
 
     /// [`detect_masked`](Self::detect_masked), and the Canny thresholds

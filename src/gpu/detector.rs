@@ -11,16 +11,17 @@ use std::sync::Mutex;
 
 use super::context::GpuContext;
 use super::params::{InputFormat, Params, Placement};
-use super::recorder::{Recorder, StageEncoder, StageTiming};
+use super::recorder::{Recorder, StageEncoder};
 use super::resources::{too_large, CornerRecord, EdgeStatistics, ReadBackLayout};
 #[cfg(feature = "stage-snapshots")]
 use super::snapshot::GpuStages;
 use super::snapshot::Snapshots;
 use super::stages::{SizedResources, Stage, Stages};
 use crate::config::{DetectorConfig, EdgeThresholds, EdgeThresholdsUsed};
-use crate::corner::{merge_and_sort, Corner, CornerAngle, ListCounts};
+use crate::corner::{merge_and_sort, Corner, CornerAngle};
 use crate::input::{GrayInput, Pixels};
 use crate::masks::CornerType;
+use crate::request::{Detection, Request, RunStats, StageTiming};
 use crate::roi::Roi;
 use crate::Error;
 
@@ -40,15 +41,6 @@ pub struct GpuDetector {
     pub(super) stages: Stages,
     pub(super) statistics: EdgeStatistics,
     sized: Mutex<Option<SizedResources>>,
-}
-
-/// How [`GpuDetector::detect_with_stats`] laid an image out.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct RunStats {
-    /// The tiles the image ran in; 1 when it ran in one piece.
-    pub tiles: usize,
-    /// The side of the tiles' cores in pixels, when it ran in tiles.
-    pub tile_core: Option<u32>,
 }
 
 #[derive(Clone, Copy, Default)]
@@ -116,21 +108,22 @@ impl GpuDetector {
     }
 }
 
-/// The blocking calls, each [`GpuDetector::detect_async`] waited for and
-/// cut to what it asks (the browser has only the awaited one).
+/// The blocking calls, each [`GpuDetector::detect_request`] for the
+/// request they make, cut to what it asks (the browser has only the
+/// awaited one).
 #[cfg(not(target_arch = "wasm32"))]
 impl GpuDetector {
     /// Corners of `input`, strongest first, at most `max_corners`. Images
     /// larger than the adapter can bind (or than `tile_size`) run in tiles,
     /// with the same result.
     pub fn detect(&self, input: &GrayInput) -> Result<Vec<Corner>, Error> {
-        Ok(self.detect_with_stats(input)?.0)
+        Ok(self.detect_request(&Request::new(*input))?.corners)
     }
 
     /// Like [`detect`](Self::detect), also saying how the image was laid out.
     pub fn detect_with_stats(&self, input: &GrayInput) -> Result<(Vec<Corner>, RunStats), Error> {
-        let (corners, stats, ..) = self.detect_all(input, None)?;
-        Ok((corners, stats))
+        let d = self.detect_request(&Request::new(*input))?;
+        Ok((d.corners, d.stats))
     }
 
     /// Like [`detect`](Self::detect), also giving the edge thresholds the
@@ -139,25 +132,27 @@ impl GpuDetector {
         &self,
         input: &GrayInput<'_>,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
-        let (corners, _, used, _) = self.detect_all(input, None)?;
-        Ok((corners, used))
+        let d = self.detect_request(&Request::new(*input))?;
+        Ok((d.corners, d.thresholds))
     }
 
     /// [`detect`](Self::detect) within a region of interest of the image's
-    /// size (see [`crate::roi`]): no corner where it is 0.
+    /// size (see [`Request::within`]): no corner where it is 0.
     pub fn detect_masked(&self, input: &GrayInput<'_>, roi: &Roi) -> Result<Vec<Corner>, Error> {
-        Ok(self.detect_masked_with_thresholds(input, roi)?.0)
+        Ok(self
+            .detect_request(&Request::new(*input).within(roi))?
+            .corners)
     }
 
     /// [`detect_with_thresholds`](Self::detect_with_thresholds) within a
-    /// region of interest (see [`crate::roi`]), in tiles too.
+    /// region of interest, in tiles too.
     pub fn detect_masked_with_thresholds(
         &self,
         input: &GrayInput<'_>,
         roi: &Roi,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
-        let (corners, _, used, _) = self.detect_all(input, Some(roi))?;
-        Ok((corners, used))
+        let d = self.detect_request(&Request::new(*input).within(roi))?;
+        Ok((d.corners, d.thresholds))
     }
 
     /// [`detect_with_stats`](Self::detect_with_stats) within a region of
@@ -167,8 +162,8 @@ impl GpuDetector {
         input: &GrayInput<'_>,
         roi: &Roi,
     ) -> Result<(Vec<Corner>, RunStats), Error> {
-        let (corners, stats, ..) = self.detect_all(input, Some(roi))?;
-        Ok((corners, stats))
+        let d = self.detect_request(&Request::new(*input).within(roi))?;
+        Ok((d.corners, d.stats))
     }
 
     /// [`detect_with_thresholds`](Self::detect_with_thresholds) within a
@@ -178,52 +173,55 @@ impl GpuDetector {
         &self,
         input: &GrayInput<'_>,
         roi: Option<&Roi<'_>>,
-    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed, ListCounts), Error> {
-        let (corners, _, used, counts) = self.detect_all(input, roi)?;
-        Ok((corners, used, counts))
+    ) -> Result<(Vec<Corner>, EdgeThresholdsUsed, crate::corner::ListCounts), Error> {
+        let d = self.detect_request(&Request::new(*input).within_if(roi))?;
+        Ok((d.corners, d.thresholds, d.counts))
     }
 
-    fn detect_all(
+    /// Like [`detect`](Self::detect), with each stage submitted on its own
+    /// and timed where the image runs in one piece (a
+    /// [timed](Request::timed) request).
+    pub fn detect_profiled(
         &self,
         input: &GrayInput<'_>,
-        roi: Option<&Roi<'_>>,
-    ) -> Result<(Vec<Corner>, RunStats, EdgeThresholdsUsed, ListCounts), Error> {
-        let d = pollster::block_on(self.detect_async(input, roi))?;
-        Ok((d.corners, d.stats, d.thresholds, d.counts))
+    ) -> Result<(Vec<Corner>, Vec<StageTiming>), Error> {
+        let d = self.detect_request(&Request::new(*input).timed())?;
+        Ok((d.corners, d.timings))
+    }
+
+    /// [`detect_request_async`](Self::detect_request_async), waited for.
+    pub fn detect_request(&self, request: &Request<'_>) -> Result<Detection, Error> {
+        pollster::block_on(self.detect_request_async(request))
     }
 }
 
 impl GpuDetector {
-    /// Every detect call's one body, awaited: corners of `input` (within
-    /// `roi` if given), strongest first, at most `max_corners`, with what
-    /// the run used and counted. The blocking calls wait for this; the
-    /// browser awaits it.
-    pub async fn detect_async(
-        &self,
-        input: &GrayInput<'_>,
-        roi: Option<&Roi<'_>>,
-    ) -> Result<Detection, Error> {
+    /// The detector's one detect: the corners of the request's image
+    /// (within its region, if any), strongest first, at most
+    /// `max_corners`, with what the run used and counted. The blocking
+    /// calls wait for this; the browser awaits it.
+    pub async fn detect_request_async(&self, request: &Request<'_>) -> Result<Detection, Error> {
         self.context.check_lost()?;
-        check_not_empty(input)?;
-        if let Some(roi) = roi {
-            roi.check_size(input.width, input.height)?;
-        }
+        request.check()?;
+        let (input, roi) = (request.image(), request.roi());
         let mut strongest_only = false;
+        let mut timings = Vec::new();
         let (mut corners, stats, thresholds) = if self.runs_in_tiles(input.width, input.height) {
             self.detect_tiled(input, roi).await?
         } else {
             let s = self.resources(input.width, input.height)?;
-            let ran = self.run(&s, input, roi, RunMode::default()).await?;
-            strongest_only = ran.strongest_only;
-            let stats = RunStats {
-                tiles: 1,
-                tile_core: None,
+            let mode = RunMode {
+                profile: request.is_timed(),
+                ..RunMode::default()
             };
-            (ran.corners, stats, ran.thresholds)
+            let ran = self.run(&s, input, roi, mode).await?;
+            strongest_only = ran.strongest_only;
+            timings = ran.timings;
+            (ran.corners, RunStats::WHOLE, ran.thresholds)
         };
         let mut counts = crate::corner::keep_strongest(&mut corners, &self.config);
         if strongest_only {
-            // Weaker survivors were left out, so `max_corners` ended the
+            // Weaker candidates were left out, so `max_corners` ended the
             // list even where all those counted were listed.
             counts.limit = "max_corners";
         }
@@ -232,27 +230,19 @@ impl GpuDetector {
             stats,
             thresholds,
             counts,
+            timings,
         })
     }
 
-    /// Like [`detect`](Self::detect) on an image that fits in one piece, with
-    /// each stage submitted on its own and timed; the corners come before the
-    /// list's last cut (`corner::keep_strongest`: the spacing, the grid,
-    /// `max_corners`).
-    #[cfg(not(target_arch = "wasm32"))]
-    pub fn detect_profiled(
+    /// [`detect_request_async`](Self::detect_request_async) of `input`
+    /// within `roi` if given.
+    pub async fn detect_async(
         &self,
         input: &GrayInput<'_>,
-    ) -> Result<(Vec<Corner>, Vec<StageTiming>), Error> {
-        self.context.check_lost()?;
-        check_not_empty(input)?;
-        let mode = RunMode {
-            profile: true,
-            ..RunMode::default()
-        };
-        let s = self.resources(input.width, input.height)?;
-        let ran = pollster::block_on(self.run(&s, input, None, mode))?;
-        Ok((ran.corners, ran.timings))
+        roi: Option<&Roi<'_>>,
+    ) -> Result<Detection, Error> {
+        self.detect_request_async(&Request::new(*input).within_if(roi))
+            .await
     }
 
     /// Buffers for a `width × height` plane, held until the guard goes: the
@@ -568,19 +558,6 @@ impl GpuDetector {
     }
 }
 
-/// What one detect call found, and what it used and counted on the way.
-#[derive(Clone, Debug)]
-pub struct Detection {
-    /// Strongest first, at most `max_corners`.
-    pub corners: Vec<Corner>,
-    /// How the image was laid out.
-    pub stats: RunStats,
-    /// The edge thresholds the image ran with.
-    pub thresholds: EdgeThresholdsUsed,
-    /// How many corners each of the list's last cuts kept.
-    pub counts: ListCounts,
-}
-
 /// The detector's kept buffers, held for one run (or tile).
 pub(super) struct Resources<'a>(std::sync::MutexGuard<'a, Option<SizedResources>>);
 
@@ -658,10 +635,7 @@ impl GpuDetector {
 
     fn run_stages_within(&self, input: &GrayInput, roi: Option<&Roi>) -> Result<GpuStages, Error> {
         self.context.check_lost()?;
-        check_not_empty(input)?;
-        if let Some(roi) = roi {
-            roi.check_size(input.width, input.height)?;
-        }
+        Request::new(*input).within_if(roi).check()?;
         let s = &*self.resources(input.width, input.height)?;
         let snapshots = Snapshots::new(&self.context, s);
         let mode = RunMode {
@@ -689,14 +663,4 @@ impl GpuDetector {
             (histogram, used),
         )
     }
-}
-
-pub(super) fn check_not_empty(input: &GrayInput) -> Result<(), Error> {
-    if input.width == 0 || input.height == 0 {
-        return Err(Error::EmptyImage {
-            width: input.width,
-            height: input.height,
-        });
-    }
-    Ok(())
 }

@@ -12,10 +12,10 @@ mod snapshot;
 mod stages;
 mod tiling;
 
+pub use crate::request::{Detection, RunStats, StageTiming};
 pub use context::{AdapterSummary, GpuContext};
-pub use detector::{Detection, GpuDetector, RunStats};
+pub use detector::GpuDetector;
 pub use geometry::Geometry;
-pub use recorder::StageTiming;
 #[cfg(feature = "stage-snapshots")]
 pub use snapshot::GpuStages;
 pub use stages::{every_shader, Stage};

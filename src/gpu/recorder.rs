@@ -5,21 +5,10 @@
 use std::time::Instant;
 
 use super::context::GpuContext;
+use crate::request::StageTiming;
 use crate::Error;
 
 const MAX_STAGES: usize = 32;
-
-/// The time of one stage in a profiled run.
-#[derive(Clone, Debug)]
-pub struct StageTiming {
-    pub stage: &'static str,
-    /// Wall time around the stage's submit and wait, in milliseconds.
-    pub wall_ms: f64,
-    /// GPU time from the first pass's start to the last pass's end, where the
-    /// adapter has timestamp queries. A stage of several submits (hysteresis)
-    /// includes the gaps between them.
-    pub gpu_ms: Option<f64>,
-}
 
 pub(super) struct Recorder<'a> {
     context: &'a GpuContext,

@@ -24,7 +24,7 @@
 //!
 //! [`DetectorConfig::reach`]: crate::DetectorConfig::reach
 
-use super::detector::{GpuDetector, RunStats, Selection};
+use super::detector::{GpuDetector, Selection};
 use super::params::{InputFormat, Placement};
 use super::recorder::Recorder;
 use super::resources::{largest_buffer, too_large};
@@ -32,6 +32,7 @@ use super::stages::Stage;
 use crate::config::EdgeThresholdsUsed;
 use crate::corner::{merge_and_sort, Corner};
 use crate::input::{GrayInput, Pixels};
+use crate::request::RunStats;
 use crate::roi::Roi;
 use crate::Error;
 

@@ -31,6 +31,7 @@ use crate::config::{DetectorConfig, EdgeThresholdsUsed};
 use crate::corner::{merge_and_sort, Corner, ListCounts};
 use crate::input::GrayInput;
 use crate::plane::Plane;
+use crate::request::{Detection, Request, RunStats};
 use crate::roi::Roi;
 use crate::shared::submask::{CombineTable, SubMaskProfiles};
 use crate::Error;
@@ -63,7 +64,7 @@ impl ReferenceDetector {
 
     /// Corners of `input`, strongest first, at most `max_corners`.
     pub fn detect(&self, input: &GrayInput) -> Result<Vec<Corner>, Error> {
-        Ok(self.detect_with_thresholds(input)?.0)
+        Ok(self.detect_request(&Request::new(*input))?.corners)
     }
 
     /// [`detect`](Self::detect), and the edge thresholds the image was run with.
@@ -71,25 +72,27 @@ impl ReferenceDetector {
         &self,
         input: &GrayInput,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
-        let (corners, used, _) = self.detect_counted(input, None)?;
-        Ok((corners, used))
+        let d = self.detect_request(&Request::new(*input))?;
+        Ok((d.corners, d.thresholds))
     }
 
     /// [`detect`](Self::detect) within a region of interest of the image's
-    /// size (see [`crate::roi`]): no corner where it is 0.
+    /// size (see [`Request::within`]): no corner where it is 0.
     pub fn detect_masked(&self, input: &GrayInput, roi: &Roi) -> Result<Vec<Corner>, Error> {
-        Ok(self.detect_masked_with_thresholds(input, roi)?.0)
+        Ok(self
+            .detect_request(&Request::new(*input).within(roi))?
+            .corners)
     }
 
     /// [`detect_with_thresholds`](Self::detect_with_thresholds) within a
-    /// region of interest (see [`crate::roi`]).
+    /// region of interest.
     pub fn detect_masked_with_thresholds(
         &self,
         input: &GrayInput,
         roi: &Roi,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed), Error> {
-        let (corners, used, _) = self.detect_counted(input, Some(roi))?;
-        Ok((corners, used))
+        let d = self.detect_request(&Request::new(*input).within(roi))?;
+        Ok((d.corners, d.thresholds))
     }
 
     /// [`detect_with_thresholds`](Self::detect_with_thresholds) within a
@@ -100,15 +103,15 @@ impl ReferenceDetector {
         input: &GrayInput,
         roi: Option<&Roi>,
     ) -> Result<(Vec<Corner>, EdgeThresholdsUsed, ListCounts), Error> {
-        if input.width == 0 || input.height == 0 {
-            return Err(Error::EmptyImage {
-                width: input.width,
-                height: input.height,
-            });
-        }
-        if let Some(roi) = roi {
-            roi.check_size(input.width, input.height)?;
-        }
+        let d = self.detect_request(&Request::new(*input).within_if(roi))?;
+        Ok((d.corners, d.thresholds, d.counts))
+    }
+
+    /// The reference's one detect, in the stages' order. A timed request
+    /// gets no timings here (they time the GPU's stages).
+    pub fn detect_request(&self, request: &Request) -> Result<Detection, Error> {
+        request.check()?;
+        let (input, roi) = (request.image(), request.roi());
         let image = decode::decode(input);
         let (cornerness, types) = self.cornerness(&image);
         let (gradient, used) = self.gradient(&image);
@@ -139,7 +142,13 @@ impl ReferenceDetector {
             roi.retain_allowed(&mut corners);
         }
         let counts = crate::corner::keep_strongest(&mut corners, &self.config);
-        Ok((corners, used, counts))
+        Ok(Detection {
+            corners,
+            stats: RunStats::WHOLE,
+            thresholds: used,
+            counts,
+            timings: Vec::new(),
+        })
     }
 
     /// The gradient's noise level for the evidence floor, as the adaptive
