@@ -21,6 +21,22 @@
 //! might recognise (GIF, ICO, TGA, HDR, EXR, DDS, QOI, AVIF, …) is refused as
 //! an unsupported format rather than half-supported.
 
+/// Extensions of the files a folder's listing picks (by the CLI, the
+/// Python package's and the Dask example's), compared case-insensitively.
+/// A file named on its own is read whatever its name: the format comes
+/// from the content.
+pub const IMAGE_EXTENSIONS: [&str; 11] = [
+    "png", "jpg", "jpeg", "tif", "tiff", "bmp", "pgm", "ppm", "pnm", "pbm", "webp",
+];
+
+/// The pixel limit front ends read files with unless told otherwise (the
+/// CLI's `--max-pixels`, Python's `imread`): about a 22 000 × 22 000 image.
+pub const DEFAULT_MAX_PIXELS: u64 = 500_000_000;
+
+/// The suffix of the CLI's overlay images, which folder listings skip so
+/// that a rerun into the input folder does not read its own overlays.
+pub const OVERLAY_SUFFIX: &str = ".overlay.png";
+
 use std::fmt;
 use std::fs::{self, File};
 use std::io::{self, BufRead, BufReader, Cursor, Seek};

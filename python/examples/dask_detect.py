@@ -48,14 +48,6 @@ import threading
 import time
 from typing import Any, Dict, Iterator, List, Optional, Tuple
 
-#: Extensions picked from folders, as the CLI's (compared case-insensitively),
-#: plus numpy's own format.
-IMAGE_EXTENSIONS = (
-    "png", "jpg", "jpeg", "tif", "tiff", "bmp", "pgm", "ppm", "pnm", "pbm", "webp", "npy",
-)  # fmt: skip
-OVERLAY_SUFFIX = ".overlay.png"
-#: The CLI's --max-pixels default.
-DEFAULT_MAX_PIXELS = 500_000_000
 PLUGIN_NAME = "optcorner-detector"
 
 
@@ -64,10 +56,16 @@ PLUGIN_NAME = "optcorner-detector"
 
 
 def is_image_name(name: str) -> bool:
+    """Whether a folder's listing picks the file: the CLI's extensions
+    (`optcorner.IMAGE_EXTENSIONS`), and numpy's own, but not the CLI's
+    overlays."""
+    import optcorner
+
     lower = name.lower()
-    if lower.endswith(OVERLAY_SUFFIX):
+    if lower.endswith(optcorner.OVERLAY_SUFFIX):
         return False
-    return os.path.splitext(lower)[1].lstrip(".") in IMAGE_EXTENSIONS
+    extension = os.path.splitext(lower)[1].lstrip(".")
+    return extension in optcorner.IMAGE_EXTENSIONS or extension == "npy"
 
 
 def walk(folder: str, recursive: bool) -> Iterator[str]:
@@ -401,9 +399,9 @@ def parse_args(argv: Optional[List[str]]) -> argparse.Namespace:
     p.add_argument(
         "--max-pixels",
         type=int,
-        default=DEFAULT_MAX_PIXELS,
+        default=optcorner.DEFAULT_MAX_PIXELS,
         metavar="N",
-        help=f"refuse images with more pixels, from the header [{DEFAULT_MAX_PIXELS}]",
+        help=f"refuse images with more pixels, from the header [{optcorner.DEFAULT_MAX_PIXELS}]",
     )
     p.add_argument("-q", "--quiet", action="store_true", help="print only errors on stderr")
     args = p.parse_args(argv)

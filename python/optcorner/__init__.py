@@ -44,7 +44,9 @@ from ._optcorner import NoAdapterError
 __all__ = [
     "CORNER_DTYPE",
     "CORNER_TYPES",
+    "IMAGE_EXTENSIONS",
     "KNOBS",
+    "OVERLAY_SUFFIX",
     "Detector",
     "NoAdapterError",
     "detect",
@@ -58,10 +60,15 @@ __all__ = [
 __version__: str = _optcorner.__version__
 
 #: `imread`'s default pixel limit: the CLI's ``--max-pixels`` default.
-DEFAULT_MAX_PIXELS = 500_000_000
+DEFAULT_MAX_PIXELS: int = _optcorner.DEFAULT_MAX_PIXELS
 
 #: The keyword knobs, in the CLI's order.
 KNOBS: Tuple[str, ...] = tuple(_optcorner.KNOBS)
+
+#: The extensions the CLI picks from folders (lower case; compare
+#: case-insensitively), and the suffix of its overlays, which it skips.
+IMAGE_EXTENSIONS: Tuple[str, ...] = tuple(_optcorner.IMAGE_EXTENSIONS)
+OVERLAY_SUFFIX: str = _optcorner.OVERLAY_SUFFIX
 
 
 def parse_knob(name: str, text: str) -> Any:

@@ -16,6 +16,10 @@ DEFAULT_MAX_PIXELS: int
 KNOBS: Tuple[str, ...]
 #: Corner type number (the ``type`` field) -> name ("quadrant-I", ...).
 CORNER_TYPES: Dict[int, str]
+#: The extensions the CLI picks from folders (lower case; compare
+#: case-insensitively), and the suffix of its overlays, which it skips.
+IMAGE_EXTENSIONS: Tuple[str, ...]
+OVERLAY_SUFFIX: str
 #: x, y, response (float32), type (int32), opening_angle, bisector (float32,
 #: NaN where absent).
 CORNER_DTYPE: np.dtype[np.void]

@@ -748,6 +748,9 @@ fn _optcorner(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("KNOB_TABLE", knob_table())?;
     m.add("KNOB_HELP", knob_help())?;
     m.add("CORNER_TYPES", corner_types())?;
+    m.add("IMAGE_EXTENSIONS", optcorner::image_file::IMAGE_EXTENSIONS.to_vec())?;
+    m.add("OVERLAY_SUFFIX", optcorner::image_file::OVERLAY_SUFFIX)?;
+    m.add("DEFAULT_MAX_PIXELS", optcorner::image_file::DEFAULT_MAX_PIXELS)?;
     m.add("RECORD_BYTES", RECORD_BYTES)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

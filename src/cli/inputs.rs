@@ -20,14 +20,7 @@ use std::fs;
 use std::io::{self, BufRead};
 use std::path::{Path, PathBuf};
 
-/// Extensions picked from directories, compared case-insensitively.
-pub const IMAGE_EXTENSIONS: [&str; 11] = [
-    "png", "jpg", "jpeg", "tif", "tiff", "bmp", "pgm", "ppm", "pnm", "pbm", "webp",
-];
-
-/// The suffix of overlay images, which directory listings skip so that a
-/// rerun into the input folder does not read its own overlays.
-pub const OVERLAY_SUFFIX: &str = ".overlay.png";
+pub use optcorner::image_file::{IMAGE_EXTENSIONS, OVERLAY_SUFFIX};
 
 #[derive(Debug, Clone)]
 pub struct Input {

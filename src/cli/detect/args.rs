@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 use crate::cli::output::Format;
 use crate::cli::params::ParamArgs;
 
-pub const DEFAULT_MAX_PIXELS: u64 = 500_000_000;
+pub use optcorner::image_file::DEFAULT_MAX_PIXELS;
 /// The most `--jobs` threads.
 const MAX_JOBS: u64 = 1024;
 
