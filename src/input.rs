@@ -90,6 +90,31 @@ impl AsGrayInput for GrayInput<'_> {
     }
 }
 
+impl GrayInput<'_> {
+    /// The pixels of columns `x0..x1` and rows `y0..y1`, copied at their
+    /// depth (a tile's). The rectangle must lie within the image.
+    pub fn crop(&self, x0: u32, y0: u32, x1: u32, y1: u32) -> Gray {
+        fn part<P: image::Primitive>(
+            p: &[P],
+            stride: u32,
+            x0: u32,
+            y0: u32,
+            w: u32,
+            h: u32,
+        ) -> ImageBuffer<Luma<P>, Vec<P>> {
+            ImageBuffer::from_fn(w, h, |x, y| {
+                Luma([p[((y0 + y) as usize) * (stride as usize) + (x0 + x) as usize]])
+            })
+        }
+        let (w, h, stride) = (x1 - x0, y1 - y0, self.width);
+        match self.pixels {
+            Pixels::U8(p) => Gray::U8(part(p, stride, x0, y0, w, h)),
+            Pixels::U16(p) => Gray::U16(part(p, stride, x0, y0, w, h)),
+            Pixels::F32(p) => Gray::F32(part(p, stride, x0, y0, w, h)),
+        }
+    }
+}
+
 /// An owned grayscale image at its source's depth: what the library's
 /// decoder ([`crate::image_file`]) returns, the CLI runs and the Python binding
 /// hands over, one type for all three.
@@ -153,5 +178,27 @@ impl From<ImageBuffer<Luma<u16>, Vec<u16>>> for Gray {
 impl From<ImageBuffer<Luma<f32>, Vec<f32>>> for Gray {
     fn from(image: ImageBuffer<Luma<f32>, Vec<f32>>) -> Gray {
         Gray::F32(image)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_crop_copies_the_rectangle_at_the_image_depth() {
+        let wide =
+            ImageBuffer::<Luma<u16>, Vec<u16>>::from_fn(7, 5, |x, y| Luma([(1000 * y + x) as u16]));
+        let Gray::U16(part) = wide.as_gray_input().crop(2, 1, 6, 4) else {
+            panic!("a u16 image crops to u16");
+        };
+        assert_eq!(part.dimensions(), (4, 3));
+        for (x, y, p) in part.enumerate_pixels() {
+            assert_eq!(p.0[0], (1000 * (y + 1) + x + 2) as u16, "({x}, {y})");
+        }
+        let flat = ImageBuffer::<Luma<f32>, Vec<f32>>::from_pixel(3, 3, Luma([0.5]));
+        assert!(
+            matches!(flat.as_gray_input().crop(0, 0, 3, 1), Gray::F32(p) if p.dimensions() == (3, 1))
+        );
     }
 }

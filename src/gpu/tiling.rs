@@ -31,7 +31,7 @@ use super::resources::{largest_buffer, too_large};
 use super::stages::Stage;
 use crate::config::EdgeThresholdsUsed;
 use crate::corner::{merge_and_sort, Corner};
-use crate::input::{GrayInput, Pixels};
+use crate::input::{AsGrayInput, GrayInput};
 use crate::request::RunStats;
 use crate::roi::Roi;
 use crate::Error;
@@ -88,13 +88,6 @@ impl Rect {
     }
 }
 
-/// A rectangle of an image's pixels, copied out row by row.
-enum OwnedPixels {
-    U8(Vec<u8>),
-    U16(Vec<u16>),
-    F32(Vec<f32>),
-}
-
 /// The rectangle `r` of a row-major `width`-wide plane, row by row.
 fn rows<T: Copy>(p: &[T], width: u32, r: &Rect) -> Vec<T> {
     let mut out = Vec::with_capacity((r.width() * r.height()) as usize);
@@ -108,24 +101,6 @@ fn rows<T: Copy>(p: &[T], width: u32, r: &Rect) -> Vec<T> {
 /// The part of a region of interest over the rectangle `r`.
 fn crop_roi(roi: Option<&Roi<'_>>, r: &Rect) -> Option<Vec<u8>> {
     roi.map(|m| rows(m.data(), m.width(), r))
-}
-
-impl OwnedPixels {
-    fn crop(input: &GrayInput<'_>, r: &Rect) -> OwnedPixels {
-        match input.pixels {
-            Pixels::U8(p) => OwnedPixels::U8(rows(p, input.width, r)),
-            Pixels::U16(p) => OwnedPixels::U16(rows(p, input.width, r)),
-            Pixels::F32(p) => OwnedPixels::F32(rows(p, input.width, r)),
-        }
-    }
-
-    fn pixels(&self) -> Pixels<'_> {
-        match self {
-            OwnedPixels::U8(p) => Pixels::U8(p),
-            OwnedPixels::U16(p) => Pixels::U16(p),
-            OwnedPixels::F32(p) => Pixels::F32(p),
-        }
-    }
 }
 
 /// The edge classes of the whole image, a byte a pixel.
@@ -217,7 +192,7 @@ impl GpuDetector {
         for core in &cores {
             let region = core.grown(apron, width, height);
             let at = region.placement(core, width, height);
-            let pixels = OwnedPixels::crop(input, &region);
+            let pixels = input.crop(region.x0, region.y0, region.x1, region.y1);
             let edges = plane.as_ref().map(|p| p.read(&region));
             let region_roi = crop_roi(roi, &region);
             {
@@ -225,7 +200,7 @@ impl GpuDetector {
                 self.upload(
                     s,
                     &at,
-                    pixels.pixels(),
+                    pixels.as_gray_input().pixels,
                     input.scale(),
                     region_roi.as_deref(),
                     Selection::All,
@@ -285,9 +260,16 @@ impl GpuDetector {
         for core in cores {
             let region = core.grown(apron, width, height);
             let at = region.placement(core, width, height);
-            let pixels = OwnedPixels::crop(input, &region);
+            let pixels = input.crop(region.x0, region.y0, region.x1, region.y1);
             let s = &*self.resources(region.width(), region.height())?;
-            self.upload(s, &at, pixels.pixels(), input.scale(), None, Selection::All);
+            self.upload(
+                s,
+                &at,
+                pixels.as_gray_input().pixels,
+                input.scale(),
+                None,
+                Selection::All,
+            );
             let mut rec = Recorder::new(&self.context, false);
             self.record_where(&mut rec, s, &at, |s| {
                 !s.after(Stage::GradientHistogram) && s != Stage::ReduceMax
@@ -323,14 +305,14 @@ impl GpuDetector {
         for core in cores {
             let region = core.grown(apron, width, height);
             let at = region.placement(core, width, height);
-            let pixels = OwnedPixels::crop(input, &region);
+            let pixels = input.crop(region.x0, region.y0, region.x1, region.y1);
             let region_roi = crop_roi(roi, &region);
             let (tile_maximum, classes) = {
                 let s = &*self.resources(region.width(), region.height())?;
                 self.upload(
                     s,
                     &at,
-                    pixels.pixels(),
+                    pixels.as_gray_input().pixels,
                     input.scale(),
                     region_roi.as_deref(),
                     Selection::All,
