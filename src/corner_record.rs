@@ -1,10 +1,59 @@
-//! A corner and a list's counts as every output writes them: the CLI's
-//! JSON, JSON lines and CSV, and the browser package's objects. One list
-//! of fields, so they all carry the same ones by the same names.
+//! A corner, a list's counts and an image's record as every output writes
+//! them: the CLI's JSON, JSON lines and CSV, the Python package's records
+//! (and the Dask example's rows), and the browser package's objects. One
+//! list of fields, so they all carry the same ones by the same names.
 
 use serde::Serialize;
 
-use crate::{Corner, DetectorConfig, ListCounts};
+use crate::{Corner, DetectorConfig, EdgeThresholdsUsed, ListCounts};
+
+/// One image's result: the CLI's JSON object and JSON-lines line.
+#[derive(Serialize)]
+pub struct ImageOut<'a> {
+    pub image: &'a str,
+    /// Displayed size: after the EXIF orientation.
+    pub width: u32,
+    pub height: u32,
+    /// The EXIF orientation applied before detection (1: none; 6: the
+    /// stored pixels were turned 90° clockwise, …). Corners are in the
+    /// displayed orientation.
+    pub orientation: u8,
+    pub corners: Vec<CornerOut>,
+    /// How many corners passed and what ended the list.
+    pub counts: CountsOut,
+    pub parameters: &'a Parameters,
+}
+
+/// Each output's `"parameters"`: the configuration's JSON form (the knob
+/// table's names; the CLI's `--config` reads it back), and for one image's
+/// output the Canny thresholds it ran with, so that `--canny-low L
+/// --canny-high H` repeats that run.
+#[derive(Serialize, Debug, Clone)]
+pub struct Parameters {
+    #[serde(flatten)]
+    pub config: DetectorConfig,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub canny_thresholds_used: Option<EdgeThresholdsUsed>,
+}
+
+impl Parameters {
+    /// These parameters with the thresholds one image ran with.
+    pub fn with_thresholds(&self, used: &EdgeThresholdsUsed) -> Parameters {
+        Parameters {
+            config: self.config,
+            canny_thresholds_used: Some(*used),
+        }
+    }
+}
+
+impl From<&DetectorConfig> for Parameters {
+    fn from(config: &DetectorConfig) -> Self {
+        Parameters {
+            config: *config,
+            canny_thresholds_used: None,
+        }
+    }
+}
 
 /// An image's `"counts"`: how long the list was before each of its last
 /// cuts (see [`ListCounts`]), the relative threshold the run used (which

@@ -252,22 +252,10 @@ def decode(path: str, data: bytes, max_pixels: int) -> Tuple[Any, int]:
         raise ImageError(str(e)) from None
 
 
-def _f32(value: Any) -> Optional[float]:
-    """An f32 as the CLI writes it: the shortest decimal that reads back to
-    the same f32 (None where not finite)."""
-    import numpy as np
-
-    v = np.float32(value)
-    if not np.isfinite(v):
-        return None
-    return float(str(v))
-
-
 def detect_one(path: str, shown: str, max_pixels: int) -> Dict[str, Any]:
-    """One image's row (or its error row). Runs on a worker."""
+    """One image's row (or its error row): the CLI's record, from the
+    package (`Detector.detect_record`). Runs on a worker."""
     from distributed import get_worker
-
-    import optcorner
 
     plugin = get_worker().plugins[PLUGIN_NAME]
     try:
@@ -276,7 +264,7 @@ def detect_one(path: str, shown: str, max_pixels: int) -> Dict[str, Any]:
         if detector is None:
             raise ImageError(str(why_not))
         try:
-            corners, info = detector.detect_with_info(pixels)
+            row = detector.detect_record(pixels, shown, orientation=orientation)
         except (TypeError, ValueError) as e:  # the image itself (a 4-D .npy, say)
             raise ImageError(f"cannot detect: {e}") from None
         except Exception as e:  # the detector failed (a lost GPU): rebuild it next time
@@ -285,29 +273,7 @@ def detect_one(path: str, shown: str, max_pixels: int) -> Dict[str, Any]:
     except ImageError as e:
         return {"image": shown, "error": str(e)}
     plugin.count_image()
-
-    parameters = detector.config
-    parameters["canny_thresholds_used"] = info["canny_thresholds_used"]
-    return {
-        "image": shown,
-        "width": int(pixels.shape[1]),
-        "height": int(pixels.shape[0]),
-        "orientation": orientation,
-        "corners": [
-            {
-                "x": _f32(c["x"]),
-                "y": _f32(c["y"]),
-                "response": _f32(c["response"]),
-                "type": int(c["type"]),
-                "type_name": optcorner.CORNER_TYPES[int(c["type"])],
-                "opening_angle": _f32(c["opening_angle"]),
-                "bisector": _f32(c["bisector"]),
-            }
-            for c in corners
-        ],
-        "counts": info["counts"],
-        "parameters": parameters,
-    }
+    return row
 
 
 def worker_status(dask_worker: Any) -> Dict[str, Any]:

@@ -335,6 +335,18 @@ class Detector:
             records, used, counts = self._raw.detect_counted(array, _as_mask(mask, array))
         return records.view(CORNER_DTYPE), {"canny_thresholds_used": used, "counts": counts}
 
+    def detect_record(
+        self, image: Any, name: str, *, orientation: int = 1, mask: Any = None
+    ) -> Dict[str, Any]:
+        """The record ``optcorner detect`` writes for this image, as a dict
+        (its ``--format jsonl`` line, parsed): ``name`` as its ``"image"``,
+        the size, ``orientation`` (the EXIF orientation applied before, 1:
+        none), the corners with the CLI's fields and numbers, ``counts`` and
+        ``parameters`` (the configuration and the Canny thresholds used)."""
+        array = _as_image(image)
+        roi = None if mask is None else _as_mask(mask, array)
+        return json.loads(self._raw.detect_record(array, name, orientation, roi))
+
     def detect_many(self, images: Iterable[Any]) -> List[np.ndarray]:
         """`detect` for each image, with this one detector (no rebuild) and
         the GIL released for the whole batch. The first bad image raises,

@@ -150,6 +150,10 @@ class Detector:
         self, image: ImageLike, mask: Optional[MaskLike] = None
     ) -> Tuple[npt.NDArray[np.void], Info]:
         """`detect`, and the thresholds it ran with and the counts of its list's last cuts."""
+    def detect_record(
+        self, image: ImageLike, name: str, *, orientation: int = 1, mask: Optional[MaskLike] = None
+    ) -> Dict[str, Any]:
+        """The record ``optcorner detect`` writes for this image (its JSON line, parsed)."""
     def detect_many(self, images: Iterable[ImageLike]) -> List[npt.NDArray[np.void]]:
         """`detect` of each image, one detector, the GIL released throughout."""
 

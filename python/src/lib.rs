@@ -590,6 +590,38 @@ impl RawDetector {
         ))
     }
 
+    /// The CLI's JSON record of one image (its `--format jsonl` line,
+    /// without the newline): `name` as its `"image"`, `orientation` as the
+    /// EXIF orientation applied before (1: none).
+    #[pyo3(signature = (image, name, orientation=1, mask=None))]
+    fn detect_record(
+        &self,
+        py: Python<'_>,
+        image: &Bound<'_, PyAny>,
+        name: &str,
+        orientation: u8,
+        mask: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<String> {
+        use optcorner::corner_record::{CornerOut, CountsOut, ImageOut, Parameters};
+        let image = image_from_any(image)?;
+        let roi = mask.map(OwnedRoi::from_any).transpose()?;
+        let detector = &self.detector;
+        let (corners, used, counts) =
+            py.detach(|| guarded(|| detect_within(detector, &image, roi.as_ref())))?;
+        let config = detector.config();
+        let gray = image.as_gray_input();
+        let record = ImageOut {
+            image: name,
+            width: gray.width,
+            height: gray.height,
+            orientation,
+            corners: corners.iter().map(CornerOut::from).collect(),
+            counts: CountsOut::new(&counts, config),
+            parameters: &Parameters::from(config).with_thresholds(&used),
+        };
+        serde_json::to_string(&record).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+    }
+
     /// [`detect`](Self::detect), and the seconds spent in the library's
     /// `detect_with_thresholds` alone (for the overhead benchmark,
     /// bench/speed_python.py).

@@ -202,3 +202,17 @@ def test_imread_gives_the_clis_corners(tmp_path, backend, kind):
     again = optcorner.imdecode(path.read_bytes())
     assert again.dtype == pixels.dtype and np.array_equal(again, pixels)
 
+
+
+@pytest.mark.parametrize("kind", ["grey8", "grey16"])
+def test_detect_record_is_the_clis_record(tmp_path, backend, kind):
+    image = IMAGES[kind]()
+    path = tmp_path / f"{kind}.pnm"
+    write_pnm(path, image)
+    out = run_cli("detect", str(path), "--backend", backend, "--max-corners", "7")
+    assert out.returncode == 0, out.stderr
+    want = json.loads(out.stdout)
+    det = optcorner.Detector(backend, max_corners=7)
+    got = det.detect_record(image, str(path))
+    assert len(got["corners"]) == 7
+    assert got == want

@@ -6,11 +6,8 @@ use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-pub use optcorner::corner_record::{CornerOut, CountsOut, FieldValue, CORNER_FIELDS};
+pub use optcorner::corner_record::{CornerOut, CountsOut, FieldValue, ImageOut, CORNER_FIELDS};
 use optcorner::Corner;
-use serde::Serialize;
-
-use super::params::Parameters;
 
 /// What `--format` names: how each image's record is written.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -21,23 +18,6 @@ pub enum Format {
     Csv,
     /// One JSON line per image, on stdout or in one file.
     Jsonl,
-}
-
-/// One image's result: the JSON file's object and the JSON-lines line.
-#[derive(Serialize)]
-pub struct ImageOut<'a> {
-    pub image: &'a str,
-    /// Displayed size: after the EXIF orientation.
-    pub width: u32,
-    pub height: u32,
-    /// The EXIF orientation applied before detection (1: none; 6: the
-    /// stored pixels were turned 90° clockwise, …). Corners are in the
-    /// displayed orientation.
-    pub orientation: u8,
-    pub corners: Vec<CornerOut>,
-    /// How many corners passed and what ended the list.
-    pub counts: CountsOut,
-    pub parameters: &'a Parameters,
 }
 
 pub fn json_pretty(record: &ImageOut) -> Vec<u8> {

@@ -8,8 +8,7 @@ use std::path::PathBuf;
 
 use clap::{value_parser, Arg, ArgMatches, Command, ValueEnum};
 use optcorner::knobs::{self, Knob, KNOBS};
-use optcorner::{DetectorConfig, EdgeThresholdsUsed, Error, KnobValue};
-use serde::Serialize;
+use optcorner::{DetectorConfig, Error, KnobValue};
 
 /// `--preset`, `--config` and one flag per knob, in the table's order.
 #[derive(Debug, Clone, Default)]
@@ -207,33 +206,4 @@ fn blame(error: Error) -> ConfigError {
     }
 }
 
-/// Each output's `"parameters"`: the configuration's JSON form (the knob
-/// table's names; `--config` reads it back), and for one image's output
-/// the Canny thresholds it ran with, so that `--canny-low L --canny-high H`
-/// repeats that run.
-#[derive(Serialize, Debug, Clone)]
-pub struct Parameters {
-    #[serde(flatten)]
-    pub config: DetectorConfig,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub canny_thresholds_used: Option<EdgeThresholdsUsed>,
-}
-
-impl Parameters {
-    /// These parameters with the thresholds one image ran with.
-    pub fn with_thresholds(&self, used: &EdgeThresholdsUsed) -> Parameters {
-        Parameters {
-            config: self.config,
-            canny_thresholds_used: Some(*used),
-        }
-    }
-}
-
-impl From<&DetectorConfig> for Parameters {
-    fn from(config: &DetectorConfig) -> Self {
-        Parameters {
-            config: *config,
-            canny_thresholds_used: None,
-        }
-    }
-}
+pub use optcorner::corner_record::Parameters;
