@@ -5,7 +5,8 @@
 
 use serde::Serialize;
 
-use crate::{Corner, DetectorConfig, EdgeThresholdsUsed, ListCounts};
+use crate::config::{DetectorConfig, EdgeThresholdsUsed};
+use crate::corner::{Corner, ListCounts};
 
 /// One image's result: the CLI's JSON object and JSON-lines line.
 #[derive(Serialize)]

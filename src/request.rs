@@ -23,9 +23,9 @@
 
 use crate::config::EdgeThresholdsUsed;
 use crate::corner::{Corner, ListCounts};
+use crate::error::Error;
 use crate::input::{AsGrayInput, GrayInput};
 use crate::roi::Roi;
-use crate::Error;
 
 /// What one detect call asks for.
 #[derive(Clone, Copy, Debug)]
