@@ -97,20 +97,23 @@ impl GrayInput<'_> {
         fn part<P: image::Primitive>(
             p: &[P],
             stride: u32,
-            x0: u32,
-            y0: u32,
-            w: u32,
-            h: u32,
+            (x0, y0): (u32, u32),
+            (w, h): (u32, u32),
         ) -> ImageBuffer<Luma<P>, Vec<P>> {
-            ImageBuffer::from_fn(w, h, |x, y| {
-                Luma([p[((y0 + y) as usize) * (stride as usize) + (x0 + x) as usize]])
-            })
+            let mut part = ImageBuffer::new(w, h);
+            if w > 0 {
+                for (row, out) in part.chunks_exact_mut(w as usize).enumerate() {
+                    let start = (y0 as usize + row) * stride as usize + x0 as usize;
+                    out.copy_from_slice(&p[start..start + w as usize]);
+                }
+            }
+            part
         }
-        let (w, h, stride) = (x1 - x0, y1 - y0, self.width);
+        let (at, size) = ((x0, y0), (x1 - x0, y1 - y0));
         match self.pixels {
-            Pixels::U8(p) => Gray::U8(part(p, stride, x0, y0, w, h)),
-            Pixels::U16(p) => Gray::U16(part(p, stride, x0, y0, w, h)),
-            Pixels::F32(p) => Gray::F32(part(p, stride, x0, y0, w, h)),
+            Pixels::U8(p) => Gray::U8(part(p, self.width, at, size)),
+            Pixels::U16(p) => Gray::U16(part(p, self.width, at, size)),
+            Pixels::F32(p) => Gray::F32(part(p, self.width, at, size)),
         }
     }
 }

@@ -22,8 +22,8 @@ use pyo3::types::{PyBool, PyDict, PyString};
 use optcorner::image_file::{DecodeError, DecodeErrorKind};
 use optcorner::knobs::{KnobKind, KNOBS};
 use optcorner::{
-    AsGrayInput, Backend, Corner, CornerType, Detector, DetectorConfig, EdgeThresholdsUsed, Gray,
-    Knob, KnobValue, ListCounts, Roi,
+    AsGrayInput, Backend, Corner, CornerType, Detection, Detector, DetectorConfig,
+    EdgeThresholdsUsed, Gray, Knob, KnobValue, ListCounts, Request, Roi,
 };
 
 pyo3::create_exception!(
@@ -426,19 +426,6 @@ impl OwnedRoi {
     }
 }
 
-/// The detector's corners and thresholds for `image`, within `roi` if
-/// given, and how many corners each of the list's last cuts kept.
-fn detect_within(
-    detector: &Detector,
-    image: &Gray,
-    roi: Option<&OwnedRoi>,
-) -> Result<(Vec<Corner>, EdgeThresholdsUsed, ListCounts), optcorner::Error> {
-    match roi {
-        None => detector.detect_with_counts(&image.as_gray_input()),
-        Some(r) => detector.detect_masked_with_counts(&image.as_gray_input(), r.roi()?),
-    }
-}
-
 /// `detect_counted`'s result: the corners' records, the thresholds used and
 /// the counts of the list's last cuts.
 type CountedRecords<'py> = (
@@ -578,15 +565,11 @@ impl RawDetector {
         image: &Bound<'py, PyAny>,
         mask: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<CountedRecords<'py>> {
-        let image = image_from_any(image)?;
-        let roi = mask.map(OwnedRoi::from_any).transpose()?;
-        let detector = &self.detector;
-        let (corners, used, counts) =
-            py.detach(|| guarded(|| detect_within(detector, &image, roi.as_ref())))?;
+        let (_, found) = self.counted(py, image, mask)?;
         Ok((
-            records(py, &corners),
-            thresholds_dict(py, &used)?,
-            counts_dict(py, &counts, detector.config())?,
+            records(py, &found.corners),
+            thresholds_dict(py, &found.thresholds)?,
+            counts_dict(py, &found.counts, self.detector.config())?,
         ))
     }
 
@@ -603,21 +586,17 @@ impl RawDetector {
         mask: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<String> {
         use optcorner::corner_record::{CornerOut, CountsOut, ImageOut, Parameters};
-        let image = image_from_any(image)?;
-        let roi = mask.map(OwnedRoi::from_any).transpose()?;
-        let detector = &self.detector;
-        let (corners, used, counts) =
-            py.detach(|| guarded(|| detect_within(detector, &image, roi.as_ref())))?;
-        let config = detector.config();
+        let (image, found) = self.counted(py, image, mask)?;
+        let config = self.detector.config();
         let gray = image.as_gray_input();
         let record = ImageOut {
             image: name,
             width: gray.width,
             height: gray.height,
             orientation,
-            corners: corners.iter().map(CornerOut::from).collect(),
-            counts: CountsOut::new(&counts, config),
-            parameters: &Parameters::from(config).with_thresholds(&used),
+            corners: found.corners.iter().map(CornerOut::from).collect(),
+            counts: CountsOut::new(&found.counts, config),
+            parameters: &Parameters::from(config).with_thresholds(&found.thresholds),
         };
         serde_json::to_string(&record).map_err(|e| PyRuntimeError::new_err(e.to_string()))
     }
@@ -769,6 +748,28 @@ fn corner_types() -> Vec<(u32, &'static str)> {
         .collect()
 }
 
+impl RawDetector {
+    /// The image as the detector takes it, its corners within `mask` if
+    /// given, the thresholds used and the list's counts, the GIL released.
+    fn counted(
+        &self,
+        py: Python<'_>,
+        image: &Bound<'_, PyAny>,
+        mask: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<(Gray, Detection)> {
+        let image = image_from_any(image)?;
+        let roi = mask.map(OwnedRoi::from_any).transpose()?;
+        let detector = &self.detector;
+        let found = py.detach(|| {
+            guarded(|| {
+                let roi = roi.as_ref().map(OwnedRoi::roi).transpose()?;
+                detector.detect_request(&Request::of(&image).within_if(roi.as_ref()))
+            })
+        })?;
+        Ok((image, found))
+    }
+}
+
 #[pymodule]
 fn _optcorner(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<RawDetector>()?;
@@ -780,9 +781,15 @@ fn _optcorner(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("KNOB_TABLE", knob_table())?;
     m.add("KNOB_HELP", knob_help())?;
     m.add("CORNER_TYPES", corner_types())?;
-    m.add("IMAGE_EXTENSIONS", optcorner::image_file::IMAGE_EXTENSIONS.to_vec())?;
+    m.add(
+        "IMAGE_EXTENSIONS",
+        optcorner::image_file::IMAGE_EXTENSIONS.to_vec(),
+    )?;
     m.add("OVERLAY_SUFFIX", optcorner::image_file::OVERLAY_SUFFIX)?;
-    m.add("DEFAULT_MAX_PIXELS", optcorner::image_file::DEFAULT_MAX_PIXELS)?;
+    m.add(
+        "DEFAULT_MAX_PIXELS",
+        optcorner::image_file::DEFAULT_MAX_PIXELS,
+    )?;
     m.add("RECORD_BYTES", RECORD_BYTES)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -380,11 +380,14 @@ impl GpuDetector {
         roi: Option<&[u8]>,
         selection: Selection,
     ) {
-        let input = InputFormat::of(pixels, scale);
-        let bytes: &[u8] = match pixels {
-            Pixels::U8(p) => p,
-            Pixels::U16(p) => bytemuck::cast_slice(p),
-            Pixels::F32(p) => bytemuck::cast_slice(p),
+        let (format, bytes): (u32, &[u8]) = match pixels {
+            Pixels::U8(p) => (0, p),
+            Pixels::U16(p) => (1, bytemuck::cast_slice(p)),
+            Pixels::F32(p) => (2, bytemuck::cast_slice(p)),
+        };
+        let input = InputFormat {
+            format,
+            scale: scale as f32,
         };
         self.write_params(s, at, input, roi.is_some(), selection);
         let queue = &self.context.queue;

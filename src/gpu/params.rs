@@ -77,22 +77,6 @@ pub(super) struct InputFormat {
     pub scale: f32,
 }
 
-impl InputFormat {
-    /// How `pixels` are stored, with their factor to grey levels.
-    pub fn of(pixels: crate::input::Pixels, scale: f64) -> InputFormat {
-        use crate::input::Pixels;
-        let format = match pixels {
-            Pixels::U8(_) => 0,
-            Pixels::U16(_) => 1,
-            Pixels::F32(_) => 2,
-        };
-        InputFormat {
-            format,
-            scale: scale as f32,
-        }
-    }
-}
-
 /// `width` rounded up to a multiple of 4: the row length of the planes laid
 /// out four pixels to a vec4 (`padded_width` in `shaders/params.wgsl`).
 pub(super) fn padded_width(width: u32) -> u32 {
