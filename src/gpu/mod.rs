@@ -7,6 +7,7 @@ mod params;
 mod pipeline_cache;
 mod recorder;
 mod resources;
+mod run;
 pub mod shaders;
 mod snapshot;
 mod stages;

@@ -24,10 +24,10 @@
 //!
 //! [`DetectorConfig::reach`]: crate::DetectorConfig::reach
 
-use super::detector::{GpuDetector, Selection};
 use super::params::{InputFormat, Placement};
 use super::recorder::Recorder;
 use super::resources::{largest_buffer, too_large};
+use super::run::{Runner, Selection};
 use super::stages::Stage;
 use crate::config::EdgeThresholdsUsed;
 use crate::corner::{merge_and_sort, Corner};
@@ -138,266 +138,266 @@ impl ClassPlane {
     }
 }
 
-impl GpuDetector {
-    /// The core side of the tiles: `tile_size`, or the largest whose tile
-    /// with apron fits the adapter.
-    fn tile_core(&self, apron: u32) -> Result<u32, Error> {
-        if let Some(t) = self.config.tile_size {
-            return Ok(t);
-        }
-        let s = &self.context.summary;
-        let limit = s.max_storage_buffer_binding_size.min(s.max_buffer_size);
-        let bytes_a_pixel = largest_buffer(256, 256, self.config.nms_radius).div_ceil(256 * 256);
-        let mut core =
-            (((limit / bytes_a_pixel) as f64).sqrt() as u32).min(MAX_AUTO_CORE + 2 * apron);
-        core = core.saturating_sub(2 * apron);
-        while core > 16 {
-            let side = core + 2 * apron;
-            if too_large(&self.context, &self.config, side, side).is_none() {
-                return Ok(core);
-            }
-            core -= 16;
-        }
-        Err(Error::ImageTooLarge {
-            width: 0,
-            height: 0,
-            reason: format!(
-                "the adapter cannot bind even a small tile ({} bytes)",
-                largest_buffer(16 + 2 * apron, 16 + 2 * apron, self.config.nms_radius)
-            ),
-        })
+/// The core side of the tiles: `tile_size`, or the largest whose tile
+/// with apron fits the adapter.
+fn tile_core(runner: &Runner, apron: u32) -> Result<u32, Error> {
+    if let Some(t) = runner.config().tile_size {
+        return Ok(t);
     }
-
-    pub(super) async fn detect_tiled(
-        &self,
-        input: &GrayInput<'_>,
-        roi: Option<&Roi<'_>>,
-    ) -> Result<(Vec<Corner>, RunStats, EdgeThresholdsUsed), Error> {
-        let (width, height) = (input.width, input.height);
-        let apron = self.config.reach();
-        let side = self.tile_core(apron)?;
-        let mut cores = Vec::new();
-        for y0 in (0..height).step_by(side as usize) {
-            for x0 in (0..width).step_by(side as usize) {
-                let (x1, y1) = ((x0 + side).min(width), (y0 + side).min(height));
-                cores.push(Rect { x0, y0, x1, y1 });
-            }
+    let s = &runner.context().summary;
+    let limit = s.max_storage_buffer_binding_size.min(s.max_buffer_size);
+    let bytes_a_pixel = largest_buffer(256, 256, runner.config().nms_radius).div_ceil(256 * 256);
+    let mut core = (((limit / bytes_a_pixel) as f64).sqrt() as u32).min(MAX_AUTO_CORE + 2 * apron);
+    core = core.saturating_sub(2 * apron);
+    while core > 16 {
+        let side = core + 2 * apron;
+        if too_large(runner.context(), runner.config(), side, side).is_none() {
+            return Ok(core);
         }
-        let used = self.edge_thresholds_over(input, &cores, apron).await?;
-        let (maximum, mut plane) = self.classes_and_maximum(input, roi, &cores, apron).await?;
-        if let Some(plane) = plane.as_mut() {
-            self.tiled_hysteresis(plane, &cores, side).await?;
-        }
-        let mut corners = Vec::new();
-        for core in &cores {
-            let region = core.grown(apron, width, height);
-            let at = region.placement(core, width, height);
-            let pixels = input.crop(region.x0, region.y0, region.x1, region.y1);
-            let edges = plane.as_ref().map(|p| p.read(&region));
-            let region_roi = crop_roi(roi, &region);
-            {
-                let s = &*self.resources(region.width(), region.height())?;
-                self.upload(
-                    s,
-                    &at,
-                    pixels.as_gray_input().pixels,
-                    input.scale(),
-                    region_roi.as_deref(),
-                    Selection::All,
-                );
-                let queue = &self.context.queue;
-                if let Some(edges) = &edges {
-                    queue.write_buffer(&s.edges, 0, bytemuck::cast_slice(edges));
-                }
-                // The edges and the maximum are the whole image's: a tile
-                // runs the stages whose results are its own. The maximum is
-                // written once the stages that take one (reduce max, or the
-                // evidence) have run.
-                let mut rec = Recorder::new(&self.context, false);
-                self.record_where(&mut rec, s, &at, |s| {
-                    !s.after(Stage::ReduceMax) && !s.whole_image()
-                })
-                .await?;
-                rec.flush().await?;
-                queue.write_buffer(&s.maximum, 0, bytemuck::bytes_of(&maximum));
-                self.record_where(&mut rec, s, &at, |s| {
-                    s.after(Stage::ReduceMax) && !s.whole_image()
-                })
-                .await?;
-                corners.extend(self.read_results(&mut rec, s).await?.corners);
-            }
-        }
-        merge_and_sort(&mut corners);
-        if let Some(roi) = roi {
-            roi.retain_allowed(&mut corners);
-        }
-        let stats = RunStats {
-            tiles: cores.len(),
-            tile_core: Some(side),
-        };
-        Ok((corners, stats, used))
+        core -= 16;
     }
+    Err(Error::ImageTooLarge {
+        width: 0,
+        height: 0,
+        reason: format!(
+            "the adapter cannot bind even a small tile ({} bytes)",
+            largest_buffer(16 + 2 * apron, 16 + 2 * apron, runner.config().nms_radius)
+        ),
+    })
+}
 
-    /// Step 1: every core's edge classes (before hysteresis) into one plane,
-    /// where a gate reads them, and the score's maximum over all cores, as
-    /// `ordered` encodes it (reduce max, or the evidence stage, takes it).
-    /// Step 0: Canny's thresholds for the whole image, before any tile's
-    /// edges: every core's gradient goes into one histogram, which the rule
-    /// then reads once (the detector keeps both across resized resources).
-    async fn edge_thresholds_over(
-        &self,
-        input: &GrayInput<'_>,
-        cores: &[Rect],
-        apron: u32,
-    ) -> Result<EdgeThresholdsUsed, Error> {
-        let mut rec = Recorder::new(&self.context, false);
-        self.start_edge_statistics(&mut rec).await?;
-        rec.flush().await?;
-        if !Stage::EdgeThresholds.runs_with(&self.config) {
-            return self.read_thresholds().await;
+pub(super) async fn detect_tiled(
+    runner: &Runner,
+    input: &GrayInput<'_>,
+    roi: Option<&Roi<'_>>,
+) -> Result<(Vec<Corner>, RunStats, EdgeThresholdsUsed), Error> {
+    let (width, height) = (input.width, input.height);
+    let apron = runner.config().reach();
+    let side = tile_core(runner, apron)?;
+    let mut cores = Vec::new();
+    for y0 in (0..height).step_by(side as usize) {
+        for x0 in (0..width).step_by(side as usize) {
+            let (x1, y1) = ((x0 + side).min(width), (y0 + side).min(height));
+            cores.push(Rect { x0, y0, x1, y1 });
         }
-        let (width, height) = (input.width, input.height);
-        for core in cores {
-            let region = core.grown(apron, width, height);
-            let at = region.placement(core, width, height);
-            let pixels = input.crop(region.x0, region.y0, region.x1, region.y1);
-            let s = &*self.resources(region.width(), region.height())?;
-            self.upload(
+    }
+    let used = edge_thresholds_over(runner, input, &cores, apron).await?;
+    let (maximum, mut plane) = classes_and_maximum(runner, input, roi, &cores, apron).await?;
+    if let Some(plane) = plane.as_mut() {
+        tiled_hysteresis(runner, plane, &cores, side).await?;
+    }
+    let mut corners = Vec::new();
+    for core in &cores {
+        let region = core.grown(apron, width, height);
+        let at = region.placement(core, width, height);
+        let pixels = input.crop(region.x0, region.y0, region.x1, region.y1);
+        let edges = plane.as_ref().map(|p| p.read(&region));
+        let region_roi = crop_roi(roi, &region);
+        {
+            let s = &*runner.resources(region.width(), region.height())?;
+            runner.upload(
                 s,
                 &at,
                 pixels.as_gray_input().pixels,
                 input.scale(),
-                None,
+                region_roi.as_deref(),
                 Selection::All,
             );
-            let mut rec = Recorder::new(&self.context, false);
-            self.record_where(&mut rec, s, &at, |s| {
+            let queue = &runner.context().queue;
+            if let Some(edges) = &edges {
+                queue.write_buffer(&s.edges, 0, bytemuck::cast_slice(edges));
+            }
+            // The edges and the maximum are the whole image's: a tile
+            // runs the stages whose results are its own. The maximum is
+            // written once the stages that take one (reduce max, or the
+            // evidence) have run.
+            let mut rec = Recorder::new(runner.context(), false);
+            runner
+                .record_where(&mut rec, s, &at, |s| {
+                    !s.after(Stage::ReduceMax) && !s.whole_image()
+                })
+                .await?;
+            rec.flush().await?;
+            queue.write_buffer(&s.maximum, 0, bytemuck::bytes_of(&maximum));
+            runner
+                .record_where(&mut rec, s, &at, |s| {
+                    s.after(Stage::ReduceMax) && !s.whole_image()
+                })
+                .await?;
+            corners.extend(runner.read_results(&mut rec, s).await?.corners);
+        }
+    }
+    merge_and_sort(&mut corners);
+    if let Some(roi) = roi {
+        roi.retain_allowed(&mut corners);
+    }
+    let stats = RunStats {
+        tiles: cores.len(),
+        tile_core: Some(side),
+    };
+    Ok((corners, stats, used))
+}
+
+/// Step 1: every core's edge classes (before hysteresis) into one plane,
+/// where a gate reads them, and the score's maximum over all cores, as
+/// `ordered` encodes it (reduce max, or the evidence stage, takes it).
+/// Step 0: Canny's thresholds for the whole image, before any tile's
+/// edges: every core's gradient goes into one histogram, which the rule
+/// then reads once (the detector keeps both across resized resources).
+async fn edge_thresholds_over(
+    runner: &Runner,
+    input: &GrayInput<'_>,
+    cores: &[Rect],
+    apron: u32,
+) -> Result<EdgeThresholdsUsed, Error> {
+    let mut rec = Recorder::new(runner.context(), false);
+    runner.start_edge_statistics(&mut rec).await?;
+    rec.flush().await?;
+    if !Stage::EdgeThresholds.runs_with(runner.config()) {
+        return runner.read_thresholds().await;
+    }
+    let (width, height) = (input.width, input.height);
+    for core in cores {
+        let region = core.grown(apron, width, height);
+        let at = region.placement(core, width, height);
+        let pixels = input.crop(region.x0, region.y0, region.x1, region.y1);
+        let s = &*runner.resources(region.width(), region.height())?;
+        runner.upload(
+            s,
+            &at,
+            pixels.as_gray_input().pixels,
+            input.scale(),
+            None,
+            Selection::All,
+        );
+        let mut rec = Recorder::new(runner.context(), false);
+        runner
+            .record_where(&mut rec, s, &at, |s| {
                 !s.after(Stage::GradientHistogram) && s != Stage::ReduceMax
             })
             .await?;
-            rec.flush().await?;
-        }
-        {
-            let s = &*self.resources(16, 16)?;
-            let mut rec = Recorder::new(&self.context, false);
-            let at = Placement::whole(16, 16);
-            self.record_where(&mut rec, s, &at, |s| s == Stage::EdgeThresholds)
-                .await?;
-            rec.flush().await?;
-        }
-        self.read_thresholds().await
+        rec.flush().await?;
     }
+    {
+        let s = &*runner.resources(16, 16)?;
+        let mut rec = Recorder::new(runner.context(), false);
+        let at = Placement::whole(16, 16);
+        runner
+            .record_where(&mut rec, s, &at, |s| s == Stage::EdgeThresholds)
+            .await?;
+        rec.flush().await?;
+    }
+    runner.read_thresholds().await
+}
 
-    async fn classes_and_maximum(
-        &self,
-        input: &GrayInput<'_>,
-        roi: Option<&Roi<'_>>,
-        cores: &[Rect],
-        apron: u32,
-    ) -> Result<(u32, Option<ClassPlane>), Error> {
-        let (width, height) = (input.width, input.height);
-        let edges = Stage::CannyNms.runs_with(&self.config);
-        let mut plane = edges.then(|| ClassPlane {
-            width,
-            classes: vec![0; width as usize * height as usize],
-        });
-        let mut maximum = 0u32;
-        for core in cores {
-            let region = core.grown(apron, width, height);
-            let at = region.placement(core, width, height);
-            let pixels = input.crop(region.x0, region.y0, region.x1, region.y1);
-            let region_roi = crop_roi(roi, &region);
-            let (tile_maximum, classes) = {
-                let s = &*self.resources(region.width(), region.height())?;
-                self.upload(
-                    s,
-                    &at,
-                    pixels.as_gray_input().pixels,
-                    input.scale(),
-                    region_roi.as_deref(),
-                    Selection::All,
-                );
-                let mut rec = Recorder::new(&self.context, false);
-                self.record_where(&mut rec, s, &at, |s| {
+async fn classes_and_maximum(
+    runner: &Runner,
+    input: &GrayInput<'_>,
+    roi: Option<&Roi<'_>>,
+    cores: &[Rect],
+    apron: u32,
+) -> Result<(u32, Option<ClassPlane>), Error> {
+    let (width, height) = (input.width, input.height);
+    let edges = Stage::CannyNms.runs_with(runner.config());
+    let mut plane = edges.then(|| ClassPlane {
+        width,
+        classes: vec![0; width as usize * height as usize],
+    });
+    let mut maximum = 0u32;
+    for core in cores {
+        let region = core.grown(apron, width, height);
+        let at = region.placement(core, width, height);
+        let pixels = input.crop(region.x0, region.y0, region.x1, region.y1);
+        let region_roi = crop_roi(roi, &region);
+        let (tile_maximum, classes) = {
+            let s = &*runner.resources(region.width(), region.height())?;
+            runner.upload(
+                s,
+                &at,
+                pixels.as_gray_input().pixels,
+                input.scale(),
+                region_roi.as_deref(),
+                Selection::All,
+            );
+            let mut rec = Recorder::new(runner.context(), false);
+            runner
+                .record_where(&mut rec, s, &at, |s| {
                     !s.after(Stage::CannyNms)
                         && !matches!(s, Stage::GradientHistogram | Stage::EdgeThresholds)
                 })
                 .await?;
-                rec.flush().await?;
-                let m: Vec<u32> = self.context.read(&s.maximum, 0, 4).await?;
-                let pixels = region.width() as u64 * region.height() as u64;
-                let classes: Option<Vec<u32>> = if edges {
-                    Some(self.context.read(&s.edges, 0, pixels * 4).await?)
-                } else {
-                    None
-                };
-                (m[0], classes)
+            rec.flush().await?;
+            let m: Vec<u32> = runner.context().read(&s.maximum, 0, 4).await?;
+            let pixels = region.width() as u64 * region.height() as u64;
+            let classes: Option<Vec<u32>> = if edges {
+                Some(runner.context().read(&s.edges, 0, pixels * 4).await?)
+            } else {
+                None
             };
-            // The encoding preserves order, so the largest code is the maximum.
-            maximum = maximum.max(tile_maximum);
-            if let (Some(plane), Some(classes)) = (plane.as_mut(), classes) {
-                plane.write(&region, core, &classes);
-            }
+            (m[0], classes)
+        };
+        // The encoding preserves order, so the largest code is the maximum.
+        maximum = maximum.max(tile_maximum);
+        if let (Some(plane), Some(classes)) = (plane.as_mut(), classes) {
+            plane.write(&region, core, &classes);
         }
-        Ok((maximum, plane))
     }
+    Ok((maximum, plane))
+}
 
-    /// Step 2: hysteresis on each core with a one-pixel halo, again on the
-    /// neighbours of any core that changed, until none does.
-    async fn tiled_hysteresis(
-        &self,
-        plane: &mut ClassPlane,
-        cores: &[Rect],
-        side: u32,
-    ) -> Result<(), Error> {
-        let height = plane.classes.len() as u32 / plane.width.max(1);
-        let width = plane.width;
-        let columns = width.div_ceil(side) as usize;
-        let mut dirty = vec![true; cores.len()];
-        while dirty.iter().any(|&d| d) {
-            for i in 0..cores.len() {
-                if !std::mem::take(&mut dirty[i]) {
-                    continue;
-                }
-                let core = &cores[i];
-                let region = core.grown(1, width, height);
-                let at = region.placement(core, width, height);
-                let classes = plane.read(&region);
-                let after = {
-                    let s = &*self.resources(region.width(), region.height())?;
-                    let unused = InputFormat {
-                        format: 0,
-                        scale: 1.0,
-                    };
-                    self.write_params(s, &at, unused, false, Selection::All);
-                    self.context
-                        .queue
-                        .write_buffer(&s.edges, 0, bytemuck::cast_slice(&classes));
-                    let mut rec = Recorder::new(&self.context, false);
-                    self.hysteresis_to_fixed_point(&mut rec, s, &at).await?;
-                    self.context
-                        .read::<u32>(&s.edges, 0, classes.len() as u64 * 4)
-                        .await?
+/// Step 2: hysteresis on each core with a one-pixel halo, again on the
+/// neighbours of any core that changed, until none does.
+async fn tiled_hysteresis(
+    runner: &Runner,
+    plane: &mut ClassPlane,
+    cores: &[Rect],
+    side: u32,
+) -> Result<(), Error> {
+    let height = plane.classes.len() as u32 / plane.width.max(1);
+    let width = plane.width;
+    let columns = width.div_ceil(side) as usize;
+    let mut dirty = vec![true; cores.len()];
+    while dirty.iter().any(|&d| d) {
+        for i in 0..cores.len() {
+            if !std::mem::take(&mut dirty[i]) {
+                continue;
+            }
+            let core = &cores[i];
+            let region = core.grown(1, width, height);
+            let at = region.placement(core, width, height);
+            let classes = plane.read(&region);
+            let after = {
+                let s = &*runner.resources(region.width(), region.height())?;
+                let unused = InputFormat {
+                    format: 0,
+                    scale: 1.0,
                 };
-                if plane.write(&region, core, &after) {
-                    let (row, column) = ((i / columns) as i64, (i % columns) as i64);
-                    for dy in -1..=1 {
-                        for dx in -1..=1 {
-                            let (r, c) = (row + dy, column + dx);
-                            let rows = cores.len().div_ceil(columns) as i64;
-                            if (dx, dy) != (0, 0)
-                                && r >= 0
-                                && c >= 0
-                                && r < rows
-                                && c < columns as i64
-                            {
-                                dirty[(r as usize) * columns + c as usize] = true;
-                            }
+                runner.write_params(s, &at, unused, false, Selection::All);
+                runner
+                    .context()
+                    .queue
+                    .write_buffer(&s.edges, 0, bytemuck::cast_slice(&classes));
+                let mut rec = Recorder::new(runner.context(), false);
+                runner.hysteresis_to_fixed_point(&mut rec, s, &at).await?;
+                runner
+                    .context()
+                    .read::<u32>(&s.edges, 0, classes.len() as u64 * 4)
+                    .await?
+            };
+            if plane.write(&region, core, &after) {
+                let (row, column) = ((i / columns) as i64, (i % columns) as i64);
+                for dy in -1..=1 {
+                    for dx in -1..=1 {
+                        let (r, c) = (row + dy, column + dx);
+                        let rows = cores.len().div_ceil(columns) as i64;
+                        if (dx, dy) != (0, 0) && r >= 0 && c >= 0 && r < rows && c < columns as i64
+                        {
+                            dirty[(r as usize) * columns + c as usize] = true;
                         }
                     }
                 }
             }
         }
-        Ok(())
     }
+    Ok(())
 }
