@@ -41,6 +41,7 @@ pub mod config;
 pub mod corner;
 pub mod corner_record;
 pub mod error;
+pub mod folder;
 pub mod gpu;
 pub mod image_file;
 pub mod input;

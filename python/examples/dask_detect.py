@@ -6,9 +6,9 @@ worker, one task per image, one JSON line per image.
     python dask_detect.py photos/ --scheduler tcp://HOST:8786 --out corners.jsonl
     python dask_detect.py paths.txt --backend reference --max-corners 100
 
-INPUT is a folder (its image files in name order, as ``optcorner detect``
-picks them: png jpg jpeg tif tiff bmp pgm ppm pnm pbm webp, and here also
-npy; subfolders only with ``-r``) or a text file with one path or URI per
+INPUT is a folder (its image files as ``optcorner detect`` lists them,
+``optcorner.list_images``: png jpg jpeg tif tiff bmp pgm ppm pnm pbm webp
+in name order, and here also npy; subfolders only with ``-r``) or a text file with one path or URI per
 line (a folder listed there is expanded the same way; ``s3://``,
 ``https://`` and other URIs are read with fsspec, which Dask depends on, so
 the matching fsspec backend must be installed on the workers). Paths are
@@ -46,7 +46,7 @@ import sys
 import tempfile
 import threading
 import time
-from typing import Any, Dict, Iterator, List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 PLUGIN_NAME = "optcorner-detector"
 
@@ -55,31 +55,8 @@ PLUGIN_NAME = "optcorner-detector"
 # Inputs (on the client)
 
 
-def is_image_name(name: str) -> bool:
-    """Whether a folder's listing picks the file: the CLI's extensions
-    (`optcorner.IMAGE_EXTENSIONS`), and numpy's own, but not the CLI's
-    overlays."""
-    import optcorner
-
-    lower = name.lower()
-    if lower.endswith(optcorner.OVERLAY_SUFFIX):
-        return False
-    extension = os.path.splitext(lower)[1].lstrip(".")
-    return extension in optcorner.IMAGE_EXTENSIONS or extension == "npy"
-
-
-def walk(folder: str, recursive: bool) -> Iterator[str]:
-    """The folder's image files as the CLI lists them: entries sorted by
-    name, depth first; symlinked files followed, symlinked folders not."""
-    with os.scandir(folder) as it:
-        entries = sorted(it, key=lambda e: e.name)
-    for entry in entries:
-        path = os.path.join(folder, entry.name)
-        if entry.is_dir(follow_symlinks=False):
-            if recursive:
-                yield from walk(path, recursive)
-        elif entry.is_file() and is_image_name(entry.name):
-            yield path
+#: Besides the CLI's image files, folders give numpy's own.
+ALSO = ("npy",)
 
 
 def is_uri(path: str) -> bool:
@@ -88,6 +65,8 @@ def is_uri(path: str) -> bool:
 
 def expand(item: str, recursive: bool) -> List[str]:
     """A path (a folder: its image files) or URI, as the images to read."""
+    import optcorner
+
     if is_uri(item):
         import fsspec
 
@@ -99,10 +78,11 @@ def expand(item: str, recursive: bool) -> List[str]:
         else:
             found = [e["name"] for e in fs.ls(root, detail=True) if e.get("type") == "file"]
         protocol = item.split("://", 1)[0]
-        names = sorted(p for p in found if is_image_name(p.rsplit("/", 1)[-1]))
+        picked = (p for p in found if optcorner.is_image_name(p.rsplit("/", 1)[-1], also=ALSO))
+        names = sorted(picked)
         return [p if is_uri(p) else f"{protocol}://{p}" for p in names]
     if os.path.isdir(item):
-        return list(walk(item, recursive))
+        return optcorner.list_images(item, recursive=recursive, also=ALSO)
     return [item]
 
 

@@ -53,6 +53,8 @@ __all__ = [
     "good_features_to_track",
     "imdecode",
     "imread",
+    "is_image_name",
+    "list_images",
     "parse_knob",
     "to_cv",
 ]
@@ -122,6 +124,31 @@ def imread(
         raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR), name)
     array, orientation = _optcorner.imread(name, limit)
     return (array, orientation) if return_orientation else array
+
+
+def list_images(folder: Any, *, recursive: bool = False, also: Iterable[str] = ()) -> List[str]:
+    """The image files in ``folder`` as ``optcorner detect FOLDER`` lists
+    them: sorted by name, depth first, subfolders only with
+    ``recursive=True`` (symlinked files followed, symlinked folders not),
+    files picked by extension (`IMAGE_EXTENSIONS`, any case; ``also``: more
+    extensions, such as ``("npy",)``), the CLI's overlays left out. Raises
+    ``OSError`` (``FileNotFoundError``, ``NotADirectoryError``,
+    ``PermissionError`` ...) naming the folder that cannot be listed."""
+    found = _optcorner.list_images(os.fspath(folder), bool(recursive), _extensions(also))
+    return [os.fsdecode(p) for p in found]
+
+
+def is_image_name(name: str, *, also: Iterable[str] = ()) -> bool:
+    """Whether `list_images` picks a file so named (its extension, any case;
+    not an overlay): for listings the package does not make itself, such
+    as an object store's."""
+    return _optcorner.is_image_name(os.fsdecode(name), _extensions(also))
+
+
+def _extensions(also: Iterable[str]) -> List[str]:
+    if isinstance(also, str):
+        raise TypeError(f"also must be extensions such as ('npy',), not the str {also!r}")
+    return [str(e).lower().lstrip(".") for e in also]
 
 
 def imdecode(

@@ -19,6 +19,7 @@ use pyo3::exceptions::{PyOSError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyString};
 
+use optcorner::folder::{Entry, FolderWalk};
 use optcorner::image_file::{DecodeError, DecodeErrorKind};
 use optcorner::knobs::{KnobKind, KNOBS};
 use optcorner::{
@@ -695,14 +696,7 @@ fn read_error(shown: &str, e: DecodeError) -> PyErr {
     };
     match e.kind() {
         DecodeErrorKind::Read => match e.os_error() {
-            Some(errno) => {
-                let text = std::io::Error::from_raw_os_error(errno).to_string();
-                let strerror = text
-                    .strip_suffix(&format!(" (os error {errno})"))
-                    .unwrap_or(&text)
-                    .to_string();
-                PyOSError::new_err((errno, strerror, shown.to_string()))
-            }
+            Some(errno) => os_error(errno, shown),
             None => PyOSError::new_err(named(e.to_string())),
         },
         DecodeErrorKind::TooLarge {
@@ -714,6 +708,17 @@ fn read_error(shown: &str, e: DecodeError) -> PyErr {
         ))),
         DecodeErrorKind::Decode | DecodeErrorKind::Unsupported => value_error(named(e.to_string())),
     }
+}
+
+/// `OSError(errno, strerror, filename)`, which Python raises as the
+/// subclass for the errno (`FileNotFoundError`, `PermissionError`, ...).
+fn os_error(errno: i32, filename: &str) -> PyErr {
+    let text = std::io::Error::from_raw_os_error(errno).to_string();
+    let strerror = text
+        .strip_suffix(&format!(" (os error {errno})"))
+        .unwrap_or(&text)
+        .to_string();
+    PyOSError::new_err((errno, strerror, filename.to_string()))
 }
 
 /// Reads an image file as `optcorner detect` reads it: (the grey pixels,
@@ -738,6 +743,53 @@ fn imdecode<'py>(
         .detach(|| optcorner::image_file::read_bytes(&data, max_pixels, false))
         .map_err(|e| read_error("", e))?;
     Ok((gray_array(py, decoded.gray)?, decoded.orientation))
+}
+
+/// A folder's image files as `optcorner detect` lists them
+/// (`optcorner::folder`); an unreadable folder raises `OSError` naming it.
+#[pyfunction]
+fn list_images(
+    py: Python<'_>,
+    folder: PathBuf,
+    recursive: bool,
+    also: Vec<String>,
+) -> PyResult<Vec<PathBuf>> {
+    let also: Vec<&str> = also.iter().map(String::as_str).collect();
+    let walk = FolderWalk {
+        recursive,
+        skip: None,
+        also: &also,
+    };
+    let listing = py.detach(|| walk.list(&folder));
+    let mut images = Vec::with_capacity(listing.entries.len());
+    for entry in listing.entries {
+        match entry {
+            Entry::Image(path) => images.push(path),
+            Entry::Unreadable { folder, error } => return Err(folder_error(&folder, &error)),
+        }
+    }
+    Ok(images)
+}
+
+/// `picks` of [`FolderWalk`]: whether a folder listing takes a file so named.
+#[pyfunction]
+fn is_image_name(name: &str, also: Vec<String>) -> bool {
+    let also: Vec<&str> = also.iter().map(String::as_str).collect();
+    let walk = FolderWalk {
+        also: &also,
+        ..FolderWalk::default()
+    };
+    walk.picks(name.as_ref())
+}
+
+/// An unreadable folder as the `OSError` for its errno, the folder as its
+/// filename.
+fn folder_error(folder: &std::path::Path, error: &std::io::Error) -> PyErr {
+    let shown = folder.display().to_string();
+    match error.raw_os_error() {
+        Some(errno) => os_error(errno, &shown),
+        None => PyOSError::new_err(format!("{shown}: cannot list the folder: {error}")),
+    }
 }
 
 /// Number and name of each corner type, in number order.
@@ -776,6 +828,8 @@ fn _optcorner(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(parse_knob, m)?)?;
     m.add_function(wrap_pyfunction!(imread, m)?)?;
     m.add_function(wrap_pyfunction!(imdecode, m)?)?;
+    m.add_function(wrap_pyfunction!(list_images, m)?)?;
+    m.add_function(wrap_pyfunction!(is_image_name, m)?)?;
     m.add("NoAdapterError", m.py().get_type::<NoAdapterError>())?;
     m.add("KNOBS", KNOBS.iter().map(|k| k.name).collect::<Vec<_>>())?;
     m.add("KNOB_TABLE", knob_table())?;

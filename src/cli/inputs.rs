@@ -20,7 +20,7 @@ use std::fs;
 use std::io::{self, BufRead};
 use std::path::{Path, PathBuf};
 
-pub use optcorner::image_file::{IMAGE_EXTENSIONS, OVERLAY_SUFFIX};
+use optcorner::folder::{Entry, FolderWalk};
 
 #[derive(Debug, Clone)]
 pub struct Input {
@@ -68,11 +68,19 @@ pub fn expand(args: &[PathBuf], recursive: bool, skip_dir: Option<&Path>) -> io:
 fn add(path: &Path, recursive: bool, skip_dir: Option<&Path>, expanded: &mut Expanded) {
     let inputs = &mut expanded.inputs;
     if fs::metadata(path).is_ok_and(|m| m.is_dir()) {
-        let skipped = walk(path, path, recursive, skip_dir, inputs);
-        if skipped > 0 {
+        let walk = FolderWalk {
+            recursive,
+            skip: skip_dir,
+            also: &[],
+        };
+        let listing = walk.list(path);
+        for entry in listing.entries {
+            inputs.push(found_under(path, entry));
+        }
+        if listing.skipped_subfolders > 0 {
             expanded
                 .skipped_subdirectories
-                .push((path.to_path_buf(), skipped));
+                .push((path.to_path_buf(), listing.skipped_subfolders));
         }
     } else {
         let key = path
@@ -90,82 +98,33 @@ fn add(path: &Path, recursive: bool, skip_dir: Option<&Path>, expanded: &mut Exp
     }
 }
 
-/// Depth-first, entries sorted by name; symlinked files are followed,
-/// symlinked directories are not (no loops). Returns how many
-/// subdirectories were left out for want of `recursive` (not counting
-/// `skip_dir`).
-fn walk(
-    root: &Path,
-    dir: &Path,
-    recursive: bool,
-    skip_dir: Option<&Path>,
-    inputs: &mut Vec<Input>,
-) -> usize {
-    let entries = fs::read_dir(dir).and_then(|rd| rd.collect::<io::Result<Vec<_>>>());
-    let mut entries = match entries {
-        Ok(e) => e,
-        Err(e) => {
-            inputs.push(Input {
-                path: dir.to_path_buf(),
+/// A folder listing's entry as an input: its key is its path under `root`
+/// without the extension.
+fn found_under(root: &Path, entry: Entry) -> Input {
+    let path = match entry {
+        Entry::Image(path) => path,
+        Entry::Unreadable { folder, error } => {
+            return Input {
+                path: folder,
                 key: PathBuf::new(),
                 relative: PathBuf::new(),
-                problem: Some(format!("cannot list directory: {e}")),
-            });
-            return 0;
+                problem: Some(format!("cannot list directory: {error}")),
+            }
         }
     };
-    entries.sort_by_key(|e| e.file_name());
-    let mut skipped_subdirectories = 0;
-    for entry in entries {
-        let path = entry.path();
-        let Ok(file_type) = entry.file_type() else {
-            continue;
-        };
-        if file_type.is_dir() {
-            let is_out = skip_dir.is_some_and(|s| fs::canonicalize(&path).is_ok_and(|c| c == s));
-            if is_out {
-                continue;
-            }
-            if recursive {
-                walk(root, &path, recursive, skip_dir, inputs);
-            } else {
-                skipped_subdirectories += 1;
-            }
-            continue;
-        }
-        let is_file = file_type.is_file()
-            || (file_type.is_symlink() && fs::metadata(&path).is_ok_and(|m| m.is_file()));
-        if !is_file || !is_image_name(&entry.file_name()) {
-            continue;
-        }
-        let rel = path.strip_prefix(root).unwrap_or(&path);
-        let stem = rel.file_stem().map(PathBuf::from).unwrap_or_default();
-        let key = match rel.parent() {
-            Some(p) => p.join(stem),
-            None => stem,
-        };
-        let relative = rel.to_path_buf();
-        inputs.push(Input {
-            path,
-            key,
-            relative,
-            problem: None,
-        });
+    let rel = path.strip_prefix(root).unwrap_or(&path);
+    let stem = rel.file_stem().map(PathBuf::from).unwrap_or_default();
+    let key = match rel.parent() {
+        Some(p) => p.join(stem),
+        None => stem,
+    };
+    let relative = rel.to_path_buf();
+    Input {
+        path,
+        key,
+        relative,
+        problem: None,
     }
-    skipped_subdirectories
-}
-
-/// Whether a directory entry's name has an image extension (and is not one
-/// of our own overlays).
-pub fn is_image_name(name: &std::ffi::OsStr) -> bool {
-    let name = name.to_string_lossy().to_lowercase();
-    if name.ends_with(OVERLAY_SUFFIX) {
-        return false;
-    }
-    Path::new(&name)
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| IMAGE_EXTENSIONS.contains(&e))
 }
 
 /// The second and later inputs with the same key get `KEY-2`, `KEY-3`, …,
@@ -260,15 +219,5 @@ mod tests {
         let mut i = input("a/x");
         i.relative = PathBuf::from("a/x.v2.jpg");
         assert_eq!(mask_path(Path::new("m"), &i), PathBuf::from("m/a/x.v2.png"));
-    }
-
-    #[test]
-    fn image_names_by_extension_case_insensitive() {
-        assert!(is_image_name("a.PNG".as_ref()));
-        assert!(is_image_name("a.b.JpEg".as_ref()));
-        assert!(is_image_name("x.pbm".as_ref()));
-        assert!(!is_image_name("a.txt".as_ref()));
-        assert!(!is_image_name("png".as_ref()));
-        assert!(!is_image_name("a.overlay.png".as_ref()));
     }
 }

@@ -9,6 +9,7 @@ use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use optcorner::image_file::{IMAGE_EXTENSIONS, OVERLAY_SUFFIX};
 use optcorner::DetectorConfig;
 
 use super::args::DetectArgs;
@@ -227,7 +228,7 @@ fn task(
         Format::Jsonl => None,
     };
     let overlay = if args.overlay {
-        file(inputs::OVERLAY_SUFFIX)
+        file(OVERLAY_SUFFIX)
     } else {
         None
     };
@@ -269,7 +270,7 @@ fn nothing_found(args: &DetectArgs, skipped_subdirectories: bool) -> String {
     } else {
         folders.join(", ")
     };
-    let names = inputs::IMAGE_EXTENSIONS.map(|e| format!("*.{e}")).join(" ");
+    let names = IMAGE_EXTENSIONS.map(|e| format!("*.{e}")).join(" ");
     let deeper = if skipped_subdirectories {
         "; -r descends into subdirectories"
     } else {
@@ -278,7 +279,7 @@ fn nothing_found(args: &DetectArgs, skipped_subdirectories: bool) -> String {
     format!(
         "no image files found in {place} (a folder's files are picked by name: {names}, \
          any case, not *{}){deeper}",
-        inputs::OVERLAY_SUFFIX
+        OVERLAY_SUFFIX
     )
 }
 
