@@ -27,7 +27,7 @@
 use super::params::{InputFormat, Placement};
 use super::recorder::Recorder;
 use super::resources::{largest_buffer, too_large};
-use super::run::{Runner, Selection};
+use super::run::{Resources, Runner, Selection};
 use super::stages::Stage;
 use crate::config::EdgeThresholdsUsed;
 use crate::corner::{merge_and_sort, Corner};
@@ -166,6 +166,41 @@ fn tile_core(runner: &Runner, apron: u32) -> Result<u32, Error> {
     })
 }
 
+/// A tile's buffers, held, with its pixels and region of interest
+/// uploaded: its core grown by the apron, and where that lies in the image.
+struct Uploaded<'r> {
+    s: Resources<'r>,
+    region: Rect,
+    at: Placement,
+}
+
+/// Every phase's first step on a tile: the buffers for `core` grown by
+/// `apron`, its pixels and its crop of `roi` written.
+fn upload_tile<'r>(
+    runner: &'r Runner,
+    input: &GrayInput<'_>,
+    roi: Option<&Roi<'_>>,
+    core: &Rect,
+    apron: u32,
+) -> Result<Uploaded<'r>, Error> {
+    let (width, height) = (input.width, input.height);
+    let region = core.grown(apron, width, height);
+    let at = region.placement(core, width, height);
+    let pixels = input.crop(region.x0, region.y0, region.x1, region.y1);
+    let region_roi = crop_roi(roi, &region);
+    let s = runner.resources(region.width(), region.height())?;
+    let (pixels, scale) = (pixels.as_gray_input().pixels, input.scale());
+    runner.upload(
+        &s,
+        &at,
+        pixels,
+        scale,
+        region_roi.as_deref(),
+        Selection::All,
+    );
+    Ok(Uploaded { s, region, at })
+}
+
 pub(super) async fn detect_tiled(
     runner: &Runner,
     input: &GrayInput<'_>,
@@ -188,21 +223,10 @@ pub(super) async fn detect_tiled(
     }
     let mut corners = Vec::new();
     for core in &cores {
-        let region = core.grown(apron, width, height);
-        let at = region.placement(core, width, height);
-        let pixels = input.crop(region.x0, region.y0, region.x1, region.y1);
-        let edges = plane.as_ref().map(|p| p.read(&region));
-        let region_roi = crop_roi(roi, &region);
         {
-            let s = &*runner.resources(region.width(), region.height())?;
-            runner.upload(
-                s,
-                &at,
-                pixels.as_gray_input().pixels,
-                input.scale(),
-                region_roi.as_deref(),
-                Selection::All,
-            );
+            let Uploaded { s, region, at } = upload_tile(runner, input, roi, core, apron)?;
+            let s = &*s;
+            let edges = plane.as_ref().map(|p| p.read(&region));
             let queue = &runner.context().queue;
             if let Some(edges) = &edges {
                 queue.write_buffer(&s.edges, 0, bytemuck::cast_slice(edges));
@@ -256,20 +280,9 @@ async fn edge_thresholds_over(
     if !Stage::EdgeThresholds.runs_with(runner.config()) {
         return runner.read_thresholds().await;
     }
-    let (width, height) = (input.width, input.height);
     for core in cores {
-        let region = core.grown(apron, width, height);
-        let at = region.placement(core, width, height);
-        let pixels = input.crop(region.x0, region.y0, region.x1, region.y1);
-        let s = &*runner.resources(region.width(), region.height())?;
-        runner.upload(
-            s,
-            &at,
-            pixels.as_gray_input().pixels,
-            input.scale(),
-            None,
-            Selection::All,
-        );
+        let Uploaded { s, at, .. } = upload_tile(runner, input, None, core, apron)?;
+        let s = &*s;
         let mut rec = Recorder::new(runner.context(), false);
         runner
             .record_where(&mut rec, s, &at, |s| {
@@ -305,20 +318,10 @@ async fn classes_and_maximum(
     });
     let mut maximum = 0u32;
     for core in cores {
-        let region = core.grown(apron, width, height);
-        let at = region.placement(core, width, height);
-        let pixels = input.crop(region.x0, region.y0, region.x1, region.y1);
-        let region_roi = crop_roi(roi, &region);
+        let uploaded = upload_tile(runner, input, roi, core, apron)?;
+        let (region, at) = (uploaded.region, uploaded.at);
         let (tile_maximum, classes) = {
-            let s = &*runner.resources(region.width(), region.height())?;
-            runner.upload(
-                s,
-                &at,
-                pixels.as_gray_input().pixels,
-                input.scale(),
-                region_roi.as_deref(),
-                Selection::All,
-            );
+            let s = &*uploaded.s;
             let mut rec = Recorder::new(runner.context(), false);
             runner
                 .record_where(&mut rec, s, &at, |s| {
