@@ -72,6 +72,9 @@ LK = dict(
 FB_PX = 1.0
 CORRECT_PX = 2.0
 SPACING_PX = 10.0
+# A feature is in view when its truth stays this far inside the frame in
+# every frame: LK's window (21 px) whole on the picture.
+IN_VIEW_MARGIN_PX = 10.0
 
 
 def spaced(points: np.ndarray) -> int:
@@ -171,6 +174,18 @@ def track(images: List[np.ndarray], features: np.ndarray) -> Tuple[np.ndarray, n
         alive &= (status.ravel() == 1) & (status_back.ravel() == 1) & (fb <= FB_PX)
         points = np.where(alive[:, None, None], forward, points)
     return points.reshape(-1, 2), alive
+
+
+def in_view(truth: List[np.ndarray], features: np.ndarray, width: int, height: int) -> np.ndarray:
+    """Which features stay in view (IN_VIEW_MARGIN_PX inside the frame) in
+    every frame: the others leave the picture, where no detector's feature
+    can be tracked."""
+    inside = np.ones(len(features), bool)
+    m = IN_VIEW_MARGIN_PX
+    for h in truth:
+        p = apply(h, features) if len(features) else np.zeros((0, 2))
+        inside &= (p[:, 0] >= m) & (p[:, 0] < width - m) & (p[:, 1] >= m) & (p[:, 1] < height - m)
+    return inside
 
 
 def greedy_spacing(points: np.ndarray, distance: float, limit: int) -> np.ndarray:
@@ -275,6 +290,12 @@ def main() -> None:
         help="add optcorner's whole list (threshold_relative=0.01) spaced as OpenCV's minDistance "
         "spaces (a corner goes only where a kept, stronger one is closer than PX), first N",
     )
+    parser.add_argument(
+        "--in-view",
+        action="store_true",
+        help="also print, per detector and photo, the share of features that stay in view "
+        "and the share of those that track correctly",
+    )
     parser.add_argument("--json", help="write the per-sequence results here")
     args = parser.parse_args()
 
@@ -313,6 +334,7 @@ def main() -> None:
                     else np.zeros(0)
                 )
                 correct = alive & (error <= CORRECT_PX)
+                viewed = in_view(truth, features, images[0].shape[1], images[0].shape[0])
                 rows.append(
                     {
                         "photo": name,
@@ -322,6 +344,8 @@ def main() -> None:
                         "alive": int(alive.sum()),
                         "correct": int(correct.sum()),
                         "correct_spaced": spaced(features[correct]),
+                        "in_view": int(viewed.sum()),
+                        "correct_in_view": int((correct & viewed).sum()),
                         "correct_errors": error[correct].tolist(),
                         "detect_seconds": seconds,
                     }
@@ -336,6 +360,8 @@ def main() -> None:
         with open(args.json, "w") as f:
             json.dump({"split": args.split, "n": n, "frames": args.frames, "rows": rows}, f)
     print_tables(rows, [d for d, _ in table], [p for _, p in chosen], n, args)
+    if args.in_view:
+        print_in_view(rows, [d for d, _ in table], [p for _, p in chosen])
 
 
 def print_tables(rows, detector_names, photos, n, args) -> None:
@@ -390,6 +416,30 @@ def print_tables(rows, detector_names, photos, n, args) -> None:
                 else "; at least as many on every photo"
             )
         )
+
+
+def print_in_view(rows, detector_names, photos) -> None:
+    """Where the misses are: features that leave the picture, and those in
+    view that LK still loses."""
+    print(
+        f"\nEach cell: share of the features given that stay {IN_VIEW_MARGIN_PX:g} px inside "
+        "the frame in every frame / share of those that are correct tracks (pooled over the "
+        "photo's sequences).\n"
+    )
+    print("| detector | " + " | ".join(photos) + " | overall |")
+    print("|---|" + "---:|" * (len(photos) + 1))
+    for d in detector_names:
+        cells, shares = [], []
+        for p in photos:
+            selected = [r for r in rows if r["detector"] == d and r["photo"] == p]
+            given = sum(r["given"] for r in selected)
+            viewed = sum(r["in_view"] for r in selected)
+            correct = sum(r["correct_in_view"] for r in selected)
+            shares.append((viewed / max(given, 1), correct / max(viewed, 1)))
+            cells.append(f"{shares[-1][0]:.2f} / {shares[-1][1]:.2f}")
+        v = statistics.mean(a for a, _ in shares)
+        c = statistics.mean(b for _, b in shares)
+        print(f"| {d} | " + " | ".join(cells) + f" | {v:.2f} / {c:.3f} |")
 
 
 if __name__ == "__main__":
