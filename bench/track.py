@@ -424,7 +424,7 @@ def print_in_view(rows, detector_names, photos) -> None:
     print(
         f"\nEach cell: share of the features given that stay {IN_VIEW_MARGIN_PX:g} px inside "
         "the frame in every frame / share of those that are correct tracks (pooled over the "
-        "photo's sequences).\n"
+        "photo's sequences; overall: the mean of the photos' shares).\n"
     )
     print("| detector | " + " | ".join(photos) + " | overall |")
     print("|---|" + "---:|" * (len(photos) + 1))

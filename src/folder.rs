@@ -5,6 +5,9 @@
 //! ([`IMAGE_EXTENSIONS`], any case), never one of the CLI's overlays
 //! ([`OVERLAY_SUFFIX`]).
 //!
+//! [`IMAGE_EXTENSIONS`]: crate::image_file::IMAGE_EXTENSIONS
+//! [`OVERLAY_SUFFIX`]: crate::image_file::OVERLAY_SUFFIX
+//!
 //! ```
 //! use optcorner::folder::FolderWalk;
 //! let listing = FolderWalk::default().list("examples/data".as_ref());
@@ -16,7 +19,7 @@ use std::fs;
 use std::io;
 use std::path::{Path, PathBuf};
 
-pub use crate::image_file::{IMAGE_EXTENSIONS, OVERLAY_SUFFIX};
+use crate::image_file::{IMAGE_EXTENSIONS, OVERLAY_SUFFIX};
 
 /// How a folder is walked.
 #[derive(Clone, Copy, Debug, Default)]
@@ -26,8 +29,8 @@ pub struct FolderWalk<'a> {
     /// A folder never descended into nor counted, by its canonical path
     /// (the CLI's output folder).
     pub skip: Option<&'a Path>,
-    /// Extensions picked besides [`IMAGE_EXTENSIONS`], lower case (the
-    /// Dask example's `npy`).
+    /// Extensions picked besides [`IMAGE_EXTENSIONS`], any case (the Dask
+    /// example's `npy`).
     pub also: &'a [&'a str],
 }
 
@@ -79,7 +82,9 @@ impl FolderWalk<'_> {
         Path::new(&name)
             .extension()
             .and_then(|e| e.to_str())
-            .is_some_and(|e| IMAGE_EXTENSIONS.contains(&e) || self.also.contains(&e))
+            .is_some_and(|e| {
+                IMAGE_EXTENSIONS.contains(&e) || self.also.iter().any(|a| a.eq_ignore_ascii_case(e))
+            })
     }
 
     fn walk(&self, folder: &Path, listing: &mut Listing) {
@@ -136,10 +141,11 @@ mod tests {
         assert!(!walk.picks("a.overlay.png".as_ref()));
         assert!(!walk.picks("a.npy".as_ref()));
         let npy = FolderWalk {
-            also: &["npy"],
+            also: &["NPY"],
             ..walk
         };
-        assert!(npy.picks("a.NPY".as_ref()));
+        assert!(npy.picks("a.npy".as_ref()));
+        assert!(!npy.picks("a.npz".as_ref()));
     }
 
     #[test]
@@ -158,23 +164,43 @@ mod tests {
         ] {
             fs::write(root.join(name), b"").unwrap();
         }
+        // A symlinked file is listed, a dangling link and a symlinked
+        // folder are not.
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::symlink;
+            symlink(root.join("z.png"), root.join("s.png")).unwrap();
+            symlink(root.join("gone.png"), root.join("dangling.png")).unwrap();
+            symlink(root.join("b"), root.join("linked")).unwrap();
+        }
         let names = |l: &Listing| -> Vec<String> {
             l.images()
                 .map(|p| p.strip_prefix(&root).unwrap().display().to_string())
                 .collect()
         };
+        let with_links: &[&str] = if cfg!(unix) {
+            &["a.jpg", "s.png", "z.png"]
+        } else {
+            &["a.jpg", "z.png"]
+        };
         let flat = FolderWalk::default().list(&root);
-        assert_eq!(names(&flat), ["a.jpg", "z.png"]);
+        assert_eq!(names(&flat), with_links);
         assert_eq!(flat.skipped_subfolders, 2);
         let out = fs::canonicalize(root.join("out")).unwrap();
+        let skipping = FolderWalk {
+            skip: Some(&out),
+            ..FolderWalk::default()
+        };
+        // The skipped folder is not counted as left out.
+        assert_eq!(skipping.list(&root).skipped_subfolders, 1);
         let deep = FolderWalk {
             recursive: true,
-            skip: Some(&out),
-            also: &[],
+            ..skipping
         }
         .list(&root);
-        assert_eq!(names(&deep), ["a.jpg", "b/c/x.tif", "b/y.pgm", "z.png"]);
-        assert_eq!(deep.skipped_subfolders, 0);
+        let mut want = vec!["a.jpg", "b/c/x.tif", "b/y.pgm"];
+        want.extend(&with_links[1..]);
+        assert_eq!(names(&deep), want);
         let missing = FolderWalk::default().list(&root.join("nope"));
         assert!(matches!(
             &missing.entries[..],

@@ -134,7 +134,7 @@ def list_images(folder: Any, *, recursive: bool = False, also: Iterable[str] = (
     extensions, such as ``("npy",)``), the CLI's overlays left out. Raises
     ``OSError`` (``FileNotFoundError``, ``NotADirectoryError``,
     ``PermissionError`` ...) naming the folder that cannot be listed."""
-    found = _optcorner.list_images(os.fspath(folder), bool(recursive), _extensions(also))
+    found = _optcorner.list_images(_path("folder", folder), bool(recursive), _extensions(also))
     return [os.fsdecode(p) for p in found]
 
 
@@ -142,13 +142,32 @@ def is_image_name(name: str, *, also: Iterable[str] = ()) -> bool:
     """Whether `list_images` picks a file so named (its extension, any case;
     not an overlay): for listings the package does not make itself, such
     as an object store's."""
-    return _optcorner.is_image_name(os.fsdecode(name), _extensions(also))
+    return _optcorner.is_image_name(_path("name", name), _extensions(also))
+
+
+def _path(what: str, value: Any) -> str:
+    """A str, bytes or os.PathLike path as a str (undecodable bytes kept as
+    os.fsdecode keeps them), or a TypeError naming the argument."""
+    try:
+        return os.fsdecode(value)
+    except TypeError:
+        raise TypeError(f"{what} must be a str or os.PathLike, got {type(value).__name__}") from None
 
 
 def _extensions(also: Iterable[str]) -> List[str]:
-    if isinstance(also, str):
-        raise TypeError(f"also must be extensions such as ('npy',), not the str {also!r}")
-    return [str(e).lower().lstrip(".") for e in also]
+    """``also`` as lower-case extensions without the dot, or a TypeError
+    naming the value."""
+    if isinstance(also, (str, bytes)):
+        kind = type(also).__name__
+        raise TypeError(f"also must be extensions such as ('npy',), not the {kind} {also!r}")
+    try:
+        items = list(also)
+    except TypeError:
+        raise TypeError(f"also must be extensions such as ('npy',), got {type(also).__name__}") from None
+    for e in items:
+        if not isinstance(e, str):
+            raise TypeError(f"also: each extension must be a str, got {e!r}")
+    return [e.lower().lstrip(".") for e in items]
 
 
 def imdecode(

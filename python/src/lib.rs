@@ -773,13 +773,13 @@ fn list_images(
 
 /// `picks` of [`FolderWalk`]: whether a folder listing takes a file so named.
 #[pyfunction]
-fn is_image_name(name: &str, also: Vec<String>) -> bool {
+fn is_image_name(name: std::ffi::OsString, also: Vec<String>) -> bool {
     let also: Vec<&str> = also.iter().map(String::as_str).collect();
     let walk = FolderWalk {
         also: &also,
         ..FolderWalk::default()
     };
-    walk.picks(name.as_ref())
+    walk.picks(&name)
 }
 
 /// An unreadable folder as the `OSError` for its errno, the folder as its

@@ -28,7 +28,10 @@ def tree(tmp_path: Path) -> Path:
 
 
 def cli_listing(*args: str) -> list:
-    out = run_cli("detect", *args, "--format", "jsonl", "-q", "--max-corners", "1")
+    # The reference backend: the listing, not the detection, is under test.
+    out = run_cli(
+        "detect", *args, "--backend", "reference", "--format", "jsonl", "-q", "--max-corners", "1"
+    )
     assert out.returncode == 0, out.stderr
     return [json.loads(line)["image"] for line in out.stdout.splitlines()]
 
@@ -55,6 +58,22 @@ def test_more_extensions_and_names(tree):
     assert optcorner.is_image_name("a.npy", also=[".NPY"])
     with pytest.raises(TypeError, match="also must be extensions"):
         optcorner.list_images(tree, also="npy")
+    with pytest.raises(TypeError, match="also must be extensions"):
+        optcorner.is_image_name("a.npy", also=b"npy")
+    with pytest.raises(TypeError, match=r"each extension must be a str, got 3"):
+        optcorner.list_images(tree, also=[3])
+
+
+def test_bytes_paths_and_undecodable_names(tree):
+    # A bytes folder lists as its str; a name that is not UTF-8 is listed
+    # (as os.fsdecode gives it) and judged by its extension.
+    assert optcorner.list_images(os.fsencode(tree)) == optcorner.list_images(tree)
+    odd = os.fsdecode(b"\xff.png")
+    (tree / odd).write_bytes(b"")
+    assert str(tree / odd) in optcorner.list_images(tree)
+    assert optcorner.is_image_name(odd) and optcorner.is_image_name(b"\xff.png")
+    with pytest.raises(TypeError, match="folder must be a str or os.PathLike, got int"):
+        optcorner.list_images(3)
 
 
 def test_a_folder_that_cannot_be_listed_is_named(tree):

@@ -13,12 +13,14 @@ use super::run::{RunMode, Runner};
 #[cfg(feature = "stage-snapshots")]
 use super::snapshot::GpuStages;
 use super::tiling;
-use crate::config::{DetectorConfig, EdgeThresholdsUsed};
-use crate::corner::Corner;
+use crate::config::DetectorConfig;
 use crate::input::GrayInput;
-use crate::request::{Detection, Request, RunStats, StageTiming};
+use crate::request::{Detection, Request, RunStats};
 use crate::roi::Roi;
 use crate::Error;
+// What only the blocking calls name (the browser has none).
+#[cfg(not(target_arch = "wasm32"))]
+use crate::{config::EdgeThresholdsUsed, corner::Corner, request::StageTiming};
 
 /// The detector on a GPU. Pipelines are built once; buffers are kept and
 /// reused for every image (or tile) that fits them.

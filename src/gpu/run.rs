@@ -402,7 +402,7 @@ impl Runner {
     }
 }
 
-/// The detector's kept buffers, held for one run (or tile).
+/// The runner's kept buffers, held for one run (or tile).
 pub(super) struct Resources<'a>(std::sync::MutexGuard<'a, Option<SizedResources>>);
 
 impl std::ops::Deref for Resources<'_> {

@@ -262,12 +262,9 @@ pub(super) async fn detect_tiled(
     Ok((corners, stats, used))
 }
 
-/// Step 1: every core's edge classes (before hysteresis) into one plane,
-/// where a gate reads them, and the score's maximum over all cores, as
-/// `ordered` encodes it (reduce max, or the evidence stage, takes it).
 /// Step 0: Canny's thresholds for the whole image, before any tile's
 /// edges: every core's gradient goes into one histogram, which the rule
-/// then reads once (the detector keeps both across resized resources).
+/// then reads once (the runner keeps both across resized resources).
 async fn edge_thresholds_over(
     runner: &Runner,
     input: &GrayInput<'_>,
@@ -303,6 +300,9 @@ async fn edge_thresholds_over(
     runner.read_thresholds().await
 }
 
+/// Step 1: every core's edge classes (before hysteresis) into one plane,
+/// where a gate reads them, and the score's maximum over all cores, as
+/// `ordered` encodes it (reduce max, or the evidence stage, takes it).
 async fn classes_and_maximum(
     runner: &Runner,
     input: &GrayInput<'_>,
