@@ -346,6 +346,7 @@ def main() -> None:
                         "correct_spaced": spaced(features[correct]),
                         "in_view": int(viewed.sum()),
                         "correct_in_view": int((correct & viewed).sum()),
+                        "lost_in_view": int((viewed & ~alive).sum()),
                         "correct_errors": error[correct].tolist(),
                         "detect_seconds": seconds,
                     }
@@ -423,8 +424,10 @@ def print_in_view(rows, detector_names, photos) -> None:
     view that LK still loses."""
     print(
         f"\nEach cell: share of the features given that stay {IN_VIEW_MARGIN_PX:g} px inside "
-        "the frame in every frame / share of those that are correct tracks (pooled over the "
-        "photo's sequences; overall: the mean of the photos' shares).\n"
+        "the frame in every frame / share of those that are correct tracks / share of those "
+        "that LK or the forward-backward check lost (the rest of them drifted: alive, more than "
+        f"{CORRECT_PX:g} px off at frame T); pooled over the photo's sequences, overall the mean "
+        "of the photos' shares.\n"
     )
     print("| detector | " + " | ".join(photos) + " | overall |")
     print("|---|" + "---:|" * (len(photos) + 1))
@@ -435,11 +438,13 @@ def print_in_view(rows, detector_names, photos) -> None:
             given = sum(r["given"] for r in selected)
             viewed = sum(r["in_view"] for r in selected)
             correct = sum(r["correct_in_view"] for r in selected)
-            shares.append((viewed / max(given, 1), correct / max(viewed, 1)))
-            cells.append(f"{shares[-1][0]:.2f} / {shares[-1][1]:.2f}")
-        v = statistics.mean(a for a, _ in shares)
-        c = statistics.mean(b for _, b in shares)
-        print(f"| {d} | " + " | ".join(cells) + f" | {v:.2f} / {c:.3f} |")
+            lost = sum(r["lost_in_view"] for r in selected)
+            shares.append(
+                (viewed / max(given, 1), correct / max(viewed, 1), lost / max(viewed, 1))
+            )
+            cells.append(" / ".join(f"{x:.2f}" for x in shares[-1]))
+        v, c, lost = (statistics.mean(x[k] for x in shares) for k in range(3))
+        print(f"| {d} | " + " | ".join(cells) + f" | {v:.2f} / {c:.3f} / {lost:.3f} |")
 
 
 if __name__ == "__main__":
