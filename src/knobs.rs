@@ -29,8 +29,8 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{DetectorConfig, EdgeThresholds, MAX_HALF_SIZE, MAX_RADIUS, MAX_SIGMA};
+use crate::error::Error;
 use crate::masks::ConeReference;
-use crate::Error;
 
 /// One knob's value, as every interface passes it. `Unset` is a knob's
 /// "none" (`max_corners`: all; `tile_size`: auto), JSON's `null`.

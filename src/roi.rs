@@ -10,7 +10,7 @@
 //! outside it.
 
 use crate::corner::Corner;
-use crate::Error;
+use crate::error::Error;
 
 /// A `width × height` plane of bytes, row-major: nonzero allows corners at a
 /// pixel, 0 forbids them. Borrowed, so a mask image is not copied.

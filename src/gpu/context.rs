@@ -9,7 +9,7 @@ use super::pipeline_cache::DiskPipelineCache;
 use bytemuck::Pod;
 use wgpu::util::DeviceExt;
 
-use crate::{Error, NoAdapter};
+use crate::error::{Error, NoAdapter};
 
 /// What the CLI's `info` and the benchmarks report about the adapter.
 #[derive(Clone, Debug)]

@@ -14,13 +14,17 @@ use super::run::{RunMode, Runner};
 use super::snapshot::GpuStages;
 use super::tiling;
 use crate::config::DetectorConfig;
+use crate::error::Error;
 use crate::input::GrayInput;
 use crate::request::{Detection, Request, RunStats};
 use crate::roi::Roi;
-use crate::Error;
 // What only the blocking calls name (the browser has none).
 #[cfg(not(target_arch = "wasm32"))]
-use crate::{config::EdgeThresholdsUsed, corner::Corner, request::StageTiming};
+use crate::config::EdgeThresholdsUsed;
+#[cfg(not(target_arch = "wasm32"))]
+use crate::corner::Corner;
+#[cfg(not(target_arch = "wasm32"))]
+use crate::request::StageTiming;
 
 /// The detector on a GPU. Pipelines are built once; buffers are kept and
 /// reused for every image (or tile) that fits them.

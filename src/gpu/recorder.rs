@@ -5,8 +5,8 @@
 use std::time::Instant;
 
 use super::context::GpuContext;
+use crate::error::Error;
 use crate::request::StageTiming;
-use crate::Error;
 
 const MAX_STAGES: usize = 32;
 

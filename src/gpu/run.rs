@@ -17,13 +17,13 @@ use super::snapshot::Snapshots;
 use super::stages::{SizedResources, Stage, Stages};
 use crate::config::{DetectorConfig, EdgeThresholds, EdgeThresholdsUsed};
 use crate::corner::{merge_and_sort, Corner, CornerAngle};
+use crate::error::Error;
 use crate::input::{GrayInput, Pixels};
 use crate::masks::CornerType;
 #[cfg(feature = "stage-snapshots")]
 use crate::request::Request;
 use crate::request::StageTiming;
 use crate::roi::Roi;
-use crate::Error;
 
 /// Hysteresis passes recorded ahead in a run's one submit; those after the
 /// fixed point do next to nothing. A run whose last pass still changed

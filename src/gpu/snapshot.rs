@@ -18,7 +18,7 @@ mod without_snapshots {
     use super::super::resources::EdgeStatistics;
     use super::super::stages::{SizedResources, Stage};
     use crate::config::DetectorConfig;
-    use crate::Error;
+    use crate::error::Error;
 
     /// No value: a production run has no snapshots.
     pub enum Snapshots {}
@@ -55,8 +55,8 @@ mod with_snapshots {
     use super::super::stages::{SizedResources, Stage};
     use crate::config::{DetectorConfig, EdgeThresholdsUsed};
     use crate::corner::Corner;
+    use crate::error::Error;
     use crate::plane::Plane;
-    use crate::Error;
 
     /// Copies of the planes a later stage overwrites in place, taken as the
     /// stage that wrote them finishes (poisoned until then).

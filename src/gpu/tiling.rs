@@ -31,10 +31,10 @@ use super::run::{Resources, Runner, Selection};
 use super::stages::Stage;
 use crate::config::EdgeThresholdsUsed;
 use crate::corner::{merge_and_sort, Corner};
+use crate::error::Error;
 use crate::input::{AsGrayInput, GrayInput};
 use crate::request::RunStats;
 use crate::roi::Roi;
-use crate::Error;
 
 /// The largest tile core chosen automatically: on CPU drivers device memory
 /// is host memory, and a plane costs about 50 bytes a pixel there (the

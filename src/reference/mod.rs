@@ -29,12 +29,12 @@ pub mod submask;
 
 use crate::config::{DetectorConfig, EdgeThresholdsUsed};
 use crate::corner::{merge_and_sort, Corner, ListCounts};
+use crate::error::Error;
 use crate::input::GrayInput;
 use crate::plane::Plane;
 use crate::request::{Detection, Request, RunStats};
 use crate::roi::Roi;
 use crate::shared::submask::{CombineTable, SubMaskProfiles};
-use crate::Error;
 
 /// The detector on the CPU in f64.
 pub struct ReferenceDetector {

@@ -14,7 +14,7 @@ use super::recorder::{Recorder, StageEncoder};
 use super::resources::{Buffers, EdgeStatistics, SizedBuffers};
 use super::shaders::Shader;
 use crate::config::{DetectorConfig, EdgeThresholds};
-use crate::Error;
+use crate::error::Error;
 
 use canny_nms::{CannyNms, CannyNmsGroups};
 use hysteresis::{Hysteresis, HysteresisGroups};
