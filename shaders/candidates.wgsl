@@ -71,10 +71,6 @@ fn main(@builtin(global_invocation_id) id: vec3<u32>) {
     if x0 >= params.width || id.y >= params.height {
         return;
     }
-    // A run that wants no cut (tiles) has nothing to count.
-    if COUNT && params.strongest_wanted == 0u {
-        return;
-    }
     // 0: the reduction saw no pixel.
     let encoded = maximum[0];
     if encoded == 0u {

@@ -5,7 +5,7 @@
 // key whose bin and those above hold at least `params.strongest_wanted`
 // candidates and writes that key's lower edge as the cut below which
 // candidates.wgsl, listing, leaves pixels out. The cut is 0 (nothing cut)
-// where nothing is wanted (tiles), where the candidates are fewer than
+// where nothing is wanted, where the candidates are fewer than
 // wanted, or where none lies below.
 
 @group(0) @binding(1) var<storage, read_write> response_histogram: array<atomic<u32>>;

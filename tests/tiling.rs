@@ -268,3 +268,50 @@ fn the_maximum_is_over_the_tiles_cores() {
         );
     }
 }
+
+/// Dark squares `side` px wide on a grid of `pitch`, from `first`.
+fn squares(size: u32, first: u32, pitch: u32, side: u32, levels: (u8, u8)) -> image::GrayImage {
+    image::GrayImage::from_fn(size, size, |x, y| {
+        let inside = |v: u32| v >= first && (v - first) % pitch < side;
+        image::Luma([if inside(x) && inside(y) {
+            levels.1
+        } else {
+            levels.0
+        }])
+    })
+}
+
+#[test]
+fn tiles_after_a_run_in_one_piece_list_every_candidate() {
+    // With max_corners, a run in one piece leaves its strongest cut in the
+    // buffers the detector keeps, and tiles list every candidate: a tiled
+    // run on those buffers gives what a fresh detector's gives. The first
+    // image's corners are stronger (contrast 255) than any of the second's
+    // (140), so a cut left over from it would list none of them.
+    let (w, h) = (6000u32, 6000u32);
+    let config = DetectorConfig {
+        max_corners: Some(8),
+        ..DetectorConfig::default()
+    };
+    let Some(used) = common::gpu_detector(config) else {
+        return;
+    };
+    let fresh = GpuDetector::new(config).unwrap();
+    if !used.runs_in_tiles(w, h) {
+        // Only an image too large to bind runs in tiles on a detector that
+        // also runs images in one piece.
+        eprintln!("the adapter binds a 6000×6000 f32 plane whole: nothing to check");
+        return;
+    }
+    // Larger than a tile with its apron, so that the tiles reuse its buffers.
+    let strong = squares(1200, 40, 90, 40, (0, 255));
+    let whole = used.detect(&strong.as_gray_input()).unwrap();
+    assert_eq!(whole.len(), 8);
+    let weak = squares(w, 700, 1100, 300, (60, 200));
+    let after = used.detect(&weak.as_gray_input()).unwrap();
+    assert_eq!(after.len(), 8);
+    assert_eq!(
+        bits(&after),
+        bits(&fresh.detect(&weak.as_gray_input()).unwrap())
+    );
+}

@@ -161,8 +161,7 @@ impl Runner {
         if strongest_only && self.too_few_above_the_cut(&corners) {
             // The strongest candidates left fewer corners than asked for
             // after the list's cut: list, gate, select and refine them all.
-            let no_cut = 0f32.to_le_bytes();
-            self.context.queue.write_buffer(&s.cut, 0, &no_cut);
+            self.clear_cut(s);
             for stage in self.stages_where(|s| s.after(Stage::Strongest)) {
                 self.stages.record(stage, &mut rec, s, &at, 0).await?;
             }
@@ -252,6 +251,17 @@ impl Runner {
         };
         let params = Params::new(&self.config, at, input, masked, s.corner_capacity, wanted);
         s.write_params(&self.context.queue, &params);
+        if wanted == 0 {
+            // No strongest stage runs to write a cut.
+            self.clear_cut(s);
+        }
+    }
+
+    /// Candidates are listed whatever their response.
+    fn clear_cut(&self, s: &SizedResources) {
+        self.context
+            .queue
+            .write_buffer(&s.cut, 0, &0f32.to_le_bytes());
     }
 
     /// Canny's thresholds for an image start from an empty histogram (the

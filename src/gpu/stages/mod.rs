@@ -166,9 +166,10 @@ trait GpuStage: Sized {
     const NAME: &'static str;
     /// Its shader, the stage's own file under `shaders/`.
     const SHADER: Shader;
-    /// Whether, over tiles, what it computes must be the whole image's (the
-    /// edge statistics, the edges, the maximum): tiling computes it in steps
-    /// of its own, and a tile's run leaves it out.
+    /// Whether, over tiles, what it computes must be the whole image's, so
+    /// that a tile's run leaves it out: the edge statistics, the edges and
+    /// the maximum, which tiling computes in steps of its own, and the
+    /// strongest cut, which tiles do without (they list every candidate).
     const WHOLE_IMAGE: bool = false;
     /// Its bind groups over one set of buffers.
     type Groups;

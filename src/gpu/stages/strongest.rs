@@ -27,6 +27,7 @@ pub(in crate::gpu) struct StrongestGroups {
 impl GpuStage for Strongest {
     const NAME: &'static str = "strongest";
     const SHADER: Shader = shader!("strongest.wgsl");
+    const WHOLE_IMAGE: bool = true;
     type Groups = StrongestGroups;
 
     fn runs_with(config: &DetectorConfig) -> bool {
