@@ -5,8 +5,8 @@
 // key whose bin and those above hold at least `params.strongest_wanted`
 // candidates and writes that key's lower edge as the cut below which
 // candidates.wgsl, listing, leaves pixels out. The cut is 0 (nothing cut)
-// where nothing is wanted, where the candidates are fewer than
-// wanted, or where none lies below.
+// where the candidates are fewer than wanted or where none lies below (and,
+// as a guard, where nothing is wanted: the host asks for at least one).
 
 @group(0) @binding(1) var<storage, read_write> response_histogram: array<atomic<u32>>;
 @group(0) @binding(2) var<storage, read_write> cut: array<f32>;

@@ -296,13 +296,13 @@ fn tiles_after_a_run_in_one_piece_list_every_candidate() {
     let Some(used) = common::gpu_detector(config) else {
         return;
     };
-    let fresh = GpuDetector::new(config).unwrap();
     if !used.runs_in_tiles(w, h) {
         // Only an image too large to bind runs in tiles on a detector that
         // also runs images in one piece.
-        eprintln!("the adapter binds a 6000×6000 f32 plane whole: nothing to check");
+        eprintln!("the adapter binds every plane of a 6000×6000 image: nothing to check");
         return;
     }
+    let fresh = GpuDetector::new(config).unwrap();
     // Larger than a tile with its apron, so that the tiles reuse its buffers.
     let strong = squares(1200, 40, 90, 40, (0, 255));
     let whole = used.detect(&strong.as_gray_input()).unwrap();

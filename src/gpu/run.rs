@@ -130,7 +130,7 @@ impl Runner {
         mode: RunMode<'_>,
     ) -> Result<RunOutput, Error> {
         if let Some(snapshots) = mode.snapshots {
-            snapshots.poison(&self.context, s, &self.statistics, &self.config);
+            snapshots.poison(&self.context, s, &self.statistics);
         }
         let at = Placement::whole(input.width, input.height);
         let roi_data = roi.map(|r| r.data());

@@ -17,20 +17,13 @@ mod without_snapshots {
     use super::super::recorder::Recorder;
     use super::super::resources::EdgeStatistics;
     use super::super::stages::{SizedResources, Stage};
-    use crate::config::DetectorConfig;
     use crate::error::Error;
 
     /// No value: a production run has no snapshots.
     pub enum Snapshots {}
 
     impl Snapshots {
-        pub fn poison(
-            &self,
-            _: &GpuContext,
-            _: &SizedResources,
-            _: &EdgeStatistics,
-            _: &DetectorConfig,
-        ) {
+        pub fn poison(&self, _: &GpuContext, _: &SizedResources, _: &EdgeStatistics) {
             match *self {}
         }
 
@@ -53,7 +46,7 @@ mod with_snapshots {
     use super::super::recorder::Recorder;
     use super::super::resources::EdgeStatistics;
     use super::super::stages::{SizedResources, Stage};
-    use crate::config::{DetectorConfig, EdgeThresholdsUsed};
+    use crate::config::EdgeThresholdsUsed;
     use crate::corner::Corner;
     use crate::error::Error;
     use crate::plane::Plane;
@@ -81,23 +74,15 @@ mod with_snapshots {
         }
 
         /// Fills every buffer a stage writes with `0xFFFFFFFF` (NaN as f32), so
-        /// that an element a shader failed to write fails its test. The
-        /// strongest cut only where its stage runs: without it the cut
-        /// stays 0, as made.
-        pub fn poison(
-            &self,
-            c: &GpuContext,
-            s: &SizedResources,
-            statistics: &EdgeStatistics,
-            config: &DetectorConfig,
-        ) {
+        /// that an element a shader failed to write fails its test; the
+        /// strongest cut too, which the strongest stage writes, or the run
+        /// itself where none runs.
+        pub fn poison(&self, c: &GpuContext, s: &SizedResources, statistics: &EdgeStatistics) {
             let statistics = [&statistics.histogram, &statistics.thresholds];
             for b in s.intermediates().into_iter().chain(statistics) {
                 poison(c, b);
             }
-            if Stage::Strongest.runs_with(config) {
-                poison(c, &s.cut);
-            }
+            poison(c, &s.cut);
         }
 
         /// Keeps what `stage`, just recorded, wrote that a later one overwrites.

@@ -20,7 +20,10 @@
 //! is over each core's allowed pixels, step 3 gates with it, and the
 //! refined corners it forbids are dropped from the merged list. The list's
 //! spacing after refinement (`corner::keep_strongest`) is global too, and
-//! runs on the host over the merged list, as it does over an untiled one.
+//! runs on the host over the merged list, as it does over an untiled one;
+//! with `max_corners` it is also the only cut: tiles list every candidate,
+//! where a run in one piece lists only the strongest
+//! (`shared::strongest`), whose cut would be the whole image's.
 //!
 //! [`DetectorConfig::reach`]: crate::DetectorConfig::reach
 
@@ -231,8 +234,9 @@ pub(super) async fn detect_tiled(
             if let Some(edges) = &edges {
                 queue.write_buffer(&s.edges, 0, bytemuck::cast_slice(edges));
             }
-            // The edges and the maximum are the whole image's: a tile
-            // runs the stages whose results are its own. The maximum is
+            // The edges and the maximum are the whole image's (and a tile
+            // wants no strongest cut): a tile runs the stages whose results
+            // are its own. The maximum is
             // written once the stages that take one (reduce max, or the
             // evidence) have run.
             let mut rec = Recorder::new(runner.context(), false);
