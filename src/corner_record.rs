@@ -22,7 +22,33 @@ pub struct ImageOut<'a> {
     pub corners: Vec<CornerOut>,
     /// How many corners passed and what ended the list.
     pub counts: CountsOut,
-    pub parameters: &'a Parameters,
+    pub parameters: Parameters,
+}
+
+impl<'a> ImageOut<'a> {
+    /// The record of one image's corners, `image` as the output names it:
+    /// its displayed `(width, height)`, the EXIF orientation applied, the
+    /// list's counts, and `parameters` (a run's) with the edge thresholds
+    /// this image ran with.
+    pub fn new(
+        image: &'a str,
+        (width, height): (u32, u32),
+        orientation: u8,
+        corners: &[Corner],
+        counts: &ListCounts,
+        thresholds: &EdgeThresholdsUsed,
+        parameters: &Parameters,
+    ) -> ImageOut<'a> {
+        ImageOut {
+            image,
+            width,
+            height,
+            orientation,
+            corners: corners.iter().map(CornerOut::from).collect(),
+            counts: CountsOut::new(counts, &parameters.config),
+            parameters: parameters.with_thresholds(thresholds),
+        }
+    }
 }
 
 /// Each output's `"parameters"`: the configuration's JSON form (the knob

@@ -12,7 +12,7 @@
 //! | §6–7 combine, maximum | [`shared::submask::CombineTable`], [`reference::reduce_max`] | `submask.wgsl`, `reduce_max.wgsl` |
 //! | §7 Canny | [`reference::gaussian`], [`reference::sobel`], [`reference::canny_nms`], [`reference::hysteresis`] | `gaussian`, `sobel`, `canny_nms`, `hysteresis.wgsl` |
 //! | §7 gating, selection | [`reference::candidates`], [`reference::gate`], [`reference::select`] | `candidates.wgsl`, `gate.wgsl`, `select.wgsl` |
-//! | beyond: `max_corners` looks at the strongest only | [`shared::strongest`], [`reference::strongest`] | `strongest.wgsl`, `select.wgsl` |
+//! | beyond: `max_corners` looks at the strongest only | [`shared::strongest`], [`reference::strongest`] | `strongest.wgsl`, `candidates.wgsl` |
 //! | beyond: sub-pixel position, angle | [`reference::refine`], [`reference::angle`] | `refine.wgsl` |
 //! | beyond: mirrors and rotations | [`symmetry`] | — |
 //! | beyond: a region of interest | [`roi`] | `reduce_max.wgsl`, `gate.wgsl` |

@@ -110,14 +110,10 @@ def imread(
     reason when it is not an image this reads (unsupported format, corrupt,
     truncated, too large)."""
     limit = _max_pixels(max_pixels)
-    try:
-        name = os.fsdecode(path)
-    except TypeError:
-        hint = ""
-        if isinstance(path, (bytearray, memoryview)):
-            hint = "; to read an image file's bytes use optcorner.imdecode(data)"
-        kind = type(path).__name__
-        raise TypeError(f"path must be a str or os.PathLike, got {kind}{hint}") from None
+    hint = ""
+    if isinstance(path, (bytearray, memoryview)):
+        hint = "; to read an image file's bytes use optcorner.imdecode(data)"
+    name = _path("path", path, hint)
     if os.path.isdir(name):
         import errno
 
@@ -145,13 +141,15 @@ def is_image_name(name: str, *, also: Iterable[str] = ()) -> bool:
     return _optcorner.is_image_name(_path("name", name), _extensions(also))
 
 
-def _path(what: str, value: Any) -> str:
+def _path(what: str, value: Any, hint: str = "") -> str:
     """A str, bytes or os.PathLike path as a str (undecodable bytes kept as
-    os.fsdecode keeps them), or a TypeError naming the argument."""
+    os.fsdecode keeps them), or a TypeError naming the argument (and
+    ending with ``hint``)."""
     try:
         return os.fsdecode(value)
     except TypeError:
-        raise TypeError(f"{what} must be a str or os.PathLike, got {type(value).__name__}") from None
+        kind = type(value).__name__
+        raise TypeError(f"{what} must be a str or os.PathLike, got {kind}{hint}") from None
 
 
 def _extensions(also: Iterable[str]) -> List[str]:

@@ -586,19 +586,18 @@ impl RawDetector {
         orientation: u8,
         mask: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<String> {
-        use optcorner::corner_record::{CornerOut, CountsOut, ImageOut, Parameters};
+        use optcorner::corner_record::{ImageOut, Parameters};
         let (image, found) = self.counted(py, image, mask)?;
-        let config = self.detector.config();
         let gray = image.as_gray_input();
-        let record = ImageOut {
-            image: name,
-            width: gray.width,
-            height: gray.height,
+        let record = ImageOut::new(
+            name,
+            (gray.width, gray.height),
             orientation,
-            corners: found.corners.iter().map(CornerOut::from).collect(),
-            counts: CountsOut::new(&found.counts, config),
-            parameters: &Parameters::from(config).with_thresholds(&found.thresholds),
-        };
+            &found.corners,
+            &found.counts,
+            &found.thresholds,
+            &Parameters::from(self.detector.config()),
+        );
         serde_json::to_string(&record).map_err(|e| PyRuntimeError::new_err(e.to_string()))
     }
 

@@ -6,7 +6,7 @@ use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-pub use optcorner::corner_record::{CornerOut, CountsOut, FieldValue, ImageOut, CORNER_FIELDS};
+pub use optcorner::corner_record::{FieldValue, ImageOut, CORNER_FIELDS};
 use optcorner::Corner;
 
 /// What `--format` names: how each image's record is written.
@@ -163,6 +163,7 @@ pub fn write_atomically(target: &Path, bytes: &[u8]) -> io::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use optcorner::corner_record::CornerOut;
     use optcorner::{CornerAngle, CornerType};
 
     fn corner(angle: Option<CornerAngle>) -> Corner {

@@ -10,6 +10,8 @@ use clap::{value_parser, Arg, ArgMatches, Command, ValueEnum};
 use optcorner::knobs::{self, Knob, KNOBS};
 use optcorner::{DetectorConfig, Error, KnobValue};
 
+pub use optcorner::corner_record::Parameters;
+
 /// `--preset`, `--config` and one flag per knob, in the table's order.
 #[derive(Debug, Clone, Default)]
 pub struct ParamArgs {
@@ -205,5 +207,3 @@ fn blame(error: Error) -> ConfigError {
         },
     }
 }
-
-pub use optcorner::corner_record::Parameters;

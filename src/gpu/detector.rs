@@ -14,6 +14,7 @@ use super::run::{RunMode, Runner};
 use super::snapshot::GpuStages;
 use super::tiling;
 use crate::config::DetectorConfig;
+use crate::corner::keep_strongest;
 use crate::error::Error;
 use crate::input::GrayInput;
 use crate::request::{Detection, Request, RunStats};
@@ -165,33 +166,51 @@ impl GpuDetector {
     pub async fn detect_request_async(&self, request: &Request<'_>) -> Result<Detection, Error> {
         self.context().check_lost()?;
         request.check()?;
-        let runner = &self.runner;
+        let (runner, config) = (&self.runner, self.config());
         let (input, roi) = (request.image(), request.roi());
-        let mut strongest_only = false;
-        let mut timings = Vec::new();
-        let (mut corners, stats, thresholds) = if self.runs_in_tiles(input.width, input.height) {
-            tiling::detect_tiled(runner, input, roi).await?
-        } else {
-            let s = runner.resources(input.width, input.height)?;
-            let mode = RunMode {
-                profile: request.is_timed(),
-                ..RunMode::default()
-            };
-            let ran = runner.run(&s, input, roi, mode).await?;
-            strongest_only = ran.strongest_only;
-            timings = ran.timings;
-            (ran.corners, RunStats::WHOLE, ran.thresholds)
+        if self.runs_in_tiles(input.width, input.height) {
+            let (mut corners, stats, thresholds) = tiling::detect_tiled(runner, input, roi).await?;
+            let counts = keep_strongest(&mut corners, config);
+            return Ok(Detection {
+                corners,
+                stats,
+                thresholds,
+                counts,
+                timings: Vec::new(),
+            });
+        }
+        let s = runner.resources(input.width, input.height)?;
+        let mode = RunMode {
+            profile: request.is_timed(),
+            ..RunMode::default()
         };
-        let mut counts = crate::corner::keep_strongest(&mut corners, self.config());
-        if strongest_only {
-            // Weaker candidates were left out, so `max_corners` ended the
-            // list even where all those counted were listed.
-            counts.limit = "max_corners";
+        let ran = runner.run(&s, input, roi, mode).await?;
+        let (mut corners, mut timings) = (ran.corners, ran.timings);
+        let mut counts = keep_strongest(&mut corners, config);
+        if ran.strongest_only {
+            if config
+                .max_corners
+                .is_some_and(|asked| counts.listed < asked)
+            {
+                // The strongest candidates left fewer corners than asked
+                // for after the list's cut: list, gate, select and refine
+                // them all.
+                let (all, more) = runner
+                    .list_every_candidate(&s, input, roi, mode.profile)
+                    .await?;
+                corners = all;
+                counts = keep_strongest(&mut corners, config);
+                timings.extend(more);
+            } else {
+                // Weaker candidates were left out, so `max_corners` ended
+                // the list even where all those counted were listed.
+                counts.limit = "max_corners";
+            }
         }
         Ok(Detection {
             corners,
-            stats,
-            thresholds,
+            stats: RunStats::WHOLE,
+            thresholds: ran.thresholds,
             counts,
             timings,
         })

@@ -156,33 +156,34 @@ impl Runner {
             }
             results = self.read_results(&mut rec, s).await?;
         }
-        let mut corners = listed(results.corners, roi);
-        let mut strongest_only = results.cut > 0.0;
-        if strongest_only && self.too_few_above_the_cut(&corners) {
-            // The strongest candidates left fewer corners than asked for
-            // after the list's cut: list, gate, select and refine them all.
-            self.clear_cut(s);
-            for stage in self.stages_where(|s| s.after(Stage::Strongest)) {
-                self.stages.record(stage, &mut rec, s, &at, 0).await?;
-            }
-            corners = listed(self.read_results(&mut rec, s).await?.corners, roi);
-            strongest_only = false;
-        }
         Ok(RunOutput {
-            corners,
+            corners: listed(results.corners, roi),
             thresholds: results.thresholds,
             timings: rec.finish().await?,
-            strongest_only,
+            strongest_only: results.cut > 0.0,
         })
     }
 
-    /// Whether the list's last cut leaves fewer than `max_corners` of these.
-    fn too_few_above_the_cut(&self, corners: &[Corner]) -> bool {
-        let Some(asked) = self.config.max_corners else {
-            return false;
-        };
-        let mut kept = corners.to_vec();
-        crate::corner::keep_strongest(&mut kept, &self.config).listed < asked
+    /// After a [`run`](Self::run) of the same plane that listed only the
+    /// strongest candidates: the stages after the cut again with the cut
+    /// cleared, every candidate listed, gated, selected and refined (the
+    /// fallback of `shared::strongest`). Its corners, as `run` gives them,
+    /// and its timings.
+    pub(super) async fn list_every_candidate(
+        &self,
+        s: &SizedResources,
+        input: &GrayInput<'_>,
+        roi: Option<&Roi<'_>>,
+        profile: bool,
+    ) -> Result<(Vec<Corner>, Vec<StageTiming>), Error> {
+        let at = Placement::whole(input.width, input.height);
+        self.clear_cut(s);
+        let mut rec = Recorder::new(&self.context, profile);
+        for stage in self.stages_where(|s| s.after(Stage::Strongest)) {
+            self.stages.record(stage, &mut rec, s, &at, 0).await?;
+        }
+        let corners = listed(self.read_results(&mut rec, s).await?.corners, roi);
+        Ok((corners, rec.finish().await?))
     }
 
     /// The stages this configuration runs that `keep` keeps, in their order.
@@ -447,9 +448,10 @@ pub(super) struct RunOutput {
     pub strongest_only: bool,
 }
 
-/// A run's corners as both backends list them: coincident ones merged,
-/// sorted, within the region of interest.
-fn listed(mut corners: Vec<Corner>, roi: Option<&Roi<'_>>) -> Vec<Corner> {
+/// A run's corners (or a tiled image's, all its tiles') as both backends
+/// list them: coincident ones merged, sorted, within the region of
+/// interest.
+pub(super) fn listed(mut corners: Vec<Corner>, roi: Option<&Roi<'_>>) -> Vec<Corner> {
     merge_and_sort(&mut corners);
     if let Some(roi) = roi {
         roi.retain_allowed(&mut corners);

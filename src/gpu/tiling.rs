@@ -30,10 +30,10 @@
 use super::params::{InputFormat, Placement};
 use super::recorder::Recorder;
 use super::resources::{largest_buffer, too_large};
-use super::run::{Resources, Runner, Selection};
+use super::run::{listed, Resources, Runner, Selection};
 use super::stages::Stage;
 use crate::config::EdgeThresholdsUsed;
-use crate::corner::{merge_and_sort, Corner};
+use crate::corner::Corner;
 use crate::error::Error;
 use crate::input::{AsGrayInput, GrayInput};
 use crate::request::RunStats;
@@ -226,44 +226,37 @@ pub(super) async fn detect_tiled(
     }
     let mut corners = Vec::new();
     for core in &cores {
-        {
-            let Uploaded { s, region, at } = upload_tile(runner, input, roi, core, apron)?;
-            let s = &*s;
-            let edges = plane.as_ref().map(|p| p.read(&region));
-            let queue = &runner.context().queue;
-            if let Some(edges) = &edges {
-                queue.write_buffer(&s.edges, 0, bytemuck::cast_slice(edges));
-            }
-            // The edges and the maximum are the whole image's (and a tile
-            // wants no strongest cut): a tile runs the stages whose results
-            // are its own. The maximum is
-            // written once the stages that take one (reduce max, or the
-            // evidence) have run.
-            let mut rec = Recorder::new(runner.context(), false);
-            runner
-                .record_where(&mut rec, s, &at, |s| {
-                    !s.after(Stage::ReduceMax) && !s.whole_image()
-                })
-                .await?;
-            rec.flush().await?;
-            queue.write_buffer(&s.maximum, 0, bytemuck::bytes_of(&maximum));
-            runner
-                .record_where(&mut rec, s, &at, |s| {
-                    s.after(Stage::ReduceMax) && !s.whole_image()
-                })
-                .await?;
-            corners.extend(runner.read_results(&mut rec, s).await?.corners);
+        let Uploaded { s, region, at } = upload_tile(runner, input, roi, core, apron)?;
+        let s = &*s;
+        let edges = plane.as_ref().map(|p| p.read(&region));
+        let queue = &runner.context().queue;
+        if let Some(edges) = &edges {
+            queue.write_buffer(&s.edges, 0, bytemuck::cast_slice(edges));
         }
-    }
-    merge_and_sort(&mut corners);
-    if let Some(roi) = roi {
-        roi.retain_allowed(&mut corners);
+        // The edges and the maximum are the whole image's (and a tile
+        // wants no strongest cut): a tile runs the stages whose results
+        // are its own. The maximum is written once the stages that take
+        // one (reduce max, or the evidence) have run.
+        let mut rec = Recorder::new(runner.context(), false);
+        runner
+            .record_where(&mut rec, s, &at, |s| {
+                !s.after(Stage::ReduceMax) && !s.whole_image()
+            })
+            .await?;
+        rec.flush().await?;
+        queue.write_buffer(&s.maximum, 0, bytemuck::bytes_of(&maximum));
+        runner
+            .record_where(&mut rec, s, &at, |s| {
+                s.after(Stage::ReduceMax) && !s.whole_image()
+            })
+            .await?;
+        corners.extend(runner.read_results(&mut rec, s).await?.corners);
     }
     let stats = RunStats {
         tiles: cores.len(),
         tile_core: Some(side),
     };
-    Ok((corners, stats, used))
+    Ok((listed(corners, roi), stats, used))
 }
 
 /// Step 0: Canny's thresholds for the whole image, before any tile's

@@ -12,7 +12,8 @@
 //! candidates are listed or not: a run lists those at or above a cut that
 //! leaves at least [`wanted`] of them, and where the list's cut then
 //! leaves fewer than `N` (the gates or the grid took more than their
-//! share) it lists, gates, selects and refines them all (`gpu::run`).
+//! share) it lists, gates, selects and refines them all (`gpu::detector`,
+//! after the list's cut, where `keep_strongest` runs).
 
 use crate::config::DetectorConfig;
 

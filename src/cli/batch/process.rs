@@ -10,7 +10,7 @@ use optcorner::{Backend, Corner, Roi};
 use super::engine::{Detected, Engine};
 use super::task::{Settings, Task};
 use crate::cli::decode::{decode, decode_mask, Decoded, MaskImage};
-use crate::cli::output::{self, CornerOut, CountsOut, Format, ImageOut};
+use crate::cli::output::{self, Format, ImageOut};
 use crate::cli::overlay;
 
 /// What a worker sends the main thread for one task.
@@ -144,15 +144,15 @@ fn write_outputs(
     image: &Decoded,
     (corners, thresholds, counts): &Detected,
 ) -> Result<Option<Vec<u8>>, String> {
-    let record = ImageOut {
-        image: &task.shown,
-        width: image.width,
-        height: image.height,
-        orientation: image.orientation,
-        corners: corners.iter().map(CornerOut::from).collect(),
-        counts: CountsOut::new(counts, &settings.parameters.config),
-        parameters: &settings.parameters.with_thresholds(thresholds),
-    };
+    let record = ImageOut::new(
+        &task.shown,
+        (image.width, image.height),
+        image.orientation,
+        corners,
+        counts,
+        thresholds,
+        &settings.parameters,
+    );
     let mut line = None;
     match (settings.format, &task.record) {
         (Format::Json, Some(t)) => write(t, &output::json_pretty(&record))?,
