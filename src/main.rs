@@ -9,8 +9,9 @@
 //! optcorner knobs
 //! ```
 //!
-//! Exit status: 0 when everything succeeded, 1 when some input failed or a
-//! runtime error occurred (e.g. no GPU adapter), 2 for usage errors.
+//! Exit status: 0 every input done; 1 some input failed, no GPU adapter,
+//! interrupted (Ctrl-C) or standard output closed; 2 usage error (nothing is
+//! detected or written).
 
 mod cli;
 
@@ -26,8 +27,9 @@ use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
     about,
     long_about = "Optimal Corner Detector (Rangarajan, Shah & Van Brackle, 1989) \
                   on wgpu compute shaders, with an f64 CPU reference.\n\n\
-                  Exit status: 0 all done, 1 some inputs failed or a runtime \
-                  error (e.g. no GPU adapter), 2 usage error."
+                  Exit status: 0 every input done; 1 some input failed, no \
+                  GPU adapter, interrupted (Ctrl-C) or standard output closed; \
+                  2 usage error (nothing is detected or written)."
 )]
 struct Cli {
     #[command(subcommand)]

@@ -472,6 +472,30 @@ fn dash_reads_paths_from_stdin() {
 }
 
 #[test]
+fn a_closed_pipe_stops_the_run_and_says_how_many_inputs_were_written() {
+    let t = TempDir::new("closed-pipe");
+    three_images(&t);
+    let mut child = optcorner_bin()
+        .current_dir(&t.0)
+        .args(["detect", ".", "--backend", "reference"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The reading end closes before the child has decoded its first image.
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("note: standard output closed: 0 of 3 inputs written, the run stopped"),
+        "{err}"
+    );
+    assert!(err.contains("0 images, 0 failed"), "{err}");
+    assert!(!err.contains("error:"), "a closed pipe is no error: {err}");
+}
+
+#[test]
 fn overlays_keep_the_image_above_a_legend_band() {
     let t = TempDir::new("overlay");
     put_sample(&t.join("in/sub/s.png"));

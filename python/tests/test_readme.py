@@ -4,12 +4,15 @@ they give is what they give."""
 from __future__ import annotations
 
 import ast
+import json
 import os
 import re
+import shlex
 
 import numpy as np
 
-from conftest import REPO
+from conftest import REPO, run_cli
+from test_cli_parity import assert_same_corners
 
 
 def python_blocks() -> list:
@@ -47,6 +50,12 @@ def test_the_python_example_runs_and_gives_what_it_says(gpu):
     det, photo = namespace["det"], namespace["photo"]
     corners = det.detect(photo)
     assert len(corners) > 0
+    # The command its comment names gives the same corners.
+    (line,) = [x for x in example.splitlines() if x.startswith("det.detect(photo)")]
+    (command,) = re.findall(r"`optcorner (detect [^`]+)`", line)
+    out = run_cli(*shlex.split(command), "--backend", det.backend, "--format", "json")
+    assert out.returncode == 0, out.stderr
+    assert_same_corners(corners, json.loads(out.stdout)["corners"])
     assert namespace["optcorner"].to_cv(corners).shape == (len(corners), 1, 2)
     assert np.all(np.diff(corners["response"]) <= 0), "strongest first"
 

@@ -106,6 +106,14 @@ pub fn run(tasks: &[Task], engine: &Engine, settings: &Settings, sink: Sink) -> 
             tasks.len()
         ));
     }
+    if summary.broken_pipe && settings.verbosity != Verbosity::Quiet {
+        let _ = writeln!(
+            io::stderr().lock(),
+            "note: standard output closed: {} of {} inputs written, the run stopped",
+            summary.done,
+            tasks.len()
+        );
+    }
     if settings.verbosity == Verbosity::Quiet {
         // Quiet prints errors only: the count of failures, not the summary.
         if summary.failed > 0 {
@@ -160,19 +168,27 @@ impl Report<'_> {
     fn outcome(&mut self, task: &Task, outcome: Outcome) {
         match outcome.result {
             Ok(s) => {
-                self.summary.done += 1;
-                self.summary.corners += s.corners;
-                self.summary.megapixels += f64::from(s.width) * f64::from(s.height) / 1e6;
-                self.detect_total += s.detect;
-                if let Some(line) = &s.line {
-                    if let Err(e) = self.sink.emit(line) {
-                        if self.sink_failed(&e) {
-                            self.bar.suspend(|| report_error(format_args!("{e}")));
+                // An image counts as done once its record is written.
+                let written = match &s.line {
+                    Some(line) => match self.sink.emit(line) {
+                        Ok(()) => true,
+                        Err(e) => {
+                            if self.sink_failed(&e) {
+                                self.bar.suspend(|| report_error(format_args!("{e}")));
+                            }
+                            false
                         }
+                    },
+                    None => true,
+                };
+                if written {
+                    self.summary.done += 1;
+                    self.summary.corners += s.corners;
+                    self.summary.megapixels += f64::from(s.width) * f64::from(s.height) / 1e6;
+                    self.detect_total += s.detect;
+                    if self.verbose {
+                        self.bar.suspend(|| verbose_line(task, &s));
                     }
-                }
-                if self.verbose {
-                    self.bar.suspend(|| verbose_line(task, &s));
                 }
             }
             Err(reason) => {

@@ -106,6 +106,7 @@ order. JSON (and each JSON line):
   {\"image\": PATH, \"width\": W, \"height\": H, \"orientation\": O,
    \"corners\": [{\"x\", \"y\", \"response\", \"type\", \"type_name\",
                 \"opening_angle\", \"bisector\"}, ...],
+   \"counts\": {how many corners passed each cut, and what stopped the rest},
    \"parameters\": {every detector setting used}}
 CSV has a row per corner with the same fields as columns (after an `image` \
 column on stdout); an angle that could not be measured is null in JSON and \
@@ -126,7 +127,9 @@ path>.png for each) corners are reported only where the mask is nonzero; a \
 mask of another size than its image, or missing from DIR, fails that image \
 (an unreadable --mask FILE stops the run before any).
 
-Exit status: 0 all done, 1 some inputs failed or interrupted, 2 usage error.
+Exit status: 0 every input done; 1 some input failed, no GPU adapter, \
+interrupted (Ctrl-C) or standard output closed; 2 usage error (nothing is \
+detected or written).
 
 Examples:
   optcorner detect photo.png
