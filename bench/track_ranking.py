@@ -175,6 +175,19 @@ def main() -> None:
         ratio = overall / reference
         print(f"| {label} | {overall:.3f} | {ratio:.3f}x | {', '.join(below) or 'none'} |")
     print(
+        "\nToday's order minus goodFeaturesToTrack, correct tracks as a share of N, per "
+        "sequence: the mean and its standard error over the photo's sequences\n"
+    )
+    print("| photo | mean | standard error |")
+    print("|---|---:|---:|")
+    gaps = defaultdict(list)
+    for s in samples:
+        gaps[s["photo"]].append((s["correct"][:n].sum() - s["theirs"]) / n)
+    everything = [g for v in gaps.values() for g in v]
+    for label, values in list(gaps.items()) + [("all sequences", everything)]:
+        error = statistics.stdev(values) / len(values) ** 0.5 if len(values) > 1 else float("nan")
+        print(f"| {label} | {statistics.mean(values):+.3f} | {error:.3f} |")
+    print(
         "\nIn view, among optcorner's first N: how well a measure tells correct tracks "
         "from drifting ones (AUC; 0.5 is chance)\n"
     )
