@@ -176,6 +176,19 @@ def track(images: List[np.ndarray], features: np.ndarray) -> Tuple[np.ndarray, n
     return points.reshape(-1, 2), alive
 
 
+def correct_tracks(
+    images: List[np.ndarray], truth: List[np.ndarray], features: np.ndarray
+) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The features tracked through the frames: which are correct (alive at
+    the last frame, within CORRECT_PX of the truth), which lived, and each
+    one's end-point error."""
+    end, alive = track(images, features)
+    if len(features) == 0:
+        return alive, alive, np.zeros(0)
+    error = np.linalg.norm(end - apply(truth[-1], features), axis=1)
+    return alive & (error <= CORRECT_PX), alive, error
+
+
 def in_view(truth: List[np.ndarray], features: np.ndarray, width: int, height: int) -> np.ndarray:
     """Which features stay in view (IN_VIEW_MARGIN_PX inside the frame) in
     every frame: the others leave the picture, where no detector's feature
@@ -327,13 +340,7 @@ def main() -> None:
                 t0 = time.perf_counter()
                 features = np.asarray(find(images[0]), np.float64).reshape(-1, 2)
                 seconds = time.perf_counter() - t0
-                end, alive = track(images, features)
-                error = (
-                    np.linalg.norm(end - apply(truth[-1], features), axis=1)
-                    if len(features)
-                    else np.zeros(0)
-                )
-                correct = alive & (error <= CORRECT_PX)
+                correct, alive, error = correct_tracks(images, truth, features)
                 viewed = in_view(truth, features, images[0].shape[1], images[0].shape[0])
                 rows.append(
                     {

@@ -119,18 +119,15 @@ def main() -> None:
             first = images[0]
             found = detector.detect(first)
             points = np.stack([found["x"], found["y"]], 1).astype(np.float64)
-            end, alive = track.track(images, points)
-            error = np.linalg.norm(end - track.apply(truth[-1], points), axis=1)
+            correct, _, _ = track.correct_tracks(images, truth, points)
             theirs = cv2.goodFeaturesToTrack(first, n, 0.01, 10)
             theirs = np.zeros((0, 2)) if theirs is None else theirs.reshape(-1, 2)
-            theirs = theirs.astype(np.float64)
-            t_end, t_alive = track.track(images, theirs)
-            t_error = np.linalg.norm(t_end - track.apply(truth[-1], theirs), axis=1)
+            theirs_correct, _, _ = track.correct_tracks(images, truth, theirs.astype(np.float64))
             samples.append(
                 {
                     "photo": name,
                     "response": found["response"].astype(np.float64),
-                    "correct": alive & (error <= track.CORRECT_PX),
+                    "correct": correct,
                     "view": track.in_view(truth, points, first.shape[1], first.shape[0]),
                     "border": np.minimum.reduce(
                         [
@@ -140,7 +137,7 @@ def main() -> None:
                             first.shape[0] - 1 - points[:, 1],
                         ]
                     ),
-                    "theirs": int((t_alive & (t_error <= track.CORRECT_PX)).sum()),
+                    "theirs": int(theirs_correct.sum()),
                     **measures(first, points),
                 }
             )

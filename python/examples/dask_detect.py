@@ -8,12 +8,12 @@ worker, one task per image, one JSON line per image.
 
 INPUT is a folder (its image files as ``optcorner detect`` lists them,
 ``optcorner.list_images``: png jpg jpeg tif tiff bmp pgm ppm pnm pbm webp
-in name order, and here also npy; subfolders only with ``-r``) or a text file with one path or URI per
-line (a folder listed there is expanded the same way; ``s3://``,
-``https://`` and other URIs are read with fsspec, which Dask depends on, so
-the matching fsspec backend must be installed on the workers). Paths are
-read by the workers: on a real cluster they must name the same files on
-every machine (a shared file system, or URIs).
+in name order, and here also npy; subfolders only with ``-r``) or a text
+file with one path or URI per line (a folder listed there is expanded the
+same way; ``s3://``, ``https://`` and other URIs are read with fsspec,
+which Dask depends on, so the matching fsspec backend must be installed on
+the workers). Paths are read by the workers: on a real cluster they must
+name the same files on every machine (a shared file system, or URIs).
 
 Each worker holds one detector, built once by a ``distributed.WorkerPlugin``
 in its ``setup`` and shared by the worker's threads (a ``Detector`` is

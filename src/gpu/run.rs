@@ -151,9 +151,8 @@ impl Runner {
             // Hysteresis needed more passes than were recorded: finish it,
             // then run again what comes after it.
             self.hysteresis_to_fixed_point(&mut rec, s, &at).await?;
-            for stage in self.stages_where(|s| s.after(Stage::Hysteresis)) {
-                self.stages.record(stage, &mut rec, s, &at, 0).await?;
-            }
+            self.record_where(&mut rec, s, &at, |s| s.after(Stage::Hysteresis))
+                .await?;
             results = self.read_results(&mut rec, s).await?;
         }
         Ok(RunOutput {
@@ -179,9 +178,8 @@ impl Runner {
         let at = Placement::whole(input.width, input.height);
         self.clear_cut(s);
         let mut rec = Recorder::new(&self.context, profile);
-        for stage in self.stages_where(|s| s.after(Stage::Strongest)) {
-            self.stages.record(stage, &mut rec, s, &at, 0).await?;
-        }
+        self.record_where(&mut rec, s, &at, |s| s.after(Stage::Strongest))
+            .await?;
         let corners = listed(self.read_results(&mut rec, s).await?.corners, roi);
         Ok((corners, rec.finish().await?))
     }
